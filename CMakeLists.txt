@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.25)
+project(gearsim VERSION 0.1.0 LANGUAGES CXX)
+
+# options are namespaced so a parent project can tell them apart
+option(GEARSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(GEARSIM_BUILD_BENCH "Build the benchmark programs" ON)
+option(GEARSIM_WERROR "Treat our own warnings as errors" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(SUNDIALS REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+set(GEARSIM_WARNINGS -Wall -Wextra -Wpedantic)
+if(GEARSIM_WERROR)
+  list(APPEND GEARSIM_WARNINGS -Werror)
+endif()
+
+# the library: plant, integrators, metrics, experiments, io
+add_library(gearilc
+  src/config.cpp
+  src/params.cpp
+  src/plant.cpp
+  src/cvode_integrator.cpp
+  src/rk4_integrator.cpp
+  src/trial.cpp
+  src/metrics.cpp
+  src/experiments/ablate.cpp
+  src/io/atomic_file.cpp
+  src/io/h5_writer.cpp
+  src/io/csv_writer.cpp
+  src/io/summary_json.cpp
+)
+add_library(gearilc::gearilc ALIAS gearilc)
+target_include_directories(gearilc PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
+# HDF5's C++ headers are system headers: keep their warnings out of ours
+target_include_directories(gearilc SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(gearilc PUBLIC
+  SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
+  SUNDIALS::sunnonlinsolfixedpoint_shared
+  Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json ${HDF5_LIBRARIES} Threads::Threads)
+target_compile_options(gearilc PRIVATE ${GEARSIM_WARNINGS})
+configure_file(include/gearilc/version.hpp.in generated/gearilc/version.hpp @ONLY)
+
+# the command-line tool: one file per subcommand
+add_executable(gearsim
+  apps/gearsim/main.cpp
+  apps/gearsim/cmd_run.cpp
+  apps/gearsim/cmd_ablate.cpp
+)
+target_link_libraries(gearsim PRIVATE gearilc::gearilc CLI11::CLI11)
+target_compile_options(gearsim PRIVATE ${GEARSIM_WARNINGS})
+
+if(GEARSIM_BUILD_BENCH)
+  add_executable(bench_trial bench/bench_trial.cpp)
+  target_link_libraries(bench_trial PRIVATE gearilc::gearilc)
+  target_compile_options(bench_trial PRIVATE ${GEARSIM_WARNINGS})
+endif()
+
+if(GEARSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,36 @@
+#pragma once
+// Shared by the subcommands: exit codes, config loading with the one-line error, and the
+// human-readable tables on stdout.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <string>
+
+#include "gearilc/config.hpp"
+#include "gearilc/experiment.hpp"
+
+namespace gearsim {
+
+// exit codes: 0 done, 2 bad input, 3 solver failure, 4 other runtime error
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitSolver = 3;
+inline constexpr int kExitRuntime = 4;
+
+// the error the user sees when a command ends early; carries its exit code
+struct CommandError {
+  int code;
+  std::string message;
+};
+
+// load a config; a bad one becomes a CommandError with exit code 2 before anything runs
+gearilc::Config LoadOrFail(const std::string& path, const std::string& format_override);
+
+// one row per trial: the window metrics, and the convergence verdict when checked
+void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials);
+
+// subcommand registration, one per file
+void SetupRun(CLI::App& app, int* exit_code);
+void SetupAblate(CLI::App& app, int* exit_code);
+
+}  // namespace gearsim

@@ -1,0 +1,74 @@
+// gearsim: nonsmooth spur-gear contact vibration under variable speed, and its suppression
+// by bounded line-of-action force learning (CF-ILC). One file per subcommand.
+
+#include <iostream>
+
+#include "common.hpp"
+#include "gearilc/integrator.hpp"
+#include "gearilc/version.hpp"
+
+namespace gearsim {
+
+gearilc::Config LoadOrFail(const std::string& path, const std::string& format_override) {
+  try {
+    gearilc::Config c = gearilc::LoadConfig(path);
+    if (format_override == "csv") c.output.format = gearilc::TraceFormat::kCsv;
+    if (format_override == "h5") c.output.format = gearilc::TraceFormat::kH5;
+    return c;
+  } catch (const gearilc::ConfigError& e) {
+    throw CommandError{kExitBadInput, e.what()};
+  }
+}
+
+void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials) {
+  std::printf("%-26s %11s %11s %10s %10s %9s %6s %s\n", "trial", "DTE_AC_um", "Fmesh_AC_kN",
+              "DTE_p2p_um", "F_p2p_kN", "loss_%", "reeng", "check");
+  for (const auto* t : trials) {
+    const auto& m = t->metrics;
+    std::string verdict = "-";
+    if (t->check) {
+      double worst = 0;
+      for (const auto& c : t->check->metrics) worst = std::max(worst, c.rel_change);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s (max rel change %.2g)",
+                    t->check->all_converged ? "converged" : "NOT CONVERGED", worst);
+      verdict = buf;
+    }
+    std::printf("%-26s %11.4f %11.4f %10.3f %10.4f %9.3f %6ld %s\n", t->name.c_str(), m.dte_ac_rms_um,
+                m.mesh_force_ac_rms_kN, m.dte_p2p_um, m.mesh_force_p2p_kN, m.contact_loss_pct,
+                m.reengagements, verdict.c_str());
+  }
+}
+
+}  // namespace gearsim
+
+int main(int argc, char** argv) {
+  CLI::App app{"gearsim: nonsmooth spur-gear contact vibration and bounded line-of-action force learning"};
+  app.set_version_flag("--version", std::string("gearsim ") + gearilc::kVersion);
+  app.require_subcommand(1);
+  int exit_code = 0;
+  gearsim::SetupRun(app, &exit_code);
+  gearsim::SetupAblate(app, &exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return gearsim::kExitBadInput;
+  } catch (const gearsim::CommandError& e) {
+    std::cerr << "gearsim: " << e.message << "\n";
+    return e.code;
+  } catch (const gearilc::SolverFailure& e) {
+    std::cerr << "gearsim: solver failure: " << e.what() << "\n";
+    return gearsim::kExitSolver;
+  } catch (const std::exception& e) {
+    std::cerr << "gearsim: error: " << e.what() << "\n";
+    return gearsim::kExitRuntime;
+  }
+  return exit_code;
+}

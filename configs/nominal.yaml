@@ -1,0 +1,67 @@
+# gearsim nominal case: the paper's spur-gear pair and task, as fixed by the conventions page
+# (shared/spec/conventions.md). Provenance of each value after '#':
+#   P = stated in the paper, D = derived from the paper's numbers,
+#   C = calibrated so the uncontrolled rows of Table 2 are reproduced, A = assumed.
+# Every key is documented in docs/config.md (unit, default, range, meaning).
+
+gear:
+  module_mm: 3.0                  # C
+  teeth_pinion: 25                # C
+  teeth_gear: 50                  # C
+  pressure_angle_deg: 20.0        # A: the standard involute pressure angle
+  inertia_pinion_kg_m2: 0.0280625  # C (-> r_p 35.24 mm, m_eq 11.30 kg, f_n 748.6 Hz)
+  inertia_gear_kg_m2: 0.11225     # C
+
+stiffness:
+  mean_N_per_m: 2.5e8             # D: F_static / k_m = 10 um (Sec. 2.1.5)
+  min_ratio: 0.5                  # P: k_min = 0.5 k_m (Eq. 7)
+  harmonics:                      # C: Eq. 6 terms, amplitude as a fraction of k_m
+    - {order: 1, amplitude_ratio: 0.0584, phase_rad: 0.2833}
+    - {order: 2, amplitude_ratio: 0.0599, phase_rad: -0.025}
+
+transmission_error:
+  amplitude_um: 20.0              # C: e_a (Eq. 8)
+
+contact:
+  law: unilateral                 # P: Eq. 14 (linear: the two-sided ablation law)
+  half_backlash_um: 150.0         # D: x_rel(0) = 160 um with F_static/k_m = 10 um (Eq. 16)
+  damping_N_s_per_m: 4783.0       # C: damping ratio 0.045
+  separated_damping_N_s_per_m: 0.0  # A: c_sep has no effect on the force (Eq. 14)
+
+load:
+  static_N: 2500.0                # P: F_static = 2.5 kN
+  speed_linear_N_s_per_rad: 2.040     # C: C_v
+  speed_quadratic_N_s2_per_rad2: 0.04472  # C: C_a
+
+task:                             # P: Eq. 15
+  high_speed_rpm: 1000.0
+  low_speed_rpm: 200.0
+  accel_end_s: 0.5
+  brake_end_s: 0.8
+  horizon_s: 2.0
+
+sampling:
+  rate_Hz: 10000.0                # conventions: 10 kHz (loss percentages are integers over 2001)
+
+windows:                          # P: Sec. 3.1
+  mid_start_s: 0.40
+  mid_end_s: 0.60
+  steady_start_s: 1.0
+
+numerics:
+  integrator: cvode               # cvode (default) | rk4 (fixed-step cross-check)
+  method: adams                   # A: non-stiff plant (f_n 749 Hz); see bench/ for BDF
+  rtol: 1.0e-8                    # A: passes the 0.05 % convergence test (tests/convergence)
+  atol_x_um: 1.0e-6
+  atol_v_m_per_s: 1.0e-8
+  atol_theta_rad: 1.0e-10
+  atol_omega_rad_per_s: 1.0e-10
+  max_step_s: 1.0e-4              # A: one sample period
+  rk4_step_s: 1.0e-6              # conventions: the independent implementation's 1 us step
+
+check:
+  tighten_factor: 10.0            # --check repeats each trial with tolerances / 10
+  rel_threshold: 0.002            # A: 0.2 % relative change marks a metric unconverged
+
+output:
+  format: h5

@@ -1,0 +1,149 @@
+#pragma once
+// Plain parameter structs for the gear plant, the task, sampling, windows and numerics.
+// Every member is in SI units inside the plant (units in the names where they are not
+// obvious); the YAML config uses friendlier units (mm, um, deg, rpm) and converts once.
+// Each struct answers IsValid(std::string*) with "key.path: what is wrong", where the key
+// path is the config key the member comes from, so the config loader can point at it.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gearilc {
+
+// a validation failure: the config key it concerns and a sentence
+struct Invalid {
+  std::string key;
+  std::string message;
+};
+
+// one Fourier term of the phase-domain mesh stiffness (Eq. 6)
+struct StiffnessHarmonic {
+  int order = 1;                   // n_i, harmonic order in mesh phase
+  double amplitude_N_per_m = 0.0;  // A_i
+  double phase_rad = 0.0;          // psi_i
+};
+
+enum class ContactLaw {
+  kUnilateral,  // Eq. 14: compressive only, tensile trial force clipped to zero
+  kLinear,      // two-sided linear spring-damper, never released (Table 2 ablation)
+};
+
+// the gear pair, its mesh and its load (Eq. 2-14, Eq. 3)
+struct GearParams {
+  double module_m = 3.0e-3;                 // m
+  int teeth_pinion = 25;                    // Z_p
+  int teeth_gear = 50;                      // Z_g
+  double pressure_angle_rad = 0.3490658503988659;  // alpha_0 = 20 deg
+  double inertia_pinion_kg_m2 = 0.0280625;  // J_p
+  double inertia_gear_kg_m2 = 0.11225;      // J_g
+  double mesh_stiffness_N_per_m = 2.5e8;    // k_m
+  std::vector<StiffnessHarmonic> harmonics;  // Eq. 6 terms
+  double stiffness_floor_ratio = 0.5;       // k_min / k_m (Eq. 7)
+  double te_amplitude_m = 20.0e-6;          // e_a (Eq. 8)
+  double half_backlash_m = 150.0e-6;        // b_half (Eq. 10)
+  double contact_damping_N_s_per_m = 4783.0;   // c_m (Eq. 13)
+  double separated_damping_N_s_per_m = 0.0;    // c_sep: no effect by Eq. 14, kept as a parameter
+  ContactLaw contact_law = ContactLaw::kUnilateral;
+  double static_load_N = 2500.0;               // F_static (Eq. 3)
+  double speed_linear_N_s_per_rad = 2.040;     // C_v
+  double speed_quadratic_N_s2_per_rad2 = 0.04472;  // C_a
+
+  std::optional<Invalid> Check() const;
+  bool IsValid(std::string* error) const;
+};
+
+// which terms of the model are on; the ablations of Table 2 switch these off
+struct ModelTerms {
+  bool tvms = true;              // A_i terms of Eq. 6 (off: k_t = k_m)
+  bool stiffness_floor = true;   // the k_min clip of Eq. 7
+  bool transmission_error = true;  // e(t) of Eq. 8
+  bool backlash = true;          // off: b_half = 0 (also in Eq. 16-17)
+  bool contact_damping = true;   // off: c_m = 0
+  bool speed_resistance = true;  // off: C_v = C_a = 0
+};
+
+// the prescribed three-stage mean-speed task (Eq. 15)
+struct Task {
+  double high_speed_rad_per_s = 1000.0 * 2.0 * 3.141592653589793 / 60.0;  // omega_h
+  double low_speed_rad_per_s = 200.0 * 2.0 * 3.141592653589793 / 60.0;    // omega_l
+  double accel_end_s = 0.5;  // t_1
+  double brake_end_s = 0.8;  // t_2
+  double horizon_s = 2.0;    // trial length
+
+  // stage index for time t: 0 accelerate, 1 brake, 2 cruise
+  int StageAt(double t_s) const { return t_s < accel_end_s ? 0 : (t_s < brake_end_s ? 1 : 2); }
+  // a_cmd of stage (Eq. 15)
+  double StageAcceleration(int stage) const;
+  // closed-form mean speed and angle of the prescribed task (for tests and checks)
+  double SpeedAt(double t_s) const;
+  double AngleAt(double t_s) const;
+
+  std::optional<Invalid> Check() const;
+  bool IsValid(std::string* error) const;
+};
+
+// the uniform sampling grid on which inputs, traces and metrics live
+struct Sampling {
+  double rate_Hz = 10000.0;  // fs; conventions: 10 kHz, both ends of [0, T] included
+
+  double period_s() const { return 1.0 / rate_Hz; }
+  std::optional<Invalid> Check(const Task& task) const;
+};
+
+// evaluation windows (conventions page)
+struct Windows {
+  double mid_start_s = 0.40;   // mid-transient window, inclusive
+  double mid_end_s = 0.60;     // inclusive
+  double steady_start_s = 1.0;  // steady window t >= this, to the horizon
+
+  std::optional<Invalid> Check(const Task& task) const;
+};
+
+enum class IntegratorKind { kCvode, kRk4 };
+enum class CvodeMethod { kAdams, kBdf };
+
+// how the plant is integrated
+struct Numerics {
+  IntegratorKind integrator = IntegratorKind::kCvode;  // CVODE is the default; RK4 cross-checks
+  CvodeMethod method = CvodeMethod::kAdams;  // non-stiff plant: Adams with fixed-point iteration
+  double rtol = 1.0e-8;                 // relative tolerance (see bench/ for the choice)
+  double atol_x_m = 1.0e-12;            // absolute tolerance on x_rel (1e-6 um)
+  double atol_v_m_per_s = 1.0e-8;       // on v_rel
+  double atol_theta_rad = 1.0e-10;      // on theta_avg
+  double atol_omega_rad_per_s = 1.0e-10;  // on omega_avg
+  double max_step_s = 1.0e-4;           // one sample: a step never spans two unseen switches
+  long max_steps = 5000000;             // CVODE step budget for one trial
+  double rk4_step_s = 1.0e-6;           // fixed step of the cross-check integrator
+  double event_time_tol_s = 1.0e-13;    // bisection tolerance of the RK4 event location
+  double chatter_window_s = 1.0e-9;     // chattering guard: this many events ...
+  int chatter_max_events = 64;          // ... inside this window end the trial with a report
+  long max_events = 1000000;            // total event budget for one trial
+
+  // the same numerics with tolerances (and the RK4 step) tightened by factor
+  Numerics Tightened(double factor) const;
+  std::optional<Invalid> Check(const Sampling& sampling) const;
+};
+
+// convergence check settings for --check
+struct CheckOptions {
+  double tighten_factor = 10.0;    // tolerances divided by this for the repeat
+  double rel_threshold = 0.002;    // a metric whose relative change is below this is converged
+};
+
+// derived quantities, computed once from GearParams (Eq. 2, 16, 17)
+struct Derived {
+  double base_radius_pinion_m = 0.0;  // r_p
+  double base_radius_gear_m = 0.0;    // r_g
+  double equivalent_mass_kg = 0.0;    // m_eq
+  double natural_frequency_Hz = 0.0;  // sqrt(k_m / m_eq) / (2 pi)
+  double damping_ratio = 0.0;         // c_m / (2 sqrt(k_m m_eq))
+  double x_bias_m = 0.0;              // Eq. 16-17
+  double G_yu_kN_per_um = 0.0;        // Eq. 17
+};
+
+// gear params with the switched-off terms applied, so the plant reads plain numbers
+GearParams ApplyTerms(const GearParams& gear, const ModelTerms& terms);
+Derived ComputeDerived(const GearParams& effective_gear);
+
+}  // namespace gearilc

@@ -1,0 +1,5 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+add_executable(gearsim_tests test_main.cpp)
+target_link_libraries(gearsim_tests PRIVATE gearilc::gearilc Catch2::Catch2)
+catch_discover_tests(gearsim_tests)

@@ -1,1 +1,69 @@
-int main() { return 0; }
+// Cost of one uncontrolled nominal 2-s trial by integrator, method and tolerance.
+// Prints a table: median wall time over repeats (one thread), steps, right-hand-side
+// evaluations, and the DTE AC RMS so accuracy can be read beside cost.
+//   build/release/bench_trial [configs/nominal.yaml] [repeats]
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "gearilc/experiment.hpp"
+
+using namespace gearilc;
+
+namespace {
+
+struct Row {
+  std::string label;
+  Numerics numerics;
+};
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string path = argc > 1 ? argv[1] : "configs/nominal.yaml";
+  const int repeats = argc > 2 ? std::max(1, std::stoi(argv[2])) : 7;
+  const Config cfg = LoadConfig(path);
+  const Plant plant = MakePlant(cfg);
+
+  std::vector<Row> rows;
+  for (auto method : {CvodeMethod::kAdams, CvodeMethod::kBdf}) {
+    for (double f : {10.0, 1.0, 0.1, 0.01}) {
+      Numerics n = cfg.numerics.Tightened(f);
+      n.integrator = IntegratorKind::kCvode;
+      n.method = method;
+      char label[96];
+      std::snprintf(label, sizeof label, "cvode %s rtol %.0e%s", method == CvodeMethod::kAdams ? "adams" : "bdf",
+                    n.rtol, f == 1.0 ? " (default)" : "");
+      rows.push_back({label, n});
+    }
+  }
+  Numerics rk = cfg.numerics;
+  rk.integrator = IntegratorKind::kRk4;
+  rows.push_back({"rk4 h 1e-06 s", rk});
+
+  std::printf("uncontrolled nominal trial (%s), median of %d runs, one thread\n", path.c_str(), repeats);
+  std::printf("%-32s %10s %9s %10s %8s %12s\n", "integrator", "wall_ms", "steps", "rhs_evals", "events",
+              "DTE_AC_um");
+  for (const auto& row : rows) {
+    std::vector<double> wall;
+    TrialResult last;
+    const int reps = row.numerics.integrator == IntegratorKind::kRk4 ? std::max(1, repeats / 3) : repeats;
+    for (int i = 0; i < reps; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      last = SimulateTrial(plant, cfg.sampling, row.numerics);
+      wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    const auto m = ComputeMetrics(last, cfg.windows, cfg.sampling);
+    std::printf("%-32s %10.2f %9ld %10ld %8ld %12.6f\n", row.label.c_str(), Median(wall), last.stats.steps,
+                last.stats.rhs_evals, last.stats.root_returns, m.dte_ac_rms_um);
+  }
+  return 0;
+}

@@ -77,8 +77,14 @@ class MapReader {
     allowed_.insert(k);
     YAML::Node n = node_[k];
     if (!n.IsDefined()) {
-      if (required) ctx_->Fail(node_.Mark(), Key(k), "missing required key");
-      return n;
+      if (!required) return n;
+      // a near miss among the keys present is a misspelling: point at it
+      for (const auto& kv : node_) {
+        const std::string other = kv.first.as<std::string>();
+        if (Distance(other, k) <= 2 && !node_[k].IsDefined())
+          ctx_->Fail(kv.first.Mark(), Key(other), "unknown key (did you mean '" + k + "'?)");
+      }
+      ctx_->Fail(node_.Mark(), Key(k), "missing required key");
     }
     ctx_->marks[Key(k)] = n.Mark();
     return n;

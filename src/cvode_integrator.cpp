@@ -138,6 +138,7 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
       ++rec.stats().reinits;
     }
     first = false;
+    data.mode = rec.Settle(t, x, data.mode, data.stage, data.F_c_N);
     auto dir = plant.Directions(data.mode);
     check(CVodeSetRootDirection(s.mem, dir.data()), "CVodeSetRootDirection", t);
     check(CVodeSetStopTime(s.mem, t_stop), "CVodeSetStopTime", t);
@@ -155,7 +156,9 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
     rec.stats().witness_evals += n - g_before;
     g_before = n;
   };
-  auto reset_counters = [&]() { steps_before = rhs_before = g_before = 0; };
+  // CVODE's mxstep counts per call and a call here is one step: the trial keeps its own budget
+  long steps_in_segment = 0;
+  auto reset_counters = [&]() { steps_before = rhs_before = g_before = 0; steps_in_segment = 0; };
 
   for (const auto& seg : segments) {
     const double t_end = rec.GridTime(seg.k_end);
@@ -198,6 +201,10 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
       }
       x = ToState(s.y);
       t = at_stop ? t_end : t_ret;
+      ++steps_in_segment;
+      if (rec.stats().steps + steps_in_segment > numerics.max_steps)
+        throw SolverFailure("step budget exceeded (" + std::to_string(numerics.max_steps) + " steps)", t, x,
+                            data.mode);
       if (flag == CV_ROOT_RETURN) {
         // a located switch: new mode from the surfaces that fired, then restart there
         int found[kNumSurfaces];

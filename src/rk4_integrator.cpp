@@ -46,6 +46,7 @@ TrialResult RunRk4(const Plant& plant, const Sampling& sampling, const Numerics&
   for (const auto& seg : segments) {
     if (seg.stage != stage && seg.k_begin > 0) rec.LogStageSwitch(t, mode);
     stage = seg.stage;
+    mode = rec.Settle(t, x, mode, stage, seg.F_c_N);
     for (long k = seg.k_begin; k < seg.k_end; ++k) {
       for (long j = 0; j < n_sub; ++j) {
         // step end on the fine grid, computed from integers so the grid never drifts
@@ -62,7 +63,9 @@ TrialResult RunRk4(const Plant& plant, const Sampling& sampling, const Numerics&
           if (!detail::TrialRecorder::Any(crossed)) {
             x = x1;
             t = t_next;
-            ++st.steps;
+            if (++st.steps > numerics.max_steps)
+              throw SolverFailure("step budget exceeded (" + std::to_string(numerics.max_steps) + " steps)", t,
+                                  x, mode);
             break;
           }
           // bisect the step length for the earliest crossing of any watched surface

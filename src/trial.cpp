@@ -137,6 +137,34 @@ Mode TrialRecorder::HandleCrossing(double t, const State& x, const Mode& mode,
   return next;
 }
 
+Mode TrialRecorder::Settle(double t, const State& x, Mode mode, int stage, double F_c_N) {
+  for (int pass = 0; pass < kNumSurfaces; ++pass) {
+    std::array<double, kNumSurfaces> g;
+    plant_.Witnesses(x, mode, &g);
+    const auto dir = plant_.Directions(mode);
+    std::array<bool, kNumSurfaces> pending{};
+    bool zero = false;
+    for (int i = 0; i < kNumSurfaces; ++i) {
+      pending[i] = (dir[i] > 0 && g[i] > 0.0) || (dir[i] < 0 && g[i] < 0.0);
+      zero = zero || (dir[i] != 0 && g[i] == 0.0);
+    }
+    if (zero) {
+      // exactly on a surface: probe which way the state moves with a tiny Euler step
+      State dx, probe;
+      plant_.Rhs(x, mode, stage, F_c_N, &dx);
+      const double dt = 1e-9;
+      for (int j = 0; j < 4; ++j) probe[j] = x[j] + dt * dx[j];
+      std::array<double, kNumSurfaces> gp;
+      plant_.Witnesses(probe, mode, &gp);
+      for (int i = 0; i < kNumSurfaces; ++i)
+        if (g[i] == 0.0) pending[i] = (dir[i] > 0 && gp[i] > 0.0) || (dir[i] < 0 && gp[i] < 0.0);
+    }
+    if (!Any(pending)) return mode;
+    mode = HandleCrossing(t, x, mode, pending);
+  }
+  return mode;
+}
+
 TrialResult TrialRecorder::Finish() {
   result_.stats.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

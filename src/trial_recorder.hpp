@@ -45,6 +45,10 @@ class TrialRecorder {
   // a crossing was located at t: change mode, log events, guard against chattering
   Mode HandleCrossing(double t, const State& x, const Mode& mode,
                       const std::array<bool, kNumSurfaces>& crossed);
+  // at a segment start, make the mode agree with the state: a watched surface already on
+  // its far side, or exactly on it and moving across (CVODE deactivates a root function
+  // that is zero at t0 and would never report that crossing), is handled here, at t
+  Mode Settle(double t, const State& x, Mode mode, int stage, double F_c_N);
   void LogStageSwitch(double t, const Mode& mode) {
     result_.events.push_back({t, EventKind::kStageSwitch, static_cast<int>(mode.flank)});
   }

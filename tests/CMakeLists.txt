@@ -1,5 +1,21 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
-add_executable(gearsim_tests test_main.cpp)
+
+# one test file per source file, named after it
+add_executable(gearsim_tests
+  test_main.cpp
+  mesh_test.cpp
+  params_test.cpp
+  integrator_test.cpp
+  metrics_test.cpp
+  config_test.cpp
+  experiment_test.cpp
+)
 target_link_libraries(gearsim_tests PRIVATE gearilc::gearilc Catch2::Catch2)
+target_compile_definitions(gearsim_tests PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(gearsim_tests PRIVATE ${GEARSIM_WARNINGS})
 catch_discover_tests(gearsim_tests)
+
+# the command line: exit codes, error lines, nothing half-written
+add_test(NAME cli_errors
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Set up a fresh Debian 12 machine for gearsim, then configure and build the release preset.
+# Idempotent: installs only what is missing (apt-get update at most once), then builds.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(cmake ninja-build g++ pkg-config libsundials-dev libeigen3-dev libyaml-cpp-dev catch2
+          libcli11-dev libhdf5-dev nlohmann-json3-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  echo "bootstrap: installing ${missing[*]}"
+  $sudo apt-get update
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+# plotting (scripts/plot.py): numpy, matplotlib, h5py for the machine's python3, from PyPI
+if command -v python3 > /dev/null; then
+  if ! python3 -c "import numpy, matplotlib, h5py" 2> /dev/null; then
+    echo "bootstrap: installing numpy matplotlib h5py with pip"
+    python3 -m pip install --quiet numpy matplotlib h5py ||
+      echo "bootstrap: warning: pip install failed; plotting will not work (the simulator does)"
+  fi
+else
+  echo "bootstrap: warning: no python3; plotting will not work (the simulator does)"
+fi
+
+cmake --preset release
+cmake --build --preset release

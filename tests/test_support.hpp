@@ -1,0 +1,26 @@
+#pragma once
+// Shared by the tests: the nominal config from the source tree, and small config edits.
+
+#include <string>
+
+#include "gearilc/config.hpp"
+
+#ifndef GEARSIM_SOURCE_DIR
+#error "GEARSIM_SOURCE_DIR must be defined by the build"
+#endif
+
+namespace gearilc::testing {
+
+inline std::string SourcePath(const std::string& rel) { return std::string(GEARSIM_SOURCE_DIR) + "/" + rel; }
+inline Config Nominal() { return LoadConfig(SourcePath("configs/nominal.yaml")); }
+
+// a plant reduced to a linear oscillator or a free particle: no TE, no TVMS, no speed terms
+inline Config Reduced() {
+  Config c = Nominal();
+  c.terms.tvms = false;
+  c.terms.transmission_error = false;
+  c.terms.speed_resistance = false;
+  return c;
+}
+
+}  // namespace gearilc::testing

@@ -34,6 +34,7 @@ add_library(gearilc
   src/trial.cpp
   src/metrics.cpp
   src/experiments/ablate.cpp
+  src/experiments/learning.cpp
   src/io/atomic_file.cpp
   src/io/h5_writer.cpp
   src/io/csv_writer.cpp

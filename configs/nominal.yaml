@@ -65,3 +65,25 @@ check:
 
 output:
   format: h5
+
+learning:                         # CF-ILC (Sec. 2.2, Algorithm 1); conventions page settings
+  trials: 10                      # learning trials after the baseline trial 0
+  q_f: 0.98                       # Eq. 19 retention factor
+  gamma0: 0.012                   # initial learning gain
+  gamma_up: 1.25                  # x after an accepted trial ...
+  gamma_max: 0.2                  # ... capped here
+  gamma_down: 0.5                 # x after a rollback
+  window_start_s: 0.30            # raised-cosine window support 0.30-1.95 s
+  window_end_s: 1.95
+  window_ramp_s: 0.05             # plateau P = 0.35-1.90 s
+  cutoff_Hz: 650.0                # P: Q_lp cutoff
+  u_min_kN: -0.70                 # Pi_U
+  u_max_kN: 0.70
+  du_max_kN: 0.20                 # Pi_V
+  accept_loss_pp: 0.25            # acceptance vs the last accepted trial
+  accept_reengagements: 3
+  accept_peak_ratio: 1.05
+  noise_um: 0.0                   # DTE measurement noise amplitude (uniform +-), off nominally
+  noise_seed: 1
+  selection_rms_fraction: 0.9     # trade-off: S_RMS >= 0.9 x best
+  rollback: true                  # false (or --no-rollback): the matched comparator of Sec. 3.5

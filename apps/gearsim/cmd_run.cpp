@@ -1,9 +1,11 @@
-// gearsim run CONFIG: the baseline trial (and, with learning trials configured, CF-ILC)
+// gearsim run CONFIG: the baseline trial 0 and the CF-ILC learning trials (Algorithm 1),
+// with representative selection; --no-rollback runs the matched comparator of section 3.5.
 
-#include <iostream>
+#include <cmath>
 
 #include "common.hpp"
 #include "gearilc/io.hpp"
+#include "gearilc/learning.hpp"
 
 namespace gearsim {
 
@@ -14,53 +16,192 @@ struct RunOptions {
   std::string out = "out/run";
   std::string format;  // h5 | csv; empty: the config's output.format
   bool check = false;
+  bool no_rollback = false;
+  int trials = -1;     // override of learning.trials (-1: the config's)
 };
 
-void WriteTrials(gearilc::io::OutputStage& stage, const gearilc::Config& cfg,
-                 const std::vector<std::pair<std::string, const gearilc::TrialResult*>>& trials) {
-  using namespace gearilc;
-  if (cfg.output.format == TraceFormat::kH5) {
-    std::vector<io::NamedTrial> named;
-    for (const auto& [name, r] : trials) named.push_back({name, r});
-    io::WriteTraceH5(stage.Path("trace.h5"), named, {}, cfg);
+using gearilc::io::Json;
+
+Json ScoresJson(const gearilc::learner::Scores& s) {
+  return Json{{"I_dte_rms_pct", s.I_dte_rms},     {"I_mesh_force_rms_pct", s.I_force_rms},
+              {"I_dte_p2p_pct", s.I_dte_p2p},     {"I_mesh_force_p2p_pct", s.I_force_p2p},
+              {"S_RMS", s.S_rms},                 {"S_P2P", s.S_p2p},
+              {"J_mid", s.J_mid},                 {"u_hf_rms_kN", s.u_hf_rms_kN},
+              {"jerk_rms_kN_per_s2", s.jerk_rms_kN_per_s2}, {"C_u", s.C_u}};
+}
+
+Json LearningTrialJson(const gearilc::LearningTrial& t) {
+  Json j{{"name", "trial_" + std::to_string(t.trial)}, {"trial", t.trial}};
+  j.update(gearilc::io::MetricsJson(t.metrics));
+  j["gamma"] = t.decision.gamma_used;
+  j["gamma_next"] = t.decision.gamma_next;
+  j["accepted"] = t.decision.retained;
+  j["safe"] = t.decision.safe;
+  j["failed_limits"] = t.decision.failed;
+  j["input_peak_kN"] = t.input_peak_kN;
+  j["input_max_step_kN"] = t.input_max_step_kN;
+  j.update(ScoresJson(t.scores));
+  j["solver"] = gearilc::io::StatsJson(t.stats);
+  return j;
+}
+
+// improvement rates of a selected trial (0: the baseline itself)
+Json SelectedJson(const gearilc::LearningRun& run, int trial) {
+  Json j{{"trial", trial}};
+  if (trial == 0) {
+    j["fallback_to_baseline"] = true;
+    return j;
+  }
+  const auto& t = run.trials[static_cast<std::size_t>(trial - 1)];
+  j.update(ScoresJson(t.scores));
+  j["dte_ac_rms_um"] = t.metrics.dte_ac_rms_um;
+  j["mesh_force_ac_rms_kN"] = t.metrics.mesh_force_ac_rms_kN;
+  j["contact_loss_pct"] = t.metrics.contact_loss_pct;
+  j["reengagements"] = t.metrics.reengagements;
+  return j;
+}
+
+const gearilc::TrialMetrics& MetricsOf(const gearilc::LearningRun& run, int trial) {
+  return trial == 0 ? run.baseline.metrics : run.trials[static_cast<std::size_t>(trial - 1)].metrics;
+}
+
+// the per-trial table (the data of Figure 3) and Table 1
+void PrintLearning(const gearilc::LearningRun& run) {
+  std::printf("\n%-5s %7s %-8s %9s %9s %8s %8s %7s %5s %7s %7s %7s %7s %s\n", "trial", "gamma", "verdict",
+              "DTE_um", "F_kN", "I_DTE%", "I_F%", "loss%", "reeng", "u_pk", "du_max", "S_RMS", "C_u",
+              "failed");
+  const auto& b = run.baseline.metrics;
+  std::printf("%-5d %7s %-8s %9.4f %9.4f %8s %8s %7.3f %5ld %7s %7s %7s %7s\n", 0, "-", "baseline",
+              b.dte_ac_rms_um, b.mesh_force_ac_rms_kN, "-", "-", b.contact_loss_pct, b.reengagements, "-",
+              "-", "-", "-");
+  for (const auto& t : run.trials) {
+    std::string failed;
+    for (const auto& f : t.decision.failed) failed += (failed.empty() ? "" : ",") + f;
+    const char* verdict = t.decision.retained ? (t.decision.safe ? "accepted" : "kept!") : "rejected";
+    std::printf("%-5d %7.4f %-8s %9.4f %9.4f %8.2f %8.2f %7.3f %5ld %7.3f %7.3f %7.2f %7.3f %s\n", t.trial,
+                t.decision.gamma_used, verdict, t.metrics.dte_ac_rms_um, t.metrics.mesh_force_ac_rms_kN,
+                t.scores.I_dte_rms, t.scores.I_force_rms, t.metrics.contact_loss_pct, t.metrics.reengagements,
+                t.input_peak_kN, t.input_max_step_kN, t.scores.S_rms, t.scores.C_u, failed.c_str());
+  }
+  const auto& s = run.selection;
+  std::printf("\nselected: performance-optimal trial %d, P2P-optimal trial %d, trade-off trial %d\n",
+              s.performance, s.p2p, s.tradeoff);
+  const auto& t = MetricsOf(run, s.tradeoff);
+  auto pct = [](double a, double b) { return a != 0 ? 100.0 * (b - a) / a : 0.0; };
+  std::printf("\nTable 1: same-initial-condition baseline vs trade-off CF-ILC (trial %d)\n", s.tradeoff);
+  std::printf("%-22s %12s %12s %14s\n", "metric", "baseline", "trade-off", "change");
+  std::printf("%-22s %9.2f um %9.2f um %+13.2f %%\n", "DTE AC RMS", b.dte_ac_rms_um, t.dte_ac_rms_um,
+              pct(b.dte_ac_rms_um, t.dte_ac_rms_um));
+  std::printf("%-22s %9.3f kN %9.3f kN %+13.2f %%\n", "Mesh-force AC RMS", b.mesh_force_ac_rms_kN,
+              t.mesh_force_ac_rms_kN, pct(b.mesh_force_ac_rms_kN, t.mesh_force_ac_rms_kN));
+  std::printf("%-22s %10.2f %% %10.2f %% %+11.2f pp\n", "Contact-loss rate", b.contact_loss_pct,
+              t.contact_loss_pct, t.contact_loss_pct - b.contact_loss_pct);
+  std::printf("%-22s %12ld %12ld %+14ld\n", "Re-engagement events", b.reengagements, t.reengagements,
+              t.reengagements - b.reengagements);
+  if (!run.rollback) {
+    const auto& term = MetricsOf(run, run.terminal_trial);
+    std::printf("\nno-rollback comparator: terminal state (trial %d) DTE %.3f um, F %.3f kN, loss %.3f %%, "
+                "%ld re-engagements; unsafe candidates executed %ld, retained %ld\n",
+                run.terminal_trial, term.dte_ac_rms_um, term.mesh_force_ac_rms_kN, term.contact_loss_pct,
+                term.reengagements, run.unsafe_executed, run.unsafe_retained);
   } else {
-    for (const auto& [name, r] : trials) {
-      io::WriteTraceCsv(stage.Path(name + ".csv"), *r);
-      io::WriteEventsCsv(stage.Path(name + "_events.csv"), *r);
-    }
+    std::printf("\naudit: unsafe candidates executed %ld, retained %ld; rejected trials:", run.unsafe_executed,
+                run.unsafe_retained);
+    for (int r : run.rejected) std::printf(" %d", r);
+    std::printf("%s\n", run.rejected.empty() ? " none" : "");
   }
 }
 
 void Run(const RunOptions& opt) {
   using namespace gearilc;
-  const Config cfg = LoadOrFail(opt.config, opt.format);
+  Config cfg = LoadOrFail(opt.config, opt.format);
+  if (opt.no_rollback) cfg.learning.rollback = false;
+  if (opt.trials >= 0) cfg.learning.trials = opt.trials;
   // simulate everything first: nothing is written unless every trial finished
-  TrialOutcome baseline = RunTrial(cfg, "baseline", opt.check);
-  io::Json summary = io::SummaryHeader(cfg, "run");
-  summary["trials"] = io::Json::array({io::TrialJson(baseline)});
+  const LearningRun run = RunLearning(cfg, opt.check);
 
+  Json summary = io::SummaryHeader(cfg, opt.no_rollback ? "run --no-rollback" : "run");
+  Json trials = Json::array({io::TrialJson(run.baseline)});
+  for (const auto& t : run.trials) trials.push_back(LearningTrialJson(t));
+  summary["trials"] = trials;
+  summary["rollback"] = run.rollback;
+  summary["selected"] = Json{{"performance", SelectedJson(run, run.selection.performance)},
+                             {"p2p", SelectedJson(run, run.selection.p2p)},
+                             {"tradeoff", SelectedJson(run, run.selection.tradeoff)}};
+  summary["rejected"] = run.rejected;
+  Json bounds = Json::array();
+  bool all_ok = true;
+  for (const auto& t : run.trials) {
+    bounds.push_back(Json{{"trial", t.trial}, {"max_abs_u_kN", t.input_peak_kN},
+                          {"max_abs_du_kN", t.input_max_step_kN}, {"ok", t.bounds_ok}});
+    all_ok = all_ok && t.bounds_ok;
+  }
+  summary["input_bounds"] = Json{{"u_min_kN", cfg.learning.u_min_kN}, {"u_max_kN", cfg.learning.u_max_kN},
+                                 {"du_max_kN", cfg.learning.du_max_kN}, {"all_ok", all_ok}, {"trials", bounds}};
+  summary["audit"] = Json{{"unsafe_executed", run.unsafe_executed}, {"unsafe_retained", run.unsafe_retained}};
+  const auto& term = MetricsOf(run, run.terminal_trial);
+  summary["terminal"] = Json{{"trial", run.terminal_trial}, {"dte_ac_rms_um", term.dte_ac_rms_um},
+                             {"mesh_force_ac_rms_kN", term.mesh_force_ac_rms_kN},
+                             {"contact_loss_pct", term.contact_loss_pct}, {"reengagements", term.reengagements}};
+
+  // traces: the baseline, the trade-off trial, and u_exec of every trial
   io::OutputStage stage(opt.out);
-  WriteTrials(stage, cfg, {{"baseline", &baseline.result}});
+  const int tradeoff = run.selection.tradeoff;
+  const auto& tradeoff_result = run.results[static_cast<std::size_t>(tradeoff)];
+  if (cfg.output.format == TraceFormat::kH5) {
+    std::vector<io::NamedTrial> named = {{"baseline", &run.results[0]}};
+    if (tradeoff > 0) named.push_back({"tradeoff", &tradeoff_result});
+    io::Matrix u{"u_exec", "kN", run.u_exec_kN.size(), run.u_exec_kN[0].size(), {}};
+    for (const auto& row : run.u_exec_kN) u.data.insert(u.data.end(), row.begin(), row.end());
+    io::WriteTraceH5(stage.Path("trace.h5"), named, {u}, cfg);
+  } else {
+    io::WriteTraceCsv(stage.Path("baseline.csv"), run.results[0]);
+    io::WriteEventsCsv(stage.Path("baseline_events.csv"), run.results[0]);
+    if (tradeoff > 0) {
+      io::WriteTraceCsv(stage.Path("tradeoff.csv"), tradeoff_result);
+      io::WriteEventsCsv(stage.Path("tradeoff_events.csv"), tradeoff_result);
+    }
+    std::string csv = "t_s";
+    for (std::size_t j = 0; j < run.u_exec_kN.size(); ++j) csv += ",u_exec_" + std::to_string(j) + "_kN";
+    csv += "\n";
+    char buf[40];
+    for (std::size_t k = 0; k < run.u_exec_kN[0].size(); ++k) {
+      std::snprintf(buf, sizeof buf, "%.17g", static_cast<double>(k) / cfg.sampling.rate_Hz);
+      csv += buf;
+      for (const auto& row : run.u_exec_kN) {
+        std::snprintf(buf, sizeof buf, ",%.17g", row[k]);
+        csv += buf;
+      }
+      csv += "\n";
+    }
+    stage.WriteText("u_exec.csv", csv);
+  }
   stage.WriteText("summary.json", summary.dump(2) + "\n");
   stage.Commit();
 
   std::printf("gearsim run %s -> %s\n", opt.config.c_str(), opt.out.c_str());
-  PrintMetricsTable({&baseline});
-  const auto& s = baseline.result.stats;
-  std::printf("solver: %ld steps, %ld rhs evals, %ld events, %.3f s wall\n", s.steps, s.rhs_evals,
+  PrintMetricsTable({&run.baseline});
+  const auto& s = run.baseline.result.stats;
+  std::printf("baseline solver: %ld steps, %ld rhs evals, %ld events, %.3f s wall\n", s.steps, s.rhs_evals,
               s.root_returns, s.wall_s);
+  if (!run.trials.empty()) PrintLearning(run);
 }
 
 }  // namespace
 
 void SetupRun(CLI::App& app, int* /*exit_code*/) {
   auto opt = std::make_shared<RunOptions>();
-  auto* cmd = app.add_subcommand("run", "Simulate the baseline trial (and the CF-ILC learning trials)");
+  auto* cmd = app.add_subcommand("run", "Simulate the baseline trial and the CF-ILC learning trials");
   cmd->add_option("config", opt->config, "YAML config file")->required();
   cmd->add_option("--out", opt->out, "output folder")->capture_default_str();
   cmd->add_option("--format", opt->format, "trace format (default: the config's output.format)")
       ->check(CLI::IsMember({"h5", "csv"}));
-  cmd->add_flag("--check", opt->check, "repeat each trial with tolerances tightened and flag unconverged metrics");
+  cmd->add_option("--trials", opt->trials, "learning trials after the baseline (default: learning.trials)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--check", opt->check,
+                "repeat the baseline with tolerances tightened and flag unconverged metrics");
+  cmd->add_flag("--no-rollback", opt->no_rollback,
+                "the matched comparator: input-constrained ILC that keeps every candidate");
   cmd->callback([opt]() { Run(*opt); });
 }
 

@@ -1,0 +1,99 @@
+#pragma once
+// The trial supervisor of Algorithm 1: proposes the next executed input from the last
+// accepted (u, y), then judges the executed trial against the acceptance limits and either
+// retains the candidate (gain up) or rolls back to the last accepted state (gain down).
+// It never sees the plant: it takes the trial's DTE feedback y (um) and its measures, so it
+// can drive any simulator or a test rig.
+
+#include <algorithm>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gearilc/learner/update.hpp"
+
+namespace gearilc::learner {
+
+// what the acceptance rule looks at, from one executed trial
+struct TrialMeasures {
+  double contact_loss_pct = 0.0;  // mid window
+  long reengagements = 0;         // mid window
+  double peak_force_kN = 0.0;     // window peak |F_mesh|
+};
+
+// the verdict on one executed trial
+struct Decision {
+  int trial = 0;            // j + 1
+  double gamma_used = 0.0;  // gamma_j that made the candidate
+  bool safe = true;         // every limit held
+  bool retained = true;     // the candidate became the learning state (CF-ILC: == safe)
+  std::vector<std::string> failed;  // limits that failed: contact_loss, reengagements, peak_force,
+                                    // input_amplitude, input_increment
+  double gamma_next = 0.0;
+};
+
+class Supervisor {
+ public:
+  explicit Supervisor(UpdateOperators ops) : op_(std::move(ops)), gamma_(op_.options.gamma0) {}
+
+  // the baseline trial 0: u_0 = 0 with its feedback and measures
+  void Start(std::vector<double> y0_um, const TrialMeasures& m0) {
+    y_ = std::move(y0_um);
+    u_.assign(y_.size(), 0.0);
+    last_ = m0;
+    next_trial_ = 1;
+    gamma_ = op_.options.gamma0;
+  }
+
+  // lines 1-4: the stored candidate (kept pending) and the input to execute
+  const std::vector<double>& Propose() {
+    cand_ = StoredCandidate(op_, RawCandidate(op_, u_, y_, gamma_));
+    exec_ = ExecutedInput(op_, cand_);
+    return exec_;
+  }
+
+  // lines 5-10: judge the executed trial; retain or roll back; update the gain
+  Decision Report(std::vector<double> y_um, const TrialMeasures& m) {
+    const auto& o = op_.options;
+    Decision d;
+    d.trial = next_trial_++;
+    d.gamma_used = gamma_;
+    if (m.contact_loss_pct > last_.contact_loss_pct + o.accept_loss_pp) d.failed.push_back("contact_loss");
+    if (m.reengagements > last_.reengagements + o.accept_reengagements) d.failed.push_back("reengagements");
+    if (m.peak_force_kN > o.accept_peak_ratio * last_.peak_force_kN) d.failed.push_back("peak_force");
+    const double tol = 1e-12;
+    for (double v : exec_)
+      if (v < o.u_min_kN - tol || v > o.u_max_kN + tol) {
+        d.failed.push_back("input_amplitude");
+        break;
+      }
+    if (MaxIncrement(exec_) > o.du_max_kN + tol) d.failed.push_back("input_increment");
+    d.safe = d.failed.empty();
+    d.retained = d.safe || !o.rollback;
+    if (d.retained) {
+      u_ = cand_;
+      y_ = std::move(y_um);
+      last_ = m;
+      gamma_ = std::min(gamma_ * o.gamma_up, o.gamma_max);
+    } else {
+      gamma_ = gamma_ * o.gamma_down;  // the learning state stays at the last accepted (u, y)
+    }
+    d.gamma_next = gamma_;
+    return d;
+  }
+
+  double gamma() const { return gamma_; }
+  int next_trial() const { return next_trial_; }
+  const std::vector<double>& retained_input() const { return u_; }
+  const std::vector<double>& executed_input() const { return exec_; }
+  const UpdateOperators& operators() const { return op_; }
+
+ private:
+  UpdateOperators op_;
+  std::vector<double> u_, y_, cand_, exec_;
+  TrialMeasures last_;
+  double gamma_;
+  int next_trial_ = 1;
+};
+
+}  // namespace gearilc::learner

@@ -1,0 +1,89 @@
+#include "gearilc/learning.hpp"
+
+#include "gearilc/random.hpp"
+
+namespace gearilc {
+
+learner::Performance PerformanceOf(const TrialMetrics& m) {
+  return {m.dte_ac_rms_um, m.mesh_force_ac_rms_kN, m.dte_p2p_um, m.mesh_force_p2p_kN};
+}
+
+learner::TrialMeasures MeasuresOf(const TrialMetrics& m) {
+  return {m.contact_loss_pct, m.reengagements, m.mesh_force_peak_kN};
+}
+
+namespace {
+
+// DTE feedback y_j = (x_rel - x_bias) 1e6 um, plus white noise uniform in +-noise_um
+std::vector<double> Feedback(const Trace& tr, double x_bias_m, const LearningOptions& o, int trial) {
+  std::vector<double> y(tr.size());
+  Random rng(o.noise_seed, static_cast<std::uint64_t>(trial));
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    y[k] = (tr.x_rel_m[k] - x_bias_m) * 1e6;
+    if (o.noise_um > 0.0) y[k] += o.noise_um * (2.0 * rng.Uniform() - 1.0);
+  }
+  return y;
+}
+
+}  // namespace
+
+LearningRun RunLearning(const Config& config, bool check_baseline) {
+  const Plant plant = MakePlant(config);
+  const auto& o = config.learning;
+  const std::size_t n = static_cast<std::size_t>(std::lround(config.task.horizon_s * config.sampling.rate_Hz)) + 1;
+  LearningRun run;
+  run.rollback = o.rollback;
+
+  // trial 0: the same-initial-condition baseline
+  run.baseline = RunTrial(config, "baseline", check_baseline);
+  const double x_bias = plant.derived().x_bias_m;
+  learner::Supervisor sup(learner::UpdateOperators(o, n, config.sampling.rate_Hz, plant.derived().G_yu_kN_per_um));
+  sup.Start(Feedback(run.baseline.result.trace, x_bias, o, 0), MeasuresOf(run.baseline.metrics));
+  run.u_exec_kN.push_back(std::vector<double>(n, 0.0));
+  run.results.push_back(run.baseline.result);
+
+  // trials 1 .. J: propose, execute, judge
+  for (int j = 1; j <= o.trials; ++j) {
+    TrialInput in;
+    in.u_kN = sup.Propose();
+    LearningTrial lt;
+    lt.trial = j;
+    TrialResult r = SimulateTrial(plant, config.sampling, config.numerics, in);
+    lt.metrics = ComputeMetrics(r, config.windows, config.sampling);
+    lt.stats = r.stats;
+    lt.input_peak_kN = learner::MaxAbs(in.u_kN);
+    lt.input_max_step_kN = learner::MaxIncrement(in.u_kN);
+    lt.bounds_ok = lt.input_peak_kN <= std::max(-o.u_min_kN, o.u_max_kN) + 1e-12 &&
+                   lt.input_max_step_kN <= o.du_max_kN + 1e-12;
+    lt.decision = sup.Report(Feedback(r.trace, x_bias, o, j), MeasuresOf(lt.metrics));
+    if (!lt.decision.safe) ++run.unsafe_executed;
+    if (!lt.decision.safe && lt.decision.retained) ++run.unsafe_retained;
+    if (!lt.decision.retained) run.rejected.push_back(j);
+    else run.terminal_trial = j;
+    run.u_exec_kN.push_back(std::move(in.u_kN));
+    run.results.push_back(std::move(r));
+    run.trials.push_back(std::move(lt));
+  }
+
+  // scores against the baseline; the input cost is normalised over the retained trials
+  const auto perf0 = PerformanceOf(run.baseline.metrics);
+  const auto steady = SamplesBetween(config.windows.steady_start_s, config.task.horizon_s, config.sampling,
+                                     static_cast<long>(n));
+  const learner::LowPass& lp = sup.operators().lowpass;
+  std::vector<learner::Scores*> candidates, all;
+  std::vector<int> ids;
+  for (auto& t : run.trials) {
+    t.scores = learner::Score(perf0, PerformanceOf(t.metrics), o.epsilon);
+    learner::InputQuality(run.u_exec_kN[static_cast<std::size_t>(t.trial)], lp,
+                          static_cast<std::size_t>(steady.begin), config.sampling.rate_Hz, &t.scores);
+    all.push_back(&t.scores);
+    if (t.decision.retained) candidates.push_back(&t.scores), ids.push_back(t.trial);
+  }
+  learner::NormaliseCost(candidates, all);
+  std::vector<learner::Scores> cand_scores;
+  for (auto* s : candidates) cand_scores.push_back(*s);
+  run.selection = learner::Select(ids, cand_scores, o.selection_rms_fraction);
+  return run;
+}
+
+}  // namespace gearilc

@@ -1,4 +1,5 @@
-// Cost of one uncontrolled nominal 2-s trial by integrator, method and tolerance.
+// Cost of one uncontrolled nominal 2-s trial by integrator, method and tolerance, and the
+// cost of one CF-ILC learning update (filtering, windowing, projections) beside it.
 // Prints a table: median wall time over repeats (one thread), steps, right-hand-side
 // evaluations, and the DTE AC RMS so accuracy can be read beside cost.
 //   build/release/bench_trial [configs/nominal.yaml] [repeats]
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "gearilc/experiment.hpp"
+#include "gearilc/learning.hpp"
 
 using namespace gearilc;
 
@@ -65,5 +67,40 @@ int main(int argc, char** argv) {
     std::printf("%-32s %10.2f %9ld %10ld %8ld %12.6f\n", row.label.c_str(), Median(wall), last.stats.steps,
                 last.stats.rhs_evals, last.stats.root_returns, m.dte_ac_rms_um);
   }
+
+  // one learning update against one trial: the update runs between trials
+  const auto n = static_cast<std::size_t>(std::lround(cfg.task.horizon_s * cfg.sampling.rate_Hz)) + 1;
+  std::vector<double> setup_ms, update_ms, quality_ms, trial_ms;
+  const TrialResult base = SimulateTrial(plant, cfg.sampling, cfg.numerics);
+  std::vector<double> y(n);
+  for (std::size_t k = 0; k < n; ++k) y[k] = (base.trace.x_rel_m[k] - plant.derived().x_bias_m) * 1e6;
+  const auto m0 = ComputeMetrics(base, cfg.windows, cfg.sampling);
+  for (int i = 0; i < repeats; ++i) {
+    auto t0 = std::chrono::steady_clock::now();
+    learner::Supervisor sup(learner::UpdateOperators(cfg.learning, n, cfg.sampling.rate_Hz,
+                                                     plant.derived().G_yu_kN_per_um));
+    auto t1 = std::chrono::steady_clock::now();
+    sup.Start(y, MeasuresOf(m0));
+    const std::vector<double> u = sup.Propose();
+    auto t2 = std::chrono::steady_clock::now();
+    learner::Scores sc;
+    learner::InputQuality(u, sup.operators().lowpass, 10000, cfg.sampling.rate_Hz, &sc);
+    auto t3 = std::chrono::steady_clock::now();
+    TrialInput in;
+    in.u_kN = u;
+    SimulateTrial(plant, cfg.sampling, cfg.numerics, in);
+    auto t4 = std::chrono::steady_clock::now();
+    auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    setup_ms.push_back(ms(t0, t1));
+    update_ms.push_back(ms(t1, t2));
+    quality_ms.push_back(ms(t2, t3));
+    trial_ms.push_back(ms(t3, t4));
+  }
+  std::printf("\nCF-ILC update vs one trial (%zu samples), median of %d runs\n", n, repeats);
+  std::printf("%-52s %10s\n", "step", "wall_ms");
+  std::printf("%-52s %10.3f\n", "learner setup (window, FFT plan), once per run", Median(setup_ms));
+  std::printf("%-52s %10.3f\n", "update: Eq. 19-20 + Algorithm 1 lines 3-4", Median(update_ms));
+  std::printf("%-52s %10.3f\n", "input quality for selection (u_HF, jerk)", Median(quality_ms));
+  std::printf("%-52s %10.3f\n", "trial with that input (CVODE, default tolerances)", Median(trial_ms));
   return 0;
 }

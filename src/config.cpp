@@ -268,6 +268,7 @@ void ReadTermsAndNumerics(MapReader& top, Config* c) {
     n.atol_omega_rad_per_s = m->Number("atol_omega_rad_per_s", n.atol_omega_rad_per_s);
     n.max_step_s = m->Number("max_step_s", n.max_step_s);
     n.max_steps = m->Integer("max_steps", n.max_steps);
+    n.zoh_split = m->Bool("zoh_split", n.zoh_split);
     n.rk4_step_s = m->Number("rk4_step_s", n.rk4_step_s);
     n.event_time_tol_s = m->Number("event_time_tol_s", n.event_time_tol_s);
     n.chatter_window_s = m->Number("chatter_window_s", n.chatter_window_s);
@@ -279,10 +280,6 @@ void ReadTermsAndNumerics(MapReader& top, Config* c) {
     c->check.tighten_factor = m->Number("tighten_factor", c->check.tighten_factor);
     c->check.rel_threshold = m->Number("rel_threshold", c->check.rel_threshold);
     m->Finish();
-    if (!(c->check.tighten_factor > 1.0))
-      m->ctx()->Fail(Invalid{"check.tighten_factor", "must exceed 1"});
-    if (!(c->check.rel_threshold > 0.0))
-      m->ctx()->Fail(Invalid{"check.rel_threshold", "must be positive"});
   }
   if (auto m = top.Section("output", false)) {
     c->output.format = m->Choice("format", {"h5", "csv"}, "h5") == "csv" ? TraceFormat::kCsv : TraceFormat::kH5;
@@ -311,7 +308,9 @@ void ReadLearning(MapReader& top, Config* c) {
   l.accept_reengagements = m->Integer("accept_reengagements", l.accept_reengagements);
   l.accept_peak_ratio = m->Number("accept_peak_ratio", l.accept_peak_ratio);
   l.noise_um = m->Number("noise_um", l.noise_um);
-  l.noise_seed = static_cast<std::uint64_t>(m->Integer("noise_seed", static_cast<long>(l.noise_seed)));
+  const long seed = m->Integer("noise_seed", static_cast<long>(l.noise_seed));
+  if (seed < 0) top.ctx()->Fail(Invalid{"learning.noise_seed", "must be >= 0"});
+  l.noise_seed = static_cast<std::uint64_t>(seed);
   l.selection_rms_fraction = m->Number("selection_rms_fraction", l.selection_rms_fraction);
   l.rollback = m->Bool("rollback", l.rollback);
   m->Finish();
@@ -334,6 +333,7 @@ Config Parse(const YAML::Node& root, const std::string& source) {
   if (auto bad = c.sampling.Check(c.task)) ctx.Fail(*bad);
   if (auto bad = c.windows.Check(c.task)) ctx.Fail(*bad);
   if (auto bad = c.numerics.Check(c.sampling)) ctx.Fail(*bad);
+  if (auto bad = c.check.Check()) ctx.Fail(*bad);
   if (auto bad = c.learning.Check(c.task)) ctx.Fail(*bad);
   return c;
 }
@@ -426,6 +426,7 @@ std::string ToYaml(const Config& c) {
     << YAML::Key << "atol_omega_rad_per_s" << YAML::Value << n.atol_omega_rad_per_s
     << YAML::Key << "max_step_s" << YAML::Value << n.max_step_s
     << YAML::Key << "max_steps" << YAML::Value << n.max_steps
+    << YAML::Key << "zoh_split" << YAML::Value << n.zoh_split
     << YAML::Key << "rk4_step_s" << YAML::Value << n.rk4_step_s
     << YAML::Key << "event_time_tol_s" << YAML::Value << n.event_time_tol_s
     << YAML::Key << "chatter_window_s" << YAML::Value << n.chatter_window_s

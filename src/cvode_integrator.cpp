@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "gearilc/input_response.hpp"
 #include "trial_recorder.hpp"
 
 namespace gearilc {
@@ -24,8 +25,23 @@ struct CallbackData {
   const Plant* plant;
   Mode mode;
   int stage;
-  double F_c_N;
+  double F_c_N;                 // held input of the segment (direct coordinates)
+  const InputResponse* split;   // non-null: CVODE integrates z = x - x_c
   std::string last_error;
+
+  // the plant state from the integrated one
+  State PlantState(double t, const State& y) const {
+    if (!split) return y;
+    double xc, vc;
+    split->At(t, &xc, &vc);
+    return {y[0] + xc, y[1] + vc, y[2], y[3]};
+  }
+  State Integrated(double t, const State& x) const {
+    if (!split) return x;
+    double xc, vc;
+    split->At(t, &xc, &vc);
+    return {x[0] - xc, x[1] - vc, x[2], x[3]};
+  }
 };
 
 State ToState(N_Vector y) {
@@ -33,19 +49,29 @@ State ToState(N_Vector y) {
   return {p[0], p[1], p[2], p[3]};
 }
 
-int RhsCallback(realtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
+int RhsCallback(realtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* d = static_cast<CallbackData*>(user);
   State dx;
-  d->plant->Rhs(ToState(y), d->mode, d->stage, d->F_c_N, &dx);
+  if (d->split) {
+    // z'' = (F_load - F_mesh(x, v)) / m + (k x_c + c v_c) / m: the held force is in x_c
+    double xc, vc;
+    d->split->At(t, &xc, &vc);
+    const State yz = ToState(y);
+    d->plant->Rhs({yz[0] + xc, yz[1] + vc, yz[2], yz[3]}, d->mode, d->stage, 0.0, &dx);
+    dx[0] = yz[1];
+    dx[1] += (d->split->k() * xc + d->split->c() * vc) / d->split->m();
+  } else {
+    d->plant->Rhs(ToState(y), d->mode, d->stage, d->F_c_N, &dx);
+  }
   double* out = N_VGetArrayPointer(ydot);
   for (int i = 0; i < 4; ++i) out[i] = dx[i];
   return 0;
 }
 
-int RootCallback(realtype /*t*/, N_Vector y, realtype* gout, void* user) {
+int RootCallback(realtype t, N_Vector y, realtype* gout, void* user) {
   auto* d = static_cast<CallbackData*>(user);
   std::array<double, kNumSurfaces> g;
-  d->plant->Witnesses(ToState(y), d->mode, &g);
+  d->plant->Witnesses(d->PlantState(t, ToState(y)), d->mode, &g);
   for (int i = 0; i < kNumSurfaces; ++i) gout[i] = g[i];
   return 0;
 }
@@ -81,9 +107,21 @@ struct CvodeSession {
 TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
                      const TrialInput& input) {
   detail::TrialRecorder rec(plant, sampling, numerics, input);
-  const auto segments = detail::BuildSegments(plant.task(), sampling, input.u_kN);
+  // with the split coordinates the held input needs no stop times: only the stages do
+  InputResponse split;
+  const bool use_split = numerics.zoh_split && !input.u_kN.empty();
+  if (use_split) {
+    std::vector<double> F(input.u_kN.size());
+    for (std::size_t k = 0; k < F.size(); ++k) F[k] = 1000.0 * input.u_kN[k];
+    const auto& g = plant.gear();
+    split = InputResponse(F, sampling.rate_Hz, plant.derived().equivalent_mass_kg, g.mesh_stiffness_N_per_m,
+                          g.contact_damping_N_s_per_m);
+  }
+  const auto segments =
+      detail::BuildSegments(plant.task(), sampling, use_split ? std::vector<double>{} : input.u_kN);
   State x = input.x0 ? *input.x0 : plant.InitialState();
-  CallbackData data{&plant, plant.ClassifyMode(x), 0, rec.InputForce(0), {}};
+  CallbackData data{&plant, plant.ClassifyMode(x), 0, rec.InputForce(0), use_split ? &split : nullptr, {}};
+  auto held_force = [&](double t) { return use_split ? split.ForceAt(t) : data.F_c_N; };
   rec.Emit(0, x, data.mode);
 
   // set up CVODE once; every segment restarts it with ReInit
@@ -100,7 +138,10 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
   s.atol = N_VNew_Serial(4, s.ctx);
   s.dky = N_VNew_Serial(4, s.ctx);
   double* yp = N_VGetArrayPointer(s.y);
-  for (int i = 0; i < 4; ++i) yp[i] = x[i];
+  {
+    const State y0 = data.Integrated(0.0, x);
+    for (int i = 0; i < 4; ++i) yp[i] = y0[i];
+  }
   double* ap = N_VGetArrayPointer(s.atol);
   ap[0] = numerics.atol_x_m;
   ap[1] = numerics.atol_v_m_per_s;
@@ -133,12 +174,13 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
   // restart at (t, x) in the current mode: history is discarded, roots re-armed
   auto restart = [&](double t_stop) {
     if (!first) {
-      for (int i = 0; i < 4; ++i) yp[i] = x[i];
+      const State y = data.Integrated(t, x);
+      for (int i = 0; i < 4; ++i) yp[i] = y[i];
       check(CVodeReInit(s.mem, t, s.y), "CVodeReInit", t);
       ++rec.stats().reinits;
     }
     first = false;
-    data.mode = rec.Settle(t, x, data.mode, data.stage, data.F_c_N);
+    data.mode = rec.Settle(t, x, data.mode, data.stage, held_force(t));
     auto dir = plant.Directions(data.mode);
     check(CVodeSetRootDirection(s.mem, dir.data()), "CVodeSetRootDirection", t);
     check(CVodeSetStopTime(s.mem, t_stop), "CVodeSetStopTime", t);
@@ -175,7 +217,7 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
         std::array<double, kNumSurfaces> g0, g1;
         plant.Witnesses(x, data.mode, &g0);
         State dx;
-        plant.Rhs(x, data.mode, data.stage, data.F_c_N, &dx);
+        plant.Rhs(x, data.mode, data.stage, held_force(t), &dx);
         for (int i = 0; i < 4; ++i) x[i] += (t_end - t) * dx[i];
         ++rec.stats().rhs_evals;
         t = t_end;
@@ -188,7 +230,7 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
       double t_ret = t;
       const int flag = CVode(s.mem, t_end, s.y, &t_ret, CV_ONE_STEP);
       if (flag < 0) {
-        x = ToState(s.y);
+        x = data.PlantState(t, ToState(s.y));
         check(flag, "CVode", t);
       }
       // fill the grid up to the returned time from the dense output of this step
@@ -197,10 +239,10 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
       while (rec.next_sample() <= k_hi && rec.GridTime(rec.next_sample()) <= t_ret) {
         const long k = rec.next_sample();
         check(CVodeGetDky(s.mem, rec.GridTime(k), 0, s.dky), "CVodeGetDky", t_ret);
-        rec.Emit(k, ToState(s.dky), data.mode);
+        rec.Emit(k, data.PlantState(rec.GridTime(k), ToState(s.dky)), data.mode);
       }
-      x = ToState(s.y);
       t = at_stop ? t_end : t_ret;
+      x = data.PlantState(t, ToState(s.y));
       ++steps_in_segment;
       if (rec.stats().steps + steps_in_segment > numerics.max_steps)
         throw SolverFailure("step budget exceeded (" + std::to_string(numerics.max_steps) + " steps)", t, x,

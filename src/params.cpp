@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace gearilc {
 
@@ -101,10 +102,12 @@ std::optional<Invalid> Sampling::Check(const Task& task) const {
     return Invalid{"task.horizon_s", "the horizon (" + std::to_string(task.horizon_s) +
                                          " s) is not a whole number of samples at " +
                                          std::to_string(rate_Hz) + " Hz"};
-  for (double t : {task.accel_end_s, task.brake_end_s}) {
+  const std::pair<const char*, double> switches[] = {{"task.accel_end_s", task.accel_end_s},
+                                                      {"task.brake_end_s", task.brake_end_s}};
+  for (const auto& [key, t] : switches) {
     const double k = t * rate_Hz;
     if (std::fabs(k - std::round(k)) > 1e-9 * std::max(1.0, k))
-      return Invalid{"task.accel_end_s", "stage switch times must fall on the sampling grid"};
+      return Invalid{key, "stage switch times must fall on the sampling grid"};
   }
   return std::nullopt;
 }
@@ -121,6 +124,12 @@ std::optional<Invalid> Windows::Check(const Task& task) const {
     return Invalid{"windows.steady_start_s", "the window lies outside the horizon [0, " +
                                                  std::to_string(task.horizon_s) + ") s"};
   return std::nullopt;
+}
+
+bool Sampling::IsValid(const Task& task, std::string* error) const { return Report(Check(task), error); }
+bool Windows::IsValid(const Task& task, std::string* error) const { return Report(Check(task), error); }
+bool Numerics::IsValid(const Sampling& sampling, std::string* error) const {
+  return Report(Check(sampling), error);
 }
 
 Numerics Numerics::Tightened(double factor) const {
@@ -142,6 +151,7 @@ std::optional<Invalid> Numerics::Check(const Sampling& sampling) const {
   if (!(atol_omega_rad_per_s > 0.0)) return Invalid{"numerics.atol_omega_rad_per_s", "must be positive"};
   if (!(max_step_s > 0.0)) return Invalid{"numerics.max_step_s", "must be positive"};
   if (max_steps < 1) return Invalid{"numerics.max_steps", "must be positive"};
+  // checked whichever integrator is selected: --check and the tests switch to RK4
   if (!(rk4_step_s > 0.0)) return Invalid{"numerics.rk4_step_s", "must be positive"};
   const double sub = sampling.period_s() / rk4_step_s;
   if (std::fabs(sub - std::round(sub)) > 1e-6 * sub)

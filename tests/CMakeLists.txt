@@ -10,6 +10,12 @@ add_executable(gearsim_tests
   metrics_test.cpp
   config_test.cpp
   experiment_test.cpp
+  lowpass_test.cpp
+  projection_test.cpp
+  supervisor_test.cpp
+  selection_test.cpp
+  learning_test.cpp
+  input_response_test.cpp
 )
 target_link_libraries(gearsim_tests PRIVATE gearilc::gearilc Catch2::Catch2)
 target_compile_definitions(gearsim_tests PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,7 +2,8 @@
 // Plain parameter structs for the gear plant, the task, sampling, windows and numerics.
 // Every member is in SI units inside the plant (units in the names where they are not
 // obvious); the YAML config uses friendlier units (mm, um, deg, rpm) and converts once.
-// Each struct answers IsValid(std::string*) with "key.path: what is wrong", where the key
+// Each struct answers IsValid(..., std::string*) with "key.path: what is wrong" (structs
+// whose validity depends on another take it as the first argument), where the key
 // path is the config key the member comes from, so the config loader can point at it.
 
 #include <optional>
@@ -89,6 +90,7 @@ struct Sampling {
 
   double period_s() const { return 1.0 / rate_Hz; }
   std::optional<Invalid> Check(const Task& task) const;
+  bool IsValid(const Task& task, std::string* error) const;
 };
 
 // evaluation windows (conventions page)
@@ -98,6 +100,7 @@ struct Windows {
   double steady_start_s = 1.0;  // steady window t >= this, to the horizon
 
   std::optional<Invalid> Check(const Task& task) const;
+  bool IsValid(const Task& task, std::string* error) const;
 };
 
 enum class IntegratorKind { kCvode, kRk4 };
@@ -113,6 +116,8 @@ struct Numerics {
   double atol_theta_rad = 1.0e-10;      // on theta_avg
   double atol_omega_rad_per_s = 1.0e-10;  // on omega_avg
   double max_step_s = 1.0e-4;           // one sample: a step never spans two unseen switches
+  bool zoh_split = true;                // CVODE integrates x_rel - x_c (input_response.hpp): no
+                                        // restart at each input sample; false: stop and ReInit there
   long max_steps = 5000000;             // CVODE step budget for one trial
   double rk4_step_s = 1.0e-6;           // fixed step of the cross-check integrator
   double event_time_tol_s = 1.0e-13;    // bisection tolerance of the RK4 event location
@@ -123,12 +128,19 @@ struct Numerics {
   // the same numerics with tolerances (and the RK4 step) tightened by factor
   Numerics Tightened(double factor) const;
   std::optional<Invalid> Check(const Sampling& sampling) const;
+  bool IsValid(const Sampling& sampling, std::string* error) const;
 };
 
 // convergence check settings for --check
 struct CheckOptions {
   double tighten_factor = 10.0;    // tolerances divided by this for the repeat
   double rel_threshold = 0.002;    // a metric whose relative change is below this is converged
+
+  std::optional<Invalid> Check() const {
+    if (!(tighten_factor > 1.0)) return Invalid{"check.tighten_factor", "must exceed 1"};
+    if (!(rel_threshold > 0.0)) return Invalid{"check.rel_threshold", "must be positive"};
+    return std::nullopt;
+  }
 };
 
 // derived quantities, computed once from GearParams (Eq. 2, 16, 17)

@@ -70,8 +70,10 @@ void WriteTraceH5(const std::string& path, const std::vector<NamedTrial>& trials
     IntSet(ev, "kind", kind, "1");
     IntSet(ev, "flank", flank, "1");
     std::string names;
-    for (int k = 0; k < kNumEventKinds; ++k)
-      names += (k ? "," : "") + std::string(EventKindName(static_cast<EventKind>(k)));
+    for (int k = 0; k < kNumEventKinds; ++k) {
+      if (k) names += ',';
+      names += EventKindName(static_cast<EventKind>(k));
+    }
     StringAttribute(ev, "kind_names", names);
   }
   for (const auto& m : matrices) {

@@ -42,14 +42,16 @@ struct LearningOptions {
     if (!(gamma_max >= gamma0)) return Invalid{"learning.gamma_max", "must be >= learning.gamma0"};
     if (!(gamma_down > 0.0 && gamma_down <= 1.0))
       return Invalid{"learning.gamma_down", "must lie in (0, 1]"};
-    if (!(window_start_s >= 0.0 && window_end_s <= task.horizon_s && window_end_s > window_start_s))
-      return Invalid{"learning.window_end_s", "the learning window lies outside the horizon"};
+    if (!(window_start_s >= 0.0 && window_start_s < task.horizon_s))
+      return Invalid{"learning.window_start_s", "the learning window lies outside the horizon"};
+    if (!(window_end_s <= task.horizon_s && window_end_s > window_start_s))
+      return Invalid{"learning.window_end_s", "must exceed learning.window_start_s and lie in the horizon"};
     if (!(window_ramp_s >= 0.0 && 2.0 * window_ramp_s < window_end_s - window_start_s))
       return Invalid{"learning.window_ramp_s", "the two ramps must fit inside the window"};
     if (!(cutoff_Hz > 0.0)) return Invalid{"learning.cutoff_Hz", "must be positive"};
     if (!(u_max_kN > u_min_kN)) return Invalid{"learning.u_max_kN", "must exceed learning.u_min_kN"};
-    if (!(u_min_kN <= 0.0 && u_max_kN >= 0.0))
-      return Invalid{"learning.u_max_kN", "the amplitude box must contain 0"};
+    if (!(u_min_kN <= 0.0)) return Invalid{"learning.u_min_kN", "the amplitude box must contain 0"};
+    if (!(u_max_kN >= 0.0)) return Invalid{"learning.u_max_kN", "the amplitude box must contain 0"};
     if (!(du_max_kN > 0.0)) return Invalid{"learning.du_max_kN", "must be positive"};
     if (!(accept_loss_pp >= 0.0)) return Invalid{"learning.accept_loss_pp", "must be >= 0"};
     if (accept_reengagements < 0) return Invalid{"learning.accept_reengagements", "must be >= 0"};

@@ -1,0 +1,102 @@
+// The supervisor never retains a candidate that fails any limit, rolls back to the last
+// accepted state, and moves the gain by the two rules. Driven by a synthetic plant: the
+// learner's API takes y and the measures, nothing else, so any simulator or rig can drive it.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "gearilc/learner/supervisor.hpp"
+
+using namespace gearilc;
+using namespace gearilc::learner;
+
+namespace {
+
+constexpr std::size_t kN = 20001;
+constexpr double kFs = 1e4;
+
+// a synthetic rig: a 2 um, 350 Hz disturbance plus 4 um per kN of input (cancellable
+// inside the 0.7 kN box)
+struct SyntheticRig {
+  std::vector<double> Respond(const std::vector<double>& u_kN) const {
+    std::vector<double> y(kN);
+    for (std::size_t k = 0; k < kN; ++k)
+      y[k] = 2.0 * std::sin(2 * M_PI * 350.0 * k / kFs) + 4.0 * u_kN[k];
+    return y;
+  }
+};
+
+UpdateOperators Ops(LearningOptions o = {}) { return UpdateOperators(o, kN, kFs, 0.25); }
+
+}  // namespace
+
+TEST_CASE("a candidate that fails any limit is never retained", "[learner][supervisor]") {
+  const SyntheticRig rig;
+  Supervisor sup(Ops());
+  const TrialMeasures base{3.0, 30, 5.0};
+  sup.Start(rig.Respond(std::vector<double>(kN, 0.0)), base);
+  // each trial the rig is made to fail one limit in turn; the retained input must not move
+  const std::vector<TrialMeasures> failing = {
+      {3.0 + 0.26, 30, 5.0},  // contact loss up by more than 0.25 pp
+      {3.0, 34, 5.0},         // 4 more re-engagements
+      {3.0, 30, 5.0 * 1.051},  // peak force above 1.05 x
+  };
+  double gamma = sup.gamma();
+  for (const auto& m : failing) {
+    const std::vector<double> before = sup.retained_input();
+    const auto& exec = sup.Propose();
+    const auto d = sup.Report(rig.Respond(exec), m);
+    CHECK_FALSE(d.safe);
+    CHECK_FALSE(d.retained);
+    CHECK(d.failed.size() == 1);
+    CHECK(sup.retained_input() == before);  // rolled back to the last accepted state
+    CHECK(d.gamma_next == Approx(gamma * 0.5));
+    gamma = d.gamma_next;
+  }
+  // the same candidate within every limit is accepted, and the gain grows (capped)
+  const auto& exec = sup.Propose();
+  const auto d = sup.Report(rig.Respond(exec), {3.0 + 0.25, 33, 5.0 * 1.05});
+  CHECK(d.safe);
+  CHECK(d.retained);
+  CHECK(d.gamma_next == Approx(std::min(gamma * 1.25, 0.2)));
+  CHECK(sup.retained_input() != std::vector<double>(kN, 0.0));
+}
+
+TEST_CASE("without rollback every candidate is kept and the unsafe ones are flagged", "[learner][supervisor]") {
+  LearningOptions o;
+  o.rollback = false;
+  const SyntheticRig rig;
+  Supervisor sup(Ops(o));
+  sup.Start(rig.Respond(std::vector<double>(kN, 0.0)), {3.0, 30, 5.0});
+  const auto& exec = sup.Propose();
+  const auto d = sup.Report(rig.Respond(exec), {9.0, 60, 9.0});
+  CHECK_FALSE(d.safe);
+  CHECK(d.retained);
+  CHECK(d.failed.size() == 3);
+}
+
+TEST_CASE("driving the learner from another simulator: it suppresses the synthetic response", "[learner][example]") {
+  // the whole plant-independent loop: propose, execute on the rig, report
+  const SyntheticRig rig;
+  LearningOptions o;
+  o.gamma0 = 0.2;
+  o.gamma_max = 0.5;
+  Supervisor sup(Ops(o));
+  std::vector<double> y = rig.Respond(std::vector<double>(kN, 0.0));
+  auto rms_in_plateau = [](const std::vector<double>& v) {
+    double s = 0;
+    for (std::size_t k = 4000; k <= 18000; ++k) s += v[k] * v[k];
+    return std::sqrt(s / 14001);
+  };
+  const double rms0 = rms_in_plateau(y);
+  sup.Start(y, {0.0, 0, 1.0});
+  for (int j = 1; j <= 8; ++j) {
+    const auto& exec = sup.Propose();
+    REQUIRE(MaxAbs(exec) <= 0.7 + 1e-12);
+    REQUIRE(MaxIncrement(exec) <= 0.2 + 1e-12);
+    y = rig.Respond(exec);
+    REQUIRE(sup.Report(y, {0.0, 0, 1.0}).retained);
+  }
+  CHECK(rms_in_plateau(y) < 0.5 * rms0);
+}

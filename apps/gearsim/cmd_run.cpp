@@ -121,7 +121,9 @@ void Run(const RunOptions& opt) {
   const LearningRun run = RunLearning(cfg, opt.check);
 
   Json summary = io::SummaryHeader(cfg, opt.no_rollback ? "run --no-rollback" : "run");
-  Json trials = Json::array({io::TrialJson(run.baseline)});
+  Json base = io::TrialJson(run.baseline);
+  base["trial"] = 0;
+  Json trials = Json::array({base});
   for (const auto& t : run.trials) trials.push_back(LearningTrialJson(t));
   summary["trials"] = trials;
   summary["rollback"] = run.rollback;

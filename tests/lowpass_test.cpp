@@ -60,3 +60,23 @@ TEST_CASE("low-pass has zero phase and keeps DC", "[learner][lowpass]") {
   // the cutoff is a brick wall: bins just inside pass, just outside are removed
   CHECK(MaxAbsDiff(lp.Apply(Tone(649.0, 0.0)), Tone(649.0, 0.0)) < 1e-9);
 }
+
+TEST_CASE("the chirp-z DFT equals the direct DFT on awkward lengths", "[learner][lowpass]") {
+  for (std::size_t n : {97u, 1001u, 1024u, 3u * 59u}) {
+    gearilc::learner::Dft dft(n);
+    std::vector<std::complex<double>> x(n), X, back;
+    for (std::size_t j = 0; j < n; ++j) x[j] = {std::sin(0.3 * j) + 0.1 * j, std::cos(1.7 * j)};
+    dft.Transform(x, &X, false);
+    double err = 0, scale = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      std::complex<double> s = 0;
+      for (std::size_t j = 0; j < n; ++j) s += x[j] * std::polar(1.0, -2 * M_PI * double((j * k) % n) / n);
+      err = std::max(err, std::abs(s - X[k]));
+      scale = std::max(scale, std::abs(s));
+    }
+    INFO("n = " << n);
+    CHECK(err < 1e-11 * scale);
+    dft.Transform(X, &back, true);  // unscaled inverse: n x
+    for (std::size_t j = 0; j < n; ++j) REQUIRE(std::abs(back[j] / double(n) - x[j]) < 1e-11 * scale);
+  }
+}

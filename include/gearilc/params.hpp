@@ -2,7 +2,7 @@
 // Plain parameter structs for the gear plant, the task, sampling, windows and numerics.
 // Every member is in SI units inside the plant (units in the names where they are not
 // obvious); the YAML config uses friendlier units (mm, um, deg, rpm) and converts once.
-// Each struct answers IsValid(..., std::string*) with "key.path: what is wrong" (structs
+// The validated structs answer IsValid(..., std::string*) with "key.path: what is wrong" (structs
 // whose validity depends on another take it as the first argument), where the key
 // path is the config key the member comes from, so the config loader can point at it.
 

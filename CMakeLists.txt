@@ -35,6 +35,8 @@ add_library(gearilc
   src/metrics.cpp
   src/experiments/ablate.cpp
   src/experiments/learning.cpp
+  src/experiments/perturb.cpp
+  src/experiments/batch.cpp
   src/io/atomic_file.cpp
   src/io/h5_writer.cpp
   src/io/csv_writer.cpp
@@ -58,6 +60,8 @@ add_executable(gearsim
   apps/gearsim/main.cpp
   apps/gearsim/cmd_run.cpp
   apps/gearsim/cmd_ablate.cpp
+  apps/gearsim/cmd_perturb.cpp
+  apps/gearsim/cmd_merge.cpp
 )
 target_link_libraries(gearsim PRIVATE gearilc::gearilc CLI11::CLI11)
 target_compile_options(gearsim PRIVATE ${GEARSIM_WARNINGS})

@@ -316,6 +316,27 @@ void ReadLearning(MapReader& top, Config* c) {
   m->Finish();
 }
 
+void ReadPerturb(MapReader& top, Config* c) {
+  auto m = top.Section("perturb", false);
+  if (!m) return;
+  auto& p = c->perturb;
+  p.sigma_stiffness = m->Number("sigma_stiffness", p.sigma_stiffness);
+  p.sigma_speed = m->Number("sigma_speed", p.sigma_speed);
+  p.sigma_resistance = m->Number("sigma_resistance", p.sigma_resistance);
+  p.sigma_backlash = m->Number("sigma_backlash", p.sigma_backlash);
+  p.sigma_damping = m->Number("sigma_damping", p.sigma_damping);
+  p.sigma_load = m->Number("sigma_load", p.sigma_load);
+  p.sigma_te = m->Number("sigma_te", p.sigma_te);
+  p.sigma_inertia_pinion = m->Number("sigma_inertia_pinion", p.sigma_inertia_pinion);
+  p.sigma_inertia_gear = m->Number("sigma_inertia_gear", p.sigma_inertia_gear);
+  p.noise_scale_um = m->Number("noise_scale_um", p.noise_scale_um);
+  p.factor_floor = m->Number("factor_floor", p.factor_floor);
+  const long seed = m->Integer("seed", static_cast<long>(p.seed));
+  if (seed < 0) top.ctx()->Fail(Invalid{"perturb.seed", "must be >= 0"});
+  p.seed = static_cast<std::uint64_t>(seed);
+  m->Finish();
+}
+
 Config Parse(const YAML::Node& root, const std::string& source) {
   Context ctx{source, {}};
   if (!root.IsDefined() || root.IsNull()) ctx.Fail(YAML::Mark(), "(top level)", "the config is empty");
@@ -326,6 +347,7 @@ Config Parse(const YAML::Node& root, const std::string& source) {
   ReadTask(top, &c);
   ReadTermsAndNumerics(top, &c);
   ReadLearning(top, &c);
+  ReadPerturb(top, &c);
   top.Finish();
   // cross-field validation, pointed at the key that carries the problem
   if (auto bad = c.gear.Check()) ctx.Fail(*bad);
@@ -335,6 +357,7 @@ Config Parse(const YAML::Node& root, const std::string& source) {
   if (auto bad = c.numerics.Check(c.sampling)) ctx.Fail(*bad);
   if (auto bad = c.check.Check()) ctx.Fail(*bad);
   if (auto bad = c.learning.Check(c.task)) ctx.Fail(*bad);
+  if (auto bad = c.perturb.Check()) ctx.Fail(*bad);
   return c;
 }
 
@@ -460,8 +483,35 @@ std::string ToYaml(const Config& c) {
     << YAML::Key << "noise_seed" << YAML::Value << static_cast<long>(l.noise_seed)
     << YAML::Key << "selection_rms_fraction" << YAML::Value << l.selection_rms_fraction
     << YAML::Key << "rollback" << YAML::Value << l.rollback << YAML::EndMap;
+  const auto& p = c.perturb;
+  e << YAML::Key << "perturb" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "sigma_stiffness" << YAML::Value << p.sigma_stiffness
+    << YAML::Key << "sigma_speed" << YAML::Value << p.sigma_speed
+    << YAML::Key << "sigma_resistance" << YAML::Value << p.sigma_resistance
+    << YAML::Key << "sigma_backlash" << YAML::Value << p.sigma_backlash
+    << YAML::Key << "sigma_damping" << YAML::Value << p.sigma_damping
+    << YAML::Key << "sigma_load" << YAML::Value << p.sigma_load
+    << YAML::Key << "sigma_te" << YAML::Value << p.sigma_te
+    << YAML::Key << "sigma_inertia_pinion" << YAML::Value << p.sigma_inertia_pinion
+    << YAML::Key << "sigma_inertia_gear" << YAML::Value << p.sigma_inertia_gear
+    << YAML::Key << "noise_scale_um" << YAML::Value << p.noise_scale_um
+    << YAML::Key << "factor_floor" << YAML::Value << p.factor_floor
+    << YAML::Key << "seed" << YAML::Value << static_cast<long>(p.seed) << YAML::EndMap;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
+}
+
+std::optional<Invalid> PerturbOptions::Check() const {
+  const std::pair<const char*, double> sigmas[] = {
+      {"perturb.sigma_stiffness", sigma_stiffness}, {"perturb.sigma_speed", sigma_speed},
+      {"perturb.sigma_resistance", sigma_resistance}, {"perturb.sigma_backlash", sigma_backlash},
+      {"perturb.sigma_damping", sigma_damping}, {"perturb.sigma_load", sigma_load},
+      {"perturb.sigma_te", sigma_te}, {"perturb.sigma_inertia_pinion", sigma_inertia_pinion},
+      {"perturb.sigma_inertia_gear", sigma_inertia_gear}, {"perturb.noise_scale_um", noise_scale_um}};
+  for (const auto& [key, v] : sigmas)
+    if (!(v >= 0.0)) return Invalid{key, "must be >= 0"};
+  if (!(factor_floor > 0.0 && factor_floor <= 1.0)) return Invalid{"perturb.factor_floor", "must lie in (0, 1]"};
+  return std::nullopt;
 }
 
 std::string ConfigHash(const Config& c) {

@@ -32,5 +32,7 @@ void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials);
 // subcommand registration, one per file
 void SetupRun(CLI::App& app, int* exit_code);
 void SetupAblate(CLI::App& app, int* exit_code);
+void SetupPerturb(CLI::App& app, int* exit_code);
+void SetupMerge(CLI::App& app, int* exit_code);
 
 }  // namespace gearsim

@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   gearsim::SetupRun(app, &exit_code);
   gearsim::SetupAblate(app, &exit_code);
+  gearsim::SetupPerturb(app, &exit_code);
+  gearsim::SetupMerge(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

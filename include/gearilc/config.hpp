@@ -20,6 +20,26 @@ struct OutputOptions {
   TraceFormat format = TraceFormat::kH5;  // trace file format (summary is always JSON)
 };
 
+// the perturbation batch (section 3.6): one relative spread per factor group. The paper gives
+// no numbers, only that damping, load and resistance get wider spreads; these defaults and
+// their reasons are also in configs/nominal.yaml and docs/config.md.
+struct PerturbOptions {
+  double sigma_stiffness = 0.05;   // k_m and TVMS amplitudes: well identified from tooth geometry
+  double sigma_speed = 0.05;       // omega_h and omega_l: the duty cycle's spread
+  double sigma_resistance = 0.20;  // C_v and C_a: lumped, weakly identified (wider, as the paper says)
+  double sigma_backlash = 0.10;    // b_half: a tolerance-class spread
+  double sigma_damping = 0.20;     // c_m: lumped, weakly identified (wider)
+  double sigma_load = 0.20;        // F_static: operating load (wider)
+  double sigma_te = 0.10;          // e_a: manufacturing error amplitude
+  double sigma_inertia_pinion = 0.03;  // J_p: from mass properties
+  double sigma_inertia_gear = 0.03;    // J_g
+  double noise_scale_um = 0.10;    // DTE-feedback noise amplitude = scale x |N(0, 1)|, um
+  double factor_floor = 0.05;      // f_p = max(1 + sigma_p xi, floor), section 3.6
+  std::uint64_t seed = 2026;       // default batch seed (--seed overrides)
+
+  std::optional<Invalid> Check() const;
+};
+
 // everything one config file says
 struct Config {
   std::string source;  // file name, for messages
@@ -32,6 +52,7 @@ struct Config {
   CheckOptions check;
   OutputOptions output;
   LearningOptions learning;
+  PerturbOptions perturb;
 };
 
 // a bad config: what() is the one-line `file:line:col: key.path: message`

@@ -39,7 +39,13 @@ struct LearningRun {
 learner::Performance PerformanceOf(const TrialMetrics& m);
 learner::TrialMeasures MeasuresOf(const TrialMetrics& m);
 
-// run the learning; throws SolverFailure if any trial cannot be integrated
-LearningRun RunLearning(const Config& config, bool check_baseline = false);
+// run the learning; throws SolverFailure if any trial cannot be integrated.
+// replay: a finished run of the same config (with rollback). Its baseline is reused, and
+// its trials are replayed through the supervisor instead of simulated again for as long as
+// the two runs cannot differ: up to and including its first rejected trial (the executed
+// input of that trial is the same in both; only the verdict differs). The replayed inputs
+// are checked bit for bit against the recorded ones.
+LearningRun RunLearning(const Config& config, bool check_baseline = false,
+                        const LearningRun* replay = nullptr);
 
 }  // namespace gearilc

@@ -27,7 +27,7 @@ std::vector<double> Feedback(const Trace& tr, double x_bias_m, const LearningOpt
 
 }  // namespace
 
-LearningRun RunLearning(const Config& config, bool check_baseline) {
+LearningRun RunLearning(const Config& config, bool check_baseline, const LearningRun* replay) {
   const Plant plant = MakePlant(config);
   const auto& o = config.learning;
   const std::size_t n = static_cast<std::size_t>(std::lround(config.task.horizon_s * config.sampling.rate_Hz)) + 1;
@@ -35,7 +35,12 @@ LearningRun RunLearning(const Config& config, bool check_baseline) {
   run.rollback = o.rollback;
 
   // trial 0: the same-initial-condition baseline
-  run.baseline = RunTrial(config, "baseline", check_baseline);
+  run.baseline = replay ? replay->baseline : RunTrial(config, "baseline", check_baseline);
+  std::size_t replay_upto = 0;
+  if (replay) {
+    replay_upto = replay->trials.size();
+    if (!replay->rejected.empty()) replay_upto = static_cast<std::size_t>(replay->rejected.front());
+  }
   const double x_bias = plant.derived().x_bias_m;
   learner::Supervisor sup(learner::UpdateOperators(o, n, config.sampling.rate_Hz, plant.derived().G_yu_kN_per_um));
   sup.Start(Feedback(run.baseline.result.trace, x_bias, o, 0), MeasuresOf(run.baseline.metrics));
@@ -48,7 +53,9 @@ LearningRun RunLearning(const Config& config, bool check_baseline) {
     in.u_kN = sup.Propose();
     LearningTrial lt;
     lt.trial = j;
-    TrialResult r = SimulateTrial(plant, config.sampling, config.numerics, in);
+    const auto ju = static_cast<std::size_t>(j);
+    const bool replayed = ju <= replay_upto && replay->u_exec_kN[ju] == in.u_kN;
+    TrialResult r = replayed ? replay->results[ju] : SimulateTrial(plant, config.sampling, config.numerics, in);
     lt.metrics = ComputeMetrics(r, config.windows, config.sampling);
     lt.stats = r.stats;
     lt.input_peak_kN = learner::MaxAbs(in.u_kN);

@@ -1,0 +1,264 @@
+#include "gearilc/perturb.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "gearilc/learning.hpp"
+#include "gearilc/random.hpp"
+
+namespace gearilc {
+
+const char* FactorGroupName(FactorGroup g) {
+  switch (g) {
+    case FactorGroup::kStiffness: return "stiffness";
+    case FactorGroup::kSpeed: return "speed";
+    case FactorGroup::kResistance: return "resistance";
+    case FactorGroup::kBacklash: return "backlash";
+    case FactorGroup::kDamping: return "damping";
+    case FactorGroup::kLoad: return "load";
+    case FactorGroup::kTe: return "te";
+    case FactorGroup::kInertiaPinion: return "inertia_pinion";
+    case FactorGroup::kInertiaGear: return "inertia_gear";
+  }
+  return "unknown";
+}
+
+// draws in a fixed order from the stream (seed, case): nine normals, then the noise
+CaseDraw DrawCase(const PerturbOptions& o, std::uint64_t seed, long case_index) {
+  Random rng(seed, static_cast<std::uint64_t>(case_index));
+  const double sigma[kNumFactorGroups] = {o.sigma_stiffness, o.sigma_speed,   o.sigma_resistance,
+                                          o.sigma_backlash,  o.sigma_damping, o.sigma_load,
+                                          o.sigma_te,        o.sigma_inertia_pinion, o.sigma_inertia_gear};
+  CaseDraw d;
+  for (int g = 0; g < kNumFactorGroups; ++g)
+    d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + sigma[g] * rng.Normal(), o.factor_floor);
+  d.noise_um = o.noise_scale_um * rng.HalfNormal();
+  return d;
+}
+
+Config ApplyDraw(const Config& base, const CaseDraw& d, std::uint64_t seed, long case_index) {
+  Config c = base;
+  auto f = [&](FactorGroup g) { return d.factor[static_cast<std::size_t>(g)]; };
+  auto& g = c.gear;
+  g.mesh_stiffness_N_per_m *= f(FactorGroup::kStiffness);
+  for (auto& h : g.harmonics) h.amplitude_N_per_m *= f(FactorGroup::kStiffness);  // same TVMS shape
+  c.task.high_speed_rad_per_s *= f(FactorGroup::kSpeed);  // same three-stage structure
+  c.task.low_speed_rad_per_s *= f(FactorGroup::kSpeed);
+  g.speed_linear_N_s_per_rad *= f(FactorGroup::kResistance);
+  g.speed_quadratic_N_s2_per_rad2 *= f(FactorGroup::kResistance);
+  g.half_backlash_m *= f(FactorGroup::kBacklash);
+  g.contact_damping_N_s_per_m *= f(FactorGroup::kDamping);
+  g.static_load_N *= f(FactorGroup::kLoad);
+  g.te_amplitude_m *= f(FactorGroup::kTe);
+  g.inertia_pinion_kg_m2 *= f(FactorGroup::kInertiaPinion);
+  g.inertia_gear_kg_m2 *= f(FactorGroup::kInertiaGear);
+  c.learning.noise_um = d.noise_um;
+  // the noise stream of each case is its own, and still a function of (seed, case) only
+  c.learning.noise_seed = Random(seed ^ 0x6E6F697365ULL, static_cast<std::uint64_t>(case_index)).Next() >> 1;
+  return c;
+}
+
+CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index) {
+  const auto start = std::chrono::steady_clock::now();
+  CaseRecord r;
+  r.index = case_index;
+  r.draw = DrawCase(base.perturb, seed, case_index);
+  Config cfg = ApplyDraw(base, r.draw, seed, case_index);
+  try {
+    // the full CF-ILC learning (its trial 0 is the paired baseline) ...
+    cfg.learning.rollback = true;
+    const LearningRun rb = RunLearning(cfg);
+    // ... and the rollback-disabled audit on the same sampled plant
+    Config nr_cfg = cfg;
+    nr_cfg.learning.rollback = false;
+    const LearningRun nr = RunLearning(nr_cfg, false, &rb);
+    const auto& b = rb.baseline.metrics;
+    r.base_dte_um = b.dte_ac_rms_um;
+    r.base_force_kN = b.mesh_force_ac_rms_kN;
+    r.base_loss_pct = b.contact_loss_pct;
+    r.base_reeng = b.reengagements;
+    r.selected_trial = rb.selection.tradeoff;
+    const TrialMetrics& s =
+        r.selected_trial == 0 ? b : rb.trials[static_cast<std::size_t>(r.selected_trial - 1)].metrics;
+    r.sel_dte_um = s.dte_ac_rms_um;
+    r.sel_force_kN = s.mesh_force_ac_rms_kN;
+    r.sel_loss_pct = s.contact_loss_pct;
+    r.sel_reeng = s.reengagements;
+    if (r.selected_trial > 0) {
+      const auto& sc = rb.trials[static_cast<std::size_t>(r.selected_trial - 1)].scores;
+      r.dte_suppression_pct = sc.I_dte_rms;
+      r.force_suppression_pct = sc.I_force_rms;
+    }
+    r.rollbacks = static_cast<long>(rb.rejected.size());
+    r.unsafe_executed = rb.unsafe_executed;
+    r.unsafe_retained = rb.unsafe_retained;
+    r.nr_unsafe_executed = nr.unsafe_executed;
+    r.nr_unsafe_retained = nr.unsafe_retained;
+  } catch (const SolverFailure& e) {
+    r.failed = true;
+    r.failure = e.what();
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+nlohmann::ordered_json CaseToJson(const CaseRecord& r) {
+  nlohmann::ordered_json f;
+  for (int g = 0; g < kNumFactorGroups; ++g)
+    f[FactorGroupName(static_cast<FactorGroup>(g))] = r.draw.factor[static_cast<std::size_t>(g)];
+  return {{"case", r.index},
+          {"factors", f},
+          {"noise_um", r.draw.noise_um},
+          {"failed", r.failed},
+          {"failure", r.failure},
+          {"baseline", {{"dte_ac_rms_um", r.base_dte_um}, {"mesh_force_ac_rms_kN", r.base_force_kN},
+                        {"contact_loss_pct", r.base_loss_pct}, {"reengagements", r.base_reeng}}},
+          {"selected_trial", r.selected_trial},
+          {"selected", {{"dte_ac_rms_um", r.sel_dte_um}, {"mesh_force_ac_rms_kN", r.sel_force_kN},
+                        {"contact_loss_pct", r.sel_loss_pct}, {"reengagements", r.sel_reeng}}},
+          {"dte_suppression_pct", r.dte_suppression_pct},
+          {"force_suppression_pct", r.force_suppression_pct},
+          {"rollbacks", r.rollbacks},
+          {"unsafe_executed", r.unsafe_executed},
+          {"unsafe_retained", r.unsafe_retained},
+          {"norollback_unsafe_executed", r.nr_unsafe_executed},
+          {"norollback_unsafe_retained", r.nr_unsafe_retained},
+          {"wall_s", r.wall_s}};
+}
+
+CaseRecord CaseFromJson(const nlohmann::ordered_json& j) {
+  CaseRecord r;
+  r.index = j.at("case").get<long>();
+  for (int g = 0; g < kNumFactorGroups; ++g)
+    r.draw.factor[static_cast<std::size_t>(g)] = j.at("factors").at(FactorGroupName(static_cast<FactorGroup>(g)));
+  r.draw.noise_um = j.at("noise_um");
+  r.failed = j.at("failed");
+  r.failure = j.at("failure");
+  const auto& b = j.at("baseline");
+  r.base_dte_um = b.at("dte_ac_rms_um");
+  r.base_force_kN = b.at("mesh_force_ac_rms_kN");
+  r.base_loss_pct = b.at("contact_loss_pct");
+  r.base_reeng = b.at("reengagements");
+  r.selected_trial = j.at("selected_trial");
+  const auto& s = j.at("selected");
+  r.sel_dte_um = s.at("dte_ac_rms_um");
+  r.sel_force_kN = s.at("mesh_force_ac_rms_kN");
+  r.sel_loss_pct = s.at("contact_loss_pct");
+  r.sel_reeng = s.at("reengagements");
+  r.dte_suppression_pct = j.at("dte_suppression_pct");
+  r.force_suppression_pct = j.at("force_suppression_pct");
+  r.rollbacks = j.at("rollbacks");
+  r.unsafe_executed = j.at("unsafe_executed");
+  r.unsafe_retained = j.at("unsafe_retained");
+  r.nr_unsafe_executed = j.at("norollback_unsafe_executed");
+  r.nr_unsafe_retained = j.at("norollback_unsafe_retained");
+  r.wall_s = j.at("wall_s");
+  return r;
+}
+
+std::string CasesCsvHeader() {
+  std::string h = "case";
+  for (int g = 0; g < kNumFactorGroups; ++g) h += std::string(",f_") + FactorGroupName(static_cast<FactorGroup>(g));
+  h += ",noise_um,baseline_dte_um,baseline_force_kN,baseline_loss_pct,baseline_reeng,selected_trial,"
+       "selected_dte_um,selected_force_kN,selected_loss_pct,selected_reeng,dte_suppression_pct,"
+       "force_suppression_pct,rollbacks,unsafe_executed,unsafe_retained,norollback_unsafe_executed,"
+       "norollback_unsafe_retained,fell_back,failure\n";
+  return h;
+}
+
+std::string CaseCsvRow(const CaseRecord& r) {
+  char buf[128];
+  std::string row = std::to_string(r.index);
+  for (double f : r.draw.factor) {
+    std::snprintf(buf, sizeof buf, ",%.17g", f);
+    row += buf;
+  }
+  std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%.17g,%ld,%d", r.draw.noise_um, r.base_dte_um, r.base_force_kN,
+                r.base_loss_pct, r.base_reeng, r.selected_trial);
+  row += buf;
+  std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%ld,%.17g,%.17g", r.sel_dte_um, r.sel_force_kN, r.sel_loss_pct,
+                r.sel_reeng, r.dte_suppression_pct, r.force_suppression_pct);
+  row += buf;
+  std::snprintf(buf, sizeof buf, ",%ld,%ld,%ld,%ld,%ld,%d", r.rollbacks, r.unsafe_executed, r.unsafe_retained,
+                r.nr_unsafe_executed, r.nr_unsafe_retained, !r.failed && r.selected_trial == 0 ? 1 : 0);
+  row += buf;
+  // the failure text, quoted, with its quotes doubled
+  std::string f = r.failure;
+  std::string q = "\"";
+  for (char ch : f) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  q += "\"";
+  row += "," + (r.failed ? q : std::string()) + "\n";
+  return row;
+}
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = p / 100.0 * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+nlohmann::ordered_json BatchStatistics(const std::vector<CaseRecord>& cases, int learning_trials) {
+  std::vector<double> dte, force, loss, reeng;
+  long both = 0, dte_nonneg = 0, force_nonneg = 0, fallback = 0, failed = 0;
+  long unsafe_exec = 0, unsafe_ret = 0, nr_exec = 0, nr_ret = 0, rollbacks = 0;
+  std::vector<long> histogram(static_cast<std::size_t>(learning_trials) + 1, 0);
+  std::vector<long> failed_cases;
+  for (const auto& c : cases) {
+    if (c.failed) {
+      ++failed;
+      failed_cases.push_back(c.index);
+      continue;
+    }
+    dte.push_back(c.dte_suppression_pct);
+    force.push_back(c.force_suppression_pct);
+    loss.push_back(c.sel_loss_pct);
+    reeng.push_back(static_cast<double>(c.sel_reeng));
+    if (c.dte_suppression_pct > 0 && c.force_suppression_pct > 0) ++both;
+    if (c.dte_suppression_pct >= 0) ++dte_nonneg;
+    if (c.force_suppression_pct >= 0) ++force_nonneg;
+    if (c.selected_trial == 0) ++fallback;
+    if (c.selected_trial >= 0 && c.selected_trial <= learning_trials) ++histogram[static_cast<std::size_t>(c.selected_trial)];
+    unsafe_exec += c.unsafe_executed;
+    unsafe_ret += c.unsafe_retained;
+    nr_exec += c.nr_unsafe_executed;
+    nr_ret += c.nr_unsafe_retained;
+    rollbacks += c.rollbacks;
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;  // case order: reproducible
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  };
+  auto dist = [&](const std::vector<double>& v) {
+    return nlohmann::ordered_json{{"mean", mean(v)}, {"median", Percentile(v, 50)}, {"q1", Percentile(v, 25)},
+                                  {"q3", Percentile(v, 75)}, {"min", v.empty() ? 0.0 : *std::min_element(v.begin(), v.end())},
+                                  {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
+  };
+  nlohmann::ordered_json hist;
+  for (std::size_t j = 0; j < histogram.size(); ++j) hist[std::to_string(j)] = histogram[j];
+  return {{"cases", static_cast<long>(cases.size())},
+          {"completed", static_cast<long>(dte.size())},
+          {"failed", failed},
+          {"failed_cases", failed_cases},
+          {"dte_suppression_pct", dist(dte)},
+          {"force_suppression_pct", dist(force)},
+          {"both_positive", both},
+          {"dte_nonnegative", dte_nonneg},
+          {"force_nonnegative", force_nonneg},
+          {"selected_contact_loss_pct_median", Percentile(loss, 50)},
+          {"selected_reengagements_median", Percentile(reeng, 50)},
+          {"selected_trial_histogram", hist},
+          {"audit", {{"rollbacks", rollbacks},
+                     {"unsafe_executed", unsafe_exec},
+                     {"unsafe_retained", unsafe_ret},
+                     {"norollback_unsafe_executed", nr_exec},
+                     {"norollback_unsafe_retained", nr_ret}}},
+          {"fallback_to_baseline", fallback}};
+}
+
+}  // namespace gearilc

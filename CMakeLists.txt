@@ -37,6 +37,7 @@ add_library(gearilc
   src/experiments/learning.cpp
   src/experiments/perturb.cpp
   src/experiments/batch.cpp
+  src/experiments/compare.cpp
   src/io/atomic_file.cpp
   src/io/h5_writer.cpp
   src/io/csv_writer.cpp
@@ -62,6 +63,7 @@ add_executable(gearsim
   apps/gearsim/cmd_ablate.cpp
   apps/gearsim/cmd_perturb.cpp
   apps/gearsim/cmd_merge.cpp
+  apps/gearsim/cmd_compare.cpp
 )
 target_link_libraries(gearsim PRIVATE gearilc::gearilc CLI11::CLI11)
 target_compile_options(gearsim PRIVATE ${GEARSIM_WARNINGS})

@@ -87,3 +87,30 @@ learning:                         # CF-ILC (Sec. 2.2, Algorithm 1); conventions 
   noise_seed: 1
   selection_rms_fraction: 0.9     # trade-off: S_RMS >= 0.9 x best
   rollback: true                  # false (or --no-rollback): the matched comparator of Sec. 3.5
+
+perturb:                          # Sec. 3.6 batch; the paper gives no spreads, only that damping,
+                                  # load and resistance get wider ones. A = assumed, reasons:
+  sigma_stiffness: 0.05           # A: k_m and TVMS amplitudes share it; geometry-derived, well known
+  sigma_speed: 0.05               # A: omega_h and omega_l share it; the duty cycle's spread
+  sigma_resistance: 0.20          # A: C_v and C_a share it; lumped, weakly identified (wider)
+  sigma_backlash: 0.10            # A: a tolerance-class spread of b_half
+  sigma_damping: 0.20             # A: c_m, lumped (wider)
+  sigma_load: 0.20                # A: F_static, operating load (wider)
+  sigma_te: 0.10                  # A: e_a, manufacturing error amplitude
+  sigma_inertia_pinion: 0.03      # A: J_p from mass properties
+  sigma_inertia_gear: 0.03        # A: J_g
+  noise_scale_um: 0.10            # A: DTE-feedback noise amplitude = 0.1 um x |N(0, 1)| (half-normal)
+  factor_floor: 0.05              # P: f_p = max(1 + sigma_p xi, 0.05)
+  seed: 2026                      # default batch seed (--seed overrides)
+
+compare:                          # Sec. 3.5 speed-channel comparators (gearsim compare)
+  accel_bound_rad_per_s2: 20.0    # A: ~10 % of the run-up acceleration (209 rad/s^2)
+  # A: gains on e = -DTE (um), output added to a_cmd. Stable and unsaturated on the nominal
+  # case (peak |a| 0.66 and 0.51 of the bound). Larger integral gains buy a little more
+  # suppression only by bending the speed task (Ki = 50: 8 % force, 16 rad/s off the task).
+  pid_kp: 0.2                     # rad/s^2 per um
+  pid_ki: 2.0                     # rad/s^3 per um
+  pid_kd: 1.0e-4                  # rad/s per um
+  ipid_kp: 0.1                    # incremental form, a separate tuning
+  ipid_ki: 5.0
+  ipid_kd: 0.5e-4

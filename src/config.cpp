@@ -337,6 +337,20 @@ void ReadPerturb(MapReader& top, Config* c) {
   m->Finish();
 }
 
+void ReadCompare(MapReader& top, Config* c) {
+  auto m = top.Section("compare", false);
+  if (!m) return;
+  auto& p = c->compare;
+  p.accel_bound_rad_per_s2 = m->Number("accel_bound_rad_per_s2", p.accel_bound_rad_per_s2);
+  p.pid_kp = m->Number("pid_kp", p.pid_kp);
+  p.pid_ki = m->Number("pid_ki", p.pid_ki);
+  p.pid_kd = m->Number("pid_kd", p.pid_kd);
+  p.ipid_kp = m->Number("ipid_kp", p.ipid_kp);
+  p.ipid_ki = m->Number("ipid_ki", p.ipid_ki);
+  p.ipid_kd = m->Number("ipid_kd", p.ipid_kd);
+  m->Finish();
+}
+
 Config Parse(const YAML::Node& root, const std::string& source) {
   Context ctx{source, {}};
   if (!root.IsDefined() || root.IsNull()) ctx.Fail(YAML::Mark(), "(top level)", "the config is empty");
@@ -348,6 +362,7 @@ Config Parse(const YAML::Node& root, const std::string& source) {
   ReadTermsAndNumerics(top, &c);
   ReadLearning(top, &c);
   ReadPerturb(top, &c);
+  ReadCompare(top, &c);
   top.Finish();
   // cross-field validation, pointed at the key that carries the problem
   if (auto bad = c.gear.Check()) ctx.Fail(*bad);
@@ -358,6 +373,7 @@ Config Parse(const YAML::Node& root, const std::string& source) {
   if (auto bad = c.check.Check()) ctx.Fail(*bad);
   if (auto bad = c.learning.Check(c.task)) ctx.Fail(*bad);
   if (auto bad = c.perturb.Check()) ctx.Fail(*bad);
+  if (auto bad = c.compare.Check()) ctx.Fail(*bad);
   return c;
 }
 
@@ -497,6 +513,13 @@ std::string ToYaml(const Config& c) {
     << YAML::Key << "noise_scale_um" << YAML::Value << p.noise_scale_um
     << YAML::Key << "factor_floor" << YAML::Value << p.factor_floor
     << YAML::Key << "seed" << YAML::Value << static_cast<long>(p.seed) << YAML::EndMap;
+  const auto& q = c.compare;
+  e << YAML::Key << "compare" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "accel_bound_rad_per_s2" << YAML::Value << q.accel_bound_rad_per_s2
+    << YAML::Key << "pid_kp" << YAML::Value << q.pid_kp << YAML::Key << "pid_ki" << YAML::Value << q.pid_ki
+    << YAML::Key << "pid_kd" << YAML::Value << q.pid_kd << YAML::Key << "ipid_kp" << YAML::Value << q.ipid_kp
+    << YAML::Key << "ipid_ki" << YAML::Value << q.ipid_ki << YAML::Key << "ipid_kd" << YAML::Value << q.ipid_kd
+    << YAML::EndMap;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }
@@ -511,6 +534,16 @@ std::optional<Invalid> PerturbOptions::Check() const {
   for (const auto& [key, v] : sigmas)
     if (!(v >= 0.0)) return Invalid{key, "must be >= 0"};
   if (!(factor_floor > 0.0 && factor_floor <= 1.0)) return Invalid{"perturb.factor_floor", "must lie in (0, 1]"};
+  return std::nullopt;
+}
+
+std::optional<Invalid> CompareOptions::Check() const {
+  if (!(accel_bound_rad_per_s2 > 0.0)) return Invalid{"compare.accel_bound_rad_per_s2", "must be positive"};
+  const std::pair<const char*, double> gains[] = {{"compare.pid_kp", pid_kp},   {"compare.pid_ki", pid_ki},
+                                                  {"compare.pid_kd", pid_kd},   {"compare.ipid_kp", ipid_kp},
+                                                  {"compare.ipid_ki", ipid_ki}, {"compare.ipid_kd", ipid_kd}};
+  for (const auto& [key, v] : gains)
+    if (!(v >= 0.0)) return Invalid{key, "gains must be >= 0 (the sign convention is fixed: e = -DTE)"};
   return std::nullopt;
 }
 

@@ -25,7 +25,7 @@ struct CallbackData {
   const Plant* plant;
   Mode mode;
   int stage;
-  double F_c_N;                 // held input of the segment (direct coordinates)
+  HeldInput held;               // held input of the segment (direct coordinates)
   const InputResponse* split;   // non-null: CVODE integrates z = x - x_c
   std::string last_error;
 
@@ -57,11 +57,11 @@ int RhsCallback(realtype t, N_Vector y, N_Vector ydot, void* user) {
     double xc, vc;
     d->split->At(t, &xc, &vc);
     const State yz = ToState(y);
-    d->plant->Rhs({yz[0] + xc, yz[1] + vc, yz[2], yz[3]}, d->mode, d->stage, 0.0, &dx);
+    d->plant->Rhs({yz[0] + xc, yz[1] + vc, yz[2], yz[3]}, d->mode, d->stage, HeldInput{}, &dx);
     dx[0] = yz[1];
     dx[1] += (d->split->k() * xc + d->split->c() * vc) / d->split->m();
   } else {
-    d->plant->Rhs(ToState(y), d->mode, d->stage, d->F_c_N, &dx);
+    d->plant->Rhs(ToState(y), d->mode, d->stage, d->held, &dx);
   }
   double* out = N_VGetArrayPointer(ydot);
   for (int i = 0; i < 4; ++i) out[i] = dx[i];
@@ -109,7 +109,7 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
   detail::TrialRecorder rec(plant, sampling, numerics, input);
   // with the split coordinates the held input needs no stop times: only the stages do
   InputResponse split;
-  const bool use_split = numerics.zoh_split && !input.u_kN.empty();
+  const bool use_split = numerics.zoh_split && !input.u_kN.empty() && !input.controller;
   if (use_split) {
     std::vector<double> F(input.u_kN.size());
     for (std::size_t k = 0; k < F.size(); ++k) F[k] = 1000.0 * input.u_kN[k];
@@ -117,11 +117,15 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
     split = InputResponse(F, sampling.rate_Hz, plant.derived().equivalent_mass_kg, g.mesh_stiffness_N_per_m,
                           g.contact_damping_N_s_per_m);
   }
-  const auto segments =
-      detail::BuildSegments(plant.task(), sampling, use_split ? std::vector<double>{} : input.u_kN);
+  // an online controller decides at every sample, so every sample is a stop
+  const auto segments = detail::BuildSegments(plant.task(), sampling,
+                                              use_split ? std::vector<double>{} : input.u_kN,
+                                              input.controller != nullptr);
+  if (input.controller) input.controller->Reset();
   State x = input.x0 ? *input.x0 : plant.InitialState();
-  CallbackData data{&plant, plant.ClassifyMode(x), 0, rec.InputForce(0), use_split ? &split : nullptr, {}};
-  auto held_force = [&](double t) { return use_split ? split.ForceAt(t) : data.F_c_N; };
+  CallbackData data{&plant, plant.ClassifyMode(x), 0, HeldInput{rec.InputForce(0), 0.0},
+                    use_split ? &split : nullptr, {}};
+  auto held_now = [&](double t) { return use_split ? HeldInput{split.ForceAt(t), 0.0} : data.held; };
   rec.Emit(0, x, data.mode);
 
   // set up CVODE once; every segment restarts it with ReInit
@@ -180,7 +184,7 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
       ++rec.stats().reinits;
     }
     first = false;
-    data.mode = rec.Settle(t, x, data.mode, data.stage, held_force(t));
+    data.mode = rec.Settle(t, x, data.mode, data.stage, held_now(t));
     auto dir = plant.Directions(data.mode);
     check(CVodeSetRootDirection(s.mem, dir.data()), "CVodeSetRootDirection", t);
     check(CVodeSetStopTime(s.mem, t_stop), "CVodeSetStopTime", t);
@@ -204,11 +208,23 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
 
   for (const auto& seg : segments) {
     const double t_end = rec.GridTime(seg.k_end);
+    const int prev_stage = data.stage;
+    const HeldInput prev_held = data.held;
     if (seg.stage != data.stage && seg.k_begin > 0) rec.LogStageSwitch(t, data.mode);
     data.stage = seg.stage;
-    data.F_c_N = seg.F_c_N;
-    if (!first) { harvest(); reset_counters(); }
-    restart(t_end);
+    if (input.controller) {
+      input.controller->Act(seg.k_begin, t, x, &data.held);
+      rec.PatchHeld(seg.k_begin, data.held);
+    } else {
+      data.held = HeldInput{seg.F_c_N, 0.0};
+    }
+    // restart where the right-hand side jumps; elsewhere CVODE only gets the next stop time
+    if (first || seg.stage != prev_stage || !(data.held == prev_held)) {
+      if (!first) { harvest(); reset_counters(); }
+      restart(t_end);
+    } else {
+      check(CVodeSetStopTime(s.mem, t_end), "CVodeSetStopTime", t);
+    }
 
     while (true) {
       // a stop time within round-off of t: CVODE would refuse it (CV_TOO_CLOSE); bridge the
@@ -217,7 +233,7 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
         std::array<double, kNumSurfaces> g0, g1;
         plant.Witnesses(x, data.mode, &g0);
         State dx;
-        plant.Rhs(x, data.mode, data.stage, held_force(t), &dx);
+        plant.Rhs(x, data.mode, data.stage, held_now(t), &dx);
         for (int i = 0; i < 4; ++i) x[i] += (t_end - t) * dx[i];
         ++rec.stats().rhs_evals;
         t = t_end;

@@ -79,14 +79,14 @@ double Plant::MeshForce(const State& x, const Mode& mode, double* k_t, double* x
 }
 
 // Eq. 4 in a fixed mode and stage
-void Plant::Rhs(const State& x, const Mode& mode, int stage, double F_c_N, State* dxdt) const {
+void Plant::Rhs(const State& x, const Mode& mode, int stage, const HeldInput& held, State* dxdt) const {
   double k_t, x_gap, x_gap_rate, trial;
   const double F_mesh = MeshForce(x, mode, &k_t, &x_gap, &x_gap_rate, &trial);
   const double F_load = mesh::Load(gear_, x[3]);
   (*dxdt)[0] = x[1];
-  (*dxdt)[1] = (F_load + F_c_N - F_mesh) / derived_.equivalent_mass_kg;
+  (*dxdt)[1] = (F_load + held.F_c_N - F_mesh) / derived_.equivalent_mass_kg;
   (*dxdt)[2] = x[3];
-  (*dxdt)[3] = stage_accel_[stage];
+  (*dxdt)[3] = stage_accel_[stage] + held.a_extra_rad_per_s2;
 }
 
 // witness values: active surfaces give their function, inactive ones a constant

@@ -12,7 +12,7 @@ namespace gearilc {
 
 namespace {
 
-State Rk4Step(const Plant& plant, const State& x, const Mode& mode, int stage, double F_c, double h,
+State Rk4Step(const Plant& plant, const State& x, const Mode& mode, int stage, const HeldInput& F_c, double h,
               long* n_rhs) {
   State k1, k2, k3, k4, tmp;
   plant.Rhs(x, mode, stage, F_c, &k1);
@@ -42,12 +42,20 @@ TrialResult RunRk4(const Plant& plant, const Sampling& sampling, const Numerics&
   const double fine_rate = sampling.rate_Hz * static_cast<double>(n_sub);
   int stage = 0;
   double t = 0.0;
+  HeldInput held;
+  if (input.controller) input.controller->Reset();
 
   for (const auto& seg : segments) {
     if (seg.stage != stage && seg.k_begin > 0) rec.LogStageSwitch(t, mode);
     stage = seg.stage;
-    mode = rec.Settle(t, x, mode, stage, seg.F_c_N);
+    if (!input.controller) held = HeldInput{seg.F_c_N, 0.0};
+    mode = rec.Settle(t, x, mode, stage, held);
     for (long k = seg.k_begin; k < seg.k_end; ++k) {
+      // an online controller decides the held input from the state at the sample
+      if (input.controller) {
+        input.controller->Act(k, t, x, &held);
+        rec.PatchHeld(k, held);
+      }
       for (long j = 0; j < n_sub; ++j) {
         // step end on the fine grid, computed from integers so the grid never drifts
         const double t_next = static_cast<double>(k * n_sub + j + 1) / fine_rate;
@@ -56,7 +64,7 @@ TrialResult RunRk4(const Plant& plant, const Sampling& sampling, const Numerics&
           std::array<double, kNumSurfaces> g0, g1;
           plant.Witnesses(x, mode, &g0);
           const auto dir = plant.Directions(mode);
-          State x1 = Rk4Step(plant, x, mode, stage, seg.F_c_N, h, &st.rhs_evals);
+          State x1 = Rk4Step(plant, x, mode, stage, held, h, &st.rhs_evals);
           plant.Witnesses(x1, mode, &g1);
           st.witness_evals += 2;
           auto crossed = detail::TrialRecorder::Crossed(g0, g1, dir);
@@ -73,7 +81,7 @@ TrialResult RunRk4(const Plant& plant, const Sampling& sampling, const Numerics&
           State x_hi = x1;
           while (hi - lo > numerics.event_time_tol_s) {
             const double mid = 0.5 * (lo + hi);
-            const State xm = Rk4Step(plant, x, mode, stage, seg.F_c_N, mid, &st.rhs_evals);
+            const State xm = Rk4Step(plant, x, mode, stage, held, mid, &st.rhs_evals);
             plant.Witnesses(xm, mode, &g1);
             ++st.witness_evals;
             const auto c = detail::TrialRecorder::Crossed(g0, g1, dir);

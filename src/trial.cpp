@@ -7,7 +7,7 @@ namespace gearilc {
 
 void Trace::Reserve(std::size_t n) {
   for (auto* v : {&t_s, &x_rel_m, &v_rel_m_per_s, &theta_avg_rad, &omega_avg_rad_per_s, &x_gap_m,
-                  &e_m, &k_t_N_per_m, &F_n_N, &F_mesh_N, &F_load_N, &F_c_N})
+                  &e_m, &k_t_N_per_m, &F_n_N, &F_mesh_N, &F_load_N, &F_c_N, &a_ctrl_rad_per_s2})
     v->reserve(n);
   I_c.reserve(n);
   s_c.reserve(n);
@@ -26,6 +26,7 @@ void Trace::Append(double t, const State& x, const Observation& o) {
   F_mesh_N.push_back(o.F_mesh_N);
   F_load_N.push_back(o.F_load_N);
   F_c_N.push_back(o.F_c_N);
+  a_ctrl_rad_per_s2.push_back(0.0);
   I_c.push_back(o.I_c);
   s_c.push_back(o.s_c);
 }
@@ -60,13 +61,15 @@ TrialResult SimulateTrial(const Plant& plant, const Sampling& sampling, const Nu
 namespace detail {
 
 std::vector<Segment> BuildSegments(const Task& task, const Sampling& sampling,
-                                   const std::vector<double>& u_kN) {
+                                   const std::vector<double>& u_kN, bool every_sample) {
   const double fs = sampling.rate_Hz;
   const long n_last = std::lround(task.horizon_s * fs);
   // breakpoints as grid indices: stage switches and input changes
   std::vector<long> stops = {std::lround(task.accel_end_s * fs), std::lround(task.brake_end_s * fs),
                              n_last};
-  if (!u_kN.empty()) {
+  if (every_sample) {
+    for (long k = 1; k < n_last; ++k) stops.push_back(k);
+  } else if (!u_kN.empty()) {
     for (long k = 1; k < n_last; ++k)
       if (u_kN[static_cast<std::size_t>(k)] != u_kN[static_cast<std::size_t>(k - 1)]) stops.push_back(k);
   }
@@ -137,7 +140,7 @@ Mode TrialRecorder::HandleCrossing(double t, const State& x, const Mode& mode,
   return next;
 }
 
-Mode TrialRecorder::Settle(double t, const State& x, Mode mode, int stage, double F_c_N) {
+Mode TrialRecorder::Settle(double t, const State& x, Mode mode, int stage, const HeldInput& held) {
   for (int pass = 0; pass < kNumSurfaces; ++pass) {
     std::array<double, kNumSurfaces> g;
     plant_.Witnesses(x, mode, &g);
@@ -151,7 +154,7 @@ Mode TrialRecorder::Settle(double t, const State& x, Mode mode, int stage, doubl
     if (zero) {
       // exactly on a surface: probe which way the state moves with a tiny Euler step
       State dx, probe;
-      plant_.Rhs(x, mode, stage, F_c_N, &dx);
+      plant_.Rhs(x, mode, stage, held, &dx);
       const double dt = 1e-9;
       for (int j = 0; j < 4; ++j) probe[j] = x[j] + dt * dx[j];
       std::array<double, kNumSurfaces> gp;

@@ -20,9 +20,10 @@ struct Segment {
   double F_c_N;
 };
 
-// stop times: stage switches and every sample where the held input changes
+// stop times: stage switches and every sample where the held input changes (every sample
+// when an online controller decides the input)
 std::vector<Segment> BuildSegments(const Task& task, const Sampling& sampling,
-                                   const std::vector<double>& u_kN);
+                                   const std::vector<double>& u_kN, bool every_sample = false);
 
 // the trial being recorded
 class TrialRecorder {
@@ -48,7 +49,12 @@ class TrialRecorder {
   // at a segment start, make the mode agree with the state: a watched surface already on
   // its far side, or exactly on it and moving across (CVODE deactivates a root function
   // that is zero at t0 and would never report that crossing), is handled here, at t
-  Mode Settle(double t, const State& x, Mode mode, int stage, double F_c_N);
+  Mode Settle(double t, const State& x, Mode mode, int stage, const HeldInput& held);
+  // an online controller's decision at sample k, written into the already emitted sample
+  void PatchHeld(long k, const HeldInput& held) {
+    result_.trace.F_c_N[static_cast<std::size_t>(k)] = held.F_c_N;
+    result_.trace.a_ctrl_rad_per_s2[static_cast<std::size_t>(k)] = held.a_extra_rad_per_s2;
+  }
   void LogStageSwitch(double t, const Mode& mode) {
     result_.events.push_back({t, EventKind::kStageSwitch, static_cast<int>(mode.flank)});
   }

@@ -16,6 +16,10 @@ add_executable(gearsim_tests
   selection_test.cpp
   learning_test.cpp
   input_response_test.cpp
+  random_test.cpp
+  perturb_test.cpp
+  batch_test.cpp
+  pid_test.cpp
 )
 target_link_libraries(gearsim_tests PRIVATE gearilc::gearilc Catch2::Catch2)
 target_compile_definitions(gearsim_tests PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -25,3 +29,7 @@ catch_discover_tests(gearsim_tests)
 # the command line: exit codes, error lines, nothing half-written
 add_test(NAME cli_errors
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+
+# the batch end to end: GNU parallel shards + merge, kill and resume
+add_test(NAME perturb_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/perturb_cli_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})

@@ -34,5 +34,6 @@ void SetupRun(CLI::App& app, int* exit_code);
 void SetupAblate(CLI::App& app, int* exit_code);
 void SetupPerturb(CLI::App& app, int* exit_code);
 void SetupMerge(CLI::App& app, int* exit_code);
+void SetupCompare(CLI::App& app, int* exit_code);
 
 }  // namespace gearsim

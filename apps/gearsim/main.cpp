@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   gearsim::SetupRun(app, &exit_code);
   gearsim::SetupAblate(app, &exit_code);
   gearsim::SetupPerturb(app, &exit_code);
+  gearsim::SetupCompare(app, &exit_code);
   gearsim::SetupMerge(app, &exit_code);
   try {
     app.parse(argc, argv);

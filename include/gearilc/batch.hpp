@@ -42,7 +42,18 @@ nlohmann::ordered_json BatchSummary(const Config& config, const std::string& con
                                     const std::vector<CaseRecord>& records, const std::string& shard);
 std::string CasesCsv(const std::vector<CaseRecord>& records);
 
-// read the journal of an output folder: (batch key, records); throws std::runtime_error
+// read the journal of an output folder; throws std::runtime_error
 std::vector<CaseRecord> ReadJournal(const std::string& dir, const std::string& expected_key);
+
+// shards of one batch combined: the whole-run summary and every record, by index.
+// Throws std::runtime_error when the folders belong to different batches, disagree on a
+// case, or leave cases missing.
+struct MergedBatch {
+  nlohmann::ordered_json summary;
+  std::vector<CaseRecord> records;
+  std::string key;
+};
+MergedBatch MergeFolders(const std::vector<std::string>& dirs);
+std::string JournalEntry(const std::string& key, const CaseRecord& r);
 
 }  // namespace gearilc

@@ -40,6 +40,15 @@ struct PerturbOptions {
   std::optional<Invalid> Check() const;
 };
 
+// the speed-channel comparators of section 3.5 (gearsim compare)
+struct CompareOptions {
+  double accel_bound_rad_per_s2 = 20.0;  // |a_pid| bound: ~10 % of the run-up a_cmd (209 rad/s^2)
+  double pid_kp = 0.2, pid_ki = 2.0, pid_kd = 1.0e-4;   // positional PID gains (rad/s^2 per um, ...)
+  double ipid_kp = 0.1, ipid_ki = 5.0, ipid_kd = 0.5e-4;  // incremental PID gains (a separate tuning)
+
+  std::optional<Invalid> Check() const;
+};
+
 // everything one config file says
 struct Config {
   std::string source;  // file name, for messages
@@ -53,6 +62,7 @@ struct Config {
   OutputOptions output;
   LearningOptions learning;
   PerturbOptions perturb;
+  CompareOptions compare;
 };
 
 // a bad config: what() is the one-line `file:line:col: key.path: message`

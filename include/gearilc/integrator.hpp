@@ -16,10 +16,20 @@
 
 namespace gearilc {
 
+// a controller sampled on the grid: at each sample k it sees the state and sets what is held
+// on [t_k, t_{k+1}) (a line-of-action force and/or a speed-channel acceleration)
+class OnlineController {
+ public:
+  virtual ~OnlineController() = default;
+  virtual void Reset() = 0;
+  virtual void Act(long k, double t_s, const State& x, HeldInput* held) = 0;
+};
+
 // what a trial is driven by
 struct TrialInput {
   std::vector<double> u_kN;       // zero-order-held input on the grid (empty: none); Eq. 18
   std::optional<State> x0;        // initial state override (default: Eq. 16)
+  OnlineController* controller = nullptr;  // decides the held input sample by sample (u_kN unused)
 };
 
 // a trial the integrator could not finish: where, in what state, and why

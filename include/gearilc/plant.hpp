@@ -58,6 +58,14 @@ struct Witness {
   int direction;
 };
 
+// what is held constant on a sample: the line-of-action force (Eq. 18) and, for speed-channel
+// controllers, an acceleration added to the prescribed a_cmd (Eq. 15)
+struct HeldInput {
+  double F_c_N = 0.0;
+  double a_extra_rad_per_s2 = 0.0;
+  bool operator==(const HeldInput&) const = default;
+};
+
 // everything observable at one instant, in SI units
 struct Observation {
   double x_gap_m, x_gap_rate_m_per_s, e_m, k_t_N_per_m, F_n_N, F_mesh_N, F_load_N, F_c_N;
@@ -78,8 +86,8 @@ class Plant {
   // the mode a state is in, from the reference law (used once at t = 0)
   Mode ClassifyMode(const State& x) const;
 
-  // right-hand side in a fixed mode; stage fixes a_cmd, F_c_N is the held input force
-  void Rhs(const State& x, const Mode& mode, int stage, double F_c_N, State* dxdt) const;
+  // right-hand side in a fixed mode; stage fixes a_cmd, held the input of the sample
+  void Rhs(const State& x, const Mode& mode, int stage, const HeldInput& held, State* dxdt) const;
 
   // witness values of all surfaces in mode (inactive ones return a constant 1)
   void Witnesses(const State& x, const Mode& mode, std::array<double, kNumSurfaces>* g) const;

@@ -109,8 +109,7 @@ BatchResult RunBatch(const Config& config, const BatchOptions& o) {
       if (slot >= todo.size()) return;
       try {
         const CaseRecord r = RunCase(config, o.seed, todo[slot]);
-        const Json j{{"batch", key}, {"record", CaseToJson(r)}};
-        WriteAtomic(CasePath(o.out, r.index), j.dump(1) + "\n");
+        WriteAtomic(CasePath(o.out, r.index), JournalEntry(key, r));
         std::lock_guard<std::mutex> lock(mu);
         ++finished;
         if (o.on_progress) o.on_progress(finished, total, result.resumed);
@@ -137,6 +136,47 @@ BatchResult RunBatch(const Config& config, const BatchOptions& o) {
   }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+std::string JournalEntry(const std::string& key, const CaseRecord& r) {
+  return Json{{"batch", key}, {"record", CaseToJson(r)}}.dump(1) + "\n";
+}
+
+MergedBatch MergeFolders(const std::vector<std::string>& dirs) {
+  if (dirs.empty()) throw std::runtime_error("merge: no folders given");
+  auto summary_of = [](const std::string& dir) {
+    const std::string path = (fs::path(dir) / "summary.json").string();
+    if (!fs::exists(path)) throw std::runtime_error(path + ": no summary.json (is this a perturb output folder?)");
+    return ReadJson(path);
+  };
+  MergedBatch m;
+  m.summary = summary_of(dirs.front());
+  m.key = m.summary.at("config_hash").get<std::string>() + "-seed-" +
+          std::to_string(m.summary.at("seed").get<std::uint64_t>());
+  std::map<long, CaseRecord> all;
+  for (const auto& dir : dirs) {
+    const Json s = summary_of(dir);
+    for (const char* k : {"config_hash", "seed", "cases_requested", "learning_trials", "config_source"})
+      if (s.at(k) != m.summary.at(k))
+        throw std::runtime_error(dir + ": " + k + " differs from " + dirs.front() + " (another batch)");
+    for (auto& r : ReadJournal(dir, m.key)) {
+      auto [it, fresh] = all.emplace(r.index, r);
+      if (!fresh && CaseToJson(it->second).dump() != CaseToJson(r).dump())
+        throw std::runtime_error(dir + ": case " + std::to_string(r.index) + " differs between folders");
+    }
+  }
+  const long n = m.summary.at("cases_requested").get<long>();
+  std::string missing;
+  for (long i = 0; i < n; ++i) {
+    auto it = all.find(i);
+    if (it == all.end()) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
+    else m.records.push_back(it->second);
+  }
+  if (!missing.empty()) throw std::runtime_error("merge: cases missing from the folders: " + missing);
+  // the whole-run summary: the shards' header without the shard, statistics over every case
+  m.summary.erase("shard");
+  m.summary["statistics"] = BatchStatistics(m.records, m.summary.at("learning_trials").get<int>());
+  return m;
 }
 
 Json BatchSummary(const Config& config, const std::string& config_source, std::uint64_t seed,

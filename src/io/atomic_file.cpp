@@ -23,9 +23,14 @@ OutputStage::~OutputStage() {
 }
 
 std::string OutputStage::Path(const std::string& name) {
-  const std::string final_path = (fs::path(dir_) / name).string();
-  const std::string tmp = (fs::path(dir_) / ("." + name + ".tmp" + std::to_string(::getpid()))).string();
-  staged_.emplace_back(tmp, final_path);
+  // the temporary sits beside its final file (same folder, so rename is atomic), hidden
+  const fs::path final_path = fs::path(dir_) / name;
+  std::string hidden = ".";
+  hidden += final_path.filename().string();
+  hidden += ".tmp";
+  hidden += std::to_string(::getpid());
+  const std::string tmp = (final_path.parent_path() / hidden).string();
+  staged_.emplace_back(tmp, final_path.string());
   return tmp;
 }
 

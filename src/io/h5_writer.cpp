@@ -55,6 +55,7 @@ void WriteTraceH5(const std::string& path, const std::vector<NamedTrial>& trials
     DoubleSet(g, "F_mesh", tr.F_mesh_N, "N");
     DoubleSet(g, "F_load", tr.F_load_N, "N");
     DoubleSet(g, "F_c", tr.F_c_N, "N");
+    DoubleSet(g, "a_ctrl", tr.a_ctrl_rad_per_s2, "rad/s^2");
     IntSet(g, "I_c", tr.I_c, "1");
     IntSet(g, "s_c", tr.s_c, "1");
     // the located events: time, kind code, flank after the event

@@ -1,0 +1,69 @@
+#include "gearilc/compare.hpp"
+
+#include <cmath>
+
+#include "gearilc/pid.hpp"
+
+namespace gearilc {
+
+namespace {
+
+double MaxSpeedDeviation(const Trace& tr, const Task& task) {
+  double m = 0;
+  for (std::size_t k = 0; k < tr.size(); ++k)
+    m = std::max(m, std::fabs(tr.omega_avg_rad_per_s[k] - task.SpeedAt(tr.t_s[k])));
+  return m;
+}
+
+}  // namespace
+
+CompareResult RunCompare(const Config& config) {
+  CompareResult out;
+  const Plant plant = MakePlant(config);
+  const double x_bias = plant.derived().x_bias_m;
+  const auto& o = config.compare;
+
+  // CF-ILC first: its baseline is the no-control row
+  out.learning = RunLearning(config);
+  const TrialOutcome& none = out.learning.baseline;
+  const auto& m0 = none.metrics;
+  auto suppression = [&](ControllerOutcome* c) {
+    c->dte_suppression_pct = learner::Improvement(m0.dte_ac_rms_um, c->trial.metrics.dte_ac_rms_um, 1e-12);
+    c->force_suppression_pct =
+        learner::Improvement(m0.mesh_force_ac_rms_kN, c->trial.metrics.mesh_force_ac_rms_kN, 1e-12);
+    c->max_speed_deviation_rad_per_s = MaxSpeedDeviation(c->trial.result.trace, config.task);
+  };
+
+  ControllerOutcome nc{"no_control", "No control", none};
+  suppression(&nc);
+  out.rows.push_back(nc);
+
+  // the two PIDs act on DTE feedback through the mean-speed channel
+  const SpeedPid::Form forms[] = {SpeedPid::Form::kPositional, SpeedPid::Form::kIncremental};
+  const PidGains gains[] = {{o.pid_kp, o.pid_ki, o.pid_kd}, {o.ipid_kp, o.ipid_ki, o.ipid_kd}};
+  const char* keys[] = {"pid", "incremental_pid"};
+  const char* labels[] = {"Traditional PID", "Incremental PID"};
+  for (int i = 0; i < 2; ++i) {
+    SpeedPid pid(forms[i], gains[i], o.accel_bound_rad_per_s2, x_bias, config.sampling.rate_Hz);
+    TrialInput in;
+    in.controller = &pid;
+    ControllerOutcome c{keys[i], labels[i], RunTrial(config, keys[i], false, in)};
+    suppression(&c);
+    c.peak_ratio = pid.peak_accel() / pid.bound();
+    out.rows.push_back(std::move(c));
+  }
+
+  // CF-ILC: the trade-off representative
+  const int sel = out.learning.selection.tradeoff;
+  ControllerOutcome cf{"cf_ilc", "CF-ILC (trade-off trial " + std::to_string(sel) + ")", none};
+  cf.trial.name = "cf_ilc";
+  cf.trial.result = out.learning.results[static_cast<std::size_t>(sel)];
+  cf.trial.metrics = sel == 0 ? m0 : out.learning.trials[static_cast<std::size_t>(sel - 1)].metrics;
+  suppression(&cf);
+  const double u_bound = std::max(config.learning.u_max_kN, -config.learning.u_min_kN);
+  cf.peak_ratio = learner::MaxAbs(out.learning.u_exec_kN[static_cast<std::size_t>(sel)]) / u_bound;
+  out.rows.push_back(std::move(cf));
+  return out;
+}
+
+}  // namespace gearilc

@@ -10,9 +10,9 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
 if ((${#missing[@]})); then
-  sudo=""
-  [ "$(id -u)" -eq 0 ] || sudo="sudo"
   echo "bootstrap: installing ${missing[*]}"
   $sudo apt-get update
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
@@ -22,8 +22,11 @@ fi
 if command -v python3 > /dev/null; then
   if ! python3 -c "import numpy, matplotlib, h5py" 2> /dev/null; then
     echo "bootstrap: installing numpy matplotlib h5py with pip"
+    # a Debian-managed python3 refuses pip (PEP 668): take Debian's packages there instead
     python3 -m pip install --quiet numpy matplotlib h5py ||
-      echo "bootstrap: warning: pip install failed; plotting will not work (the simulator does)"
+      DEBIAN_FRONTEND=noninteractive ${sudo:-} apt-get install -y --no-install-recommends \
+        python3-numpy python3-matplotlib python3-h5py ||
+      echo "bootstrap: warning: could not install numpy, matplotlib, h5py; plotting will not work"
   fi
 else
   echo "bootstrap: warning: no python3; plotting will not work (the simulator does)"

@@ -33,3 +33,13 @@ add_test(NAME cli_errors
 # the batch end to end: GNU parallel shards + merge, kill and resume
 add_test(NAME perturb_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/perturb_cli_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+
+# the figures and the report (needs numpy, matplotlib, h5py: installed by scripts/bootstrap.sh)
+# the python3 first on PATH, the one scripts/bootstrap.sh installs the packages for
+find_program(GEARSIM_PYTHON NAMES python3)
+if(GEARSIM_PYTHON)
+  add_test(NAME plot_report
+    COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+else()
+  message(WARNING "no python3 on PATH: the plot_report test is not registered")
+endif()

@@ -2,7 +2,7 @@
 // Speed-channel PID comparators (section 3.5): sampled controllers on DTE feedback whose
 // output is an acceleration added to the prescribed a_cmd, saturated at a prescribed bound.
 // Traditional (positional) form with conditional integration against wind-up, and the
-// incremental (velocity) form that accumulates bounded increments.
+// incremental (velocity) form that accumulates increments into a saturated output.
 
 #include <algorithm>
 #include <cmath>

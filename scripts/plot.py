@@ -1,0 +1,551 @@
+#!/usr/bin/env python3
+"""Draw the paper's figures (2-12) from gearsim output folders, and write the report.
+
+    python3 scripts/plot.py DIR... [--out FIGDIR] [--report]
+
+Each DIR is recognised by its summary.json ("command": run, run --no-rollback, ablate,
+compare, perturb). Figures are written as PNG and PDF into FIGDIR (default: figures/).
+With --report, FIGDIR/report.md sets the paper's Table 1, Table 2 and the section 3.5 and
+3.6 figures beside ours, with the differences, and embeds the figures.
+"""
+
+import argparse
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+try:
+    import h5py  # noqa: E402
+except ImportError:  # CSV traces still work without it
+    h5py = None
+
+# the paper's published figures, for the report and the reference marks
+PAPER = {
+    "table1": {"baseline": {"dte": 19.39, "force": 1.433, "loss": 3.35, "reeng": 29},
+               "tradeoff": {"dte": 17.16, "force": 1.077, "loss": 0.55, "reeng": 5, "trial": 6},
+               "dte_reduction": 11.52, "force_reduction": 24.85},
+    "table2": {"full": (19.42, 1.437, 3.28, 31), "no_backlash": (19.58, 1.586, 0, 0),
+               "no_contact_nonlinearity": (19.58, 1.586, 0, 0), "no_tvms": (18.78, 1.176, 0, 0),
+               "no_contact_damping": (21.24, 2.066, 12.33, 77),
+               "no_speed_resistance": (19.39, 1.388, 7.22, 55),
+               "combined_removal": (119.89, 6.958, 40.48, 104)},
+    "pid": (19.39, 1.431, 3.15, 28),
+    "cf_ilc_table2": (17.54, 1.100, 0.55, 5),
+    "norollback_terminal": (18.600, 1.885, 11.144, 56),
+    "cfilc_terminal": (16.812, 1.211, 1.599, 16),
+    "perturb": {"dte_mean": 12.64, "dte_median": 10.71, "dte_q1": 8.49, "dte_q3": 13.17,
+                "force_mean": 30.45, "force_median": 26.51, "force_q1": 17.26, "force_q3": 40.31,
+                "both_positive": 94, "dte_nonnegative": 99, "force_nonnegative": 100,
+                "loss_median": 0.55, "reeng_median": 5, "unsafe_executed": 194, "unsafe_retained": 0,
+                "norollback_unsafe_executed": 252, "fallback": 5},
+}
+
+plt.rcParams.update({"figure.dpi": 100, "savefig.dpi": 150, "font.size": 10, "axes.grid": True,
+                     "grid.alpha": 0.3, "legend.fontsize": 9})
+
+
+# ---------------------------------------------------------------- reading outputs
+
+def load_summary(d):
+    with open(os.path.join(d, "summary.json")) as f:
+        return json.load(f)
+
+
+def kind_of(summary):
+    cmd = summary.get("command", "")
+    if cmd.startswith("run"):
+        return "norollback" if "no-rollback" in cmd else "run"
+    return cmd
+
+
+class Traces:
+    """Trace groups of a run or compare folder, from trace.h5 or the CSV files."""
+
+    COLUMNS = {"t": "t_s", "x_rel": "x_rel_m", "F_mesh": "F_mesh_N", "F_c": "F_c_N", "omega_avg": "omega_avg_rad_per_s",
+               "I_c": "I_c", "a_ctrl": "a_ctrl_rad_per_s2"}
+
+    def __init__(self, d):
+        self.dir = d
+        self.h5 = os.path.join(d, "trace.h5")
+        self.u_exec = None
+        self.groups = {}
+        if os.path.exists(self.h5):
+            if h5py is None:
+                raise SystemExit("plot.py: h5py is needed to read " + self.h5)
+            with h5py.File(self.h5, "r") as f:
+                for name, g in f.items():
+                    if isinstance(g, h5py.Group):
+                        self.groups[name] = {k: np.asarray(g[k]) for k in self.COLUMNS if k in g}
+                if "u_exec" in f:
+                    self.u_exec = np.asarray(f["u_exec"])
+        else:
+            for fn in os.listdir(d):
+                if fn.endswith(".csv") and not fn.endswith("_events.csv") and fn not in ("u_exec.csv", "cases.csv"):
+                    data = np.genfromtxt(os.path.join(d, fn), delimiter=",", names=True)
+                    self.groups[fn[:-4]] = {k: np.asarray(data[c]) for k, c in self.COLUMNS.items()
+                                            if c in data.dtype.names}
+            u = os.path.join(d, "u_exec.csv")
+            if os.path.exists(u):
+                self.u_exec = np.genfromtxt(u, delimiter=",", skip_header=1)[:, 1:].T
+
+
+def save(fig, out, name, written):
+    fig.tight_layout()
+    for ext in ("png", "pdf"):
+        path = os.path.join(out, f"{name}.{ext}")
+        fig.savefig(path)
+        written.append(path)
+    plt.close(fig)
+
+
+def window_mask(t, a, b):
+    return (t >= a - 1e-9) & (t <= b + 1e-9)
+
+
+# ---------------------------------------------------------------- run: Figures 2-6
+
+def fig2_task(run, tr, out, written):
+    g = tr.groups["baseline"]
+    t, w = g["t"], g["omega_avg"] * 60 / (2 * np.pi)
+    fig, ax = plt.subplots(figsize=(7, 3.2))
+    ax.plot(t, w, color="k", lw=1.5, label="prescribed mean speed")
+    ax.axvspan(0.40, 0.60, color="tab:orange", alpha=0.25, label="mid-transient window 0.40-0.60 s")
+    ax.axvspan(1.0, t[-1], color="tab:blue", alpha=0.12, label="steady window t >= 1.0 s")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("mean speed [rpm]")
+    ax.set_title("Figure 2: three-stage variable-speed task and evaluation windows")
+    ax.legend(loc="upper right")
+    save(fig, out, "fig02_task", written)
+
+
+def learning_rows(run):
+    return [t for t in run["trials"] if t.get("trial", 0) >= 1]
+
+
+def fig3_improvement(run, out, written):
+    rows = learning_rows(run)
+    j = [r["trial"] for r in rows]
+    acc = [r["accepted"] for r in rows]
+    sel = run["selected"]["tradeoff"]["trial"]
+    keys = [("I_dte_rms_pct", "(a) DTE AC RMS improvement [%]"),
+            ("I_mesh_force_rms_pct", "(b) mesh-force AC RMS improvement [%]"),
+            ("I_dte_p2p_pct", "(c) DTE peak-to-peak improvement [%]"),
+            ("I_mesh_force_p2p_pct", "(d) mesh-force peak-to-peak improvement [%]")]
+    fig, axes = plt.subplots(2, 2, figsize=(9, 6), sharex=True)
+    for ax, (k, title) in zip(axes.flat, keys):
+        v = [r[k] for r in rows]
+        ax.plot(j, v, "-", color="tab:blue", lw=1)
+        ax.plot([a for a, ok in zip(j, acc) if ok], [b for b, ok in zip(v, acc) if ok], "o", color="tab:blue",
+                label="accepted")
+        ax.plot([a for a, ok in zip(j, acc) if not ok], [b for b, ok in zip(v, acc) if not ok], "x", color="tab:red",
+                ms=9, mew=2, label="rejected (rolled back)")
+        if sel > 0:
+            ax.plot([sel], [rows[sel - 1][k]], "s", mfc="none", mec="k", ms=12, label=f"trade-off (trial {sel})")
+        ax.axhline(0, color="k", lw=0.6)
+        ax.set_title(title, fontsize=10)
+        ax.set_ylabel("improvement [%]")
+    for ax in axes[1]:
+        ax.set_xlabel("learning trial j")
+    axes[0, 0].legend(loc="lower right")
+    fig.suptitle("Figure 3: mid-window metrics over the bounded force-learning trials")
+    save(fig, out, "fig03_improvement", written)
+
+
+def input_rate_rms(u, fs, steady_start=1.0):
+    k0 = int(round(steady_start * fs))
+    du = np.diff(u) * fs
+    return float(np.sqrt(np.mean(du[k0 - 1:] ** 2)))
+
+
+def fig4_cost(run, tr, out, written):
+    rows = learning_rows(run)
+    fs = 10000.0
+    j = np.array([r["trial"] for r in rows])
+    s = np.array([r["S_RMS"] for r in rows])
+    hf = np.array([r["u_hf_rms_kN"] for r in rows])
+    cu = np.array([r["C_u"] for r in rows])
+    rate = np.array([input_rate_rms(tr.u_exec[r["trial"]], fs) for r in rows]) if tr.u_exec is not None else None
+    acc = np.array([r["accepted"] for r in rows])
+    sel = run["selected"]["tradeoff"]["trial"]
+    panels = [(hf, "high-frequency input RMS u_HF [kN]", "(a)"),
+              (rate, "input-rate RMS, t >= 1 s [kN/s]", "(b)"),
+              (cu, "normalised input cost C_u [-]", "(c)")]
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8), sharey=True)
+    for ax, (x, label, tag) in zip(axes, panels):
+        if x is None:
+            ax.set_visible(False)
+            continue
+        ax.plot(x[acc], s[acc], "o", color="tab:blue", label="accepted")
+        ax.plot(x[~acc], s[~acc], "x", color="tab:red", ms=9, mew=2, label="rejected")
+        for xi, si, ji in zip(x, s, j):
+            ax.annotate(str(ji), (xi, si), textcoords="offset points", xytext=(4, 3), fontsize=8)
+        if sel > 0:
+            ax.plot([x[sel - 1]], [s[sel - 1]], "s", mfc="none", mec="k", ms=13, label=f"trade-off (trial {sel})")
+        ax.set_xlabel(label)
+        ax.set_title(f"{tag} S_RMS against input cost", fontsize=10)
+    axes[0].set_ylabel("mid-window score S_RMS [%]")
+    axes[0].legend(loc="lower right")
+    fig.suptitle("Figure 4: performance against input cost (trade-off selection)")
+    save(fig, out, "fig04_cost", written)
+
+
+def fig5_overlay(run, tr, out, written):
+    if "tradeoff" not in tr.groups:
+        return
+    b, c = tr.groups["baseline"], tr.groups["tradeoff"]
+    m = window_mask(b["t"], 0.40, 0.60)
+    sel = run["selected"]["tradeoff"]["trial"]
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for ax, key, scale, label in ((axes[0], "x_rel", 1e6, "DTE AC [um]"), (axes[1], "F_mesh", 1e-3, "mesh-force AC [kN]")):
+        for g, name, col in ((b, "baseline (no control)", "0.4"), (c, f"CF-ILC trade-off (trial {sel})", "tab:blue")):
+            y = g[key][m] * scale
+            ax.plot(g["t"][m], y - y.mean(), color=col, lw=1, label=name)
+        ax.set_ylabel(label)
+        ax.legend(loc="upper right")
+    axes[0].set_title("(a) DTE AC response", fontsize=10)
+    axes[1].set_title("(b) mesh-force AC response", fontsize=10)
+    axes[1].set_xlabel("time t [s]")
+    fig.suptitle("Figure 5: mid-window overlays, baseline against trade-off")
+    save(fig, out, "fig05_overlay", written)
+
+
+def fig6_input(run, tr, out, written):
+    if tr.u_exec is None:
+        return
+    sel = run["selected"]["tradeoff"]["trial"]
+    u = tr.u_exec[sel]
+    fs = 10000.0
+    t = np.arange(len(u)) / fs
+    du = np.concatenate([[0.0], np.diff(u)])
+    jerk = np.concatenate([[0.0, 0.0], (u[2:] - 2 * u[1:-1] + u[:-2]) * fs * fs])
+    steady = (t >= 1.0) & (t <= 1.1)
+    fig, axes = plt.subplots(3, 2, figsize=(11, 8))
+    series = [(u, "equivalent force u [kN]"), (du, "increment u[k] - u[k-1] [kN]"), (jerk, "jerk [kN/s^2]")]
+    tags = ["(a)", "(b)", "(c)", "(d)", "(e)", "(f)"]
+    for i, (y, label) in enumerate(series):
+        axes[i, 0].plot(t, y, lw=0.7, color="tab:blue")
+        axes[i, 0].set_title(f"{tags[2 * i]} full trial", fontsize=10)
+        axes[i, 1].plot(t[steady], y[steady], lw=0.9, color="tab:blue")
+        axes[i, 1].set_title(f"{tags[2 * i + 1]} steady-window detail 1.0-1.1 s", fontsize=10)
+        for ax in axes[i]:
+            ax.set_ylabel(label)
+    bounds = run.get("input_bounds", {})
+    for ax in axes[0]:
+        for v in (bounds.get("u_max_kN"), bounds.get("u_min_kN")):
+            if v is not None:
+                ax.axhline(v, color="tab:red", ls="--", lw=0.8)
+    for ax in axes[1]:
+        for v in (bounds.get("du_max_kN"),):
+            if v is not None:
+                ax.axhline(v, color="tab:red", ls="--", lw=0.8)
+                ax.axhline(-v, color="tab:red", ls="--", lw=0.8)
+    for ax in axes[2]:
+        ax.set_xlabel("time t [s]")
+    fig.suptitle(f"Figure 6: input of the trade-off trial {sel} (dashed: the bounds)")
+    save(fig, out, "fig06_input", written)
+
+
+# ---------------------------------------------------------------- ablate: Figures 7-8
+
+ABL_ORDER = ["full", "no_backlash", "no_contact_nonlinearity", "no_tvms", "no_contact_damping",
+             "no_speed_resistance", "combined_removal"]
+ABL_SHORT = ["full", "no\nbacklash", "no contact\nnonlin.", "no\nTVMS", "no contact\ndamping", "no speed\nresist.",
+             "combined\nremoval"]
+
+
+def fig7_ablation(abl, out, written):
+    cases = abl["cases"]
+    keys = [("dte_ac_rms_um", "(a) DTE AC RMS [um]", 0), ("mesh_force_ac_rms_kN", "(b) mesh-force AC RMS [kN]", 1),
+            ("contact_loss_pct", "(c) contact-loss rate [%]", 2), ("reengagements", "(d) re-engagements [-]", 3)]
+    x = np.arange(len(ABL_ORDER))
+    fig, axes = plt.subplots(2, 2, figsize=(12, 7))
+    for ax, (k, title, pi) in zip(axes.flat, keys):
+        ours = [cases[c][k] for c in ABL_ORDER]
+        paper = [PAPER["table2"][c][pi] for c in ABL_ORDER]
+        colors = ["tab:orange" if cases[c].get("vibro_impact") else "tab:blue" for c in ABL_ORDER]
+        ax.bar(x - 0.2, ours, 0.4, color=colors, label="gearsim")
+        ax.bar(x + 0.2, paper, 0.4, color="0.7", label="paper (Table 2)")
+        ax.set_xticks(x)
+        ax.set_xticklabels(ABL_SHORT, fontsize=8)
+        ax.set_title(title, fontsize=10)
+        ax.set_ylabel(title.split(") ")[1])
+    axes[0, 0].legend(loc="upper left")
+    fig.suptitle("Figure 7: uncontrolled ablations (orange: vibro-impact rows, only the regime is meaningful)")
+    save(fig, out, "fig07_ablation", written)
+
+
+def fig8_map(abl, out, written):
+    cases = abl["cases"]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for ax, zoom in ((axes[0], False), (axes[1], True)):
+        for c, short in zip(ABL_ORDER, ABL_SHORT):
+            d, f = cases[c]["dte_ac_rms_um"], cases[c]["mesh_force_ac_rms_kN"]
+            if zoom and d > 30:
+                continue
+            ax.plot(d, f, "o", color="tab:orange" if cases[c].get("vibro_impact") else "tab:blue")
+            ax.annotate(short.replace("\n", " "), (d, f), textcoords="offset points", xytext=(5, 3), fontsize=8)
+            pd, pf = PAPER["table2"][c][0], PAPER["table2"][c][1]
+            if not zoom or pd < 30:
+                ax.plot(pd, pf, "+", color="0.5", ms=9)
+        ax.set_xlabel("DTE AC RMS [um]")
+        ax.set_ylabel("mesh-force AC RMS [kN]")
+    axes[0].set_title("(a) full ablation range (+: paper)", fontsize=10)
+    axes[1].set_title("(b) nominal-response cluster", fontsize=10)
+    fig.suptitle("Figure 8: DTE - mesh-force metric map of the ablation cases")
+    save(fig, out, "fig08_metric_map", written)
+
+
+# ---------------------------------------------------------------- compare: Figure 9
+
+CTRL_ORDER = ["no_control", "pid", "incremental_pid", "cf_ilc"]
+CTRL_LABEL = {"no_control": "no control", "pid": "traditional PID", "incremental_pid": "incremental PID",
+              "cf_ilc": "CF-ILC"}
+
+
+def fig9_compare(cmp, out, written):
+    c = cmp["controllers"]
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    ax = axes[0]
+    for k, m in zip(CTRL_ORDER, ["o", "s", "^", "D"]):
+        ax.plot(c[k]["dte_suppression_pct"], c[k]["force_suppression_pct"], m, ms=9, label=CTRL_LABEL[k])
+    ax.axhline(0, color="k", lw=0.6)
+    ax.axvline(0, color="k", lw=0.6)
+    ax.set_xlabel("DTE AC RMS suppression [%]")
+    ax.set_ylabel("mesh-force AC RMS suppression [%]")
+    ax.set_title("(a) suppression of both local metrics", fontsize=10)
+    ax.legend(loc="lower right")
+    ax = axes[1]
+    pids = ["pid", "incremental_pid"]
+    ax.bar([CTRL_LABEL[k] for k in pids], [c[k]["peak_accel_over_bound"] for k in pids], color="tab:purple")
+    ax.axhline(1.0, color="tab:red", ls="--", lw=1, label="bound")
+    ax.set_ylabel("peak |a_PID| / bound [-]")
+    ax.set_title(f"(b) PID acceleration (bound {cmp['accel_bound_rad_per_s2']} rad/s^2)", fontsize=10)
+    ax.legend()
+    ax = axes[2]
+    ax.bar(["CF-ILC"], [c["cf_ilc"]["peak_force_over_bound"]], color="tab:blue")
+    ax.axhline(1.0, color="tab:red", ls="--", lw=1, label="bound")
+    ax.set_ylabel("peak |u| / bound [-]")
+    ax.set_title(f"(c) CF-ILC force (bound {cmp['force_bound_kN']} kN)", fontsize=10)
+    ax.legend()
+    fig.suptitle("Figure 9: suppression against input cost under the nominal condition")
+    save(fig, out, "fig09_compare", written)
+
+
+# ---------------------------------------------------------------- perturb: Figures 10-12
+
+def read_cases(d):
+    with open(os.path.join(d, "cases.csv")) as f:
+        rows = [r for r in csv.DictReader(f)]
+    return [r for r in rows if not r["failure"]]
+
+
+def fig10_distributions(per, rows, out, written):
+    cols = [("dte_suppression_pct", "(a) DTE suppression [%]"), ("force_suppression_pct", "(b) mesh-force suppression [%]"),
+            ("selected_loss_pct", "(c) contact-loss rate, selected trial [%]"),
+            ("selected_reeng", "(d) re-engagements, selected trial [-]")]
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7))
+    for ax, (k, title) in zip(axes.flat, cols):
+        v = np.array([float(r[k]) for r in rows])
+        ax.hist(v, bins=20, color="tab:blue", alpha=0.8, edgecolor="white")
+        ax.axvline(np.median(v), color="k", ls="--", lw=1, label=f"median {np.median(v):.2f}")
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel(title.split(") ")[1])
+        ax.set_ylabel("cases")
+        ax.legend()
+    fig.suptitle(f"Figure 10: distributions over {len(rows)} paired perturbation cases")
+    save(fig, out, "fig10_distributions", written)
+
+
+def fig11_paired(per, rows, out, written):
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for ax, (b, s, label) in zip(axes, (("baseline_dte_um", "selected_dte_um", "DTE AC RMS [um]"),
+                                        ("baseline_force_kN", "selected_force_kN", "mesh-force AC RMS [kN]"))):
+        x = np.array([float(r[b]) for r in rows])
+        y = np.array([float(r[s]) for r in rows])
+        lo, hi = min(x.min(), y.min()), max(x.max(), y.max())
+        ax.plot([lo, hi], [lo, hi], color="k", lw=0.8, label="no change")
+        ax.plot(x, y, "o", ms=4, color="tab:blue", alpha=0.7, label="case")
+        ax.set_xlabel("uncontrolled baseline " + label)
+        ax.set_ylabel("selected CF-ILC " + label)
+        ax.legend(loc="upper left")
+    axes[0].set_title("(a) DTE AC RMS: below the line is an improvement", fontsize=10)
+    axes[1].set_title("(b) mesh-force AC RMS", fontsize=10)
+    fig.suptitle("Figure 11: paired same-perturbation comparison")
+    save(fig, out, "fig11_paired", written)
+
+
+def fig12_histogram(per, out, written):
+    h = per["statistics"]["selected_trial_histogram"]
+    keys = sorted(h, key=int)
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    ax.bar([int(k) for k in keys], [h[k] for k in keys], color="tab:blue")
+    ax.set_xticks([int(k) for k in keys])
+    ax.set_xlabel("selected trade-off trial (0: fell back to the baseline)")
+    ax.set_ylabel("cases")
+    ax.set_title("Figure 12: selected-iteration frequencies in the perturbation batch")
+    save(fig, out, "fig12_selected_trials", written)
+
+
+# ---------------------------------------------------------------- the report
+
+def fmt(v, nd):
+    return f"{v:.{nd}f}"
+
+
+def report(found, out, written):
+    L = ["# gearsim against the paper", "",
+         "Generated by `scripts/plot.py --report` from the output folders: "
+         + ", ".join(f"`{d}` ({k})" for k, d in found["dirs"].items()) + ".", ""]
+    P = PAPER
+    run = found.get("run")
+    if run:
+        b = run["trials"][0]
+        sel = run["selected"]["tradeoff"]["trial"]
+        t = run["trials"][sel] if sel > 0 else b
+        L += ["## Table 1: baseline and trade-off CF-ILC", "",
+              "| metric | paper baseline | ours | paper trade-off | ours | difference (trade-off) |",
+              "|---|---|---|---|---|---|"]
+        rows = [("DTE AC RMS (um)", "dte", "dte_ac_rms_um", 2), ("Mesh-force AC RMS (kN)", "force", "mesh_force_ac_rms_kN", 3),
+                ("Contact-loss rate (%)", "loss", "contact_loss_pct", 2), ("Re-engagements", "reeng", "reengagements", 0)]
+        for name, pk, ok, nd in rows:
+            pb, pt = P["table1"]["baseline"][pk], P["table1"]["tradeoff"][pk]
+            L.append(f"| {name} | {fmt(pb, nd)} | {fmt(b[ok], nd)} | {fmt(pt, nd)} | {fmt(t[ok], nd)} | "
+                     f"{fmt(t[ok] - pt, nd)} |")
+        rd = -t.get("I_dte_rms_pct", 0.0) if sel > 0 else 0.0
+        rf = -t.get("I_mesh_force_rms_pct", 0.0) if sel > 0 else 0.0
+        L += [f"| DTE AC RMS change (%) | | | {fmt(-P['table1']['dte_reduction'], 2)} | {fmt(rd, 2)} | "
+              f"{fmt(rd + P['table1']['dte_reduction'], 2)} |",
+              f"| Mesh-force AC RMS change (%) | | | {fmt(-P['table1']['force_reduction'], 2)} | {fmt(rf, 2)} | "
+              f"{fmt(rf + P['table1']['force_reduction'], 2)} |",
+              f"| Representative trial | | | {P['table1']['tradeoff']['trial']} | {sel} | |", ""]
+        L += ["Rejected trials: " + (", ".join(str(r) for r in run["rejected"]) or "none")
+              + f"; unsafe candidates retained: {run['audit']['unsafe_retained']}.", ""]
+        L += [f"![Figure 3](fig03_improvement.png)", "", f"![Figure 5](fig05_overlay.png)", ""]
+    abl = found.get("ablate")
+    if abl:
+        L += ["## Table 2: ablations", "",
+              "| case | DTE um paper | ours | diff | F kN paper | ours | diff | loss % paper | ours | re-eng. paper | ours | converged |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        for c in ABL_ORDER:
+            o = abl["cases"][c]
+            p = P["table2"][c]
+            conv = "not checked"
+            if "check" in o:
+                conv = "yes" if o["check"]["all_converged"] else "no (regime only)"
+            L.append(f"| {o['label']} | {p[0]:.2f} | {o['dte_ac_rms_um']:.2f} | {o['dte_ac_rms_um'] - p[0]:+.2f} | "
+                     f"{p[1]:.3f} | {o['mesh_force_ac_rms_kN']:.3f} | {o['mesh_force_ac_rms_kN'] - p[1]:+.3f} | "
+                     f"{p[2]:.2f} | {o['contact_loss_pct']:.2f} | {p[3]} | {o['reengagements']} | {conv} |")
+        L += ["", "![Figure 7](fig07_ablation.png)", "", "![Figure 8](fig08_metric_map.png)", ""]
+    cmp = found.get("compare")
+    nr = found.get("norollback")
+    if cmp or nr:
+        L += ["## Section 3.5: actuation channels and the no-rollback comparator", ""]
+    if cmp:
+        c = cmp["controllers"]
+        L += ["| controller | DTE um | F kN | loss % | re-eng. | DTE supp. % | F supp. % | peak / bound | paper (DTE / F / loss / re-eng.) |",
+              "|---|---|---|---|---|---|---|---|---|"]
+        paper_row = {"pid": P["pid"], "cf_ilc": P["cf_ilc_table2"]}
+        for k in CTRL_ORDER:
+            o = c[k]
+            peak = o.get("peak_accel_over_bound", o.get("peak_force_over_bound"))
+            pr = paper_row.get(k)
+            L.append(f"| {o['label']} | {o['dte_ac_rms_um']:.2f} | {o['mesh_force_ac_rms_kN']:.3f} | "
+                     f"{o['contact_loss_pct']:.2f} | {o['reengagements']} | {o['dte_suppression_pct']:.2f} | "
+                     f"{o['force_suppression_pct']:.2f} | {'-' if peak is None else f'{peak:.3f}'} | "
+                     f"{'-' if pr is None else f'{pr[0]} / {pr[1]} / {pr[2]} / {pr[3]}'} |")
+        L += ["", "![Figure 9](fig09_compare.png)", ""]
+    if nr:
+        term = nr["terminal"]
+        pn = P["norollback_terminal"]
+        L += ["| no-rollback terminal state | paper | ours | difference |", "|---|---|---|---|",
+              f"| DTE AC RMS (um) | {pn[0]:.3f} | {term['dte_ac_rms_um']:.3f} | {term['dte_ac_rms_um'] - pn[0]:+.3f} |",
+              f"| Mesh-force AC RMS (kN) | {pn[1]:.3f} | {term['mesh_force_ac_rms_kN']:.3f} | {term['mesh_force_ac_rms_kN'] - pn[1]:+.3f} |",
+              f"| Contact-loss rate (%) | {pn[2]:.3f} | {term['contact_loss_pct']:.3f} | {term['contact_loss_pct'] - pn[2]:+.3f} |",
+              f"| Re-engagements | {pn[3]} | {term['reengagements']} | {term['reengagements'] - pn[3]:+d} |",
+              f"| Unsafe candidates executed / retained | - | {nr['audit']['unsafe_executed']} / {nr['audit']['unsafe_retained']} | |", ""]
+    per = found.get("perturb")
+    if per:
+        s = per["statistics"]
+        pp = P["perturb"]
+        d, f = s["dte_suppression_pct"], s["force_suppression_pct"]
+        rows = [("DTE suppression mean (%)", pp["dte_mean"], d["mean"], 2),
+                ("DTE suppression median (%)", pp["dte_median"], d["median"], 2),
+                ("DTE suppression Q1 (%)", pp["dte_q1"], d["q1"], 2), ("DTE suppression Q3 (%)", pp["dte_q3"], d["q3"], 2),
+                ("Mesh-force suppression mean (%)", pp["force_mean"], f["mean"], 2),
+                ("Mesh-force suppression median (%)", pp["force_median"], f["median"], 2),
+                ("Mesh-force suppression Q1 (%)", pp["force_q1"], f["q1"], 2),
+                ("Mesh-force suppression Q3 (%)", pp["force_q3"], f["q3"], 2),
+                ("Cases with both positive", pp["both_positive"], s["both_positive"], 0),
+                ("Cases with DTE >= 0", pp["dte_nonnegative"], s["dte_nonnegative"], 0),
+                ("Cases with force >= 0", pp["force_nonnegative"], s["force_nonnegative"], 0),
+                ("Median contact loss, selected (%)", pp["loss_median"], s["selected_contact_loss_pct_median"], 2),
+                ("Median re-engagements, selected", pp["reeng_median"], s["selected_reengagements_median"], 1),
+                ("Unsafe candidates executed (rollback)", pp["unsafe_executed"], s["audit"]["unsafe_executed"], 0),
+                ("Unsafe candidates retained (rollback)", pp["unsafe_retained"], s["audit"]["unsafe_retained"], 0),
+                ("Unsafe candidates executed (no rollback)", pp["norollback_unsafe_executed"],
+                 s["audit"]["norollback_unsafe_executed"], 0),
+                ("Cases fallen back to the baseline", pp["fallback"], s["fallback_to_baseline"], 0)]
+        L += [f"## Section 3.6: {s['cases']} paired perturbation cases ({s['failed']} failed)", "",
+              "| statistic | paper | ours | difference |", "|---|---|---|---|"]
+        for name, p, o, nd in rows:
+            L.append(f"| {name} | {fmt(p, nd)} | {fmt(o, nd)} | {fmt(o - p, nd)} |")
+        L += ["", "![Figure 10](fig10_distributions.png)", "", "![Figure 11](fig11_paired.png)", "",
+              "![Figure 12](fig12_selected_trials.png)", ""]
+    path = os.path.join(out, "report.md")
+    with open(path, "w") as fh:
+        fh.write("\n".join(L) + "\n")
+    written.append(path)
+
+
+# ---------------------------------------------------------------- main
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("dirs", nargs="+", help="gearsim output folders (run, ablate, compare, perturb)")
+    ap.add_argument("--out", default="figures", help="folder for the figures and the report")
+    ap.add_argument("--report", action="store_true", help="also write report.md")
+    a = ap.parse_args(argv)
+    os.makedirs(a.out, exist_ok=True)
+    found = {"dirs": {}}
+    for d in a.dirs:
+        if not os.path.exists(os.path.join(d, "summary.json")):
+            print(f"plot.py: {d}: no summary.json, not a gearsim output folder", file=sys.stderr)
+            return 2
+        s = load_summary(d)
+        k = kind_of(s)
+        found[k] = s
+        found["dirs"][k] = d
+    written = []
+    if "run" in found:
+        tr = Traces(found["dirs"]["run"])
+        fig2_task(found["run"], tr, a.out, written)
+        fig3_improvement(found["run"], a.out, written)
+        fig4_cost(found["run"], tr, a.out, written)
+        fig5_overlay(found["run"], tr, a.out, written)
+        fig6_input(found["run"], tr, a.out, written)
+    if "ablate" in found:
+        fig7_ablation(found["ablate"], a.out, written)
+        fig8_map(found["ablate"], a.out, written)
+    if "compare" in found:
+        fig9_compare(found["compare"], a.out, written)
+    if "perturb" in found:
+        rows = read_cases(found["dirs"]["perturb"])
+        fig10_distributions(found["perturb"], rows, a.out, written)
+        fig11_paired(found["perturb"], rows, a.out, written)
+        fig12_histogram(found["perturb"], a.out, written)
+    if a.report:
+        report(found, a.out, written)
+    for w in written:
+        print(w)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

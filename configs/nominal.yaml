@@ -60,7 +60,7 @@ numerics:
   rk4_step_s: 1.0e-6              # conventions: the independent implementation's 1 us step
 
 check:
-  tighten_factor: 10.0            # --check repeats the baseline (run) or every case (ablate) with tolerances / 10
+  tighten_factor: 10.0            # A: --check repeats every trial (run) or case (ablate) with tolerances / 10
   rel_threshold: 0.002            # A: 0.2 % relative change marks a metric unconverged
 
 output:

@@ -42,6 +42,7 @@ Json LearningTrialJson(const gearilc::LearningTrial& t) {
   j["input_max_step_kN"] = t.input_max_step_kN;
   j.update(ScoresJson(t.scores));
   j["solver"] = gearilc::io::StatsJson(t.stats);
+  if (t.check) j["check"] = gearilc::io::CheckJson(*t.check);
   return j;
 }
 
@@ -69,7 +70,7 @@ const gearilc::TrialMetrics& MetricsOf(const gearilc::LearningRun& run, int tria
 void PrintLearning(const gearilc::LearningRun& run) {
   std::printf("\n%-5s %7s %-8s %9s %9s %8s %8s %7s %5s %7s %7s %7s %7s %s\n", "trial", "gamma", "verdict",
               "DTE_um", "F_kN", "I_DTE%", "I_F%", "loss%", "reeng", "u_pk", "du_max", "S_RMS", "C_u",
-              "failed");
+              "failed limits / check");
   const auto& b = run.baseline.metrics;
   std::printf("%-5d %7s %-8s %9.4f %9.4f %8s %8s %7.3f %5ld %7s %7s %7s %7s\n", 0, "-", "baseline",
               b.dte_ac_rms_um, b.mesh_force_ac_rms_kN, "-", "-", b.contact_loss_pct, b.reengagements, "-",
@@ -78,6 +79,7 @@ void PrintLearning(const gearilc::LearningRun& run) {
     std::string failed;
     for (const auto& f : t.decision.failed) failed += (failed.empty() ? "" : ",") + f;
     const char* verdict = t.decision.retained ? (t.decision.safe ? "accepted" : "kept!") : "rejected";
+    if (t.check) failed += std::string(failed.empty() ? "" : " ") + (t.check->all_converged ? "converged" : "NOT CONVERGED");
     std::printf("%-5d %7.4f %-8s %9.4f %9.4f %8.2f %8.2f %7.3f %5ld %7.3f %7.3f %7.2f %7.3f %s\n", t.trial,
                 t.decision.gamma_used, verdict, t.metrics.dte_ac_rms_um, t.metrics.mesh_force_ac_rms_kN,
                 t.scores.I_dte_rms, t.scores.I_force_rms, t.metrics.contact_loss_pct, t.metrics.reengagements,
@@ -201,7 +203,7 @@ void SetupRun(CLI::App& app, int* /*exit_code*/) {
   cmd->add_option("--trials", opt->trials, "learning trials after the baseline (default: learning.trials)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--check", opt->check,
-                "repeat the baseline with tolerances tightened and flag unconverged metrics");
+                "repeat every trial (its executed input) with tolerances tightened and flag unconverged metrics");
   cmd->add_flag("--no-rollback", opt->no_rollback,
                 "the matched comparator: input-constrained ILC that keeps every candidate");
   cmd->callback([opt]() { Run(*opt); });

@@ -3,6 +3,7 @@
 // plant, each judged by the supervisor, then representative selection. With
 // options.rollback = false it is the matched no-rollback comparator of section 3.5.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@ struct LearningTrial {
   double input_peak_kN = 0, input_max_step_kN = 0;
   bool bounds_ok = true;  // the executed input, checked on the output
   learner::Scores scores;
+  std::optional<ConvergenceReport> check;  // the same input at tightened tolerances (--check)
 };
 
 struct LearningRun {
@@ -39,13 +41,14 @@ struct LearningRun {
 learner::Performance PerformanceOf(const TrialMetrics& m);
 learner::TrialMeasures MeasuresOf(const TrialMetrics& m);
 
-// run the learning; throws SolverFailure if any trial cannot be integrated.
+// run the learning; throws SolverFailure if any trial cannot be integrated. With check,
+// every trial (the baseline and each executed input) is repeated at tightened tolerances.
 // replay: a finished run of the same config (with rollback). Its baseline is reused, and
 // its trials are replayed through the supervisor instead of simulated again for as long as
 // the two runs cannot differ: up to and including its first rejected trial (the executed
 // input of that trial is the same in both; only the verdict differs). The replayed inputs
 // are checked bit for bit against the recorded ones.
-LearningRun RunLearning(const Config& config, bool check_baseline = false,
+LearningRun RunLearning(const Config& config, bool check = false,
                         const LearningRun* replay = nullptr);
 
 }  // namespace gearilc

@@ -27,7 +27,7 @@ std::vector<double> Feedback(const Trace& tr, double x_bias_m, const LearningOpt
 
 }  // namespace
 
-LearningRun RunLearning(const Config& config, bool check_baseline, const LearningRun* replay) {
+LearningRun RunLearning(const Config& config, bool check, const LearningRun* replay) {
   const Plant plant = MakePlant(config);
   const auto& o = config.learning;
   const std::size_t n = static_cast<std::size_t>(std::lround(config.task.horizon_s * config.sampling.rate_Hz)) + 1;
@@ -35,7 +35,7 @@ LearningRun RunLearning(const Config& config, bool check_baseline, const Learnin
   run.rollback = o.rollback;
 
   // trial 0: the same-initial-condition baseline
-  run.baseline = replay ? replay->baseline : RunTrial(config, "baseline", check_baseline);
+  run.baseline = replay ? replay->baseline : RunTrial(config, "baseline", check);
   std::size_t replay_upto = 0;
   if (replay) {
     replay_upto = replay->trials.size();
@@ -63,6 +63,11 @@ LearningRun RunLearning(const Config& config, bool check_baseline, const Learnin
     lt.bounds_ok = lt.input_peak_kN <= std::max(-o.u_min_kN, o.u_max_kN) + 1e-12 &&
                    lt.input_max_step_kN <= o.du_max_kN + 1e-12;
     lt.decision = sup.Report(Feedback(r.trace, x_bias, o, j), MeasuresOf(lt.metrics));
+    if (check) {
+      const Numerics tight = config.numerics.Tightened(config.check.tighten_factor);
+      const TrialResult rt = SimulateTrial(plant, config.sampling, tight, in);
+      lt.check = CompareMetrics(lt.metrics, ComputeMetrics(rt, config.windows, config.sampling), config.check);
+    }
     if (!lt.decision.safe) ++run.unsafe_executed;
     if (!lt.decision.safe && lt.decision.retained) ++run.unsafe_retained;
     if (!lt.decision.retained) run.rejected.push_back(j);

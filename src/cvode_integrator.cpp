@@ -126,7 +126,6 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
   CallbackData data{&plant, plant.ClassifyMode(x), 0, HeldInput{rec.InputForce(0), 0.0},
                     use_split ? &split : nullptr, {}};
   auto held_now = [&](double t) { return use_split ? HeldInput{split.ForceAt(t), 0.0} : data.held; };
-  rec.Emit(0, x, data.mode);
 
   // set up CVODE once; every segment restarts it with ReInit
   CvodeSession s;
@@ -204,6 +203,7 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
   };
   // CVODE's mxstep counts per call and a call here is one step: the trial keeps its own budget
   long steps_in_segment = 0;
+  bool dirty = false;  // the last segment ended with a change CVODE has not been restarted on
   auto reset_counters = [&]() { steps_before = rhs_before = g_before = 0; steps_in_segment = 0; };
 
   for (const auto& seg : segments) {
@@ -214,17 +214,22 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
     data.stage = seg.stage;
     if (input.controller) {
       input.controller->Act(seg.k_begin, t, x, &data.held);
-      rec.PatchHeld(seg.k_begin, data.held);
     } else {
       data.held = HeldInput{seg.F_c_N, 0.0};
     }
-    // restart where the right-hand side jumps; elsewhere CVODE only gets the next stop time
-    if (first || seg.stage != prev_stage || !(data.held == prev_held)) {
+    // restart where the right-hand side jumps, or where the last segment ended with a change
+    // CVODE has not seen (a mode change at its stop time, a bridged round-off gap); elsewhere
+    // CVODE only gets the next stop time
+    if (first || dirty || seg.stage != prev_stage || !(data.held == prev_held)) {
       if (!first) { harvest(); reset_counters(); }
       restart(t_end);
+      dirty = false;
     } else {
       check(CVodeSetStopTime(s.mem, t_end), "CVodeSetStopTime", t);
     }
+    // sample 0 in the settled mode; a controller's decision written into its sample
+    if (seg.k_begin == 0) rec.Emit(0, x, data.mode);
+    if (input.controller) rec.PatchHeld(seg.k_begin, data.held);
 
     while (true) {
       // a stop time within round-off of t: CVODE would refuse it (CV_TOO_CLOSE); bridge the
@@ -241,6 +246,7 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
         const auto crossed = detail::TrialRecorder::Crossed(g0, g1, plant.Directions(data.mode));
         if (detail::TrialRecorder::Any(crossed)) data.mode = rec.HandleCrossing(t, x, data.mode, crossed);
         while (rec.next_sample() <= seg.k_end) rec.Emit(rec.next_sample(), x, data.mode);
+        dirty = true;  // x moved outside CVODE
         break;
       }
       double t_ret = t;
@@ -272,6 +278,7 @@ TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numeric
         data.mode = rec.HandleCrossing(t, x, data.mode, crossed);
         if (at_stop) {
           while (rec.next_sample() <= seg.k_end) rec.Emit(rec.next_sample(), x, data.mode);
+          dirty = true;  // the new mode is not armed in CVODE yet
           break;
         }
         harvest();

@@ -140,6 +140,9 @@ Numerics Numerics::Tightened(double factor) const {
   n.atol_theta_rad /= factor;
   n.atol_omega_rad_per_s /= factor;
   n.rk4_step_s /= factor;
+  n.event_time_tol_s /= factor;
+  // smaller steps need a larger budget, or the repeat fails for want of steps
+  n.max_steps = static_cast<long>(std::ceil(static_cast<double>(n.max_steps) * factor));
   return n;
 }
 

@@ -36,7 +36,6 @@ TrialResult RunRk4(const Plant& plant, const Sampling& sampling, const Numerics&
   const auto segments = detail::BuildSegments(plant.task(), sampling, input.u_kN);
   State x = input.x0 ? *input.x0 : plant.InitialState();
   Mode mode = plant.ClassifyMode(x);
-  rec.Emit(0, x, mode);
   auto& st = rec.stats();
   const long n_sub = std::lround(sampling.period_s() / numerics.rk4_step_s);
   const double fine_rate = sampling.rate_Hz * static_cast<double>(n_sub);
@@ -48,14 +47,14 @@ TrialResult RunRk4(const Plant& plant, const Sampling& sampling, const Numerics&
   for (const auto& seg : segments) {
     if (seg.stage != stage && seg.k_begin > 0) rec.LogStageSwitch(t, mode);
     stage = seg.stage;
-    if (!input.controller) held = HeldInput{seg.F_c_N, 0.0};
-    mode = rec.Settle(t, x, mode, stage, held);
     for (long k = seg.k_begin; k < seg.k_end; ++k) {
-      // an online controller decides the held input from the state at the sample
-      if (input.controller) {
-        input.controller->Act(k, t, x, &held);
-        rec.PatchHeld(k, held);
-      }
+      // the held input of the sample: the segment's, or an online controller's decision
+      if (input.controller) input.controller->Act(k, t, x, &held);
+      else held = HeldInput{seg.F_c_N, 0.0};
+      // the mode agrees with the state at a segment start, sample 0 is emitted settled
+      if (k == seg.k_begin) mode = rec.Settle(t, x, mode, stage, held);
+      if (k == 0) rec.Emit(0, x, mode);
+      if (input.controller) rec.PatchHeld(k, held);
       for (long j = 0; j < n_sub; ++j) {
         // step end on the fine grid, computed from integers so the grid never drifts
         const double t_next = static_cast<double>(k * n_sub + j + 1) / fine_rate;
@@ -98,6 +97,8 @@ TrialResult RunRk4(const Plant& plant, const Sampling& sampling, const Numerics&
           t = (hi >= h) ? t_next : t + hi;
           ++st.steps;
           mode = rec.HandleCrossing(t, x, mode, crossed);
+          // a crossing that lands exactly on a surface of the new mode is settled at once
+          mode = rec.Settle(t, x, mode, stage, held);
         }
       }
       rec.Emit(k + 1, x, mode);

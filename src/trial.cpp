@@ -76,12 +76,13 @@ std::vector<Segment> BuildSegments(const Task& task, const Sampling& sampling,
   std::sort(stops.begin(), stops.end());
   stops.erase(std::unique(stops.begin(), stops.end()), stops.end());
   std::vector<Segment> segs;
+  // the stage of a segment from the same grid indices as the stops, not from k / fs
+  const long k_accel = std::lround(task.accel_end_s * fs), k_brake = std::lround(task.brake_end_s * fs);
   long k0 = 0;
   for (long k1 : stops) {
     if (k1 <= k0 || k1 > n_last) continue;
-    const double t0 = static_cast<double>(k0) / fs;
     const double F = u_kN.empty() ? 0.0 : 1000.0 * u_kN[static_cast<std::size_t>(k0)];
-    segs.push_back({k0, k1, task.StageAt(t0), F});
+    segs.push_back({k0, k1, k0 >= k_brake ? 2 : (k0 >= k_accel ? 1 : 0), F});
     k0 = k1;
   }
   return segs;
@@ -165,7 +166,7 @@ Mode TrialRecorder::Settle(double t, const State& x, Mode mode, int stage, const
     if (!Any(pending)) return mode;
     mode = HandleCrossing(t, x, mode, pending);
   }
-  return mode;
+  throw SolverFailure("the contact mode could not be made consistent with the state", t, x, mode);
 }
 
 TrialResult TrialRecorder::Finish() {

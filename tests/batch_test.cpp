@@ -82,8 +82,11 @@ TEST_CASE("batch: shards merge into exactly the whole run", "[batch]") {
   CHECK(m2.summary.dump(2) == expect);
   CHECK(m3.summary.dump(2) == expect);
   CHECK(CasesCsv(m2.records) == CasesCsv(w.records));
+  // overlapping folders (a shard and the whole run: the same cases, other wall times) merge too
+  CHECK(MergeFolders({s1.str(), whole.str()}).summary.dump(2) == expect);
   // a missing shard is an error, not a smaller batch
   CHECK_THROWS_WITH(MergeFolders({s1.str()}), Catch::Contains("missing"));
+  CHECK_THROWS_AS(MergeFolders({s1.str()}), BatchMismatch);
 }
 
 TEST_CASE("batch: a resumed batch equals an uninterrupted one", "[batch]") {

@@ -209,6 +209,18 @@ TEST_CASE("chattering ends the trial with a clear report, not a hang", "[integra
   }
 }
 
+TEST_CASE("a stage switch a hair off the grid still switches at its grid sample", "[integrator]") {
+  Config c = testing::Nominal();
+  c.task.accel_end_s = 0.5 + 1e-11;  // within the validator's round-off margin
+  const auto r = SimulateTrial(MakePlant(c), c.sampling, c.numerics);
+  double t_switch = -1;
+  for (const auto& e : r.events)
+    if (e.kind == EventKind::kStageSwitch) { t_switch = e.t_s; break; }
+  CHECK(t_switch == Approx(0.5).margin(1e-12));
+  // braking starts there: the speed falls after sample 5000
+  CHECK(r.trace.omega_avg_rad_per_s[5100] < r.trace.omega_avg_rad_per_s[5000]);
+}
+
 TEST_CASE("a solver failure reports time and state", "[integrator]") {
   Config c = testing::Nominal();
   c.numerics.max_steps = 50;  // the trial's step budget runs out early in the first segment

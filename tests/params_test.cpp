@@ -40,3 +40,14 @@ TEST_CASE("task profile: speeds at the stage ends, angle continuous", "[params][
   CHECK(t.StageAt(0.5) == 1);
   CHECK(t.StageAt(0.8) == 2);
 }
+
+TEST_CASE("tightened numerics: tolerances down, the step budget up", "[params]") {
+  Numerics n;
+  const Numerics t = n.Tightened(10.0);
+  CHECK(t.rtol == Approx(n.rtol / 10));
+  CHECK(t.atol_x_m == Approx(n.atol_x_m / 10));
+  CHECK(t.rk4_step_s == Approx(n.rk4_step_s / 10));
+  CHECK(t.event_time_tol_s == Approx(n.event_time_tol_s / 10));
+  CHECK(t.max_steps == 10 * n.max_steps);  // RK4 at a tenth of the step needs ten times the steps
+  CHECK(t.max_step_s == n.max_step_s);
+}

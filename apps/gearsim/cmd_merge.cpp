@@ -20,7 +20,7 @@ void Merge(const MergeOptions& opt) {
   MergedBatch m;
   try {
     m = MergeFolders(opt.dirs);
-  } catch (const std::exception& e) {
+  } catch (const BatchMismatch& e) {
     throw CommandError{kExitBadInput, e.what()};
   }
   // the merged folder is a complete batch folder: journal, cases.csv, summary.json

@@ -32,16 +32,17 @@ class Progress {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const long fresh = done - resumed;
     const double rate = el > 0 ? fresh / el : 0.0;
-    const double left = rate > 0 ? (total - done) / rate : 0.0;
+    char left[32] = "? s left";  // no estimate before the first fresh case
+    if (rate > 0) std::snprintf(left, sizeof left, "%.0f s left", (total - done) / rate);
     if (tty_) {
       const int width = 30;
       const int fill = total ? static_cast<int>(width * done / total) : width;
-      std::fprintf(stderr, "\r[%.*s%*s] %ld/%ld cases  %.2f cases/s  %.0f s left ", fill,
+      std::fprintf(stderr, "\r[%.*s%*s] %ld/%ld cases  %.2f cases/s  %s ", fill,
                    "==============================", width - fill, "", done, total, rate, left);
       if (done == total) std::fputc('\n', stderr);
     } else if (done == total || done - last_ >= std::max(1L, total / 10) || el - last_t_ >= 10.0) {
-      std::fprintf(stderr, "perturb: %ld/%ld cases (%ld resumed), %.2f cases/s, %.0f s left\n", done, total,
-                   resumed, rate, left);
+      std::fprintf(stderr, "perturb: %ld/%ld cases (%ld resumed), %.2f cases/s, %s\n", done, total, resumed, rate,
+                   left);
       last_ = done;
       last_t_ = el;
     }
@@ -100,7 +101,7 @@ void Perturb(const PerturbCmdOptions& opt) {
   BatchResult res;
   try {
     res = RunBatch(cfg, b);
-  } catch (const std::runtime_error& e) {
+  } catch (const BatchMismatch& e) {
     throw CommandError{kExitBadInput, e.what()};
   }
   const io::Json summary =

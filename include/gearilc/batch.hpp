@@ -5,12 +5,20 @@
 // into exactly the summary of a whole run.
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "gearilc/perturb.hpp"
 
 namespace gearilc {
+
+// the folders or journals given do not make one batch (bad input, exit 2); other failures
+// (an unwritable folder, a corrupt file) are plain std::runtime_error
+class BatchMismatch : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct BatchOptions {
   long cases = 100;          // cases 0 .. cases-1 make up the batch

@@ -45,20 +45,22 @@ class InputResponse {
       *x = *v = 0.0;
       return;
     }
-    const double s = t * fs_;
-    std::size_t i = s <= 0.0 ? 0 : static_cast<std::size_t>(s);
-    if (i >= F_.size()) i = F_.size() - 1;
+    const std::size_t i = SampleOf(t);
     Step(i, t - static_cast<double>(i) / fs_, x, v);
   }
   // the held force at time t
   double ForceAt(double t) const {
-    if (F_.empty()) return 0.0;
-    const double s = t * fs_;
-    std::size_t i = s <= 0.0 ? 0 : static_cast<std::size_t>(s);
-    return F_[std::min(i, F_.size() - 1)];
+    return F_.empty() ? 0.0 : F_[SampleOf(t)];
   }
 
  private:
+  // the sample holding t; a grid time k / fs counts as sample k despite round-off in t fs
+  std::size_t SampleOf(double t) const {
+    const double s = std::floor(t * fs_ + 1e-9);
+    const std::size_t i = s <= 0.0 ? 0 : static_cast<std::size_t>(s);
+    return std::min(i, F_.size() - 1);
+  }
+
   // closed-form free response plus the static part, tau after the start of sample i
   void Step(std::size_t i, double tau, double* x, double* v) const {
     const double xe = F_[i] / k_;

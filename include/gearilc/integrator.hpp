@@ -2,8 +2,10 @@
 // Integrating one trial of the hybrid plant. Two independent integrators sit behind one
 // call: SUNDIALS CVODE with root-finding on every switching surface (the default), and a
 // fixed-step RK4 with event location by bisection (the cross-check). Both integrate one
-// fixed mode per segment, stop at every stage switch and at every sample boundary where
-// the zero-order-held input changes, locate each switch, change mode and restart.
+// fixed mode per segment, stop at every stage switch, locate each switch, change mode and
+// restart. A held input is applied exactly: RK4 steps on the sample grid; CVODE either
+// integrates split coordinates (numerics.zoh_split, input_response.hpp) or stops and
+// restarts at every sample where the input changes.
 
 #include <optional>
 #include <stdexcept>

@@ -125,7 +125,9 @@ struct Numerics {
   int chatter_max_events = 64;          // ... inside this window end the trial with a report
   long max_events = 1000000;            // total event budget for one trial
 
-  // the same numerics with tolerances (and the RK4 step) tightened by factor
+  // the same numerics with rtol, every atol, the RK4 step and the event-time tolerance
+  // divided by factor, and the step budget multiplied by it (max_step_s, zoh_split and the
+  // chattering guard stay as they are)
   Numerics Tightened(double factor) const;
   std::optional<Invalid> Check(const Sampling& sampling) const;
   bool IsValid(const Sampling& sampling, std::string* error) const;

@@ -73,7 +73,7 @@ std::vector<CaseRecord> ReadJournal(const std::string& dir, const std::string& e
   for (const auto& f : files) {
     const Json j = ReadJson(f.string());
     if (j.at("batch").get<std::string>() != expected_key)
-      throw std::runtime_error(f.string() + " belongs to another batch (" + j.at("batch").get<std::string>() +
+      throw BatchMismatch(f.string() + " belongs to another batch (" + j.at("batch").get<std::string>() +
                                ", expected " + expected_key + "): use a fresh output folder");
     out.push_back(CaseFromJson(j.at("record")));
   }
@@ -143,10 +143,10 @@ std::string JournalEntry(const std::string& key, const CaseRecord& r) {
 }
 
 MergedBatch MergeFolders(const std::vector<std::string>& dirs) {
-  if (dirs.empty()) throw std::runtime_error("merge: no folders given");
+  if (dirs.empty()) throw BatchMismatch("merge: no folders given");
   auto summary_of = [](const std::string& dir) {
     const std::string path = (fs::path(dir) / "summary.json").string();
-    if (!fs::exists(path)) throw std::runtime_error(path + ": no summary.json (is this a perturb output folder?)");
+    if (!fs::exists(path)) throw BatchMismatch(path + ": no summary.json (is this a perturb output folder?)");
     return ReadJson(path);
   };
   MergedBatch m;
@@ -156,13 +156,20 @@ MergedBatch MergeFolders(const std::vector<std::string>& dirs) {
   std::map<long, CaseRecord> all;
   for (const auto& dir : dirs) {
     const Json s = summary_of(dir);
-    for (const char* k : {"config_hash", "seed", "cases_requested", "learning_trials", "config_source"})
+    // the config path may differ between machines: the hash says whether it is the same config
+    for (const char* k : {"config_hash", "seed", "cases_requested", "learning_trials"})
       if (s.at(k) != m.summary.at(k))
-        throw std::runtime_error(dir + ": " + k + " differs from " + dirs.front() + " (another batch)");
+        throw BatchMismatch(dir + ": " + k + " differs from " + dirs.front() + " (another batch)");
     for (auto& r : ReadJournal(dir, m.key)) {
       auto [it, fresh] = all.emplace(r.index, r);
-      if (!fresh && CaseToJson(it->second).dump() != CaseToJson(r).dump())
-        throw std::runtime_error(dir + ": case " + std::to_string(r.index) + " differs between folders");
+      // the same case from two folders must agree in everything but its wall time
+      auto content = [](const CaseRecord& c) {
+        auto j = CaseToJson(c);
+        j.erase("wall_s");
+        return j.dump();
+      };
+      if (!fresh && content(it->second) != content(r))
+        throw BatchMismatch(dir + ": case " + std::to_string(r.index) + " differs between folders");
     }
   }
   const long n = m.summary.at("cases_requested").get<long>();
@@ -172,7 +179,7 @@ MergedBatch MergeFolders(const std::vector<std::string>& dirs) {
     if (it == all.end()) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
     else m.records.push_back(it->second);
   }
-  if (!missing.empty()) throw std::runtime_error("merge: cases missing from the folders: " + missing);
+  if (!missing.empty()) throw BatchMismatch("merge: cases missing from the folders: " + missing);
   // the whole-run summary: the shards' header without the shard, statistics over every case
   m.summary.erase("shard");
   m.summary["statistics"] = BatchStatistics(m.records, m.summary.at("learning_trials").get<int>());

@@ -169,7 +169,7 @@ std::string CasesCsvHeader() {
 }
 
 std::string CaseCsvRow(const CaseRecord& r) {
-  char buf[128];
+  char buf[512];
   std::string row = std::to_string(r.index);
   for (double f : r.draw.factor) {
     std::snprintf(buf, sizeof buf, ",%.17g", f);

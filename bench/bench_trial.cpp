@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
       n.method = method;
       char label[96];
       std::snprintf(label, sizeof label, "cvode %s rtol %.0e%s", method == CvodeMethod::kAdams ? "adams" : "bdf",
-                    n.rtol, f == 1.0 ? " (default)" : "");
+                    n.rtol, f == 1.0 && method == cfg.numerics.method ? " (default)" : "");
       rows.push_back({label, n});
     }
   }

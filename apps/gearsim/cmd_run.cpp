@@ -62,10 +62,6 @@ Json SelectedJson(const gearilc::LearningRun& run, int trial) {
   return j;
 }
 
-const gearilc::TrialMetrics& MetricsOf(const gearilc::LearningRun& run, int trial) {
-  return trial == 0 ? run.baseline.metrics : run.trials[static_cast<std::size_t>(trial - 1)].metrics;
-}
-
 // the per-trial table (the data of Figure 3) and Table 1
 void PrintLearning(const gearilc::LearningRun& run) {
   std::printf("\n%-5s %7s %-8s %9s %9s %8s %8s %7s %5s %7s %7s %7s %7s %s\n", "trial", "gamma", "verdict",
@@ -88,7 +84,7 @@ void PrintLearning(const gearilc::LearningRun& run) {
   const auto& s = run.selection;
   std::printf("\nselected: performance-optimal trial %d, P2P-optimal trial %d, trade-off trial %d\n",
               s.performance, s.p2p, s.tradeoff);
-  const auto& t = MetricsOf(run, s.tradeoff);
+  const auto& t = run.MetricsOf(s.tradeoff);
   auto pct = [](double a, double b) { return a != 0 ? 100.0 * (b - a) / a : 0.0; };
   std::printf("\nTable 1: same-initial-condition baseline vs trade-off CF-ILC (trial %d)\n", s.tradeoff);
   std::printf("%-22s %12s %12s %14s\n", "metric", "baseline", "trade-off", "change");
@@ -101,7 +97,7 @@ void PrintLearning(const gearilc::LearningRun& run) {
   std::printf("%-22s %12ld %12ld %+14ld\n", "Re-engagement events", b.reengagements, t.reengagements,
               t.reengagements - b.reengagements);
   if (!run.rollback) {
-    const auto& term = MetricsOf(run, run.terminal_trial);
+    const auto& term = run.MetricsOf(run.terminal_trial);
     std::printf("\nno-rollback comparator: terminal state (trial %d) DTE %.3f um, F %.3f kN, loss %.3f %%, "
                 "%ld re-engagements; unsafe candidates executed %ld, retained %ld\n",
                 run.terminal_trial, term.dte_ac_rms_um, term.mesh_force_ac_rms_kN, term.contact_loss_pct,
@@ -143,7 +139,7 @@ void Run(const RunOptions& opt) {
   summary["input_bounds"] = Json{{"u_min_kN", cfg.learning.u_min_kN}, {"u_max_kN", cfg.learning.u_max_kN},
                                  {"du_max_kN", cfg.learning.du_max_kN}, {"all_ok", all_ok}, {"trials", bounds}};
   summary["audit"] = Json{{"unsafe_executed", run.unsafe_executed}, {"unsafe_retained", run.unsafe_retained}};
-  const auto& term = MetricsOf(run, run.terminal_trial);
+  const auto& term = run.MetricsOf(run.terminal_trial);
   summary["terminal"] = Json{{"trial", run.terminal_trial}, {"dte_ac_rms_um", term.dte_ac_rms_um},
                              {"mesh_force_ac_rms_kN", term.mesh_force_ac_rms_kN},
                              {"contact_loss_pct", term.contact_loss_pct}, {"reengagements", term.reengagements}};

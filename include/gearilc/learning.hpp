@@ -35,6 +35,11 @@ struct LearningRun {
   // the terminal learning state: metrics of the last retained trial
   int terminal_trial = 0;
   bool rollback = true;
+
+  // the window metrics of trial j (0: the baseline)
+  const TrialMetrics& MetricsOf(int j) const {
+    return j == 0 ? baseline.metrics : trials[static_cast<std::size_t>(j - 1)].metrics;
+  }
 };
 
 // performance measures of a trial in the learner's terms

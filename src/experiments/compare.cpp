@@ -58,7 +58,7 @@ CompareResult RunCompare(const Config& config) {
   ControllerOutcome cf{"cf_ilc", "CF-ILC (trade-off trial " + std::to_string(sel) + ")", none};
   cf.trial.name = "cf_ilc";
   cf.trial.result = out.learning.results[static_cast<std::size_t>(sel)];
-  cf.trial.metrics = sel == 0 ? m0 : out.learning.trials[static_cast<std::size_t>(sel - 1)].metrics;
+  cf.trial.metrics = out.learning.MetricsOf(sel);
   suppression(&cf);
   const double u_bound = std::max(config.learning.u_max_kN, -config.learning.u_min_kN);
   cf.peak_ratio = learner::MaxAbs(out.learning.u_exec_kN[static_cast<std::size_t>(sel)]) / u_bound;

@@ -80,8 +80,7 @@ CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index) {
     r.base_loss_pct = b.contact_loss_pct;
     r.base_reeng = b.reengagements;
     r.selected_trial = rb.selection.tradeoff;
-    const TrialMetrics& s =
-        r.selected_trial == 0 ? b : rb.trials[static_cast<std::size_t>(r.selected_trial - 1)].metrics;
+    const TrialMetrics& s = rb.MetricsOf(r.selected_trial);
     r.sel_dte_um = s.dte_ac_rms_um;
     r.sel_force_kN = s.mesh_force_ac_rms_kN;
     r.sel_loss_pct = s.contact_loss_pct;

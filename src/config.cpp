@@ -161,7 +161,6 @@ class MapReader {
     }
   }
 
-  const YAML::Node& node() const { return node_; }
   Context* ctx() const { return ctx_; }
 
  private:

@@ -126,8 +126,7 @@ std::array<int, kNumSurfaces> Plant::Directions(const Mode& mode) const {
 }
 
 // mode after a located crossing; dead-zone boundaries take precedence over the clip
-Mode Plant::Transition(const Mode& mode, const std::array<bool, kNumSurfaces>& crossed,
-                       const State& /*x*/) const {
+Mode Plant::Transition(const Mode& mode, const std::array<bool, kNumSurfaces>& crossed) const {
   Mode m = mode;
   const bool gap_crossed = crossed[0] || crossed[1];
   if (gap_crossed) {

@@ -114,7 +114,7 @@ std::array<bool, kNumSurfaces> TrialRecorder::Crossed(const std::array<double, k
 
 Mode TrialRecorder::HandleCrossing(double t, const State& x, const Mode& mode,
                                    const std::array<bool, kNumSurfaces>& crossed) {
-  const Mode next = plant_.Transition(mode, crossed, x);
+  const Mode next = plant_.Transition(mode, crossed);
   // one event per surface crossed; a dead-zone crossing takes the clip with it
   for (int i = 0; i < kNumSurfaces; ++i) {
     if (!crossed[i]) continue;

@@ -31,7 +31,6 @@ class TrialRecorder {
   TrialRecorder(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
                 const TrialInput& input);
 
-  long num_samples() const { return n_samples_; }
   double GridTime(long k) const { return static_cast<double>(k) / fs_; }
   double InputForce(long k) const {
     return u_.empty() ? 0.0 : 1000.0 * u_[static_cast<std::size_t>(k)];

@@ -72,7 +72,7 @@ void Ablate(const AblateOptions& opt) {
 
 }  // namespace
 
-void SetupAblate(CLI::App& app, int* /*exit_code*/) {
+void SetupAblate(CLI::App& app) {
   auto opt = std::make_shared<AblateOptions>();
   auto* cmd = app.add_subcommand("ablate", "Run the full model and the six uncontrolled ablations of Table 2");
   cmd->add_option("config", opt->config, "YAML config file")->required();

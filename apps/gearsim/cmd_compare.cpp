@@ -64,7 +64,7 @@ void Compare(const CompareCmdOptions& opt) {
 
 }  // namespace
 
-void SetupCompare(CLI::App& app, int* /*exit_code*/) {
+void SetupCompare(CLI::App& app) {
   auto opt = std::make_shared<CompareCmdOptions>();
   auto* cmd = app.add_subcommand("compare", "No control, speed-channel PIDs and CF-ILC on the same plant and task");
   cmd->add_option("config", opt->config, "YAML config file")->required();

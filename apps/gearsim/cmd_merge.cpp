@@ -40,7 +40,7 @@ void Merge(const MergeOptions& opt) {
 
 }  // namespace
 
-void SetupMerge(CLI::App& app, int* /*exit_code*/) {
+void SetupMerge(CLI::App& app) {
   auto opt = std::make_shared<MergeOptions>();
   auto* cmd = app.add_subcommand("merge", "Combine perturb shard folders into the summary of the whole batch");
   cmd->add_option("dirs", opt->dirs, "shard output folders")->required()->check(CLI::ExistingDirectory);

@@ -120,7 +120,7 @@ void Perturb(const PerturbCmdOptions& opt) {
 
 }  // namespace
 
-void SetupPerturb(CLI::App& app, int* /*exit_code*/) {
+void SetupPerturb(CLI::App& app) {
   auto opt = std::make_shared<PerturbCmdOptions>();
   auto* cmd = app.add_subcommand("perturb", "The paired Monte Carlo batch: baseline, CF-ILC and the no-rollback audit per case");
   cmd->add_option("config", opt->config, "YAML config file")->required();

@@ -189,7 +189,7 @@ void Run(const RunOptions& opt) {
 
 }  // namespace
 
-void SetupRun(CLI::App& app, int* /*exit_code*/) {
+void SetupRun(CLI::App& app) {
   auto opt = std::make_shared<RunOptions>();
   auto* cmd = app.add_subcommand("run", "Simulate the baseline trial and the CF-ILC learning trials");
   cmd->add_option("config", opt->config, "YAML config file")->required();

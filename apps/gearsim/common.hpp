@@ -30,10 +30,10 @@ gearilc::Config LoadOrFail(const std::string& path, const std::string& format_ov
 void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials);
 
 // subcommand registration, one per file
-void SetupRun(CLI::App& app, int* exit_code);
-void SetupAblate(CLI::App& app, int* exit_code);
-void SetupPerturb(CLI::App& app, int* exit_code);
-void SetupMerge(CLI::App& app, int* exit_code);
-void SetupCompare(CLI::App& app, int* exit_code);
+void SetupRun(CLI::App& app);
+void SetupAblate(CLI::App& app);
+void SetupPerturb(CLI::App& app);
+void SetupMerge(CLI::App& app);
+void SetupCompare(CLI::App& app);
 
 }  // namespace gearsim

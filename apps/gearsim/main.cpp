@@ -46,12 +46,11 @@ int main(int argc, char** argv) {
   CLI::App app{"gearsim: nonsmooth spur-gear contact vibration and bounded line-of-action force learning"};
   app.set_version_flag("--version", std::string("gearsim ") + gearilc::kVersion);
   app.require_subcommand(1);
-  int exit_code = 0;
-  gearsim::SetupRun(app, &exit_code);
-  gearsim::SetupAblate(app, &exit_code);
-  gearsim::SetupPerturb(app, &exit_code);
-  gearsim::SetupCompare(app, &exit_code);
-  gearsim::SetupMerge(app, &exit_code);
+  gearsim::SetupRun(app);
+  gearsim::SetupAblate(app);
+  gearsim::SetupPerturb(app);
+  gearsim::SetupCompare(app);
+  gearsim::SetupMerge(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -73,5 +72,5 @@ int main(int argc, char** argv) {
     std::cerr << "gearsim: error: " << e.what() << "\n";
     return gearsim::kExitRuntime;
   }
-  return exit_code;
+  return 0;
 }

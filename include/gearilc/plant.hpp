@@ -94,8 +94,7 @@ class Plant {
   // the crossing direction watched for each surface in mode
   std::array<int, kNumSurfaces> Directions(const Mode& mode) const;
   // mode after the given surfaces were crossed at state x (precedence: dead zone first)
-  Mode Transition(const Mode& mode, const std::array<bool, kNumSurfaces>& crossed,
-                  const State& x) const;
+  Mode Transition(const Mode& mode, const std::array<bool, kNumSurfaces>& crossed) const;
   // event kind of a mode change; last_flank is the flank of the previous contact
   static EventKind KindOf(const Mode& from, const Mode& to, Flank last_flank, Surface surface);
 

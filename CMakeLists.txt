@@ -26,14 +26,14 @@ endif()
 
 # the library: plant, integrators, metrics, experiments, io
 add_library(gearilc
-  src/config.cpp
-  src/params.cpp
-  src/plant.cpp
-  src/cvode_integrator.cpp
-  src/rk4_integrator.cpp
-  src/trial.cpp
-  src/metrics.cpp
-  src/experiments/ablate.cpp
+  src/config/config.cpp
+  src/model/params.cpp
+  src/model/plant.cpp
+  src/integrate/integrator.cpp
+  src/integrate/cvode_stepper.cpp
+  src/integrate/rk4_stepper.cpp
+  src/metrics/metrics.cpp
+  src/experiments/trial.cpp
   src/experiments/learning.cpp
   src/experiments/perturb.cpp
   src/experiments/batch.cpp

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/experiment.hpp"
-#include "gearilc/learning.hpp"
+#include "gearilc/experiments/trial.hpp"
+#include "gearilc/experiments/learning.hpp"
 
 using namespace gearilc;
 

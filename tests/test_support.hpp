@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "gearilc/config.hpp"
+#include "gearilc/config/config.hpp"
 
 #ifndef GEARSIM_SOURCE_DIR
 #error "GEARSIM_SOURCE_DIR must be defined by the build"

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "common.hpp"
-#include "gearilc/io.hpp"
+#include "gearilc/io/io.hpp"
 
 namespace gearsim {
 

@@ -1,8 +1,8 @@
 // gearsim compare CONFIG: no control, traditional PID, incremental PID and CF-ILC (section 3.5)
 
 #include "common.hpp"
-#include "gearilc/compare.hpp"
-#include "gearilc/io.hpp"
+#include "gearilc/experiments/compare.hpp"
+#include "gearilc/io/io.hpp"
 
 namespace gearsim {
 

@@ -3,8 +3,8 @@
 #include <filesystem>
 
 #include "common.hpp"
-#include "gearilc/batch.hpp"
-#include "gearilc/io.hpp"
+#include "gearilc/experiments/batch.hpp"
+#include "gearilc/io/io.hpp"
 
 namespace gearsim {
 

@@ -7,8 +7,8 @@
 #include <thread>
 
 #include "common.hpp"
-#include "gearilc/batch.hpp"
-#include "gearilc/io.hpp"
+#include "gearilc/experiments/batch.hpp"
+#include "gearilc/io/io.hpp"
 
 namespace gearsim {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "common.hpp"
-#include "gearilc/io.hpp"
-#include "gearilc/learning.hpp"
+#include "gearilc/io/io.hpp"
+#include "gearilc/experiments/learning.hpp"
 
 namespace gearsim {
 

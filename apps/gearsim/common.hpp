@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <string>
 
-#include "gearilc/config.hpp"
-#include "gearilc/experiment.hpp"
+#include "gearilc/config/config.hpp"
+#include "gearilc/experiments/trial.hpp"
 
 namespace gearsim {
 

@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "common.hpp"
-#include "gearilc/integrator.hpp"
+#include "gearilc/integrate/integrator.hpp"
 #include "gearilc/version.hpp"
 
 namespace gearsim {

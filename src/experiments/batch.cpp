@@ -1,4 +1,4 @@
-#include "gearilc/batch.hpp"
+#include "gearilc/experiments/batch.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -1,8 +1,8 @@
-#include "gearilc/compare.hpp"
+#include "gearilc/experiments/compare.hpp"
 
 #include <cmath>
 
-#include "gearilc/pid.hpp"
+#include "gearilc/experiments/pid.hpp"
 
 namespace gearilc {
 

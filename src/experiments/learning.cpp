@@ -1,6 +1,6 @@
-#include "gearilc/learning.hpp"
+#include "gearilc/experiments/learning.hpp"
 
-#include "gearilc/random.hpp"
+#include "gearilc/experiments/random.hpp"
 
 namespace gearilc {
 

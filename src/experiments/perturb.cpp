@@ -1,12 +1,12 @@
-#include "gearilc/perturb.hpp"
+#include "gearilc/experiments/perturb.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
-#include "gearilc/learning.hpp"
-#include "gearilc/random.hpp"
+#include "gearilc/experiments/learning.hpp"
+#include "gearilc/experiments/random.hpp"
 
 namespace gearilc {
 

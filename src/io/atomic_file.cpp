@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <unistd.h>
 
-#include "gearilc/io.hpp"
+#include "gearilc/io/io.hpp"
 
 namespace gearilc::io {
 

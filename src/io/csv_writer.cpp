@@ -2,7 +2,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "gearilc/io.hpp"
+#include "gearilc/io/io.hpp"
 
 namespace gearilc::io {
 

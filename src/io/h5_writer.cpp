@@ -1,6 +1,6 @@
 #include <H5Cpp.h>
 
-#include "gearilc/io.hpp"
+#include "gearilc/io/io.hpp"
 #include "gearilc/version.hpp"
 
 namespace gearilc::io {

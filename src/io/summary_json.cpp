@@ -1,4 +1,4 @@
-#include "gearilc/io.hpp"
+#include "gearilc/io/io.hpp"
 #include "gearilc/version.hpp"
 
 namespace gearilc::io {

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "gearilc/params.hpp"
+#include "gearilc/model/params.hpp"
 
 namespace gearilc {
 

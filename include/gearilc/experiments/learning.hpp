@@ -1,0 +1,59 @@
+#pragma once
+// The CF-ILC experiment: baseline trial 0, then the configured learning trials on the
+// plant, each judged by the supervisor, then representative selection. With
+// options.rollback = false it is the matched no-rollback comparator of section 3.5.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gearilc/experiments/trial.hpp"
+#include "gearilc/learner.hpp"
+
+namespace gearilc {
+
+// one executed trial j >= 1 and what the supervisor made of it
+struct LearningTrial {
+  int trial = 0;
+  learner::Decision decision;
+  TrialMetrics metrics;
+  SolverStats stats;
+  double input_peak_kN = 0, input_max_step_kN = 0;
+  bool bounds_ok = true;  // the executed input, checked on the output
+  learner::Scores scores;
+  std::optional<ConvergenceReport> check;  // the same input at tightened tolerances (--check)
+};
+
+struct LearningRun {
+  TrialOutcome baseline;
+  std::vector<LearningTrial> trials;            // j = 1 .. trials
+  std::vector<std::vector<double>> u_exec_kN;   // [j] the executed input of trial j ([0] = 0)
+  std::vector<TrialResult> results;             // [j] the record of trial j ([0] = baseline)
+  learner::Selection selection;
+  std::vector<int> rejected;                    // trials rolled back
+  long unsafe_executed = 0, unsafe_retained = 0;  // the audit
+  // the terminal learning state: metrics of the last retained trial
+  int terminal_trial = 0;
+  bool rollback = true;
+
+  // the window metrics of trial j (0: the baseline)
+  const TrialMetrics& MetricsOf(int j) const {
+    return j == 0 ? baseline.metrics : trials[static_cast<std::size_t>(j - 1)].metrics;
+  }
+};
+
+// performance measures of a trial in the learner's terms
+learner::Performance PerformanceOf(const TrialMetrics& m);
+learner::TrialMeasures MeasuresOf(const TrialMetrics& m);
+
+// run the learning; throws SolverFailure if any trial cannot be integrated. With check,
+// every trial (the baseline and each executed input) is repeated at tightened tolerances.
+// replay: a finished run of the same config (with rollback). Its baseline is reused, and
+// its trials are replayed through the supervisor instead of simulated again for as long as
+// the two runs cannot differ: up to and including its first rejected trial (the executed
+// input of that trial is the same in both; only the verdict differs). The replayed inputs
+// are checked bit for bit against the recorded ones.
+LearningRun RunLearning(const Config& config, bool check = false,
+                        const LearningRun* replay = nullptr);
+
+}  // namespace gearilc

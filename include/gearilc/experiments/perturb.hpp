@@ -1,0 +1,78 @@
+#pragma once
+// The paired Monte Carlo batch of section 3.6. Case i draws its plant and task factors once
+// from a stream keyed by (seed, i) alone, then runs on that sampled plant: the uncontrolled
+// baseline, the full CF-ILC learning with rollback, and the rollback-disabled audit. Results
+// are therefore the same whatever the number of threads and however the cases are split
+// into shards; the batch statistics are computed from the case records in case order.
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gearilc/config/config.hpp"
+
+namespace gearilc {
+
+// the factor groups of section 3.6, in draw order
+enum class FactorGroup : int {
+  kStiffness = 0,   // k_m and every TVMS amplitude
+  kSpeed,           // omega_h and omega_l
+  kResistance,      // C_v and C_a
+  kBacklash,        // b_half
+  kDamping,         // c_m
+  kLoad,            // F_static
+  kTe,              // e_a
+  kInertiaPinion,   // J_p
+  kInertiaGear,     // J_g
+};
+inline constexpr int kNumFactorGroups = 9;
+const char* FactorGroupName(FactorGroup g);
+
+// one case's draws
+struct CaseDraw {
+  std::array<double, kNumFactorGroups> factor{};  // f_p = max(1 + sigma_p xi, floor)
+  double noise_um = 0.0;                           // DTE-feedback noise amplitude (half-normal)
+};
+
+CaseDraw DrawCase(const PerturbOptions& options, std::uint64_t seed, long case_index);
+// the case's config: the base config with the factors applied
+Config ApplyDraw(const Config& base, const CaseDraw& draw, std::uint64_t seed, long case_index);
+
+// what one case produced
+struct CaseRecord {
+  long index = 0;
+  CaseDraw draw;
+  bool failed = false;
+  std::string failure;  // the solver's report when failed
+  // baseline and selected (trade-off) trial, window metrics
+  double base_dte_um = 0, base_force_kN = 0, base_loss_pct = 0;
+  long base_reeng = 0;
+  int selected_trial = 0;  // 0: fell back to the baseline
+  double sel_dte_um = 0, sel_force_kN = 0, sel_loss_pct = 0;
+  long sel_reeng = 0;
+  double dte_suppression_pct = 0, force_suppression_pct = 0;
+  long rollbacks = 0;                      // rejected trials with rollback
+  long unsafe_executed = 0, unsafe_retained = 0;        // with rollback
+  long nr_unsafe_executed = 0, nr_unsafe_retained = 0;  // rollback disabled
+  double wall_s = 0;  // not part of any statistic
+};
+
+// run one case; a solver failure is recorded in the record, not thrown
+CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index);
+
+nlohmann::ordered_json CaseToJson(const CaseRecord& r);
+CaseRecord CaseFromJson(const nlohmann::ordered_json& j);
+std::string CasesCsvHeader();
+std::string CaseCsvRow(const CaseRecord& r);
+
+// the section 3.6 statistics over the finished cases (sorted by index)
+nlohmann::ordered_json BatchStatistics(const std::vector<CaseRecord>& cases, int learning_trials);
+
+// percentile with linear interpolation between order statistics (numpy's default)
+double Percentile(std::vector<double> v, double p);
+
+}  // namespace gearilc

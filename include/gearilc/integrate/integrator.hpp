@@ -1,0 +1,61 @@
+#pragma once
+// Integrating one trial of the hybrid plant. Two independent integrators sit behind one
+// call: SUNDIALS CVODE with root-finding on every switching surface (the default), and a
+// fixed-step RK4 with event location by bisection (the cross-check). Both integrate one
+// fixed mode per segment, stop at every stage switch, locate each switch, change mode and
+// restart. A held input is applied exactly: RK4 steps on the sample grid; CVODE either
+// integrates split coordinates (numerics.zoh_split, input_response.hpp) or stops and
+// restarts at every sample where the input changes.
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "gearilc/model/params.hpp"
+#include "gearilc/model/plant.hpp"
+#include "gearilc/integrate/trace.hpp"
+
+namespace gearilc {
+
+// a controller sampled on the grid: at each sample k it sees the state and sets what is held
+// on [t_k, t_{k+1}) (a line-of-action force and/or a speed-channel acceleration)
+class OnlineController {
+ public:
+  virtual ~OnlineController() = default;
+  virtual void Reset() = 0;
+  virtual void Act(long k, double t_s, const State& x, HeldInput* held) = 0;
+};
+
+// what a trial is driven by
+struct TrialInput {
+  std::vector<double> u_kN;       // zero-order-held input on the grid (empty: none); Eq. 18
+  std::optional<State> x0;        // initial state override (default: Eq. 16)
+  OnlineController* controller = nullptr;  // decides the held input sample by sample (u_kN unused)
+};
+
+// a trial the integrator could not finish: where, in what state, and why
+class SolverFailure : public std::runtime_error {
+ public:
+  SolverFailure(const std::string& what, double t_s, const State& x, const Mode& mode);
+  double t_s() const { return t_s_; }
+  const State& state() const { return x_; }
+  const Mode& mode() const { return mode_; }
+
+ private:
+  double t_s_;
+  State x_;
+  Mode mode_;
+};
+
+// run one trial with the integrator the numerics select; throws SolverFailure
+TrialResult SimulateTrial(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+                          const TrialInput& input = {});
+
+// the two integrators, callable directly
+TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+                     const TrialInput& input);
+TrialResult RunRk4(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+                   const TrialInput& input);
+
+}  // namespace gearilc

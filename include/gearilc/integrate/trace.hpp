@@ -1,0 +1,49 @@
+#pragma once
+// The record of one trial: signals on the uniform sampling grid, the located switching
+// events, and the solver's statistics. Signals are stored in SI units.
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "gearilc/model/plant.hpp"
+
+namespace gearilc {
+
+// one located switching event
+struct Event {
+  double t_s = 0.0;
+  EventKind kind = EventKind::kContactLoss;
+  int flank = 0;  // flank after the event (+1, -1, 0 in the dead zone)
+};
+
+// what the integrator did, for the summary and the benchmarks
+struct SolverStats {
+  long steps = 0;          // accepted steps
+  long rhs_evals = 0;      // right-hand-side evaluations
+  long witness_evals = 0;  // root-function (witness) evaluations
+  long root_returns = 0;   // located events
+  long reinits = 0;        // integrator restarts (events, stage switches, input changes)
+  double wall_s = 0.0;     // wall time of the trial
+};
+
+// the sampled signals, one entry per grid sample k = 0 .. N
+struct Trace {
+  std::vector<double> t_s, x_rel_m, v_rel_m_per_s, theta_avg_rad, omega_avg_rad_per_s;
+  std::vector<double> x_gap_m, e_m, k_t_N_per_m, F_n_N, F_mesh_N, F_load_N, F_c_N;
+  std::vector<double> a_ctrl_rad_per_s2;  // speed-channel controller acceleration (0 without one)
+  std::vector<int> I_c, s_c;
+
+  std::size_t size() const { return t_s.size(); }
+  void Reserve(std::size_t n);
+  void Append(double t, const State& x, const Observation& o);
+};
+
+struct TrialResult {
+  Trace trace;
+  std::vector<Event> events;
+  SolverStats stats;
+  std::array<long, kNumEventKinds> EventCounts() const;
+};
+
+}  // namespace gearilc

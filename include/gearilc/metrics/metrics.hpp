@@ -1,0 +1,46 @@
+#pragma once
+// Everything computed from a trial's record: window indices, AC RMS (Eq. 21, population
+// standard deviation), peak-to-peak, contact loss and re-engagements on the grid, and the
+// located events counted by kind.
+
+#include <array>
+#include <span>
+#include <vector>
+
+#include "gearilc/model/params.hpp"
+#include "gearilc/integrate/trace.hpp"
+
+namespace gearilc {
+
+// an inclusive range of grid samples
+struct SampleRange {
+  long begin = 0, end = 0;  // begin <= k <= end
+  long count() const { return end - begin + 1; }
+};
+
+// grid samples with t_a <= t <= t_b (a small tolerance absorbs round-off in k / fs)
+SampleRange SamplesBetween(double t_a, double t_b, const Sampling& sampling, long n_samples);
+
+double Mean(std::span<const double> s);
+double AcRms(std::span<const double> s);      // Eq. 21
+double PeakToPeak(std::span<const double> s);  // max - min
+double PeakAbs(std::span<const double> s);
+
+// the per-trial figures reported in the summary
+struct TrialMetrics {
+  double dte_ac_rms_um = 0, mesh_force_ac_rms_kN = 0;
+  double dte_p2p_um = 0, mesh_force_p2p_kN = 0;
+  double mesh_force_peak_kN = 0;  // max |F_mesh| in the mid window
+  double contact_loss_pct = 0;    // 100 * (window samples with I_c = 0) / window samples
+  long reengagements = 0;         // window samples with I_c[k-1] = 0, I_c[k] = 1
+  std::array<long, kNumEventKinds> events{};            // located events, whole trial
+  std::array<long, kNumEventKinds> events_in_window{};  // located events in the mid window
+};
+
+TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows,
+                            const Sampling& sampling);
+
+// the metrics as (name, value) pairs in report order: what --check compares
+std::vector<std::pair<const char*, double>> MetricValues(const TrialMetrics& m);
+
+}  // namespace gearilc

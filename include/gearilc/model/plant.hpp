@@ -1,0 +1,118 @@
+#pragma once
+// The hybrid plant: state x = [x_rel, v_rel, theta_avg, omega_avg] (Eq. 1), a contact mode
+// that is fixed between events, the right-hand side in that mode (Eq. 4), and the
+// switching surfaces as first-class witness objects with a direction and the mode change
+// they cause. Nothing here tests a sign that could flip inside an integration step: the
+// integrators locate every switch as a root of a witness function and then change mode.
+
+#include <array>
+#include <string>
+
+#include "gearilc/model/mesh.hpp"
+#include "gearilc/model/params.hpp"
+
+namespace gearilc {
+
+using State = std::array<double, 4>;  // x_rel [m], v_rel [m/s], theta_avg [rad], omega_avg [rad/s]
+
+// which side of the dead zone the gap is on
+enum class Flank : int { kNegative = -1, kNone = 0, kPositive = 1 };
+
+// contact mode, constant on each integration segment
+struct Mode {
+  Flank flank = Flank::kNone;  // kNone: inside the dead zone (I_c = 0)
+  bool clipped = false;        // in contact but the trial force is tensile: F_n = 0 (I_c = 1)
+  bool floored = false;        // k_raw below k_min: k_t = k_min
+  bool operator==(const Mode&) const = default;
+  int I_c() const { return flank == Flank::kNone ? 0 : 1; }
+};
+
+// the switching surfaces; each one's witness is continuous in the state
+enum class Surface : int {
+  kUpperGap = 0,    // x_gap - b_half   (positive flank boundary)
+  kLowerGap = 1,    // x_gap + b_half   (negative flank boundary)
+  kTrialForce = 2,  // k_t delta + c delta_dot  (unilateral clip, in contact only)
+  kFloor = 3,       // k_raw - k_min   (stiffness floor)
+};
+inline constexpr int kNumSurfaces = 4;
+
+// kinds of located events, as written to the event table
+enum class EventKind : int {
+  kContactLoss = 0,    // contact -> dead zone
+  kReengagement = 1,   // dead zone -> contact, same flank as the last contact
+  kFlankSwitch = 2,    // dead zone -> contact on the other flank
+  kTensileRelease = 3,  // in contact, trial force falls to zero: clipped
+  kForceRecovery = 4,   // clipped -> force carrying again
+  kFloorEnter = 5,      // stiffness reaches k_min
+  kFloorExit = 6,
+  kStageSwitch = 7,     // task stage change (stop time)
+};
+inline constexpr int kNumEventKinds = 8;
+const char* EventKindName(EventKind kind);
+
+// a witness function: its value at a state, the direction of crossing that matters in the
+// current mode (+1 rising, -1 falling, 0 inactive in that mode)
+struct Witness {
+  Surface surface;
+  double value;
+  int direction;
+};
+
+// what is held constant on a sample: the line-of-action force (Eq. 18) and, for speed-channel
+// controllers, an acceleration added to the prescribed a_cmd (Eq. 15)
+struct HeldInput {
+  double F_c_N = 0.0;
+  double a_extra_rad_per_s2 = 0.0;
+  bool operator==(const HeldInput&) const = default;
+};
+
+// everything observable at one instant, in SI units
+struct Observation {
+  double x_gap_m, x_gap_rate_m_per_s, e_m, k_t_N_per_m, F_n_N, F_mesh_N, F_load_N, F_c_N;
+  int I_c, s_c;
+};
+
+class Plant {
+ public:
+  // gear: parameters with the switched-off terms already applied (see ApplyTerms)
+  Plant(const GearParams& gear, const Task& task);
+
+  const GearParams& gear() const { return gear_; }
+  const Derived& derived() const { return derived_; }
+  const Task& task() const { return task_; }
+
+  // initial state of every trial (Eq. 16)
+  State InitialState() const;
+  // the mode a state is in, from the reference law (used once at t = 0)
+  Mode ClassifyMode(const State& x) const;
+
+  // right-hand side in a fixed mode; stage fixes a_cmd, held the input of the sample
+  void Rhs(const State& x, const Mode& mode, int stage, const HeldInput& held, State* dxdt) const;
+
+  // witness values of all surfaces in mode (inactive ones return a constant 1)
+  void Witnesses(const State& x, const Mode& mode, std::array<double, kNumSurfaces>* g) const;
+  // the crossing direction watched for each surface in mode
+  std::array<int, kNumSurfaces> Directions(const Mode& mode) const;
+  // mode after the given surfaces were crossed at state x (precedence: dead zone first)
+  Mode Transition(const Mode& mode, const std::array<bool, kNumSurfaces>& crossed) const;
+  // event kind of a mode change; last_flank is the flank of the previous contact
+  static EventKind KindOf(const Mode& from, const Mode& to, Flank last_flank, Surface surface);
+
+  // observables in mode (consistent with the mode's force law, not a re-test of signs)
+  Observation Observe(const State& x, const Mode& mode, double F_c_N) const;
+
+ private:
+  // mesh force and the pieces it is made of, in a fixed mode
+  double MeshForce(const State& x, const Mode& mode, double* k_t, double* x_gap,
+                   double* x_gap_rate, double* trial) const;
+
+  GearParams gear_;
+  Task task_;
+  Derived derived_;
+  double k_floor_N_per_m_;
+  double stage_accel_[3];
+  bool linear_law_;
+  bool floor_possible_;  // false when no harmonic mix can reach the floor
+};
+
+}  // namespace gearilc

@@ -1,0 +1,89 @@
+#include "gearilc/metrics/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gearilc {
+
+SampleRange SamplesBetween(double t_a, double t_b, const Sampling& sampling, long n_samples) {
+  const double fs = sampling.rate_Hz;
+  const double eps = 1e-9;
+  SampleRange r;
+  r.begin = std::max(0L, static_cast<long>(std::ceil(t_a * fs - eps)));
+  r.end = std::min(n_samples - 1, static_cast<long>(std::floor(t_b * fs + eps)));
+  return r;
+}
+
+double Mean(std::span<const double> s) {
+  // two-pass sums in a fixed order: bit-for-bit reproducible
+  double sum = 0.0;
+  for (double v : s) sum += v;
+  return s.empty() ? 0.0 : sum / static_cast<double>(s.size());
+}
+
+double AcRms(std::span<const double> s) {
+  if (s.empty()) return 0.0;
+  const double m = Mean(s);
+  double sq = 0.0;
+  for (double v : s) sq += (v - m) * (v - m);
+  return std::sqrt(sq / static_cast<double>(s.size()));
+}
+
+double PeakToPeak(std::span<const double> s) {
+  if (s.empty()) return 0.0;
+  const auto [lo, hi] = std::minmax_element(s.begin(), s.end());
+  return *hi - *lo;
+}
+
+double PeakAbs(std::span<const double> s) {
+  double p = 0.0;
+  for (double v : s) p = std::max(p, std::fabs(v));
+  return p;
+}
+
+TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows,
+                            const Sampling& sampling) {
+  const Trace& tr = trial.trace;
+  const long n = static_cast<long>(tr.size());
+  const SampleRange w = SamplesBetween(windows.mid_start_s, windows.mid_end_s, sampling, n);
+  // DTE in um and mesh force in kN over the window
+  std::vector<double> dte, force;
+  dte.reserve(static_cast<std::size_t>(w.count()));
+  force.reserve(static_cast<std::size_t>(w.count()));
+  long lost = 0, reeng = 0;
+  for (long k = w.begin; k <= w.end; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    dte.push_back(tr.x_rel_m[i] * 1e6);
+    force.push_back(tr.F_mesh_N[i] * 1e-3);
+    if (tr.I_c[i] == 0) ++lost;
+    // k-1 may lie just before the window
+    if (k > 0 && tr.I_c[i - 1] == 0 && tr.I_c[i] == 1) ++reeng;
+  }
+  TrialMetrics m;
+  m.dte_ac_rms_um = AcRms(dte);
+  m.mesh_force_ac_rms_kN = AcRms(force);
+  m.dte_p2p_um = PeakToPeak(dte);
+  m.mesh_force_p2p_kN = PeakToPeak(force);
+  m.mesh_force_peak_kN = PeakAbs(force);
+  m.contact_loss_pct = 100.0 * static_cast<double>(lost) / static_cast<double>(w.count());
+  m.reengagements = reeng;
+  const double t_a = tr.t_s[static_cast<std::size_t>(w.begin)];
+  const double t_b = tr.t_s[static_cast<std::size_t>(w.end)];
+  for (const auto& e : trial.events) {
+    ++m.events[static_cast<int>(e.kind)];
+    if (e.t_s >= t_a && e.t_s <= t_b) ++m.events_in_window[static_cast<int>(e.kind)];
+  }
+  return m;
+}
+
+std::vector<std::pair<const char*, double>> MetricValues(const TrialMetrics& m) {
+  return {{"dte_ac_rms_um", m.dte_ac_rms_um},
+          {"mesh_force_ac_rms_kN", m.mesh_force_ac_rms_kN},
+          {"dte_p2p_um", m.dte_p2p_um},
+          {"mesh_force_p2p_kN", m.mesh_force_p2p_kN},
+          {"mesh_force_peak_kN", m.mesh_force_peak_kN},
+          {"contact_loss_pct", m.contact_loss_pct},
+          {"reengagements", static_cast<double>(m.reengagements)}};
+}
+
+}  // namespace gearilc

@@ -1,0 +1,179 @@
+#include "gearilc/model/plant.hpp"
+
+#include <cmath>
+
+namespace gearilc {
+
+const char* EventKindName(EventKind kind) {
+  switch (kind) {
+    case EventKind::kContactLoss: return "contact_loss";
+    case EventKind::kReengagement: return "reengagement";
+    case EventKind::kFlankSwitch: return "flank_switch";
+    case EventKind::kTensileRelease: return "tensile_release";
+    case EventKind::kForceRecovery: return "force_recovery";
+    case EventKind::kFloorEnter: return "floor_enter";
+    case EventKind::kFloorExit: return "floor_exit";
+    case EventKind::kStageSwitch: return "stage_switch";
+  }
+  return "unknown";
+}
+
+Plant::Plant(const GearParams& gear, const Task& task)
+    : gear_(gear), task_(task), derived_(ComputeDerived(gear)) {
+  k_floor_N_per_m_ = mesh::StiffnessFloor(gear_);
+  for (int s = 0; s < 3; ++s) stage_accel_[s] = task_.StageAcceleration(s);
+  linear_law_ = gear_.contact_law == ContactLaw::kLinear;
+  // the floor can only be reached if the harmonics can pull k_raw down to k_min
+  double swing = 0.0;
+  for (const auto& h : gear_.harmonics) swing += std::fabs(h.amplitude_N_per_m);
+  floor_possible_ = gear_.mesh_stiffness_N_per_m - swing <= k_floor_N_per_m_;
+}
+
+// Eq. 16: preload equilibrium on the loaded flank
+State Plant::InitialState() const { return {derived_.x_bias_m, 0.0, 0.0, 0.0}; }
+
+// reference classification from the paper's sign tests (only used where no event tells)
+Mode Plant::ClassifyMode(const State& x) const {
+  Mode m;
+  const double theta = x[2], omega = x[3];
+  const double x_gap = x[0] - mesh::Te(gear_, theta);
+  const double x_gap_rate = x[1] - mesh::TeRate(gear_, theta, omega);
+  const double b = gear_.half_backlash_m;
+  const double phi = mesh::StiffnessPhase(gear_, derived_, theta, x[0]);
+  m.floored = floor_possible_ && mesh::RawStiffness(gear_, phi) < k_floor_N_per_m_;
+  if (linear_law_ && b == 0.0) {
+    m.flank = Flank::kPositive;  // one smooth two-sided law: no dead zone to track
+    return m;
+  }
+  if (x_gap > b) m.flank = Flank::kPositive;
+  else if (x_gap < -b) m.flank = Flank::kNegative;
+  if (m.flank != Flank::kNone && !linear_law_) {
+    const double k_t = m.floored ? k_floor_N_per_m_ : mesh::RawStiffness(gear_, phi);
+    const double s = static_cast<double>(m.flank);
+    const double trial = k_t * (s * x_gap - b) + gear_.contact_damping_N_s_per_m * s * x_gap_rate;
+    m.clipped = trial < 0.0;
+  }
+  return m;
+}
+
+// the mesh force of a fixed mode, with no sign test on the state
+double Plant::MeshForce(const State& x, const Mode& mode, double* k_t, double* x_gap,
+                        double* x_gap_rate, double* trial) const {
+  const double theta = x[2], omega = x[3];
+  const double phi_e = mesh::TePhase(gear_, theta);
+  *x_gap = x[0] - gear_.te_amplitude_m * std::sin(phi_e);
+  *x_gap_rate = x[1] - gear_.te_amplitude_m * gear_.teeth_pinion * omega * std::cos(phi_e);
+  const double phi_k = mesh::StiffnessPhase(gear_, derived_, theta, x[0]);
+  *k_t = mode.floored ? k_floor_N_per_m_ : mesh::RawStiffness(gear_, phi_k);
+  *trial = 0.0;
+  if (mode.flank == Flank::kNone) return 0.0;
+  const double s = static_cast<double>(mode.flank);
+  const double c = gear_.contact_damping_N_s_per_m;
+  if (linear_law_) {
+    // two-sided: k_t f_b + c x_gap_dot, with f_b taken on the mode's flank
+    return *k_t * (*x_gap - s * gear_.half_backlash_m) + c * *x_gap_rate;
+  }
+  // unilateral: delta = s x_gap - b on the active flank, delta_dot = s x_gap_dot
+  *trial = *k_t * (s * *x_gap - gear_.half_backlash_m) + c * s * *x_gap_rate;
+  return mode.clipped ? 0.0 : s * *trial;
+}
+
+// Eq. 4 in a fixed mode and stage
+void Plant::Rhs(const State& x, const Mode& mode, int stage, const HeldInput& held, State* dxdt) const {
+  double k_t, x_gap, x_gap_rate, trial;
+  const double F_mesh = MeshForce(x, mode, &k_t, &x_gap, &x_gap_rate, &trial);
+  const double F_load = mesh::Load(gear_, x[3]);
+  (*dxdt)[0] = x[1];
+  (*dxdt)[1] = (F_load + held.F_c_N - F_mesh) / derived_.equivalent_mass_kg;
+  (*dxdt)[2] = x[3];
+  (*dxdt)[3] = stage_accel_[stage] + held.a_extra_rad_per_s2;
+}
+
+// witness values: active surfaces give their function, inactive ones a constant
+void Plant::Witnesses(const State& x, const Mode& mode, std::array<double, kNumSurfaces>* g) const {
+  double k_t, x_gap, x_gap_rate, trial;
+  MeshForce(x, mode, &k_t, &x_gap, &x_gap_rate, &trial);
+  const double b = gear_.half_backlash_m;
+  const auto dir = Directions(mode);
+  (*g)[0] = dir[0] ? x_gap - b : 1.0;
+  (*g)[1] = dir[1] ? x_gap + b : 1.0;
+  (*g)[2] = dir[2] ? trial : 1.0;
+  if (dir[3]) {
+    const double phi_k = mesh::StiffnessPhase(gear_, derived_, x[2], x[0]);
+    (*g)[3] = mesh::RawStiffness(gear_, phi_k) - k_floor_N_per_m_;
+  } else {
+    (*g)[3] = 1.0;
+  }
+}
+
+// the crossing that matters for each surface, given the mode
+std::array<int, kNumSurfaces> Plant::Directions(const Mode& mode) const {
+  std::array<int, kNumSurfaces> d{0, 0, 0, 0};
+  const bool dead_zone = !(linear_law_ && gear_.half_backlash_m == 0.0);
+  if (dead_zone) {
+    if (mode.flank == Flank::kNone) {
+      d[0] = +1;  // gap rises through +b_half: positive-flank contact
+      d[1] = -1;  // gap falls through -b_half: negative-flank contact
+    } else if (mode.flank == Flank::kPositive) {
+      d[0] = -1;  // gap falls back into the dead zone
+    } else {
+      d[1] = +1;
+    }
+  }
+  if (!linear_law_ && mode.flank != Flank::kNone) d[2] = mode.clipped ? +1 : -1;
+  if (floor_possible_) d[3] = mode.floored ? +1 : -1;
+  return d;
+}
+
+// mode after a located crossing; dead-zone boundaries take precedence over the clip
+Mode Plant::Transition(const Mode& mode, const std::array<bool, kNumSurfaces>& crossed) const {
+  Mode m = mode;
+  const bool gap_crossed = crossed[0] || crossed[1];
+  if (gap_crossed) {
+    if (mode.flank == Flank::kNone) {
+      m.flank = crossed[0] ? Flank::kPositive : Flank::kNegative;
+    } else if (gear_.half_backlash_m == 0.0) {
+      // a dead zone of zero width: the gap passes straight onto the other flank
+      m.flank = mode.flank == Flank::kPositive ? Flank::kNegative : Flank::kPositive;
+    } else {
+      m.flank = Flank::kNone;
+    }
+    // entering contact the trial force is c * delta_dot >= 0 by the crossing direction
+    m.clipped = false;
+  } else if (crossed[2]) {
+    m.clipped = !mode.clipped;
+  }
+  if (crossed[3]) m.floored = !mode.floored;
+  return m;
+}
+
+EventKind Plant::KindOf(const Mode& from, const Mode& to, Flank last_flank, Surface surface) {
+  if (surface == Surface::kFloor) return to.floored ? EventKind::kFloorEnter : EventKind::kFloorExit;
+  if (surface == Surface::kTrialForce)
+    return to.clipped ? EventKind::kTensileRelease : EventKind::kForceRecovery;
+  if (from.flank != Flank::kNone && to.flank == Flank::kNone) return EventKind::kContactLoss;
+  if (from.flank != Flank::kNone && to.flank != from.flank) return EventKind::kFlankSwitch;
+  return to.flank == last_flank || last_flank == Flank::kNone ? EventKind::kReengagement
+                                                              : EventKind::kFlankSwitch;
+}
+
+Observation Plant::Observe(const State& x, const Mode& mode, double F_c_N) const {
+  Observation o{};
+  double trial;
+  o.F_mesh_N = MeshForce(x, mode, &o.k_t_N_per_m, &o.x_gap_m, &o.x_gap_rate_m_per_s, &trial);
+  o.e_m = x[0] - o.x_gap_m;
+  o.F_load_N = mesh::Load(gear_, x[3]);
+  o.F_c_N = F_c_N;
+  o.I_c = mode.I_c();
+  if (linear_law_ && gear_.half_backlash_m == 0.0) {
+    // reporting only: the flank of a two-sided law is the sign of the gap
+    o.s_c = o.x_gap_m > 0 ? 1 : (o.x_gap_m < 0 ? -1 : 0);
+    o.F_n_N = o.s_c * o.F_mesh_N;
+  } else {
+    o.s_c = static_cast<int>(mode.flank);
+    o.F_n_N = o.s_c * o.F_mesh_N;
+  }
+  return o;
+}
+
+}  // namespace gearilc

@@ -1,0 +1,42 @@
+// The nominal CF-ILC run against the conventions page, with the bounds checked on the
+// executed inputs themselves.
+
+#include <catch2/catch.hpp>
+
+#include "gearilc/experiments/learning.hpp"
+#include "test_support.hpp"
+
+using namespace gearilc;
+
+TEST_CASE("nominal CF-ILC reproduces the conventions page's learning behaviour", "[learning]") {
+  // conventions page: trade-off trial 5, -12.0 % DTE, -25.3 % mesh force, trial 10 rejected
+  const LearningRun run = RunLearning(testing::Nominal());
+  REQUIRE(run.trials.size() == 10);
+  CHECK(run.selection.tradeoff == 5);
+  const auto& t = run.trials[4].scores;
+  CHECK(std::fabs(-t.I_dte_rms - (-12.0)) <= 1.0);
+  CHECK(std::fabs(-t.I_force_rms - (-25.3)) <= 1.0);
+  CHECK(run.rejected == std::vector<int>{10});
+  for (int j = 1; j <= 5; ++j) CHECK(run.trials[static_cast<std::size_t>(j - 1)].decision.retained);
+  // every executed input within |u| <= 0.70 kN and |du| <= 0.20 kN, on the output itself
+  for (const auto& u : run.u_exec_kN) {
+    REQUIRE(learner::MaxAbs(u) <= 0.70 + 1e-12);
+    REQUIRE(learner::MaxIncrement(u) <= 0.20 + 1e-12);
+  }
+  // and on what the plant saw: F_c on the trace is 1000 u
+  const auto& tr = run.results[5].trace;
+  for (std::size_t k = 0; k < tr.size(); ++k) REQUIRE(tr.F_c_N[k] == Approx(1000.0 * run.u_exec_kN[5][k]));
+  CHECK(run.unsafe_retained == 0);
+  CHECK(run.trials[4].input_peak_kN == Approx(0.700).margin(5e-4));
+  CHECK(run.trials[4].input_max_step_kN == Approx(0.174).margin(5e-4));
+}
+
+TEST_CASE("no-rollback comparator keeps the unsafe candidate and reports it", "[learning]") {
+  Config c = testing::Nominal();
+  c.learning.rollback = false;
+  const LearningRun run = RunLearning(c);
+  CHECK(run.rejected.empty());
+  CHECK(run.unsafe_executed >= 1);
+  CHECK(run.unsafe_retained == run.unsafe_executed);
+  CHECK(run.terminal_trial == 10);
+}

@@ -1,0 +1,100 @@
+// Case draws, the case record, and the section 3.6 statistics on hand-built records.
+
+#include <catch2/catch.hpp>
+
+#include "gearilc/experiments/perturb.hpp"
+#include "test_support.hpp"
+
+using namespace gearilc;
+
+TEST_CASE("case draws depend only on (seed, case) and respect the floor", "[perturb]") {
+  PerturbOptions o;
+  const auto a = DrawCase(o, 2026, 17), b = DrawCase(o, 2026, 17), c = DrawCase(o, 2026, 18);
+  CHECK(a.factor == b.factor);
+  CHECK(a.noise_um == b.noise_um);
+  CHECK(a.factor != c.factor);
+  o.sigma_damping = 50.0;  // wild spread: the floor must hold
+  for (long i = 0; i < 200; ++i) {
+    const auto d = DrawCase(o, 1, i);
+    for (double f : d.factor) REQUIRE(f >= 0.05);
+    REQUIRE(d.noise_um >= 0.0);
+  }
+}
+
+TEST_CASE("a draw scales its groups together", "[perturb]") {
+  const Config base = testing::Nominal();
+  CaseDraw d;
+  d.factor.fill(1.0);
+  d.factor[static_cast<int>(FactorGroup::kStiffness)] = 1.1;
+  d.factor[static_cast<int>(FactorGroup::kSpeed)] = 0.9;
+  d.factor[static_cast<int>(FactorGroup::kResistance)] = 1.3;
+  d.noise_um = 0.2;
+  const Config c = ApplyDraw(base, d, 1, 0);
+  CHECK(c.gear.mesh_stiffness_N_per_m == Approx(1.1 * base.gear.mesh_stiffness_N_per_m));
+  CHECK(c.gear.harmonics[1].amplitude_N_per_m / c.gear.mesh_stiffness_N_per_m ==
+        Approx(base.gear.harmonics[1].amplitude_N_per_m / base.gear.mesh_stiffness_N_per_m));
+  CHECK(c.task.high_speed_rad_per_s / c.task.low_speed_rad_per_s ==
+        Approx(base.task.high_speed_rad_per_s / base.task.low_speed_rad_per_s));
+  CHECK(c.task.high_speed_rad_per_s == Approx(0.9 * base.task.high_speed_rad_per_s));
+  CHECK(c.gear.speed_quadratic_N_s2_per_rad2 == Approx(1.3 * base.gear.speed_quadratic_N_s2_per_rad2));
+  CHECK(c.gear.half_backlash_m == base.gear.half_backlash_m);
+  CHECK(c.learning.noise_um == 0.2);
+}
+
+TEST_CASE("a case record round-trips exactly through its JSON", "[perturb]") {
+  CaseRecord r;
+  r.index = 42;
+  r.draw.factor = {1.0 / 3.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8};
+  r.draw.noise_um = 0.123456789012345678;
+  r.base_dte_um = 19.664771234567891;
+  r.dte_suppression_pct = -0.1;
+  r.selected_trial = 5;
+  r.failed = true;
+  r.failure = "chattering \"quoted\" at t = 0.5";
+  const CaseRecord back = CaseFromJson(CaseToJson(r));
+  CHECK(CaseToJson(back).dump() == CaseToJson(r).dump());
+  CHECK(back.draw.factor[0] == r.draw.factor[0]);
+  CHECK(back.base_dte_um == r.base_dte_um);
+  CHECK(CaseCsvRow(r).find("\"chattering \"\"quoted\"\" at t = 0.5\"") != std::string::npos);
+}
+
+TEST_CASE("percentiles interpolate linearly (numpy's default)", "[perturb]") {
+  const std::vector<double> v{7, 1, 3, 5};  // sorted 1 3 5 7
+  CHECK(Percentile(v, 50) == Approx(4.0));
+  CHECK(Percentile(v, 25) == Approx(2.5));
+  CHECK(Percentile(v, 75) == Approx(5.5));
+  CHECK(Percentile({2.0}, 25) == 2.0);
+}
+
+TEST_CASE("batch statistics on hand-built records", "[perturb]") {
+  std::vector<CaseRecord> cs(5);
+  const double dte[] = {10, 12, -1, 0, 20}, force[] = {20, 30, 5, 10, 40};
+  const int sel[] = {5, 5, 7, 0, 3};
+  for (int i = 0; i < 5; ++i) {
+    cs[i].index = i;
+    cs[i].dte_suppression_pct = dte[i];
+    cs[i].force_suppression_pct = force[i];
+    cs[i].selected_trial = sel[i];
+    cs[i].unsafe_executed = i;
+    cs[i].nr_unsafe_executed = 2 * i;
+    cs[i].nr_unsafe_retained = 2 * i;
+  }
+  CaseRecord failed;
+  failed.index = 5;
+  failed.failed = true;
+  cs.push_back(failed);
+  const auto s = BatchStatistics(cs, 10);
+  CHECK(s["cases"] == 6);
+  CHECK(s["completed"] == 5);
+  CHECK(s["failed"] == 1);
+  CHECK(s["failed_cases"][0] == 5);
+  CHECK(s["dte_suppression_pct"]["mean"].get<double>() == Approx(41.0 / 5));
+  CHECK(s["dte_suppression_pct"]["median"].get<double>() == Approx(10.0));
+  CHECK(s["both_positive"] == 3);     // cases 0, 1, 4
+  CHECK(s["dte_nonnegative"] == 4);   // 0 counts
+  CHECK(s["force_nonnegative"] == 5);
+  CHECK(s["fallback_to_baseline"] == 1);
+  CHECK(s["selected_trial_histogram"]["5"] == 2);
+  CHECK(s["audit"]["unsafe_executed"] == 10);
+  CHECK(s["audit"]["norollback_unsafe_executed"] == 20);
+}

@@ -1,0 +1,106 @@
+// The nominal figures: regression against stored values, convergence as tolerances
+// tighten, the RK4 cross-check, the invariants on the sampled trace, and the ablation.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "gearilc/experiments/trial.hpp"
+#include "test_support.hpp"
+
+using namespace gearilc;
+
+TEST_CASE("nominal baseline: regression values", "[experiment][regression]") {
+  // Produced by `gearsim run configs/nominal.yaml` (CVODE Adams, rtol 1e-8) on 2026-12-12;
+  // the conventions page's independent implementation gives 19.66 / 1.555 / 3.10 / 30.
+  const auto t = RunTrial(testing::Nominal(), "baseline", false);
+  CHECK(t.metrics.dte_ac_rms_um == Approx(19.6648).epsilon(1e-4));
+  CHECK(t.metrics.mesh_force_ac_rms_kN == Approx(1.5554).epsilon(1e-4));
+  CHECK(t.metrics.dte_p2p_um == Approx(66.627).epsilon(1e-4));
+  CHECK(t.metrics.mesh_force_p2p_kN == Approx(6.3925).epsilon(1e-4));
+  CHECK(t.metrics.contact_loss_pct == Approx(100.0 * 62 / 2001));
+  CHECK(t.metrics.reengagements == 30);
+  // acceptance against the conventions page: 0.5 % on the RMS values
+  CHECK(t.metrics.dte_ac_rms_um == Approx(19.66).epsilon(0.005));
+  CHECK(t.metrics.mesh_force_ac_rms_kN == Approx(1.555).epsilon(0.005));
+}
+
+TEST_CASE("sampled trace invariants on the nominal baseline", "[experiment][invariants]") {
+  const auto t = RunTrial(testing::Nominal(), "baseline", false);
+  const auto& tr = t.result.trace;
+  REQUIRE(tr.size() == 20001);
+  CHECK(tr.x_rel_m[0] == Approx(160e-6).epsilon(1e-12));
+  CHECK(tr.omega_avg_rad_per_s[5000] == Approx(104.72).margin(0.005));
+  const Task task = testing::Nominal().task;
+  long in_contact_clipped = 0;
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    REQUIRE(tr.F_n_N[k] >= 0.0);
+    if (tr.I_c[k] == 0) {
+      REQUIRE(tr.F_mesh_N[k] == 0.0);
+      REQUIRE(std::fabs(tr.x_gap_m[k]) <= 150e-6 + 1e-12);
+    } else {
+      REQUIRE(std::fabs(tr.x_gap_m[k]) >= 150e-6 - 1e-12);
+      if (tr.F_n_N[k] == 0.0) ++in_contact_clipped;
+    }
+    REQUIRE(tr.F_mesh_N[k] == Approx(tr.s_c[k] * tr.F_n_N[k]));
+    // the task is followed exactly: theta and omega are the closed-form profile
+    REQUIRE(tr.omega_avg_rad_per_s[k] == Approx(task.SpeedAt(tr.t_s[k])).margin(1e-8));
+  }
+  CHECK(t.metrics.events[static_cast<int>(EventKind::kTensileRelease)] > 0);
+}
+
+TEST_CASE("convergence: window metrics change < 0.05 % when rtol tightens 10x", "[experiment][convergence]") {
+  const auto t = RunTrial(testing::Nominal(), "baseline", true);
+  REQUIRE(t.check);
+  for (const auto& m : t.check->metrics) {
+    INFO(m.name << ": " << m.value << " vs " << m.tight_value);
+    CHECK(m.rel_change < 5e-4);
+  }
+  CHECK(t.check->all_converged);
+}
+
+TEST_CASE("CVODE and the RK4 cross-check agree within 0.2 % on the nominal baseline", "[experiment][crosscheck]") {
+  Config c = testing::Nominal();
+  const auto cv = RunTrial(c, "cvode", false);
+  c.numerics.integrator = IntegratorKind::kRk4;
+  const auto rk = RunTrial(c, "rk4", false);
+  const auto a = MetricValues(cv.metrics), b = MetricValues(rk.metrics);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    INFO(a[i].first << ": cvode " << a[i].second << ", rk4 " << b[i].second);
+    CHECK(RelativeChange(a[i].second, b[i].second) < 2e-3);
+  }
+  CHECK(cv.metrics.reengagements == rk.metrics.reengagements);
+}
+
+TEST_CASE("ablation: converged rows match the conventions page, undamped rows are flagged", "[experiment][ablation]") {
+  const auto rows = RunAblation(testing::Nominal(), true);
+  REQUIRE(rows.size() == 7);
+  // conventions page: DTE um, F kN, loss %, re-engagements
+  struct Ref { const char* key; double dte, f, loss; long re; };
+  const Ref refs[] = {{"full", 19.66, 1.555, 3.10, 30},        {"no_backlash", 19.65, 1.586, 0, 0},
+                      {"no_contact_nonlinearity", 19.65, 1.584, 0, 0}, {"no_tvms", 18.76, 1.174, 0, 0},
+                      {"no_speed_resistance", 19.53, 1.403, 7.25, 44}};
+  for (const auto& ref : refs) {
+    const auto it = std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r.name == ref.key; });
+    REQUIRE(it != rows.end());
+    INFO(ref.key);
+    CHECK(it->metrics.dte_ac_rms_um == Approx(ref.dte).epsilon(0.005));
+    CHECK(it->metrics.mesh_force_ac_rms_kN == Approx(ref.f).epsilon(0.005));
+    CHECK(std::fabs(it->metrics.contact_loss_pct - ref.loss) <= 0.1);
+    CHECK(std::labs(it->metrics.reengagements - ref.re) <= 1);
+    CHECK(it->check->all_converged);
+  }
+  // the vibro-impact rows: flagged unconverged, and in the page's regime
+  const auto& nd = rows[4];
+  const auto& cr = rows[6];
+  REQUIRE(nd.name == "no_contact_damping");
+  REQUIRE(cr.name == "combined_removal");
+  CHECK_FALSE(nd.check->all_converged);
+  CHECK_FALSE(cr.check->all_converged);
+  CHECK(nd.metrics.dte_ac_rms_um > 21.0);
+  CHECK(nd.metrics.dte_ac_rms_um < 25.0);
+  CHECK(nd.metrics.contact_loss_pct > 9.0);
+  CHECK(nd.metrics.contact_loss_pct < 20.0);
+  CHECK(cr.metrics.dte_ac_rms_um > 40.0);
+  CHECK(cr.metrics.contact_loss_pct > 20.0);
+}

@@ -1,0 +1,45 @@
+// Window indexing and the metric definitions of the conventions page.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "gearilc/metrics/metrics.hpp"
+#include "test_support.hpp"
+
+using namespace gearilc;
+
+TEST_CASE("the mid window holds 2001 samples, k = 4000 .. 6000", "[metrics]") {
+  const Config c = testing::Nominal();
+  const auto w = SamplesBetween(0.40, 0.60, c.sampling, 20001);
+  CHECK(w.begin == 4000);
+  CHECK(w.end == 6000);
+  CHECK(w.count() == 2001);
+  const auto s = SamplesBetween(1.0, 2.0, c.sampling, 20001);
+  CHECK(s.begin == 10000);
+  CHECK(s.end == 20000);
+}
+
+TEST_CASE("AC RMS is the population standard deviation; p2p is max - min", "[metrics]") {
+  std::vector<double> v(10000);
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] = 7.0 + 3.0 * std::sin(2 * M_PI * k / 100.0);
+  CHECK(AcRms(v) == Approx(3.0 / std::sqrt(2.0)).epsilon(1e-12));
+  CHECK(PeakToPeak(v) == Approx(6.0).epsilon(1e-9));
+  CHECK(Mean(v) == Approx(7.0).epsilon(1e-12));
+  std::vector<double> two{1.0, 3.0};
+  CHECK(AcRms(two) == Approx(1.0));  // population, not sample, deviation
+}
+
+TEST_CASE("contact loss and re-engagements on the grid", "[metrics]") {
+  const Config c = testing::Nominal();
+  TrialResult r;
+  for (long k = 0; k <= 20000; ++k) {
+    Observation o{};
+    // dead zone on k = 3999 (just before the window), 4100..4109 and 5000
+    o.I_c = (k == 3999 || (k >= 4100 && k < 4110) || k == 5000) ? 0 : 1;
+    r.trace.Append(k / 1e4, State{160e-6, 0, 0, 0}, o);
+  }
+  const auto m = ComputeMetrics(r, c.windows, c.sampling);
+  CHECK(m.contact_loss_pct == Approx(100.0 * 11 / 2001));
+  CHECK(m.reengagements == 3);  // k = 4000 counts: its predecessor lies before the window
+}

@@ -27,6 +27,8 @@ endif()
 # the library: plant, integrators, metrics, experiments, io
 add_library(gearilc
   src/config/config.cpp
+  src/config/key_table.cpp
+  src/config/docs.cpp
   src/model/params.cpp
   src/model/plant.cpp
   src/integrate/integrator.cpp
@@ -64,6 +66,7 @@ add_executable(gearsim
   apps/gearsim/cmd_perturb.cpp
   apps/gearsim/cmd_merge.cpp
   apps/gearsim/cmd_compare.cpp
+  apps/gearsim/cmd_keys.cpp
 )
 target_link_libraries(gearsim PRIVATE gearilc::gearilc CLI11::CLI11)
 target_compile_options(gearsim PRIVATE ${GEARSIM_WARNINGS})

@@ -83,10 +83,12 @@ learning:                         # CF-ILC (Sec. 2.2, Algorithm 1); conventions 
   accept_loss_pp: 0.25            # acceptance vs the last accepted trial
   accept_reengagements: 3
   accept_peak_ratio: 1.05
-  noise_um: 0.0                   # DTE measurement noise amplitude (uniform +-), off nominally
-  noise_seed: 1
   selection_rms_fraction: 0.9     # trade-off: S_RMS >= 0.9 x best
   rollback: true                  # false (or --no-rollback): the matched comparator of Sec. 3.5
+
+measurement:                      # the DTE feedback the learner sees (Eq. 17)
+  noise_um: 0.0                   # measurement noise amplitude (uniform +-), off nominally
+  noise_seed: 1
 
 perturb:                          # Sec. 3.6 batch; the paper gives no spreads, only that damping,
                                   # load and resistance get wider ones. A = assumed, reasons:

@@ -5,6 +5,8 @@ include(Catch)
 add_executable(gearsim_tests
   test_main.cpp
   config/config_test.cpp
+  config/key_table_test.cpp
+  config/docs_test.cpp
   model/mesh_test.cpp
   model/params_test.cpp
   integrate/integrator_test.cpp

@@ -11,7 +11,7 @@ namespace gearsim {
 namespace {
 
 struct AblateOptions {
-  std::string config;
+  ConfigArgs config;
   std::string out = "out/ablate";
   bool check = false;
 };
@@ -45,7 +45,7 @@ std::string MarkdownTable(const std::vector<gearilc::TrialOutcome>& rows) {
 
 void Ablate(const AblateOptions& opt) {
   using namespace gearilc;
-  const Config cfg = LoadOrFail(opt.config, "");
+  const Config cfg = LoadOrFail(opt.config);
   const auto rows = RunAblation(cfg, opt.check);
   io::Json summary = io::SummaryHeader(cfg, "ablate");
   io::Json cases;
@@ -64,7 +64,7 @@ void Ablate(const AblateOptions& opt) {
   stage.WriteText("table2.md", MarkdownTable(rows));
   stage.Commit();
 
-  std::printf("gearsim ablate %s -> %s\n", opt.config.c_str(), opt.out.c_str());
+  std::printf("gearsim ablate %s -> %s\n", opt.config.path.c_str(), opt.out.c_str());
   std::vector<const TrialOutcome*> ptrs;
   for (const auto& r : rows) ptrs.push_back(&r);
   PrintMetricsTable(ptrs);
@@ -75,7 +75,7 @@ void Ablate(const AblateOptions& opt) {
 void SetupAblate(CLI::App& app) {
   auto opt = std::make_shared<AblateOptions>();
   auto* cmd = app.add_subcommand("ablate", "Run the full model and the six uncontrolled ablations of Table 2");
-  cmd->add_option("config", opt->config, "YAML config file")->required();
+  AddConfigOptions(cmd, &opt->config);
   cmd->add_option("--out", opt->out, "output folder")->capture_default_str();
   cmd->add_flag("--check", opt->check, "repeat each case with tolerances tightened and flag unconverged metrics");
   cmd->callback([opt]() { Ablate(*opt); });

@@ -9,13 +9,13 @@ namespace gearsim {
 namespace {
 
 struct CompareCmdOptions {
-  std::string config;
+  ConfigArgs config;
   std::string out = "out/compare";
 };
 
 void Compare(const CompareCmdOptions& opt) {
   using namespace gearilc;
-  const Config cfg = LoadOrFail(opt.config, "");
+  const Config cfg = LoadOrFail(opt.config);
   const CompareResult res = RunCompare(cfg);
 
   io::Json summary = io::SummaryHeader(cfg, "compare");
@@ -48,7 +48,7 @@ void Compare(const CompareCmdOptions& opt) {
   stage.WriteText("summary.json", summary.dump(2) + "\n");
   stage.Commit();
 
-  std::printf("gearsim compare %s -> %s\n", opt.config.c_str(), opt.out.c_str());
+  std::printf("gearsim compare %s -> %s\n", opt.config.path.c_str(), opt.out.c_str());
   std::printf("%-30s %9s %9s %8s %8s %7s %5s %12s %10s\n", "controller", "DTE_um", "F_kN", "S_DTE%", "S_F%",
               "loss%", "reeng", "peak/bound", "dw_max");
   for (const auto& r : res.rows) {
@@ -67,7 +67,7 @@ void Compare(const CompareCmdOptions& opt) {
 void SetupCompare(CLI::App& app) {
   auto opt = std::make_shared<CompareCmdOptions>();
   auto* cmd = app.add_subcommand("compare", "No control, speed-channel PIDs and CF-ILC on the same plant and task");
-  cmd->add_option("config", opt->config, "YAML config file")->required();
+  AddConfigOptions(cmd, &opt->config);
   cmd->add_option("--out", opt->out, "output folder")->capture_default_str();
   cmd->callback([opt]() { Compare(*opt); });
 }

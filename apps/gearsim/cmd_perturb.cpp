@@ -15,7 +15,7 @@ namespace gearsim {
 namespace {
 
 struct PerturbCmdOptions {
-  std::string config;
+  ConfigArgs config;
   long cases = 100;
   long seed = -1;  // -1: the config's perturb.seed
   int jobs = 0;    // 0: the number of cores
@@ -82,8 +82,9 @@ void PrintStatistics(const gearilc::io::Json& st) {
 
 void Perturb(const PerturbCmdOptions& opt) {
   using namespace gearilc;
-  Config cfg = LoadOrFail(opt.config, "");
-  if (opt.trials >= 0) cfg.learning.trials = opt.trials;
+  std::vector<std::string> flags;
+  if (opt.trials >= 0) flags.push_back("learning.trials=" + std::to_string(opt.trials));
+  const Config cfg = LoadOrFail(opt.config, flags);
   int si = 0, sn = 0;
   char tail = 0;
   if (std::sscanf(opt.shard.c_str(), "%d/%d%c", &si, &sn, &tail) != 2 || sn < 1 || si < 1 || si > sn)
@@ -105,12 +106,12 @@ void Perturb(const PerturbCmdOptions& opt) {
     throw CommandError{kExitBadInput, e.what()};
   }
   const io::Json summary =
-      BatchSummary(cfg, opt.config, b.seed, b.cases, res.records, sn > 1 ? opt.shard : std::string());
+      BatchSummary(cfg, opt.config.path, b.seed, b.cases, res.records, sn > 1 ? opt.shard : std::string());
   io::OutputStage stage(opt.out);
   stage.WriteText("cases.csv", CasesCsv(res.records));
   stage.WriteText("summary.json", summary.dump(2) + "\n");
   stage.Commit();
-  std::printf("gearsim perturb %s --cases %ld --seed %llu%s -> %s\n", opt.config.c_str(), b.cases,
+  std::printf("gearsim perturb %s --cases %ld --seed %llu%s -> %s\n", opt.config.path.c_str(), b.cases,
               static_cast<unsigned long long>(b.seed), sn > 1 ? (" --shard " + opt.shard).c_str() : "",
               opt.out.c_str());
   std::printf("%zu cases (%ld resumed) in %.1f s wall with %d jobs\n", res.records.size(), res.resumed, res.wall_s,
@@ -123,7 +124,7 @@ void Perturb(const PerturbCmdOptions& opt) {
 void SetupPerturb(CLI::App& app) {
   auto opt = std::make_shared<PerturbCmdOptions>();
   auto* cmd = app.add_subcommand("perturb", "The paired Monte Carlo batch: baseline, CF-ILC and the no-rollback audit per case");
-  cmd->add_option("config", opt->config, "YAML config file")->required();
+  AddConfigOptions(cmd, &opt->config);
   cmd->add_option("--cases", opt->cases, "number of cases in the batch")->capture_default_str();
   cmd->add_option("--seed", opt->seed, "batch seed (default: perturb.seed)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--jobs,-j", opt->jobs, "worker threads (default: the number of cores)")->check(CLI::NonNegativeNumber);

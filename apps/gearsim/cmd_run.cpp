@@ -12,7 +12,7 @@ namespace gearsim {
 namespace {
 
 struct RunOptions {
-  std::string config;
+  ConfigArgs config;
   std::string out = "out/run";
   std::string format;  // h5 | csv; empty: the config's output.format
   bool check = false;
@@ -112,9 +112,12 @@ void PrintLearning(const gearilc::LearningRun& run) {
 
 void Run(const RunOptions& opt) {
   using namespace gearilc;
-  Config cfg = LoadOrFail(opt.config, opt.format);
-  if (opt.no_rollback) cfg.learning.rollback = false;
-  if (opt.trials >= 0) cfg.learning.trials = opt.trials;
+  // the flags are shorthands for keys: validated and recorded like --set
+  std::vector<std::string> flags;
+  if (!opt.format.empty()) flags.push_back("output.format=" + opt.format);
+  if (opt.no_rollback) flags.push_back("learning.rollback=false");
+  if (opt.trials >= 0) flags.push_back("learning.trials=" + std::to_string(opt.trials));
+  const Config cfg = LoadOrFail(opt.config, flags);
   // simulate everything first: nothing is written unless every trial finished
   const LearningRun run = RunLearning(cfg, opt.check);
 
@@ -179,7 +182,7 @@ void Run(const RunOptions& opt) {
   stage.WriteText("summary.json", summary.dump(2) + "\n");
   stage.Commit();
 
-  std::printf("gearsim run %s -> %s\n", opt.config.c_str(), opt.out.c_str());
+  std::printf("gearsim run %s -> %s\n", opt.config.path.c_str(), opt.out.c_str());
   PrintMetricsTable({&run.baseline});
   const auto& s = run.baseline.result.stats;
   std::printf("baseline solver: %ld steps, %ld rhs evals, %ld events, %.3f s wall\n", s.steps, s.rhs_evals,
@@ -192,7 +195,7 @@ void Run(const RunOptions& opt) {
 void SetupRun(CLI::App& app) {
   auto opt = std::make_shared<RunOptions>();
   auto* cmd = app.add_subcommand("run", "Simulate the baseline trial and the CF-ILC learning trials");
-  cmd->add_option("config", opt->config, "YAML config file")->required();
+  AddConfigOptions(cmd, &opt->config);
   cmd->add_option("--out", opt->out, "output folder")->capture_default_str();
   cmd->add_option("--format", opt->format, "trace format (default: the config's output.format)")
       ->check(CLI::IsMember({"h5", "csv"}));

@@ -23,8 +23,17 @@ struct CommandError {
   std::string message;
 };
 
-// load a config; a bad one becomes a CommandError with exit code 2 before anything runs
-gearilc::Config LoadOrFail(const std::string& path, const std::string& format_override);
+// the config every subcommand reads: a path ("-": standard input) and --set overrides
+struct ConfigArgs {
+  std::string path;
+  std::vector<std::string> sets;  // key.path=value, applied in order
+};
+// the positional CONFIG and the repeatable --set of a subcommand
+void AddConfigOptions(CLI::App* cmd, ConfigArgs* args);
+
+// load a config with its overrides (extra: the subcommand's own flags, as key=value, after
+// the --set ones); a bad one becomes a CommandError with exit code 2 before anything runs
+gearilc::Config LoadOrFail(const ConfigArgs& args, const std::vector<std::string>& extra = {});
 
 // one row per trial: the window metrics, and the convergence verdict when checked
 void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials);
@@ -35,5 +44,6 @@ void SetupAblate(CLI::App& app);
 void SetupPerturb(CLI::App& app);
 void SetupMerge(CLI::App& app);
 void SetupCompare(CLI::App& app);
+void SetupKeys(CLI::App& app);
 
 }  // namespace gearsim

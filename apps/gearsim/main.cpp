@@ -9,12 +9,18 @@
 
 namespace gearsim {
 
-gearilc::Config LoadOrFail(const std::string& path, const std::string& format_override) {
+void AddConfigOptions(CLI::App* cmd, ConfigArgs* args) {
+  cmd->add_option("config", args->path, "YAML config file ('-': standard input)")->required();
+  cmd->add_option("--set", args->sets,
+                  "override a config key, key.path=value (YAML value, repeatable; see gearsim keys)")
+      ->allow_extra_args(false);
+}
+
+gearilc::Config LoadOrFail(const ConfigArgs& args, const std::vector<std::string>& extra) {
+  std::vector<std::string> all = args.sets;
+  all.insert(all.end(), extra.begin(), extra.end());
   try {
-    gearilc::Config c = gearilc::LoadConfig(path);
-    if (format_override == "csv") c.output.format = gearilc::TraceFormat::kCsv;
-    if (format_override == "h5") c.output.format = gearilc::TraceFormat::kH5;
-    return c;
+    return gearilc::LoadConfig(args.path, all);
   } catch (const gearilc::ConfigError& e) {
     throw CommandError{kExitBadInput, e.what()};
   }
@@ -51,6 +57,7 @@ int main(int argc, char** argv) {
   gearsim::SetupPerturb(app);
   gearsim::SetupCompare(app);
   gearsim::SetupMerge(app);
+  gearsim::SetupKeys(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

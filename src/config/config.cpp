@@ -1,20 +1,34 @@
+// The config reader, writer and validation, all driven by the key table. Reading is three
+// passes: the document's shape against the table (unknown, duplicate and non-scalar keys,
+// deprecated spellings), then every key's value in table order (type, syntax, range), then
+// Config::Check() for what relates keys to each other. Every failure is one line naming
+// the file position (or the --set assignment), the key path and what is wrong.
+
 #include "gearilc/config/config.hpp"
 
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <map>
+#include <mutex>
+#include <regex>
 #include <set>
 #include <sstream>
+
+#include "gearilc/config/key_table.hpp"
 
 namespace gearilc {
 
 namespace {
 
-constexpr double kPi = 3.141592653589793;
-constexpr double kRpm = 2.0 * kPi / 60.0;
+using config::Key;
+using config::Keys;
+using config::Kind;
+using config::Value;
 
 // edit distance, for "did you mean" on misspelled keys
 std::size_t Distance(const std::string& a, const std::string& b) {
@@ -29,30 +43,6 @@ std::size_t Distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
-// where each key path was read from, so later validation can point at it
-struct Context {
-  std::string file;
-  std::map<std::string, YAML::Mark> marks;
-
-  [[noreturn]] void Fail(const YAML::Mark& mark, const std::string& key, const std::string& msg) const {
-    std::ostringstream os;
-    os << file << ":" << (mark.line >= 0 ? mark.line + 1 : 1) << ":"
-       << (mark.column >= 0 ? mark.column + 1 : 1) << ": " << key << ": " << msg;
-    throw ConfigError(os.str());
-  }
-  // a validation failure of a key path: point at the key if it was read, else at its section
-  [[noreturn]] void Fail(const Invalid& bad) const {
-    std::string key = bad.key;
-    while (!key.empty()) {
-      auto it = marks.find(key);
-      if (it != marks.end()) Fail(it->second, bad.key, bad.message);
-      const auto dot = key.find_last_of(".[");
-      key = dot == std::string::npos ? "" : key.substr(0, dot);
-    }
-    Fail(YAML::Mark(), bad.key, bad.message);
-  }
-};
-
 std::string Describe(const YAML::Node& n) {
   if (n.IsMap()) return "a mapping";
   if (n.IsSequence()) return "a sequence";
@@ -60,490 +50,508 @@ std::string Describe(const YAML::Node& n) {
   return "'" + n.Scalar() + "'";
 }
 
-// reads one mapping; remembers which keys it consumed and rejects the rest
-class MapReader {
- public:
-  MapReader(Context* ctx, const YAML::Node& node, std::string path)
-      : ctx_(ctx), node_(node), path_(std::move(path)) {
-    if (!node_.IsMap()) ctx_->Fail(node_.Mark(), path_.empty() ? "(top level)" : path_,
-                                   "expected a mapping, got " + Describe(node_));
-    ctx_->marks[path_] = node_.Mark();
+// "a.b[3].c" -> "a.b[].c": the table path of a list element's field
+std::string TablePath(const std::string& path) { return std::regex_replace(path, std::regex(R"(\[\d+\])"), "[]"); }
+
+std::string Join(const std::string& prefix, const std::string& name) {
+  return prefix.empty() ? name : prefix + "." + name;
+}
+
+// the shape the table gives the document: which paths are sections, keys and lists
+struct Shape {
+  std::map<std::string, const Key*> keys;        // table path (or alias) -> key
+  std::set<std::string> sections;                // "gear", "stiffness.harmonics[]", ...
+  std::map<std::string, std::set<std::string>> children;  // section -> names below it
+
+  void AddPath(const std::string& path, const Key* key) {
+    keys[path] = key;
+    std::string p = path;
+    while (true) {
+      const auto dot = p.find_last_of('.');
+      const std::string parent = dot == std::string::npos ? "" : p.substr(0, dot);
+      children[parent].insert(dot == std::string::npos ? p : p.substr(dot + 1));
+      if (parent.empty()) break;
+      sections.insert(parent);
+      p = parent;
+    }
   }
-
-  std::string Key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
-
-  // the child node for key, or an undefined node when absent and not required
-  YAML::Node Get(const std::string& k, bool required) {
-    allowed_.insert(k);
-    YAML::Node n = node_[k];
-    if (!n.IsDefined()) {
-      if (!required) return n;
-      // a near miss among the keys present is a misspelling: point at it
-      for (const auto& kv : node_) {
-        const std::string other = kv.first.as<std::string>();
-        if (Distance(other, k) <= 2 && !node_[k].IsDefined())
-          ctx_->Fail(kv.first.Mark(), Key(other), "unknown key (did you mean '" + k + "'?)");
+  Shape() {
+    for (const auto& k : Keys()) {
+      AddPath(k.path, &k);
+      for (const auto& a : k.aliases) AddPath(a, &k);
+      // a list element is a section of its own: "stiffness.harmonics[]"
+      for (const auto& f : k.fields) {
+        keys[f.path] = &f;
+        sections.insert(k.path + "[]");
+        children[k.path + "[]"].insert(f.Name());
       }
-      ctx_->Fail(node_.Mark(), Key(k), "missing required key");
-    }
-    ctx_->marks[Key(k)] = n.Mark();
-    return n;
-  }
-
-  double Number(const std::string& k, std::optional<double> def = std::nullopt) {
-    YAML::Node n = Get(k, !def);
-    if (!n.IsDefined()) return *def;
-    if (!n.IsScalar()) ctx_->Fail(n.Mark(), Key(k), "expected a number, got " + Describe(n));
-    try {
-      const double v = n.as<double>();
-      if (!std::isfinite(v)) ctx_->Fail(n.Mark(), Key(k), "must be finite");
-      return v;
-    } catch (const YAML::BadConversion&) {
-      ctx_->Fail(n.Mark(), Key(k), "expected a number, got " + Describe(n));
     }
   }
-
-  long Integer(const std::string& k, std::optional<long> def = std::nullopt) {
-    YAML::Node n = Get(k, !def);
-    if (!n.IsDefined()) return *def;
-    if (!n.IsScalar()) ctx_->Fail(n.Mark(), Key(k), "expected an integer, got " + Describe(n));
-    try {
-      return n.as<long>();
-    } catch (const YAML::BadConversion&) {
-      ctx_->Fail(n.Mark(), Key(k), "expected an integer, got " + Describe(n));
-    }
-  }
-
-  bool Bool(const std::string& k, bool def) {
-    YAML::Node n = Get(k, false);
-    if (!n.IsDefined()) return def;
-    try {
-      if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
-      return n.as<bool>();
-    } catch (const YAML::BadConversion&) {
-      ctx_->Fail(n.Mark(), Key(k), "expected true or false, got " + Describe(n));
-    }
-  }
-
-  // one of a fixed set of words
-  std::string Choice(const std::string& k, const std::vector<std::string>& options,
-                     const std::string& def) {
-    YAML::Node n = Get(k, false);
-    if (!n.IsDefined()) return def;
-    const std::string v = n.IsScalar() ? n.Scalar() : "";
-    for (const auto& o : options)
-      if (v == o) return v;
-    std::string list;
-    for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
-    ctx_->Fail(n.Mark(), Key(k), "expected one of " + list + ", got " + Describe(n));
-  }
-
-  // an optional sub-mapping (an empty reader over an empty map when absent)
-  std::optional<MapReader> Section(const std::string& k, bool required) {
-    YAML::Node n = Get(k, required);
-    if (!n.IsDefined()) return std::nullopt;
-    return MapReader(ctx_, n, Key(k));
-  }
-
-  // every key of the mapping must have been asked for
-  void Finish() const {
-    for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
-      if (allowed_.count(k)) continue;
-      std::string best;
-      std::size_t best_d = 3;
-      for (const auto& a : allowed_) {
-        const auto d = Distance(k, a);
-        if (d < best_d) best_d = d, best = a;
-      }
-      ctx_->Fail(kv.first.Mark(), Key(k),
-                 "unknown key" + (best.empty() ? std::string() : " (did you mean '" + best + "'?)"));
-    }
-  }
-
-  Context* ctx() const { return ctx_; }
-
- private:
-  Context* ctx_;
-  YAML::Node node_;
-  std::string path_;
-  std::set<std::string> allowed_;
 };
 
-// each section reads into its struct; defaults are the struct's own
-void ReadGear(MapReader& top, Config* c) {
-  auto r = *top.Section("gear", true);
-  c->gear.module_m = r.Number("module_mm") * 1e-3;
-  c->gear.teeth_pinion = static_cast<int>(r.Integer("teeth_pinion"));
-  c->gear.teeth_gear = static_cast<int>(r.Integer("teeth_gear"));
-  c->gear.pressure_angle_rad = r.Number("pressure_angle_deg") * kPi / 180.0;
-  c->gear.inertia_pinion_kg_m2 = r.Number("inertia_pinion_kg_m2");
-  c->gear.inertia_gear_kg_m2 = r.Number("inertia_gear_kg_m2");
-  r.Finish();
+const Shape& TheShape() {
+  static const Shape s;
+  return s;
+}
 
-  auto s = *top.Section("stiffness", true);
-  c->gear.mesh_stiffness_N_per_m = s.Number("mean_N_per_m");
-  c->gear.stiffness_floor_ratio = s.Number("min_ratio", 0.5);
-  c->gear.harmonics.clear();
-  YAML::Node hs = s.Get("harmonics", false);
-  if (hs.IsDefined()) {
-    if (!hs.IsSequence()) r.ctx()->Fail(hs.Mark(), "stiffness.harmonics", "expected a sequence, got " + Describe(hs));
-    for (std::size_t i = 0; i < hs.size(); ++i) {
-      MapReader h(s.ctx(), hs[i], "stiffness.harmonics[" + std::to_string(i) + "]");
-      StiffnessHarmonic sh;
-      sh.order = static_cast<int>(h.Integer("order"));
-      sh.amplitude_N_per_m = h.Number("amplitude_ratio") * c->gear.mesh_stiffness_N_per_m;
-      sh.phase_rad = h.Number("phase_rad");
-      h.Finish();
-      c->gear.harmonics.push_back(sh);
+// where a path's node came from: a file position, or a --set assignment
+struct Origin {
+  YAML::Mark mark;
+  std::string assignment;  // non-empty: the --set text
+};
+
+class Context {
+ public:
+  explicit Context(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const Origin& at, const std::string& key, const std::string& msg) const {
+    std::ostringstream os;
+    if (!at.assignment.empty()) {
+      os << "--set " << at.assignment << ": " << msg;
+    } else {
+      os << file_ << ":" << (at.mark.line >= 0 ? at.mark.line + 1 : 1) << ":"
+         << (at.mark.column >= 0 ? at.mark.column + 1 : 1) << ": " << key << ": " << msg;
     }
+    throw ConfigError(os.str());
   }
-  s.Finish();
+  // a failure of a key path: point at the key if it was read, else at its nearest section
+  [[noreturn]] void Fail(const Invalid& bad) const {
+    std::string key = bad.key;
+    while (!key.empty()) {
+      auto it = origins_.find(key);
+      if (it != origins_.end()) Fail(it->second, bad.key, bad.message);
+      const auto cut = key.find_last_of(".[");
+      key = cut == std::string::npos ? "" : key.substr(0, cut);
+    }
+    Fail(Origin{}, bad.key, bad.message);
+  }
 
-  auto te = *top.Section("transmission_error", true);
-  c->gear.te_amplitude_m = te.Number("amplitude_um") * 1e-6;
-  te.Finish();
+  void Remember(const std::string& path, const Origin& o) { origins_[path] = o; }
+  const Origin& OriginOf(const std::string& path) const {
+    static const Origin none;
+    auto it = origins_.find(path);
+    return it == origins_.end() ? none : it->second;
+  }
 
-  auto ct = *top.Section("contact", true);
-  c->gear.contact_law =
-      ct.Choice("law", {"unilateral", "linear"}, "unilateral") == "linear" ? ContactLaw::kLinear
-                                                                           : ContactLaw::kUnilateral;
-  c->gear.half_backlash_m = ct.Number("half_backlash_um") * 1e-6;
-  c->gear.contact_damping_N_s_per_m = ct.Number("damping_N_s_per_m");
-  c->gear.separated_damping_N_s_per_m = ct.Number("separated_damping_N_s_per_m", 0.0);
-  ct.Finish();
+  // present values by their canonical path (aliases resolved), and the sections present
+  std::map<std::string, YAML::Node> values;
+  std::set<std::string> sections;
 
-  auto ld = *top.Section("load", true);
-  c->gear.static_load_N = ld.Number("static_N");
-  c->gear.speed_linear_N_s_per_rad = ld.Number("speed_linear_N_s_per_rad");
-  c->gear.speed_quadratic_N_s2_per_rad2 = ld.Number("speed_quadratic_N_s2_per_rad2");
-  ld.Finish();
+ private:
+  std::string file_;
+  std::map<std::string, Origin> origins_;
+};
+
+// a deprecated spelling warns once per process
+void WarnDeprecated(const std::string& where, const std::string& old_path, const std::string& new_path) {
+  static std::mutex mu;
+  static std::set<std::string> warned;
+  std::lock_guard<std::mutex> lock(mu);
+  if (!warned.insert(old_path).second) return;
+  std::cerr << "gearsim: warning: " << where << ": " << old_path << " is deprecated; write " << new_path
+            << " (it means the same)\n";
 }
 
-void ReadTask(MapReader& top, Config* c) {
-  auto t = *top.Section("task", true);
-  c->task.high_speed_rad_per_s = t.Number("high_speed_rpm") * kRpm;
-  c->task.low_speed_rad_per_s = t.Number("low_speed_rpm") * kRpm;
-  c->task.accel_end_s = t.Number("accel_end_s");
-  c->task.brake_end_s = t.Number("brake_end_s");
-  c->task.horizon_s = t.Number("horizon_s");
-  t.Finish();
+std::string Where(const std::string& file, const Origin& o) {
+  if (!o.assignment.empty()) return "--set " + o.assignment;
+  return file + ":" + std::to_string(o.mark.line + 1) + ":" + std::to_string(o.mark.column + 1);
+}
 
-  if (auto s = top.Section("sampling", false)) {
-    c->sampling.rate_Hz = s->Number("rate_Hz", c->sampling.rate_Hz);
-    s->Finish();
-  }
-  if (auto w = top.Section("windows", false)) {
-    c->windows.mid_start_s = w->Number("mid_start_s", c->windows.mid_start_s);
-    c->windows.mid_end_s = w->Number("mid_end_s", c->windows.mid_end_s);
-    c->windows.steady_start_s = w->Number("steady_start_s", c->windows.steady_start_s);
-    w->Finish();
+// pass 1: the document's shape. section: the table path of this mapping; path: its real path
+void Scan(Context* ctx, const std::string& file, const YAML::Node& node, const std::string& section,
+          const std::string& path, const std::string& assignment,
+          const std::map<std::string, std::string>& assigned) {
+  const Shape& shape = TheShape();
+  if (!node.IsMap())
+    ctx->Fail(Origin{node.Mark(), assignment}, path.empty() ? "(top level)" : path,
+              "expected a mapping, got " + Describe(node));
+  std::map<std::string, YAML::Mark> seen;
+  for (const auto& kv : node) {
+    if (!kv.first.IsScalar())
+      ctx->Fail(Origin{kv.first.Mark(), assignment}, path.empty() ? "(top level)" : path,
+                "a key must be a plain word, got " + Describe(kv.first));
+    const std::string name = kv.first.Scalar();
+    const std::string child = Join(path, name), table_child = Join(section, name);
+    auto a = assigned.find(child);
+    const std::string why = a != assigned.end() ? a->second : assignment;
+    const Origin key_origin{kv.first.Mark(), why}, value_origin{kv.second.Mark(), why};
+    if (auto s = seen.find(name); s != seen.end())
+      ctx->Fail(key_origin, child, "given twice (first at line " + std::to_string(s->second.line + 1) + ")");
+    seen[name] = kv.first.Mark();
+    auto k = shape.keys.find(table_child);
+    if (k != shape.keys.end()) {
+      const Key& key = *k->second;
+      // the canonical path of this value: an alias becomes its key's path
+      std::string canonical = child;
+      if (table_child != key.path) {
+        canonical = key.path;
+        WarnDeprecated(Where(file, key_origin), table_child, key.path);
+      }
+      if (ctx->values.count(canonical))
+        ctx->Fail(key_origin, child, "given twice (also as " + canonical + " or its old spelling)");
+      ctx->Remember(canonical, value_origin);
+      if (key.kind == Kind::kList) {
+        if (!kv.second.IsSequence())
+          ctx->Fail(value_origin, canonical, "expected a sequence, got " + Describe(kv.second));
+        ctx->values[canonical] = kv.second;
+        for (std::size_t i = 0; i < kv.second.size(); ++i) {
+          const std::string element = canonical + "[" + std::to_string(i) + "]";
+          ctx->Remember(element, Origin{kv.second[i].Mark(), why});
+          ctx->sections.insert(element);
+          Scan(ctx, file, kv.second[i], key.path + "[]", element, why, assigned);
+        }
+      } else {
+        ctx->values[canonical] = kv.second;
+      }
+      continue;
+    }
+    if (shape.sections.count(table_child)) {
+      ctx->Remember(child, value_origin);
+      ctx->sections.insert(child);
+      Scan(ctx, file, kv.second, table_child, child, why, assigned);
+      continue;
+    }
+    // unknown: suggest the nearest name known at this level
+    // a near miss: a few edits, or a quarter of a long name (a dropped unit suffix)
+    std::string best;
+    std::size_t best_d = std::max<std::size_t>(2, name.size() / 4) + 1;
+    auto known = shape.children.find(section);
+    if (known != shape.children.end())
+      for (const auto& n : known->second) {
+        const auto d = Distance(name, n);
+        if (d < best_d) best_d = d, best = n;
+      }
+    ctx->Fail(key_origin, child,
+              "unknown key" + (best.empty() ? std::string() : " (did you mean '" + best + "'?)"));
   }
 }
 
-void ReadTermsAndNumerics(MapReader& top, Config* c) {
-  if (auto m = top.Section("terms", false)) {
-    auto& t = c->terms;
-    t.tvms = m->Bool("tvms", t.tvms);
-    t.stiffness_floor = m->Bool("stiffness_floor", t.stiffness_floor);
-    t.transmission_error = m->Bool("transmission_error", t.transmission_error);
-    t.backlash = m->Bool("backlash", t.backlash);
-    t.contact_damping = m->Bool("contact_damping", t.contact_damping);
-    t.speed_resistance = m->Bool("speed_resistance", t.speed_resistance);
-    m->Finish();
+// pass 2: one value of a key, checked for its kind, syntax and range
+Value ReadValue(const Context& ctx, const Key& key, const std::string& path, const YAML::Node& n) {
+  const Origin& at = ctx.OriginOf(path);
+  auto fail = [&](const std::string& msg) { ctx.Fail(at, path, msg); };
+  const bool plain = n.IsScalar() && n.Tag() == "?";
+  switch (key.kind) {
+    case Kind::kNumber: {
+      if (!n.IsScalar()) fail("expected a number, got " + Describe(n));
+      if (!plain) fail("expected a number, got the string " + Describe(n) + " (quoted or tagged)");
+      static const std::regex number(R"(^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$)");
+      if (!std::regex_match(n.Scalar(), number)) fail("expected a number, got " + Describe(n));
+      double v = 0.0;
+      try {
+        v = n.as<double>();
+      } catch (const YAML::BadConversion&) {
+        fail("must be finite: " + Describe(n) + " is beyond the range of a double");
+      }
+      if (!std::isfinite(v)) fail("must be finite (got " + Describe(n) + ")");
+      return v;
+    }
+    case Kind::kInteger: {
+      if (!n.IsScalar()) fail("expected an integer, got " + Describe(n));
+      if (!plain) fail("expected an integer, got the string " + Describe(n) + " (quoted or tagged)");
+      const std::string& s = n.Scalar();
+      static const std::regex integer(R"(^[-+]?[0-9]+$)");
+      if (!std::regex_match(s, integer)) fail("expected an integer, got " + Describe(n));
+      const std::size_t digits = s.find_first_not_of("+-");
+      if (s.size() - digits > 1 && s[digits] == '0')
+        fail("expected a decimal integer, got " + Describe(n) + " (a leading zero would read as octal)");
+      std::int64_t v = 0;
+      const char* first = s.data() + (s[0] == '+' ? 1 : 0);
+      const auto r = std::from_chars(first, s.data() + s.size(), v);
+      if (r.ec != std::errc() || r.ptr != s.data() + s.size())
+        fail("the integer " + Describe(n) + " is out of range");
+      return v;
+    }
+    case Kind::kBoolean: {
+      try {
+        if (!plain) throw YAML::BadConversion(n.Mark());
+        return n.as<bool>();
+      } catch (const YAML::BadConversion&) {
+        fail("expected true or false, got " + Describe(n));
+      }
+    }
+    case Kind::kChoice: {
+      const std::string v = n.IsScalar() ? n.Scalar() : "";
+      for (std::size_t i = 0; i < key.choices.size(); ++i)
+        if (v == key.choices[i]) return static_cast<std::int64_t>(i);
+      std::string list;
+      for (const auto& o : key.choices) list += (list.empty() ? "" : ", ") + o;
+      fail("expected one of " + list + ", got " + Describe(n));
+    }
+    case Kind::kList: break;
   }
-  if (auto m = top.Section("numerics", false)) {
-    auto& n = c->numerics;
-    n.integrator = m->Choice("integrator", {"cvode", "rk4"}, n.integrator == IntegratorKind::kRk4 ? "rk4" : "cvode") == "rk4"
-                       ? IntegratorKind::kRk4
-                       : IntegratorKind::kCvode;
-    n.method = m->Choice("method", {"adams", "bdf"}, n.method == CvodeMethod::kBdf ? "bdf" : "adams") == "bdf"
-                   ? CvodeMethod::kBdf
-                   : CvodeMethod::kAdams;
-    n.rtol = m->Number("rtol", n.rtol);
-    n.atol_x_m = m->Number("atol_x_um", n.atol_x_m * 1e6) * 1e-6;
-    n.atol_v_m_per_s = m->Number("atol_v_m_per_s", n.atol_v_m_per_s);
-    n.atol_theta_rad = m->Number("atol_theta_rad", n.atol_theta_rad);
-    n.atol_omega_rad_per_s = m->Number("atol_omega_rad_per_s", n.atol_omega_rad_per_s);
-    n.max_step_s = m->Number("max_step_s", n.max_step_s);
-    n.max_steps = m->Integer("max_steps", n.max_steps);
-    n.zoh_split = m->Bool("zoh_split", n.zoh_split);
-    n.rk4_step_s = m->Number("rk4_step_s", n.rk4_step_s);
-    n.event_time_tol_s = m->Number("event_time_tol_s", n.event_time_tol_s);
-    n.chatter_window_s = m->Number("chatter_window_s", n.chatter_window_s);
-    n.chatter_max_events = static_cast<int>(m->Integer("chatter_max_events", n.chatter_max_events));
-    n.max_events = m->Integer("max_events", n.max_events);
-    m->Finish();
+  fail("internal: not a scalar key");
+  return {};
+}
+
+// a range failure's sentence: "b_half must be >= 0"
+std::string RangeMessage(const Key& key) {
+  std::string m = key.range.Describe();
+  if (!key.symbol.empty()) m = key.symbol + " " + m;
+  if (!key.range_note.empty()) m += " (" + key.range_note + ")";
+  return m;
+}
+
+double AsNumber(const Value& v) {
+  if (auto d = std::get_if<double>(&v)) return *d;
+  if (auto i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+  return std::get<bool>(v) ? 1.0 : 0.0;
+}
+
+bool Ranged(const Key& key) { return key.kind == Kind::kNumber || key.kind == Kind::kInteger; }
+
+// a key's value from the file (converted to the member's unit) into the config
+void ReadKey(Context* ctx, const Key& key, const std::string& path, std::size_t element, Config* c) {
+  auto it = ctx->values.find(path);
+  if (it == ctx->values.end()) return;
+  Value v = ReadValue(*ctx, key, path, it->second);
+  if (Ranged(key) && !key.range.Contains(AsNumber(v))) ctx->Fail(ctx->OriginOf(path), path, RangeMessage(key));
+  if (auto d = std::get_if<double>(&v)) v = config::ToMember(key.conversion, *d);
+  key.set(*c, element, v);
+}
+
+// a required key that is absent: name the outermost missing piece, at its parent
+void RequirePresent(const Context& ctx, const std::string& path) {
+  if (ctx.values.count(path)) return;
+  std::string missing = path, parent;
+  while (true) {
+    const auto cut = missing.find_last_of(".[");
+    parent = cut == std::string::npos ? "" : missing.substr(0, cut);
+    if (parent.empty() || ctx.sections.count(parent)) break;
+    missing = parent;
   }
-  if (auto m = top.Section("check", false)) {
-    c->check.tighten_factor = m->Number("tighten_factor", c->check.tighten_factor);
-    c->check.rel_threshold = m->Number("rel_threshold", c->check.rel_threshold);
-    m->Finish();
+  ctx.Fail(parent.empty() ? Origin{} : ctx.OriginOf(parent), missing, "missing required key");
+}
+
+void ReadAll(Context* ctx, Config* c) {
+  for (const auto& key : Keys()) {
+    if (key.kind != Kind::kList) {
+      if (key.required) RequirePresent(*ctx, key.path);
+      ReadKey(ctx, key, key.path, 0, c);
+      continue;
+    }
+    auto it = ctx->values.find(key.path);
+    if (it == ctx->values.end()) {
+      if (key.required) RequirePresent(*ctx, key.path);
+      continue;
+    }
+    const std::size_t n = it->second.size();
+    if (!key.range.Contains(static_cast<double>(n)))
+      ctx->Fail(ctx->OriginOf(key.path), key.path, "the list has " + std::to_string(n) + " entries; it " +
+                                                       key.range.Describe() + " entries");
+    key.resize(*c, n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (const auto& f : key.fields) {
+        const std::string path = key.path + "[" + std::to_string(i) + "]." + f.Name();
+        if (f.required) RequirePresent(*ctx, path);
+        ReadKey(ctx, f, path, i, c);
+      }
   }
-  if (auto m = top.Section("output", false)) {
-    c->output.format = m->Choice("format", {"h5", "csv"}, "h5") == "csv" ? TraceFormat::kCsv : TraceFormat::kH5;
-    m->Finish();
-  }
 }
 
-void ReadLearning(MapReader& top, Config* c) {
-  auto m = top.Section("learning", false);
-  if (!m) return;
-  auto& l = c->learning;
-  l.trials = static_cast<int>(m->Integer("trials", l.trials));
-  l.q_f = m->Number("q_f", l.q_f);
-  l.gamma0 = m->Number("gamma0", l.gamma0);
-  l.gamma_up = m->Number("gamma_up", l.gamma_up);
-  l.gamma_max = m->Number("gamma_max", l.gamma_max);
-  l.gamma_down = m->Number("gamma_down", l.gamma_down);
-  l.window_start_s = m->Number("window_start_s", l.window_start_s);
-  l.window_end_s = m->Number("window_end_s", l.window_end_s);
-  l.window_ramp_s = m->Number("window_ramp_s", l.window_ramp_s);
-  l.cutoff_Hz = m->Number("cutoff_Hz", l.cutoff_Hz);
-  l.u_min_kN = m->Number("u_min_kN", l.u_min_kN);
-  l.u_max_kN = m->Number("u_max_kN", l.u_max_kN);
-  l.du_max_kN = m->Number("du_max_kN", l.du_max_kN);
-  l.accept_loss_pp = m->Number("accept_loss_pp", l.accept_loss_pp);
-  l.accept_reengagements = m->Integer("accept_reengagements", l.accept_reengagements);
-  l.accept_peak_ratio = m->Number("accept_peak_ratio", l.accept_peak_ratio);
-  l.noise_um = m->Number("noise_um", l.noise_um);
-  const long seed = m->Integer("noise_seed", static_cast<long>(l.noise_seed));
-  if (seed < 0) top.ctx()->Fail(Invalid{"learning.noise_seed", "must be >= 0"});
-  l.noise_seed = static_cast<std::uint64_t>(seed);
-  l.selection_rms_fraction = m->Number("selection_rms_fraction", l.selection_rms_fraction);
-  l.rollback = m->Bool("rollback", l.rollback);
-  m->Finish();
-}
-
-void ReadPerturb(MapReader& top, Config* c) {
-  auto m = top.Section("perturb", false);
-  if (!m) return;
-  auto& p = c->perturb;
-  p.sigma_stiffness = m->Number("sigma_stiffness", p.sigma_stiffness);
-  p.sigma_speed = m->Number("sigma_speed", p.sigma_speed);
-  p.sigma_resistance = m->Number("sigma_resistance", p.sigma_resistance);
-  p.sigma_backlash = m->Number("sigma_backlash", p.sigma_backlash);
-  p.sigma_damping = m->Number("sigma_damping", p.sigma_damping);
-  p.sigma_load = m->Number("sigma_load", p.sigma_load);
-  p.sigma_te = m->Number("sigma_te", p.sigma_te);
-  p.sigma_inertia_pinion = m->Number("sigma_inertia_pinion", p.sigma_inertia_pinion);
-  p.sigma_inertia_gear = m->Number("sigma_inertia_gear", p.sigma_inertia_gear);
-  p.noise_scale_um = m->Number("noise_scale_um", p.noise_scale_um);
-  p.factor_floor = m->Number("factor_floor", p.factor_floor);
-  const long seed = m->Integer("seed", static_cast<long>(p.seed));
-  if (seed < 0) top.ctx()->Fail(Invalid{"perturb.seed", "must be >= 0"});
-  p.seed = static_cast<std::uint64_t>(seed);
-  m->Finish();
-}
-
-void ReadCompare(MapReader& top, Config* c) {
-  auto m = top.Section("compare", false);
-  if (!m) return;
-  auto& p = c->compare;
-  p.accel_bound_rad_per_s2 = m->Number("accel_bound_rad_per_s2", p.accel_bound_rad_per_s2);
-  p.pid_kp = m->Number("pid_kp", p.pid_kp);
-  p.pid_ki = m->Number("pid_ki", p.pid_ki);
-  p.pid_kd = m->Number("pid_kd", p.pid_kd);
-  p.ipid_kp = m->Number("ipid_kp", p.ipid_kp);
-  p.ipid_ki = m->Number("ipid_ki", p.ipid_ki);
-  p.ipid_kd = m->Number("ipid_kd", p.ipid_kd);
-  m->Finish();
-}
-
-Config Parse(const YAML::Node& root, const std::string& source) {
-  Context ctx{source, {}};
-  if (!root.IsDefined() || root.IsNull()) ctx.Fail(YAML::Mark(), "(top level)", "the config is empty");
-  Config c;
-  c.source = source;
-  MapReader top(&ctx, root, "");
-  ReadGear(top, &c);
-  ReadTask(top, &c);
-  ReadTermsAndNumerics(top, &c);
-  ReadLearning(top, &c);
-  ReadPerturb(top, &c);
-  ReadCompare(top, &c);
-  top.Finish();
-  // cross-field validation, pointed at the key that carries the problem
-  if (auto bad = c.gear.Check()) ctx.Fail(*bad);
-  if (auto bad = c.task.Check()) ctx.Fail(*bad);
-  if (auto bad = c.sampling.Check(c.task)) ctx.Fail(*bad);
-  if (auto bad = c.windows.Check(c.task)) ctx.Fail(*bad);
-  if (auto bad = c.numerics.Check(c.sampling)) ctx.Fail(*bad);
-  if (auto bad = c.check.Check()) ctx.Fail(*bad);
-  if (auto bad = c.learning.Check(c.task)) ctx.Fail(*bad);
-  if (auto bad = c.perturb.Check()) ctx.Fail(*bad);
-  if (auto bad = c.compare.Check()) ctx.Fail(*bad);
-  return c;
-}
-
-}  // namespace
-
-Config LoadConfigFromString(const std::string& text, const std::string& source) {
-  YAML::Node root;
+// --set key.path=value: the value (YAML) replaces or adds the node at the path
+void ApplyOverride(YAML::Node root, const std::string& text, std::map<std::string, std::string>* assigned) {
+  const auto eq = text.find('=');
+  auto fail = [&](const std::string& msg) { throw ConfigError("--set " + text + ": " + msg); };
+  if (eq == std::string::npos || eq == 0) fail("expected key.path=value");
+  const std::string path = text.substr(0, eq), value_text = text.substr(eq + 1);
+  static const std::regex shape(R"(^[A-Za-z_][A-Za-z0-9_]*(\[[0-9]+\])?(\.[A-Za-z_][A-Za-z0-9_]*(\[[0-9]+\])?)*$)");
+  if (!std::regex_match(path, shape)) fail("'" + path + "' is not a key path (like contact.half_backlash_um)");
+  YAML::Node value;
   try {
-    root = YAML::Load(text);
+    value = YAML::Load(value_text);
+  } catch (const YAML::Exception& e) {
+    fail("the value is not valid YAML: " + e.msg);
+  }
+  // walk to the parent, making sections on the way
+  std::vector<std::string> parts;
+  std::stringstream ss(std::regex_replace(path, std::regex(R"(\[)"), ".["));
+  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+  YAML::Node cur;
+  cur.reset(root);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& p = parts[i];
+    const bool last = i + 1 == parts.size();
+    if (p[0] == '[') {
+      const std::size_t idx = std::stoul(p.substr(1, p.size() - 2));
+      if (!cur.IsSequence() || idx >= cur.size())
+        fail("there is no element " + std::to_string(idx) + " to set");
+      if (last) {
+        cur[idx] = value;
+      } else {
+        YAML::Node next;
+        next.reset(cur[idx]);
+        cur.reset(next);
+      }
+      continue;
+    }
+    if (!cur.IsMap() && !cur.IsNull()) fail("cannot set a key below a value that is not a mapping");
+    if (last) {
+      cur[p] = value;
+      break;
+    }
+    if (!cur[p].IsDefined() || cur[p].IsNull()) cur[p] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node next;
+    next.reset(cur[p]);
+    cur.reset(next);
+  }
+  (*assigned)[path] = text;
+}
+
+Config Parse(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+  Context ctx(source);
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
     std::ostringstream os;
     os << source << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": (syntax): " << e.msg;
     throw ConfigError(os.str());
   }
-  return Parse(root, source);
+  if (docs.size() > 1)
+    ctx.Fail(Origin{docs[1].Mark(), ""}, "(top level)",
+             "a second YAML document: a config is one document (remove the '---' and what follows)");
+  YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
+  if ((!root.IsDefined() || root.IsNull()) && overrides.empty())
+    ctx.Fail(Origin{}, "(top level)", "the config is empty");
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  std::map<std::string, std::string> assigned;
+  for (const auto& o : overrides) ApplyOverride(root, o, &assigned);
+
+  Config c;
+  c.source = source;
+  c.overrides = overrides;
+  Scan(&ctx, source, root, "", "", "", assigned);
+  ReadAll(&ctx, &c);
+  if (auto bad = c.Check()) ctx.Fail(*bad);
+  return c;
 }
 
-Config LoadConfig(const std::string& path) {
+// the resolved YAML: every key in table order, sections opened and closed as paths change
+class Writer {
+ public:
+  explicit Writer(YAML::Emitter* e) : e_(e) {}
+  void Enter(const std::vector<std::string>& sections) {
+    std::size_t common = 0;
+    while (common < open_.size() && common < sections.size() && open_[common] == sections[common]) ++common;
+    while (open_.size() > common) {
+      *e_ << YAML::EndMap;
+      open_.pop_back();
+    }
+    for (std::size_t i = common; i < sections.size(); ++i) {
+      *e_ << YAML::Key << sections[i] << YAML::Value << YAML::BeginMap;
+      open_.push_back(sections[i]);
+    }
+  }
+  void Close() { Enter({}); }
+
+ private:
+  YAML::Emitter* e_;
+  std::vector<std::string> open_;
+};
+
+void EmitValue(YAML::Emitter& e, const Key& key, const Config& c, std::size_t element) {
+  const Value v = key.get(c, element);
+  switch (key.kind) {
+    case Kind::kNumber: e << config::ToFile(key.conversion, std::get<double>(v)); break;
+    case Kind::kInteger: e << static_cast<long long>(std::get<std::int64_t>(v)); break;
+    case Kind::kBoolean: e << std::get<bool>(v); break;
+    case Kind::kChoice: e << key.choices.at(static_cast<std::size_t>(std::get<std::int64_t>(v))); break;
+    case Kind::kList: break;
+  }
+}
+
+std::optional<Invalid> CheckRange(const Key& key, const Config& c, std::size_t element, const std::string& path) {
+  if (!Ranged(key)) return std::nullopt;
+  const Value v = key.get(c, element);
+  double file = AsNumber(v);
+  if (std::holds_alternative<double>(v)) file = config::ToFile(key.conversion, file);
+  if (!key.range.Contains(file)) return Invalid{path, RangeMessage(key)};
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<Invalid> Config::Check() const {
+  // every key's own range
+  for (const auto& key : Keys()) {
+    if (key.kind != Kind::kList) {
+      if (auto bad = CheckRange(key, *this, 0, key.path)) return bad;
+      continue;
+    }
+    const std::size_t n = key.size(*this);
+    if (!key.range.Contains(static_cast<double>(n)))
+      return Invalid{key.path, "the list " + key.range.Describe() + " entries"};
+    for (std::size_t i = 0; i < n; ++i)
+      for (const auto& f : key.fields)
+        if (auto bad = CheckRange(f, *this, i, key.path + "[" + std::to_string(i) + "]." + f.Name())) return bad;
+  }
+  // then what relates keys to each other
+  if (auto bad = gear.Check()) return bad;
+  if (auto bad = task.Check()) return bad;
+  if (auto bad = sampling.Check(task)) return bad;
+  if (auto bad = windows.Check(task)) return bad;
+  if (auto bad = numerics.Check(sampling)) return bad;
+  if (auto bad = learning.Check()) return Invalid{"learning." + bad->field, bad->message};
+  if (!(learning.window_start_s < task.horizon_s))
+    return Invalid{"learning.window_start_s", "the learning window lies outside the horizon"};
+  if (!(learning.window_end_s <= task.horizon_s))
+    return Invalid{"learning.window_end_s", "must exceed learning.window_start_s and lie in the horizon"};
+  return std::nullopt;
+}
+
+void Validate(const Config& config) {
+  if (auto bad = config.Check()) throw ConfigError(bad->key + ": " + bad->message);
+}
+
+Config LoadConfigFromString(const std::string& text, const std::string& source,
+                            const std::vector<std::string>& overrides) {
+  return Parse(text, source, overrides);
+}
+
+Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  std::stringstream ss;
+  if (path == "-") {
+    ss << std::cin.rdbuf();
+    return LoadConfigFromString(ss.str(), "-", overrides);
+  }
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ":1:1: (file): cannot open the config file");
-  std::stringstream ss;
   ss << in.rdbuf();
-  return LoadConfigFromString(ss.str(), path);
+  return LoadConfigFromString(ss.str(), path, overrides);
 }
 
 std::string ToYaml(const Config& c) {
   YAML::Emitter e;
   e.SetDoublePrecision(17);
-  const auto& g = c.gear;
   e << YAML::BeginMap;
-  e << YAML::Key << "gear" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "module_mm" << YAML::Value << g.module_m * 1e3
-    << YAML::Key << "teeth_pinion" << YAML::Value << g.teeth_pinion
-    << YAML::Key << "teeth_gear" << YAML::Value << g.teeth_gear
-    << YAML::Key << "pressure_angle_deg" << YAML::Value << g.pressure_angle_rad * 180.0 / kPi
-    << YAML::Key << "inertia_pinion_kg_m2" << YAML::Value << g.inertia_pinion_kg_m2
-    << YAML::Key << "inertia_gear_kg_m2" << YAML::Value << g.inertia_gear_kg_m2 << YAML::EndMap;
-  e << YAML::Key << "stiffness" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "mean_N_per_m" << YAML::Value << g.mesh_stiffness_N_per_m
-    << YAML::Key << "min_ratio" << YAML::Value << g.stiffness_floor_ratio
-    << YAML::Key << "harmonics" << YAML::Value << YAML::BeginSeq;
-  for (const auto& h : g.harmonics)
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << "order" << YAML::Value << h.order
-      << YAML::Key << "amplitude_ratio" << YAML::Value << h.amplitude_N_per_m / g.mesh_stiffness_N_per_m
-      << YAML::Key << "phase_rad" << YAML::Value << h.phase_rad << YAML::EndMap;
-  e << YAML::EndSeq << YAML::EndMap;
-  e << YAML::Key << "transmission_error" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "amplitude_um" << YAML::Value << g.te_amplitude_m * 1e6 << YAML::EndMap;
-  e << YAML::Key << "contact" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "law" << YAML::Value << (g.contact_law == ContactLaw::kLinear ? "linear" : "unilateral")
-    << YAML::Key << "half_backlash_um" << YAML::Value << g.half_backlash_m * 1e6
-    << YAML::Key << "damping_N_s_per_m" << YAML::Value << g.contact_damping_N_s_per_m
-    << YAML::Key << "separated_damping_N_s_per_m" << YAML::Value << g.separated_damping_N_s_per_m
-    << YAML::EndMap;
-  e << YAML::Key << "load" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "static_N" << YAML::Value << g.static_load_N
-    << YAML::Key << "speed_linear_N_s_per_rad" << YAML::Value << g.speed_linear_N_s_per_rad
-    << YAML::Key << "speed_quadratic_N_s2_per_rad2" << YAML::Value << g.speed_quadratic_N_s2_per_rad2
-    << YAML::EndMap;
-  const auto& t = c.task;
-  e << YAML::Key << "task" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "high_speed_rpm" << YAML::Value << t.high_speed_rad_per_s / kRpm
-    << YAML::Key << "low_speed_rpm" << YAML::Value << t.low_speed_rad_per_s / kRpm
-    << YAML::Key << "accel_end_s" << YAML::Value << t.accel_end_s
-    << YAML::Key << "brake_end_s" << YAML::Value << t.brake_end_s
-    << YAML::Key << "horizon_s" << YAML::Value << t.horizon_s << YAML::EndMap;
-  e << YAML::Key << "sampling" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "rate_Hz" << YAML::Value << c.sampling.rate_Hz << YAML::EndMap;
-  e << YAML::Key << "windows" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "mid_start_s" << YAML::Value << c.windows.mid_start_s
-    << YAML::Key << "mid_end_s" << YAML::Value << c.windows.mid_end_s
-    << YAML::Key << "steady_start_s" << YAML::Value << c.windows.steady_start_s << YAML::EndMap;
-  const auto& m = c.terms;
-  e << YAML::Key << "terms" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "tvms" << YAML::Value << m.tvms
-    << YAML::Key << "stiffness_floor" << YAML::Value << m.stiffness_floor
-    << YAML::Key << "transmission_error" << YAML::Value << m.transmission_error
-    << YAML::Key << "backlash" << YAML::Value << m.backlash
-    << YAML::Key << "contact_damping" << YAML::Value << m.contact_damping
-    << YAML::Key << "speed_resistance" << YAML::Value << m.speed_resistance << YAML::EndMap;
-  const auto& n = c.numerics;
-  e << YAML::Key << "numerics" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "integrator" << YAML::Value << (n.integrator == IntegratorKind::kRk4 ? "rk4" : "cvode")
-    << YAML::Key << "method" << YAML::Value << (n.method == CvodeMethod::kBdf ? "bdf" : "adams")
-    << YAML::Key << "rtol" << YAML::Value << n.rtol
-    << YAML::Key << "atol_x_um" << YAML::Value << n.atol_x_m * 1e6
-    << YAML::Key << "atol_v_m_per_s" << YAML::Value << n.atol_v_m_per_s
-    << YAML::Key << "atol_theta_rad" << YAML::Value << n.atol_theta_rad
-    << YAML::Key << "atol_omega_rad_per_s" << YAML::Value << n.atol_omega_rad_per_s
-    << YAML::Key << "max_step_s" << YAML::Value << n.max_step_s
-    << YAML::Key << "max_steps" << YAML::Value << n.max_steps
-    << YAML::Key << "zoh_split" << YAML::Value << n.zoh_split
-    << YAML::Key << "rk4_step_s" << YAML::Value << n.rk4_step_s
-    << YAML::Key << "event_time_tol_s" << YAML::Value << n.event_time_tol_s
-    << YAML::Key << "chatter_window_s" << YAML::Value << n.chatter_window_s
-    << YAML::Key << "chatter_max_events" << YAML::Value << n.chatter_max_events
-    << YAML::Key << "max_events" << YAML::Value << n.max_events << YAML::EndMap;
-  e << YAML::Key << "check" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "tighten_factor" << YAML::Value << c.check.tighten_factor
-    << YAML::Key << "rel_threshold" << YAML::Value << c.check.rel_threshold << YAML::EndMap;
-  e << YAML::Key << "output" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "format" << YAML::Value << (c.output.format == TraceFormat::kCsv ? "csv" : "h5")
-    << YAML::EndMap;
-  const auto& l = c.learning;
-  e << YAML::Key << "learning" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "trials" << YAML::Value << l.trials
-    << YAML::Key << "q_f" << YAML::Value << l.q_f
-    << YAML::Key << "gamma0" << YAML::Value << l.gamma0
-    << YAML::Key << "gamma_up" << YAML::Value << l.gamma_up
-    << YAML::Key << "gamma_max" << YAML::Value << l.gamma_max
-    << YAML::Key << "gamma_down" << YAML::Value << l.gamma_down
-    << YAML::Key << "window_start_s" << YAML::Value << l.window_start_s
-    << YAML::Key << "window_end_s" << YAML::Value << l.window_end_s
-    << YAML::Key << "window_ramp_s" << YAML::Value << l.window_ramp_s
-    << YAML::Key << "cutoff_Hz" << YAML::Value << l.cutoff_Hz
-    << YAML::Key << "u_min_kN" << YAML::Value << l.u_min_kN
-    << YAML::Key << "u_max_kN" << YAML::Value << l.u_max_kN
-    << YAML::Key << "du_max_kN" << YAML::Value << l.du_max_kN
-    << YAML::Key << "accept_loss_pp" << YAML::Value << l.accept_loss_pp
-    << YAML::Key << "accept_reengagements" << YAML::Value << l.accept_reengagements
-    << YAML::Key << "accept_peak_ratio" << YAML::Value << l.accept_peak_ratio
-    << YAML::Key << "noise_um" << YAML::Value << l.noise_um
-    << YAML::Key << "noise_seed" << YAML::Value << static_cast<long>(l.noise_seed)
-    << YAML::Key << "selection_rms_fraction" << YAML::Value << l.selection_rms_fraction
-    << YAML::Key << "rollback" << YAML::Value << l.rollback << YAML::EndMap;
-  const auto& p = c.perturb;
-  e << YAML::Key << "perturb" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "sigma_stiffness" << YAML::Value << p.sigma_stiffness
-    << YAML::Key << "sigma_speed" << YAML::Value << p.sigma_speed
-    << YAML::Key << "sigma_resistance" << YAML::Value << p.sigma_resistance
-    << YAML::Key << "sigma_backlash" << YAML::Value << p.sigma_backlash
-    << YAML::Key << "sigma_damping" << YAML::Value << p.sigma_damping
-    << YAML::Key << "sigma_load" << YAML::Value << p.sigma_load
-    << YAML::Key << "sigma_te" << YAML::Value << p.sigma_te
-    << YAML::Key << "sigma_inertia_pinion" << YAML::Value << p.sigma_inertia_pinion
-    << YAML::Key << "sigma_inertia_gear" << YAML::Value << p.sigma_inertia_gear
-    << YAML::Key << "noise_scale_um" << YAML::Value << p.noise_scale_um
-    << YAML::Key << "factor_floor" << YAML::Value << p.factor_floor
-    << YAML::Key << "seed" << YAML::Value << static_cast<long>(p.seed) << YAML::EndMap;
-  const auto& q = c.compare;
-  e << YAML::Key << "compare" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "accel_bound_rad_per_s2" << YAML::Value << q.accel_bound_rad_per_s2
-    << YAML::Key << "pid_kp" << YAML::Value << q.pid_kp << YAML::Key << "pid_ki" << YAML::Value << q.pid_ki
-    << YAML::Key << "pid_kd" << YAML::Value << q.pid_kd << YAML::Key << "ipid_kp" << YAML::Value << q.ipid_kp
-    << YAML::Key << "ipid_ki" << YAML::Value << q.ipid_ki << YAML::Key << "ipid_kd" << YAML::Value << q.ipid_kd
-    << YAML::EndMap;
+  Writer w(&e);
+  for (const auto& key : Keys()) {
+    std::vector<std::string> parts;
+    std::stringstream ss(key.path);
+    for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+    const std::string name = parts.back();
+    parts.pop_back();
+    w.Enter(parts);
+    e << YAML::Key << name << YAML::Value;
+    if (key.kind != Kind::kList) {
+      EmitValue(e, key, c, 0);
+      continue;
+    }
+    e << YAML::BeginSeq;
+    for (std::size_t i = 0; i < key.size(c); ++i) {
+      e << YAML::Flow << YAML::BeginMap;
+      for (const auto& f : key.fields) {
+        e << YAML::Key << f.Name() << YAML::Value;
+        EmitValue(e, f, c, i);
+      }
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
+  w.Close();
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
-}
-
-std::optional<Invalid> PerturbOptions::Check() const {
-  const std::pair<const char*, double> sigmas[] = {
-      {"perturb.sigma_stiffness", sigma_stiffness}, {"perturb.sigma_speed", sigma_speed},
-      {"perturb.sigma_resistance", sigma_resistance}, {"perturb.sigma_backlash", sigma_backlash},
-      {"perturb.sigma_damping", sigma_damping}, {"perturb.sigma_load", sigma_load},
-      {"perturb.sigma_te", sigma_te}, {"perturb.sigma_inertia_pinion", sigma_inertia_pinion},
-      {"perturb.sigma_inertia_gear", sigma_inertia_gear}, {"perturb.noise_scale_um", noise_scale_um}};
-  for (const auto& [key, v] : sigmas)
-    if (!(v >= 0.0)) return Invalid{key, "must be >= 0"};
-  if (!(factor_floor > 0.0 && factor_floor <= 1.0)) return Invalid{"perturb.factor_floor", "must lie in (0, 1]"};
-  return std::nullopt;
-}
-
-std::optional<Invalid> CompareOptions::Check() const {
-  if (!(accel_bound_rad_per_s2 > 0.0)) return Invalid{"compare.accel_bound_rad_per_s2", "must be positive"};
-  const std::pair<const char*, double> gains[] = {{"compare.pid_kp", pid_kp},   {"compare.pid_ki", pid_ki},
-                                                  {"compare.pid_kd", pid_kd},   {"compare.ipid_kp", ipid_kp},
-                                                  {"compare.ipid_ki", ipid_ki}, {"compare.ipid_kd", ipid_kd}};
-  for (const auto& [key, v] : gains)
-    if (!(v >= 0.0)) return Invalid{key, "gains must be >= 0 (the sign convention is fixed: e = -DTE)"};
-  return std::nullopt;
 }
 
 std::string ConfigHash(const Config& c) {

@@ -15,12 +15,12 @@ learner::TrialMeasures MeasuresOf(const TrialMetrics& m) {
 namespace {
 
 // DTE feedback y_j = (x_rel - x_bias) 1e6 um, plus white noise uniform in +-noise_um
-std::vector<double> Feedback(const Trace& tr, double x_bias_m, const LearningOptions& o, int trial) {
+std::vector<double> Feedback(const Trace& tr, double x_bias_m, const NoiseOptions& o, int trial) {
   std::vector<double> y(tr.size());
-  Random rng(o.noise_seed, static_cast<std::uint64_t>(trial));
+  Random rng(o.seed, static_cast<std::uint64_t>(trial));
   for (std::size_t k = 0; k < y.size(); ++k) {
     y[k] = (tr.x_rel_m[k] - x_bias_m) * 1e6;
-    if (o.noise_um > 0.0) y[k] += o.noise_um * (2.0 * rng.Uniform() - 1.0);
+    if (o.amplitude_um > 0.0) y[k] += o.amplitude_um * (2.0 * rng.Uniform() - 1.0);
   }
   return y;
 }
@@ -43,7 +43,7 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
   }
   const double x_bias = plant.derived().x_bias_m;
   learner::Supervisor sup(learner::UpdateOperators(o, n, config.sampling.rate_Hz, plant.derived().G_yu_kN_per_um));
-  sup.Start(Feedback(run.baseline.result.trace, x_bias, o, 0), MeasuresOf(run.baseline.metrics));
+  sup.Start(Feedback(run.baseline.result.trace, x_bias, config.noise, 0), MeasuresOf(run.baseline.metrics));
   run.u_exec_kN.push_back(std::vector<double>(n, 0.0));
   run.results.push_back(run.baseline.result);
 
@@ -62,7 +62,7 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
     lt.input_max_step_kN = learner::MaxIncrement(in.u_kN);
     lt.bounds_ok = lt.input_peak_kN <= std::max(-o.u_min_kN, o.u_max_kN) + 1e-12 &&
                    lt.input_max_step_kN <= o.du_max_kN + 1e-12;
-    lt.decision = sup.Report(Feedback(r.trace, x_bias, o, j), MeasuresOf(lt.metrics));
+    lt.decision = sup.Report(Feedback(r.trace, x_bias, config.noise, j), MeasuresOf(lt.metrics));
     if (check) {
       const Numerics tight = config.numerics.Tightened(config.check.tighten_factor);
       const TrialResult rt = SimulateTrial(plant, config.sampling, tight, in);

@@ -54,9 +54,9 @@ Config ApplyDraw(const Config& base, const CaseDraw& d, std::uint64_t seed, long
   g.te_amplitude_m *= f(FactorGroup::kTe);
   g.inertia_pinion_kg_m2 *= f(FactorGroup::kInertiaPinion);
   g.inertia_gear_kg_m2 *= f(FactorGroup::kInertiaGear);
-  c.learning.noise_um = d.noise_um;
+  c.noise.amplitude_um = d.noise_um;
   // the noise stream of each case is its own, and still a function of (seed, case) only
-  c.learning.noise_seed = Random(seed ^ 0x6E6F697365ULL, static_cast<std::uint64_t>(case_index)).Next() >> 1;
+  c.noise.seed = Random(seed ^ 0x6E6F697365ULL, static_cast<std::uint64_t>(case_index)).Next() >> 1;
   return c;
 }
 

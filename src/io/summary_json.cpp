@@ -58,6 +58,7 @@ Json SummaryHeader(const Config& config, const std::string& command) {
               {"command", command},
               {"config_source", config.source},
               {"config_hash", ConfigHash(config)},
+              {"overrides", config.overrides},
               {"derived", DerivedJson(ComputeDerived(ApplyTerms(config.gear, config.terms)))}};
 }
 

@@ -8,51 +8,14 @@ namespace gearilc {
 
 namespace {
 constexpr double kPi = 3.141592653589793;
-
-bool Report(const std::optional<Invalid>& bad, std::string* error) {
-  if (bad && error) *error = bad->key + ": " + bad->message;
-  return !bad;
-}
 }  // namespace
 
-// gear: positivity and the ordering constraints the equations need
+// gear: the loaded flank needs a load (the ranges of the members are in the key table)
 std::optional<Invalid> GearParams::Check() const {
-  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!positive(module_m)) return Invalid{"gear.module_mm", "must be positive"};
-  if (teeth_pinion < 1) return Invalid{"gear.teeth_pinion", "must be a positive integer"};
-  if (teeth_gear < 1) return Invalid{"gear.teeth_gear", "must be a positive integer"};
-  if (!(pressure_angle_rad > 0.0 && pressure_angle_rad < kPi / 2))
-    return Invalid{"gear.pressure_angle_deg", "must lie in (0, 90) degrees"};
-  if (!positive(inertia_pinion_kg_m2))
-    return Invalid{"gear.inertia_pinion_kg_m2", "must be positive"};
-  if (!positive(inertia_gear_kg_m2)) return Invalid{"gear.inertia_gear_kg_m2", "must be positive"};
-  if (!positive(mesh_stiffness_N_per_m))
-    return Invalid{"stiffness.mean_N_per_m", "must be positive"};
-  for (std::size_t i = 0; i < harmonics.size(); ++i) {
-    const auto key = "stiffness.harmonics[" + std::to_string(i) + "]";
-    if (harmonics[i].order < 1) return Invalid{key + ".order", "must be a positive integer"};
-    if (!std::isfinite(harmonics[i].amplitude_N_per_m))
-      return Invalid{key + ".amplitude_ratio", "must be finite"};
-    if (!std::isfinite(harmonics[i].phase_rad)) return Invalid{key + ".phase_rad", "must be finite"};
-  }
-  if (!(stiffness_floor_ratio > 0.0 && stiffness_floor_ratio <= 1.0))
-    return Invalid{"stiffness.min_ratio", "k_min must satisfy 0 < k_min <= k_m (ratio in (0, 1])"};
-  if (!(te_amplitude_m >= 0.0)) return Invalid{"transmission_error.amplitude_um", "must be >= 0"};
-  if (!(half_backlash_m >= 0.0) || !std::isfinite(half_backlash_m))
-    return Invalid{"contact.half_backlash_um", "b_half must be >= 0"};
-  if (!(contact_damping_N_s_per_m >= 0.0))
-    return Invalid{"contact.damping_N_s_per_m", "must be >= 0"};
-  if (!(separated_damping_N_s_per_m >= 0.0))
-    return Invalid{"contact.separated_damping_N_s_per_m", "must be >= 0"};
-  if (!std::isfinite(static_load_N) || static_load_N == 0.0)
-    return Invalid{"load.static_N", "must be finite and non-zero (it sets the loaded flank)"};
-  if (!std::isfinite(speed_linear_N_s_per_rad))
-    return Invalid{"load.speed_linear_N_s_per_rad", "must be finite"};
-  if (!std::isfinite(speed_quadratic_N_s2_per_rad2))
-    return Invalid{"load.speed_quadratic_N_s2_per_rad2", "must be finite"};
+  if (static_load_N == 0.0)
+    return Invalid{"load.static_N", "must be non-zero (it sets the loaded flank)"};
   return std::nullopt;
 }
-bool GearParams::IsValid(std::string* error) const { return Report(Check(), error); }
 
 double Task::StageAcceleration(int stage) const {
   if (stage == 0) return high_speed_rad_per_s / accel_end_s;
@@ -80,23 +43,13 @@ double Task::AngleAt(double t) const {
 }
 
 std::optional<Invalid> Task::Check() const {
-  if (!(horizon_s > 0.0) || !std::isfinite(horizon_s))
-    return Invalid{"task.horizon_s", "must be positive"};
-  if (!(accel_end_s > 0.0)) return Invalid{"task.accel_end_s", "must be positive"};
   if (!(brake_end_s > accel_end_s)) return Invalid{"task.brake_end_s", "must exceed task.accel_end_s"};
   if (!(brake_end_s <= horizon_s)) return Invalid{"task.brake_end_s", "must not exceed task.horizon_s"};
-  if (!(high_speed_rad_per_s > 0.0) || !std::isfinite(high_speed_rad_per_s))
-    return Invalid{"task.high_speed_rpm", "must be positive"};
-  if (!(low_speed_rad_per_s >= 0.0) || !std::isfinite(low_speed_rad_per_s))
-    return Invalid{"task.low_speed_rpm", "must be >= 0"};
   return std::nullopt;
 }
-bool Task::IsValid(std::string* error) const { return Report(Check(), error); }
 
 // sampling: the horizon must be a whole number of samples
 std::optional<Invalid> Sampling::Check(const Task& task) const {
-  if (!(rate_Hz > 0.0) || !std::isfinite(rate_Hz))
-    return Invalid{"sampling.rate_Hz", "must be positive"};
   const double n = task.horizon_s * rate_Hz;
   if (std::fabs(n - std::round(n)) > 1e-9 * std::max(1.0, n))
     return Invalid{"task.horizon_s", "the horizon (" + std::to_string(task.horizon_s) +
@@ -126,11 +79,6 @@ std::optional<Invalid> Windows::Check(const Task& task) const {
   return std::nullopt;
 }
 
-bool Sampling::IsValid(const Task& task, std::string* error) const { return Report(Check(task), error); }
-bool Windows::IsValid(const Task& task, std::string* error) const { return Report(Check(task), error); }
-bool Numerics::IsValid(const Sampling& sampling, std::string* error) const {
-  return Report(Check(sampling), error);
-}
 
 Numerics Numerics::Tightened(double factor) const {
   Numerics n = *this;
@@ -147,22 +95,11 @@ Numerics Numerics::Tightened(double factor) const {
 }
 
 std::optional<Invalid> Numerics::Check(const Sampling& sampling) const {
-  if (!(rtol > 0.0 && rtol < 1.0)) return Invalid{"numerics.rtol", "must lie in (0, 1)"};
-  if (!(atol_x_m > 0.0)) return Invalid{"numerics.atol_x_um", "must be positive"};
-  if (!(atol_v_m_per_s > 0.0)) return Invalid{"numerics.atol_v_m_per_s", "must be positive"};
-  if (!(atol_theta_rad > 0.0)) return Invalid{"numerics.atol_theta_rad", "must be positive"};
-  if (!(atol_omega_rad_per_s > 0.0)) return Invalid{"numerics.atol_omega_rad_per_s", "must be positive"};
-  if (!(max_step_s > 0.0)) return Invalid{"numerics.max_step_s", "must be positive"};
-  if (max_steps < 1) return Invalid{"numerics.max_steps", "must be positive"};
   // checked whichever integrator is selected: --check and the tests switch to RK4
   if (!(rk4_step_s > 0.0)) return Invalid{"numerics.rk4_step_s", "must be positive"};
   const double sub = sampling.period_s() / rk4_step_s;
   if (std::fabs(sub - std::round(sub)) > 1e-6 * sub)
     return Invalid{"numerics.rk4_step_s", "must divide the sampling period exactly"};
-  if (!(event_time_tol_s > 0.0)) return Invalid{"numerics.event_time_tol_s", "must be positive"};
-  if (!(chatter_window_s > 0.0)) return Invalid{"numerics.chatter_window_s", "must be positive"};
-  if (chatter_max_events < 2) return Invalid{"numerics.chatter_max_events", "must be at least 2"};
-  if (max_events < 1) return Invalid{"numerics.max_events", "must be positive"};
   return std::nullopt;
 }
 

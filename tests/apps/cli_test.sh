@@ -45,5 +45,18 @@ check "solver failure exit 3" "[ $? -eq 3 ]"
 check "failure reports time and state" "grep -q 'at t = .*x_rel' '$work/fail.err'"
 check "nothing written on failure" "[ ! -e '$work/fail' ]"
 
+# the config from standard input, and --set overrides recorded in the summary
+"$gearsim" run - --trials 0 --set contact.damping_N_s_per_m=5000 --out "$work/stdin" < "$src/configs/nominal.yaml" > /dev/null 2>&1
+check "config from stdin exit 0" "[ $? -eq 0 ]"
+check "override recorded" "grep -q 'contact.damping_N_s_per_m=5000' '$work/stdin/summary.json'"
+"$gearsim" ablate "$src/configs/nominal.yaml" --set contact.half_backlash_um=-1 --out "$work/badset" > /dev/null 2> "$work/badset.err"
+check "bad --set exit 2" "[ $? -eq 2 ]"
+check "bad --set names the flag" "grep -qx 'gearsim: --set contact.half_backlash_um=-1: b_half must be >= 0' '$work/badset.err'"
+check "nothing written on bad --set" "[ ! -e '$work/badset' ]"
+
+# every key listed, and the reference page and schema print
+check "keys lists every key" "[ \$(\"$gearsim\" keys | wc -l) -gt 85 ]"
+check "keys --schema is JSON" "\"$gearsim\" keys --schema | grep -q '\"\$schema\"'"
+
 echo "cli: $passed passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -103,3 +103,122 @@ TEST_CASE("syntax errors and missing files are reported the same way", "[config]
     CHECK(std::string(e.what()).rfind("/nonexistent/x.yaml:1:1:", 0) == 0);
   }
 }
+
+TEST_CASE("the document's shape: duplicates, non-scalar keys, a second document", "[config]") {
+  struct Case {
+    std::string text, fragment;
+  };
+  const std::vector<Case> cases = {
+      {Edit("  module_mm: 3.0 ", "  module_mm: 3.0\n  module_mm: -5.0\n "), "gear.module_mm: given twice"},
+      {NominalText() + "\ngear:\n  module_mm: 3.0\n", "gear: given twice"},
+      {NominalText() + "\n---\ngear: {}\n", "a second YAML document"},
+      {Edit("  module_mm: 3.0 ", "  ? [a, b]\n  : 1\n  module_mm: 3.0 "), "a key must be a plain word"},
+  };
+  const std::regex form(R"(^bad\.yaml:\d+:\d+: [^:]+: [^\n]+$)");
+  for (const auto& c : cases) {
+    const std::string err = ErrorOf(c.text);
+    INFO(err);
+    CHECK(std::regex_match(err, form));
+    CHECK(err.find(c.fragment) != std::string::npos);
+  }
+}
+
+TEST_CASE("numbers are plain decimals: no octal, no wrap, no quoted strings", "[config]") {
+  struct Case {
+    std::string from, to, key, fragment;
+  };
+  const std::vector<Case> cases = {
+      {"teeth_pinion: 25", "teeth_pinion: 4294967321", "gear.teeth_pinion", "Z_p must lie in [1, 10000]"},
+      {"trials: 10 ", "trials: 4294967297 ", "learning.trials", "must lie in [0, 1000]"},
+      {"teeth_gear: 50", "teeth_gear: 050", "gear.teeth_gear", "leading zero"},
+      {"module_mm: 3.0", "module_mm: \"3.0\"", "gear.module_mm", "quoted or tagged"},
+      {"module_mm: 3.0", "module_mm: !!str 3.0", "gear.module_mm", "quoted or tagged"},
+      {"module_mm: 3.0", "module_mm: .inf", "gear.module_mm", "expected a number"},
+      {"max_step_s: 1.0e-4", "max_step_s: 1.0e999", "numerics.max_step_s", "finite"},
+      {"noise_seed: 1", "noise_seed: 99999999999999999999", "measurement.noise_seed", "out of range"},
+      {"rollback: true", "rollback: \"true\"", "learning.rollback", "true or false"},
+  };
+  for (const auto& c : cases) {
+    const std::string err = ErrorOf(Edit(c.from, c.to));
+    INFO(err);
+    CHECK(err.find(": " + c.key + ": ") != std::string::npos);
+    CHECK(err.find(c.fragment) != std::string::npos);
+  }
+}
+
+TEST_CASE("overrides (--set) are read, validated and recorded like the file", "[config][overrides]") {
+  const Config c = LoadConfigFromString(NominalText(), "n.yaml",
+                                        {"contact.damping_N_s_per_m=5000", "stiffness.harmonics[1].phase_rad=0.5",
+                                         "sampling.rate_Hz=20000", "numerics.rk4_step_s=5e-7"});
+  CHECK(c.gear.contact_damping_N_s_per_m == 5000.0);
+  CHECK(c.gear.harmonics[1].phase_rad == 0.5);
+  CHECK(c.gear.harmonics[0].phase_rad == 0.2833);
+  CHECK(c.sampling.rate_Hz == 20000.0);
+  REQUIRE(c.overrides.size() == 4);
+  CHECK(c.overrides[0] == "contact.damping_N_s_per_m=5000");
+  // the last assignment wins, and a section the file lacks is made
+  const Config d = LoadConfigFromString(NominalText(), "n.yaml", {"check.rel_threshold=0.1", "check.rel_threshold=0.2"});
+  CHECK(d.check.rel_threshold == 0.2);
+  // a list can be replaced whole
+  const Config e = LoadConfigFromString(NominalText(), "n.yaml",
+                                        {"stiffness.harmonics=[{order: 3, amplitude_ratio: 0.1, phase_rad: 0}]"});
+  REQUIRE(e.gear.harmonics.size() == 1);
+  CHECK(e.gear.harmonics[0].order == 3);
+  CHECK(e.gear.harmonics[0].amplitude_N_per_m == Approx(0.1 * 2.5e8));
+
+  auto error = [&](const std::string& set) {
+    try {
+      LoadConfigFromString(NominalText(), "n.yaml", {set});
+    } catch (const ConfigError& err) {
+      return std::string(err.what());
+    }
+    return std::string();
+  };
+  CHECK(error("contact.half_backlash_um=-1") == "--set contact.half_backlash_um=-1: b_half must be >= 0");
+  CHECK(error("contact.half_backlash=1") ==
+        "--set contact.half_backlash=1: unknown key (did you mean 'half_backlash_um'?)");
+  CHECK(error("gear.teeth_pinion=abc").find("--set gear.teeth_pinion=abc: expected an integer") == 0);
+  CHECK(error("stiffness.harmonics[5].order=1").find("no element 5") != std::string::npos);
+  CHECK(error("nonsense").find("expected key.path=value") != std::string::npos);
+  // a cross-field failure caused by an override names the override
+  CHECK(error("task.brake_end_s=0.4") == "--set task.brake_end_s=0.4: must exceed task.accel_end_s");
+}
+
+TEST_CASE("deprecated spellings still read, and mean the same", "[config][aliases]") {
+  // 0.1.0 spelled the measurement noise under learning
+  const std::string old = Edit("measurement:                      # the DTE feedback the learner sees (Eq. 17)\n"
+                               "  noise_um: 0.0                   # measurement noise amplitude (uniform +-), off nominally\n"
+                               "  noise_seed: 1\n",
+                               "");
+  const std::string with_old = Edit("  rollback: true", "  rollback: true\n  noise_um: 0.25\n  noise_seed: 7");
+  (void)old;
+  // the edited text still holds the new section: replace it by the old spelling only
+  std::string text = with_old;
+  const auto pos = text.find("measurement:");
+  REQUIRE(pos != std::string::npos);
+  text.erase(pos, text.find("perturb:") - pos);
+  const Config c = LoadConfigFromString(text, "old.yaml");
+  CHECK(c.noise.amplitude_um == 0.25);
+  CHECK(c.noise.seed == 7u);
+  CHECK(ToYaml(c).find("measurement:\n  noise_um: 0.25\n  noise_seed: 7") != std::string::npos);
+  // both spellings at once is one value given twice
+  CHECK(ErrorOf(with_old).find("given twice") != std::string::npos);
+}
+
+TEST_CASE("Config::Check validates a config built in code, naming the key", "[config]") {
+  Config c = testing::Nominal();
+  CHECK_FALSE(c.Check().has_value());
+  c.gear.half_backlash_m = -1e-6;
+  REQUIRE(c.Check().has_value());
+  CHECK(c.Check()->key == "contact.half_backlash_um");
+  CHECK(c.Check()->message == "b_half must be >= 0");
+  c = testing::Nominal();
+  c.gear.harmonics[1].order = 0;
+  REQUIRE(c.Check().has_value());
+  CHECK(c.Check()->key == "stiffness.harmonics[1].order");
+  c = testing::Nominal();
+  c.learning.gamma_max = 0.001;  // below gamma0: the learner's own check
+  REQUIRE(c.Check().has_value());
+  CHECK(c.Check()->key == "learning.gamma_max");
+  CHECK_THROWS_AS(Validate(c), ConfigError);
+}

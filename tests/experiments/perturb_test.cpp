@@ -38,7 +38,7 @@ TEST_CASE("a draw scales its groups together", "[perturb]") {
   CHECK(c.task.high_speed_rad_per_s == Approx(0.9 * base.task.high_speed_rad_per_s));
   CHECK(c.gear.speed_quadratic_N_s2_per_rad2 == Approx(1.3 * base.gear.speed_quadratic_N_s2_per_rad2));
   CHECK(c.gear.half_backlash_m == base.gear.half_backlash_m);
-  CHECK(c.learning.noise_um == 0.2);
+  CHECK(c.noise.amplitude_um == 0.2);
 }
 
 TEST_CASE("a case record round-trips exactly through its JSON", "[perturb]") {

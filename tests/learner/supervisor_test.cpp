@@ -27,7 +27,7 @@ struct SyntheticRig {
   }
 };
 
-UpdateOperators Ops(LearningOptions o = {}) { return UpdateOperators(o, kN, kFs, 0.25); }
+UpdateOperators Ops(learner::Options o = {}) { return UpdateOperators(o, kN, kFs, 0.25); }
 
 }  // namespace
 
@@ -64,7 +64,7 @@ TEST_CASE("a candidate that fails any limit is never retained", "[learner][super
 }
 
 TEST_CASE("without rollback every candidate is kept and the unsafe ones are flagged", "[learner][supervisor]") {
-  LearningOptions o;
+  learner::Options o;
   o.rollback = false;
   const SyntheticRig rig;
   Supervisor sup(Ops(o));
@@ -79,7 +79,7 @@ TEST_CASE("without rollback every candidate is kept and the unsafe ones are flag
 TEST_CASE("driving the learner from another simulator: it suppresses the synthetic response", "[learner][example]") {
   // the whole plant-independent loop: propose, execute on the rig, report
   const SyntheticRig rig;
-  LearningOptions o;
+  learner::Options o;
   o.gamma0 = 0.2;
   o.gamma_max = 0.5;
   Supervisor sup(Ops(o));

@@ -39,6 +39,13 @@ COMMANDS = {
 # not results: wall-clock timings, and header fields that describe the invocation
 SKIP = re.compile(r"(^|\.)(wall_s|gearsim_version|command|config_source|argv|created_utc|git_commit)$")
 
+# identifiers that changed on purpose, each with its reason (the numbers they describe did not)
+CHANGED = {
+    "config_hash": "the resolved YAML writes learning.noise_um / noise_seed as measurement.noise_um / "
+                   "noise_seed (0.2.0: the noise is the experiment's, not the learner's), so the hash of "
+                   "the same config changes",
+}
+
 # path in the stored summary -> path today, for fields the redesign moved (none yet)
 RENAMED = {}
 
@@ -92,7 +99,7 @@ def same(path, old, new, problems):
 def compare_summary(name, old, new):
     problems, compared = [], 0
     for path, value in leaves(old):
-        if SKIP.search(path):
+        if SKIP.search(path) or path in CHANGED:
             continue
         target = RENAMED.get(path, path)
         try:

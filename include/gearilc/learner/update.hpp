@@ -14,10 +14,10 @@ namespace gearilc::learner {
 
 // everything the update needs that does not change from trial to trial
 struct UpdateOperators {
-  UpdateOperators(const LearningOptions& o, std::size_t n, double fs, double G_yu_kN_per_um)
+  UpdateOperators(const Options& o, std::size_t n, double fs, double G_yu_kN_per_um)
       : options(o), window(MakeWindow(n, fs, o.window_start_s, o.window_end_s, o.window_ramp_s)),
         lowpass(n, fs, o.cutoff_Hz), G_yu(G_yu_kN_per_um) {}
-  LearningOptions options;
+  Options options;
   Window window;
   LowPass lowpass;
   double G_yu;

@@ -1,10 +1,10 @@
 #pragma once
 // Plain parameter structs for the gear plant, the task, sampling, windows and numerics.
 // Every member is in SI units inside the plant (units in the names where they are not
-// obvious); the YAML config uses friendlier units (mm, um, deg, rpm) and converts once.
-// The validated structs answer IsValid(..., std::string*) with "key.path: what is wrong" (structs
-// whose validity depends on another take it as the first argument), where the key
-// path is the config key the member comes from, so the config loader can point at it.
+// obvious); the YAML config uses friendlier units (mm, um, deg, rpm) and the key table
+// converts once. Each member's range is an entry of the key table (config/key_table.hpp);
+// the Check() functions here hold only what relates one member to another, and name the
+// config key that carries the problem.
 
 #include <optional>
 #include <string>
@@ -51,7 +51,6 @@ struct GearParams {
   double speed_quadratic_N_s2_per_rad2 = 0.04472;  // C_a
 
   std::optional<Invalid> Check() const;
-  bool IsValid(std::string* error) const;
 };
 
 // which terms of the model are on; the ablations of Table 2 switch these off
@@ -81,7 +80,6 @@ struct Task {
   double AngleAt(double t_s) const;
 
   std::optional<Invalid> Check() const;
-  bool IsValid(std::string* error) const;
 };
 
 // the uniform sampling grid on which inputs, traces and metrics live
@@ -90,7 +88,6 @@ struct Sampling {
 
   double period_s() const { return 1.0 / rate_Hz; }
   std::optional<Invalid> Check(const Task& task) const;
-  bool IsValid(const Task& task, std::string* error) const;
 };
 
 // evaluation windows (conventions page)
@@ -100,7 +97,6 @@ struct Windows {
   double steady_start_s = 1.0;  // steady window t >= this, to the horizon
 
   std::optional<Invalid> Check(const Task& task) const;
-  bool IsValid(const Task& task, std::string* error) const;
 };
 
 enum class IntegratorKind { kCvode, kRk4 };
@@ -130,19 +126,6 @@ struct Numerics {
   // chattering guard stay as they are)
   Numerics Tightened(double factor) const;
   std::optional<Invalid> Check(const Sampling& sampling) const;
-  bool IsValid(const Sampling& sampling, std::string* error) const;
-};
-
-// convergence check settings for --check
-struct CheckOptions {
-  double tighten_factor = 10.0;    // tolerances divided by this for the repeat
-  double rel_threshold = 0.002;    // a metric whose relative change is below this is converged
-
-  std::optional<Invalid> Check() const {
-    if (!(tighten_factor > 1.0)) return Invalid{"check.tighten_factor", "must exceed 1"};
-    if (!(rel_threshold > 0.0)) return Invalid{"check.rel_threshold", "must be positive"};
-    return std::nullopt;
-  }
 };
 
 // derived quantities, computed once from GearParams (Eq. 2, 16, 17)

@@ -1,0 +1,73 @@
+#pragma once
+// The one table of config keys. Each entry is a key's YAML path, the struct member it sets
+// (a binding), its unit and conversion to the member's SI unit, its range, whether it is
+// required, one line of documentation and the nominal value's provenance; the default is
+// the struct member's own. The reader, the resolved-YAML writer, the range checks,
+// docs/config.md and docs/gearsim.schema.json all come from this table, so adding a key
+// is one entry here plus the struct member.
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace gearilc {
+struct Config;
+}
+
+namespace gearilc::config {
+
+enum class Kind { kNumber, kInteger, kBoolean, kChoice, kList };
+
+// how a number in the file becomes the member: the file says mm, the member holds m
+enum class Conversion { kNone, kMilli, kMicro, kDegree, kRpm };
+double ToMember(Conversion c, double file_value);
+double ToFile(Conversion c, double member_value);
+const char* MemberUnit(Conversion c);  // "m", "rad", "rad/s"; "" for kNone
+
+// a member's value: numbers as double, integers and choice indices as int64, booleans
+using Value = std::variant<double, std::int64_t, bool>;
+
+// closed or open bounds, in the file's units
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_open = false, max_open = false;
+  bool Contains(double v) const;
+  std::string Describe() const;  // "must be positive", "must lie in (0, 1]", ...
+};
+
+struct Key {
+  std::string path;          // YAML path: "contact.half_backlash_um"; list fields are "stiffness.harmonics[].order"
+  Kind kind = Kind::kNumber;
+  std::string unit;          // the file's unit (UDUNITS spelling, "1" for ratios), "" for words and booleans
+  Conversion conversion = Conversion::kNone;
+  std::string symbol;        // the paper's symbol, named in range messages
+  Range range;
+  std::string range_note;    // appended to a range message
+  bool required = false;
+  std::vector<std::string> choices;  // kChoice: the words, in the enum's order
+  std::string doc;           // one line
+  std::string provenance;    // where the nominal value comes from (P, D, C, A and why)
+  std::vector<std::string> aliases;  // deprecated spellings of the whole path, warned once
+
+  // the binding; element is the list index for list fields, 0 otherwise
+  Value (*get)(const Config&, std::size_t element) = nullptr;
+  void (*set)(Config&, std::size_t element, const Value&) = nullptr;
+  // kList: the element count, resize, and the fields of one element
+  std::size_t (*size)(const Config&) = nullptr;
+  void (*resize)(Config&, std::size_t) = nullptr;
+  std::vector<Key> fields;
+
+  std::string Name() const;  // the last path component
+};
+
+// every key, in the order of the resolved YAML
+const std::vector<Key>& Keys();
+// the key at a path (a deprecated alias resolves to its key), or nullptr
+const Key* FindKey(std::string_view path);
+
+}  // namespace gearilc::config

@@ -1,0 +1,47 @@
+#pragma once
+// Settings of the experiments that compose the plant and the learner: the DTE measurement
+// noise of a learning run, the --check repeat, the perturbation batch and the speed-channel
+// comparators. Plain structs; their ranges live in the config key table.
+
+#include <cstdint>
+
+namespace gearilc {
+
+// white noise on the DTE feedback the learner sees (not on the plant)
+struct NoiseOptions {
+  double amplitude_um = 0.0;  // uniform in +-amplitude; 0: off
+  std::uint64_t seed = 1;     // stream seed; trial j draws from the stream (seed, j)
+};
+
+// convergence check settings for --check
+struct CheckOptions {
+  double tighten_factor = 10.0;    // tolerances divided by this for the repeat
+  double rel_threshold = 0.002;    // a metric whose relative change is below this is converged
+};
+
+// the perturbation batch (section 3.6): one relative spread per factor group. The paper gives
+// no numbers, only that damping, load and resistance get wider spreads; these defaults and
+// their reasons are in the key table (docs/config.md).
+struct PerturbOptions {
+  double sigma_stiffness = 0.05;   // k_m and TVMS amplitudes: well identified from tooth geometry
+  double sigma_speed = 0.05;       // omega_h and omega_l: the duty cycle's spread
+  double sigma_resistance = 0.20;  // C_v and C_a: lumped, weakly identified (wider, as the paper says)
+  double sigma_backlash = 0.10;    // b_half: a tolerance-class spread
+  double sigma_damping = 0.20;     // c_m: lumped, weakly identified (wider)
+  double sigma_load = 0.20;        // F_static: operating load (wider)
+  double sigma_te = 0.10;          // e_a: manufacturing error amplitude
+  double sigma_inertia_pinion = 0.03;  // J_p: from mass properties
+  double sigma_inertia_gear = 0.03;    // J_g
+  double noise_scale_um = 0.10;    // DTE-feedback noise amplitude = scale x |N(0, 1)|, um
+  double factor_floor = 0.05;      // f_p = max(1 + sigma_p xi, floor), section 3.6
+  std::uint64_t seed = 2026;       // default batch seed (--seed overrides)
+};
+
+// the speed-channel comparators of section 3.5 (gearsim compare)
+struct CompareOptions {
+  double accel_bound_rad_per_s2 = 20.0;  // |a_pid| bound: ~10 % of the run-up a_cmd (209 rad/s^2)
+  double pid_kp = 0.2, pid_ki = 2.0, pid_kd = 1.0e-4;   // positional PID gains (rad/s^2 per um, ...)
+  double ipid_kp = 0.1, ipid_ki = 5.0, ipid_kd = 0.5e-4;  // incremental PID gains (a separate tuning)
+};
+
+}  // namespace gearilc

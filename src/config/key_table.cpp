@@ -1,0 +1,463 @@
+// The key table: one entry per config key, in the order of the resolved YAML. A binding
+// M(member) names the struct member; a number's range is in the file's units. The
+// provenance letters: P = stated in the paper, D = derived from the paper's numbers,
+// C = calibrated so the uncontrolled rows of Table 2 are reproduced, A = assumed.
+
+#include "gearilc/config/key_table.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <type_traits>
+
+#include "gearilc/config/config.hpp"
+
+namespace gearilc::config {
+
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+constexpr double kRpm = 2.0 * kPi / 60.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// a member reference as a captureless lambda (C++20 makes them default-constructible)
+#define M(member) [](Config & c, std::size_t i) -> auto& { (void)i; return c.member; }
+
+template <class F>
+using MemberOf = std::remove_cvref_t<decltype(F{}(std::declval<Config&>(), 0))>;
+
+template <class F>
+Value GetMember(const Config& c, std::size_t i) {
+  const auto& m = F{}(const_cast<Config&>(c), i);
+  using T = MemberOf<F>;
+  if constexpr (std::is_same_v<T, bool>) return Value(m);
+  else if constexpr (std::is_floating_point_v<T>) return Value(static_cast<double>(m));
+  else return Value(static_cast<std::int64_t>(m));
+}
+
+template <class F>
+void SetMember(Config& c, std::size_t i, const Value& v) {
+  auto& m = F{}(c, i);
+  using T = MemberOf<F>;
+  if constexpr (std::is_same_v<T, bool>) m = std::get<bool>(v);
+  else if constexpr (std::is_floating_point_v<T>) m = std::get<double>(v);
+  else m = static_cast<T>(std::get<std::int64_t>(v));
+}
+
+template <class T>
+constexpr Kind KindOf() {
+  if constexpr (std::is_same_v<T, bool>) return Kind::kBoolean;
+  else if constexpr (std::is_floating_point_v<T>) return Kind::kNumber;
+  else if constexpr (std::is_enum_v<T>) return Kind::kChoice;
+  else return Kind::kInteger;
+}
+
+// the integer range a member's type can hold, so a file value never wraps
+template <class T>
+Range IntegerLimits() {
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    constexpr double lo = std::is_signed_v<T> ? static_cast<double>(std::numeric_limits<T>::min()) : 0.0;
+    // int64 and uint64 members: bounded by what an int64 holds exactly in a double
+    constexpr double hi = sizeof(T) >= 8 ? 9007199254740992.0 : static_cast<double>(std::numeric_limits<T>::max());
+    return Range{lo, hi, false, false};
+  }
+  return Range{};
+}
+
+// builds one entry with chained setters
+struct Entry {
+  Key k;
+  Entry& Unit(std::string u, Conversion c = Conversion::kNone) { k.unit = std::move(u); k.conversion = c; return *this; }
+  Entry& Symbol(std::string s) { k.symbol = std::move(s); return *this; }
+  Entry& In(double lo, double hi, bool lo_open = false, bool hi_open = false) {
+    k.range = Range{lo, hi, lo_open, hi_open};
+    return *this;
+  }
+  Entry& Positive() { return In(0.0, kInf, true, false); }
+  Entry& NonNegative() { return In(0.0, kInf); }
+  Entry& AtLeast(double lo) { return In(lo, kInf); }
+  Entry& Note(std::string n) { k.range_note = std::move(n); return *this; }
+  Entry& Required() { k.required = true; return *this; }
+  Entry& Choices(std::vector<std::string> c) { k.choices = std::move(c); return *this; }
+  Entry& Doc(std::string d) { k.doc = std::move(d); return *this; }
+  Entry& From(std::string p) { k.provenance = std::move(p); return *this; }
+  Entry& Alias(std::string a) { k.aliases.push_back(std::move(a)); return *this; }
+  operator Key() const { return k; }
+};
+
+template <class F>
+Entry Bind(std::string path, F) {
+  using T = MemberOf<F>;
+  Entry e;
+  e.k.path = std::move(path);
+  e.k.kind = KindOf<T>();
+  e.k.get = &GetMember<F>;
+  e.k.set = &SetMember<F>;
+  if constexpr (KindOf<T>() == Kind::kInteger) e.k.range = IntegerLimits<T>();
+  if constexpr (KindOf<T>() == Kind::kInteger) e.k.unit = "1";
+  if constexpr (KindOf<T>() == Kind::kNumber) e.k.unit = "1";
+  return e;
+}
+
+// stiffness.harmonics: a list whose amplitude is written as a fraction of k_m
+std::vector<Key> HarmonicFields() {
+  Entry amplitude;
+  amplitude.k.path = "stiffness.harmonics[].amplitude_ratio";
+  amplitude.k.kind = Kind::kNumber;
+  amplitude.k.unit = "1";
+  amplitude.k.get = [](const Config& c, std::size_t i) -> Value {
+    return c.gear.harmonics[i].amplitude_N_per_m / c.gear.mesh_stiffness_N_per_m;
+  };
+  amplitude.k.set = [](Config& c, std::size_t i, const Value& v) {
+    c.gear.harmonics[i].amplitude_N_per_m = std::get<double>(v) * c.gear.mesh_stiffness_N_per_m;
+  };
+  return {
+      Bind("stiffness.harmonics[].order", M(gear.harmonics[i].order))
+          .Symbol("n_i").In(1, 1000).Required()
+          .Doc("harmonic order n_i in mesh phase (Eq. 6)").From("C (nominal: 1 and 2)"),
+      amplitude.Symbol("A_i/k_m").In(-1.0, 1.0).Required()
+          .Doc("amplitude A_i as a fraction of k_m (Eq. 6); stored as A_i = ratio x stiffness.mean_N_per_m")
+          .From("C (nominal: 0.0584, 0.0599)"),
+      Bind("stiffness.harmonics[].phase_rad", M(gear.harmonics[i].phase_rad))
+          .Unit("rad").Symbol("psi_i").Required()
+          .Doc("phase psi_i (Eq. 6)").From("C (nominal: 0.2833, -0.025)"),
+  };
+}
+
+Key HarmonicList() {
+  Key k;
+  k.path = "stiffness.harmonics";
+  k.kind = Kind::kList;
+  k.doc = "the Fourier terms of Eq. 6, k_raw = k_m + sum A_i cos(n_i phi_k + psi_i); none: k_raw = k_m";
+  k.provenance = "C";
+  k.range = Range{0, 64};  // element count: more terms than any measured TVMS spectrum resolves
+  k.size = [](const Config& c) { return c.gear.harmonics.size(); };
+  k.resize = [](Config& c, std::size_t n) { c.gear.harmonics.resize(n); };
+  k.fields = HarmonicFields();
+  return k;
+}
+
+std::vector<Key> MakeTable() {
+  using C = Conversion;
+  std::vector<Key> t = {
+      // gear pair (Eq. 2)
+      Bind("gear.module_mm", M(gear.module_m)).Unit("mm", C::kMilli).Symbol("m").Positive().Required()
+          .Doc("module m, for the base radii r_p, r_g (Eq. 2)").From("C"),
+      Bind("gear.teeth_pinion", M(gear.teeth_pinion)).Symbol("Z_p").In(1, 10000).Required()
+          .Doc("pinion tooth count Z_p (Eq. 2); also sets the mesh phases phi_k, phi_e (Eq. 5, 8)").From("C"),
+      Bind("gear.teeth_gear", M(gear.teeth_gear)).Symbol("Z_g").In(1, 10000).Required()
+          .Doc("gear tooth count Z_g (Eq. 2)").From("C"),
+      Bind("gear.pressure_angle_deg", M(gear.pressure_angle_rad)).Unit("deg", C::kDegree).Symbol("alpha_0")
+          .In(0, 90, true, true).Note("degrees").Required()
+          .Doc("pressure angle alpha_0 (Eq. 2)").From("A: the standard involute pressure angle"),
+      Bind("gear.inertia_pinion_kg_m2", M(gear.inertia_pinion_kg_m2)).Unit("kg m2").Symbol("J_p").Positive()
+          .Required().Doc("pinion inertia J_p, for m_eq (Eq. 2)")
+          .From("C (gives r_p 35.24 mm, m_eq 11.30 kg, f_n 748.6 Hz)"),
+      Bind("gear.inertia_gear_kg_m2", M(gear.inertia_gear_kg_m2)).Unit("kg m2").Symbol("J_g").Positive()
+          .Required().Doc("gear inertia J_g, for m_eq (Eq. 2)").From("C"),
+      // mesh stiffness (Eq. 5-7)
+      Bind("stiffness.mean_N_per_m", M(gear.mesh_stiffness_N_per_m)).Unit("N/m").Symbol("k_m").Positive()
+          .Required().Doc("mean mesh stiffness k_m (Eq. 6); also in Eq. 16-17 (x_bias, G_yu)")
+          .From("D: F_static / k_m = 10 um (Sec. 2.1.5)"),
+      Bind("stiffness.min_ratio", M(gear.stiffness_floor_ratio)).Symbol("k_min/k_m").In(0, 1, true, false)
+          .Note("k_min must satisfy 0 < k_min <= k_m").Doc("stiffness floor k_min / k_m (Eq. 7)")
+          .From("P: k_min = 0.5 k_m (Eq. 7)"),
+      HarmonicList(),
+      // transmission error (Eq. 8)
+      Bind("transmission_error.amplitude_um", M(gear.te_amplitude_m)).Unit("um", C::kMicro).Symbol("e_a")
+          .NonNegative().Required().Doc("TE amplitude e_a, e = e_a sin(Z_p theta_avg) (Eq. 8)").From("C"),
+      // contact (Eq. 10-14)
+      Bind("contact.law", M(gear.contact_law)).Choices({"unilateral", "linear"})
+          .Doc("unilateral: Eq. 14, compressive only, a tensile trial force is clipped to zero; linear: a "
+               "two-sided linear spring-damper that never releases (the Table 2 'no contact nonlinearity' "
+               "ablation)")
+          .From("P: Eq. 14"),
+      Bind("contact.half_backlash_um", M(gear.half_backlash_m)).Unit("um", C::kMicro).Symbol("b_half")
+          .NonNegative().Required()
+          .Doc("half-backlash b_half of the dead zone (Eq. 10-11); enters x_rel(0) and x_bias (Eq. 16-17)")
+          .From("D: x_rel(0) = 160 um with F_static/k_m = 10 um (Eq. 16)"),
+      Bind("contact.damping_N_s_per_m", M(gear.contact_damping_N_s_per_m)).Unit("N s/m").Symbol("c_m")
+          .NonNegative().Required().Doc("contact damping c_m, active while I_c = 1 (Eq. 13-14)")
+          .From("C: damping ratio 0.045"),
+      Bind("contact.separated_damping_N_s_per_m", M(gear.separated_damping_N_s_per_m)).Unit("N s/m")
+          .Symbol("c_sep").NonNegative()
+          .Doc("separated-state damping c_sep (Eq. 13); no force results, because Eq. 14 multiplies by I_c")
+          .From("A: c_sep has no effect on the force (Eq. 14)"),
+      // load (Eq. 3)
+      Bind("load.static_N", M(gear.static_load_N)).Unit("N").Symbol("F_static").Required()
+          .Doc("static preload F_static (Eq. 3); its sign sets the loaded flank and x_rel(0) (Eq. 16); non-zero")
+          .From("P: F_static = 2.5 kN"),
+      Bind("load.speed_linear_N_s_per_rad", M(gear.speed_linear_N_s_per_rad)).Unit("N s/rad").Symbol("C_v")
+          .Required().Doc("C_v, load term C_v omega_avg (Eq. 3)").From("C"),
+      Bind("load.speed_quadratic_N_s2_per_rad2", M(gear.speed_quadratic_N_s2_per_rad2)).Unit("N s2/rad2")
+          .Symbol("C_a").Required().Doc("C_a, load term C_a omega_avg |omega_avg| (Eq. 3)").From("C"),
+      // task (Eq. 15)
+      Bind("task.high_speed_rpm", M(task.high_speed_rad_per_s)).Unit("rpm", C::kRpm).Symbol("omega_h")
+          .Positive().Required().Doc("omega_h, speed at the end of acceleration (Eq. 15)").From("P: 1000 rpm"),
+      Bind("task.low_speed_rpm", M(task.low_speed_rad_per_s)).Unit("rpm", C::kRpm).Symbol("omega_l")
+          .NonNegative().Required().Doc("omega_l, speed after braking (Eq. 15)").From("P: 200 rpm"),
+      Bind("task.accel_end_s", M(task.accel_end_s)).Unit("s").Symbol("t_1").Positive().Required()
+          .Doc("t_1, end of acceleration (Eq. 15); on the sampling grid").From("P: 0.5 s"),
+      Bind("task.brake_end_s", M(task.brake_end_s)).Unit("s").Symbol("t_2").Positive().Required()
+          .Doc("t_2, end of braking (Eq. 15); > t_1, <= T, on the sampling grid").From("P: 0.8 s"),
+      Bind("task.horizon_s", M(task.horizon_s)).Unit("s").Symbol("T").Positive().Required()
+          .Doc("trial length T; the trial covers [0, T], a whole number of samples (Sec. 2.1.5)")
+          .From("P: 2.0 s"),
+      // sampling grid
+      Bind("sampling.rate_Hz", M(sampling.rate_Hz)).Unit("Hz").Symbol("fs").Positive()
+          .Doc("fs of the uniform grid for inputs, traces and metrics (both ends of [0, T] included)")
+          .From("conventions: 10 kHz (the paper's loss percentages are integers over 2001)"),
+      // windows (Sec. 3.1)
+      Bind("windows.mid_start_s", M(windows.mid_start_s)).Unit("s").NonNegative()
+          .Doc("start of the mid-transient window (inclusive)").From("P: Sec. 3.1"),
+      Bind("windows.mid_end_s", M(windows.mid_end_s)).Unit("s").NonNegative()
+          .Doc("end of the mid-transient window (inclusive); > mid_start_s, <= T").From("P: Sec. 3.1"),
+      Bind("windows.steady_start_s", M(windows.steady_start_s)).Unit("s").NonNegative()
+          .Doc("start of the steady window, t >= this up to T (Omega_std of Eq. 24)").From("P: Sec. 3.1"),
+      // model terms: the ablation switches of Table 2
+      Bind("terms.tvms", M(terms.tvms)).Doc("false: no harmonics of Eq. 6, k_raw = k_m").From("default"),
+      Bind("terms.stiffness_floor", M(terms.stiffness_floor)).Doc("false: no k_min clip of Eq. 7")
+          .From("default"),
+      Bind("terms.transmission_error", M(terms.transmission_error)).Doc("false: e(t) = 0 in Eq. 8")
+          .From("default"),
+      Bind("terms.backlash", M(terms.backlash))
+          .Doc("false: b_half = 0 everywhere, Eq. 16-17 included (x_rel(0) = x_bias = 10 um nominally)")
+          .From("default"),
+      Bind("terms.contact_damping", M(terms.contact_damping)).Doc("false: c_m = 0 (Eq. 13)").From("default"),
+      Bind("terms.speed_resistance", M(terms.speed_resistance)).Doc("false: C_v = C_a = 0 (Eq. 3)")
+          .From("default"),
+      // numerics
+      Bind("numerics.integrator", M(numerics.integrator)).Choices({"cvode", "rk4"})
+          .Doc("cvode: CVODE with root-finding, the default; rk4: fixed-step RK4 with event bisection, the "
+               "cross-check")
+          .From("default"),
+      Bind("numerics.method", M(numerics.method)).Choices({"adams", "bdf"})
+          .Doc("CVODE linear multistep method (CVODE only)").From("A: non-stiff plant (f_n 749 Hz); see bench/"),
+      Bind("numerics.rtol", M(numerics.rtol)).In(0, 1, true, true).Doc("CVODE relative tolerance")
+          .From("A: a 10x tighter rtol changes the window metrics by < 4e-6"),
+      Bind("numerics.atol_x_um", M(numerics.atol_x_m)).Unit("um", C::kMicro).Positive()
+          .Doc("absolute tolerance on x_rel").From("default"),
+      Bind("numerics.atol_v_m_per_s", M(numerics.atol_v_m_per_s)).Unit("m/s").Positive()
+          .Doc("absolute tolerance on v_rel").From("default"),
+      Bind("numerics.atol_theta_rad", M(numerics.atol_theta_rad)).Unit("rad").Positive()
+          .Doc("absolute tolerance on theta_avg").From("default"),
+      Bind("numerics.atol_omega_rad_per_s", M(numerics.atol_omega_rad_per_s)).Unit("rad/s").Positive()
+          .Doc("absolute tolerance on omega_avg").From("default"),
+      Bind("numerics.max_step_s", M(numerics.max_step_s)).Unit("s").Positive().Doc("CVODE maximum step")
+          .From("A: one sample period, so a step never spans two unseen switches"),
+      Bind("numerics.max_steps", M(numerics.max_steps)).In(1, 1e12)
+          .Doc("step budget of one trial (CVODE and RK4); going over it is a solver failure").From("default"),
+      Bind("numerics.zoh_split", M(numerics.zoh_split))
+          .Doc("CVODE, trials with an input: integrate z = x_rel - x_c (x_c the exact response of the linear "
+               "reference oscillator to the held input), so the held input needs no restart per sample; "
+               "false: stop and restart at every input change")
+          .From("default"),
+      Bind("numerics.rk4_step_s", M(numerics.rk4_step_s)).Unit("s").Positive()
+          .Doc("fixed step of the RK4 cross-check; must divide the sampling period")
+          .From("conventions: the independent implementation's 1 us step"),
+      Bind("numerics.event_time_tol_s", M(numerics.event_time_tol_s)).Unit("s").Positive()
+          .Doc("bisection tolerance of the RK4 event location").From("default"),
+      Bind("numerics.chatter_window_s", M(numerics.chatter_window_s)).Unit("s").Positive()
+          .Doc("chattering guard: chatter_max_events events inside this window end the trial with a report")
+          .From("default"),
+      Bind("numerics.chatter_max_events", M(numerics.chatter_max_events)).In(2, 1e9)
+          .Doc("chattering guard: the event count").From("default"),
+      Bind("numerics.max_events", M(numerics.max_events)).In(1, 1e12)
+          .Doc("switching-event budget of one trial").From("default"),
+      // --check
+      Bind("check.tighten_factor", M(check.tighten_factor)).In(1, kInf, true)
+          .Doc("--check repeats every trial with the tolerances divided by this")
+          .From("A: --check repeats with tolerances / 10"),
+      Bind("check.rel_threshold", M(check.rel_threshold)).Positive()
+          .Doc("a metric whose relative change between the two runs is at most this counts as converged")
+          .From("A: a 0.2 % relative change marks a metric unconverged"),
+      // output
+      Bind("output.format", M(output.format)).Choices({"h5", "csv"})
+          .Doc("trace format: trace.h5, or one CSV per trace; summary.json is written either way")
+          .From("default"),
+      // CF-ILC (Sec. 2.2, Algorithm 1)
+      Bind("learning.trials", M(learning.trials)).In(0, 1000)
+          .Doc("learning trials after the baseline trial 0").From("conventions"),
+      Bind("learning.q_f", M(learning.q_f)).Symbol("q_f").In(0, 1)
+          .Doc("retention (forgetting) factor q_f (Eq. 19)").From("conventions"),
+      Bind("learning.gamma0", M(learning.gamma0)).Symbol("gamma_0").Positive()
+          .Doc("initial learning gain gamma_0 (Eq. 19)").From("conventions"),
+      Bind("learning.gamma_up", M(learning.gamma_up)).AtLeast(1)
+          .Doc("gain factor after an accepted trial (Algorithm 1, line 7)").From("conventions"),
+      Bind("learning.gamma_max", M(learning.gamma_max)).Positive()
+          .Doc("cap on the learning gain; >= gamma0").From("conventions"),
+      Bind("learning.gamma_down", M(learning.gamma_down)).In(0, 1, true, false)
+          .Doc("gain factor after a rollback (Algorithm 1, line 9)").From("conventions"),
+      Bind("learning.window_start_s", M(learning.window_start_s)).Unit("s").NonNegative()
+          .Doc("start of the support of the raised-cosine learning window w (Eq. 19-20)")
+          .From("conventions: support 0.30-1.95 s"),
+      Bind("learning.window_end_s", M(learning.window_end_s)).Unit("s").Positive()
+          .Doc("end of the support of w; > window_start_s, <= T").From("conventions"),
+      Bind("learning.window_ramp_s", M(learning.window_ramp_s)).Unit("s").NonNegative()
+          .Doc("raised-cosine ramp at each end of w; the plateau P between them is where D_P removes the mean")
+          .From("conventions: plateau P = 0.35-1.90 s"),
+      Bind("learning.cutoff_Hz", M(learning.cutoff_Hz)).Unit("Hz").Symbol("f_c").Positive()
+          .Doc("cutoff of the zero-phase FFT brick-wall low-pass Q_lp (Eq. 20)").From("P: Q_lp cutoff"),
+      Bind("learning.u_min_kN", M(learning.u_min_kN)).Unit("kN").In(-kInf, 0)
+          .Note("the amplitude box must contain 0").Doc("lower bound of the amplitude projection Pi_U (Eq. 20)")
+          .From("conventions"),
+      Bind("learning.u_max_kN", M(learning.u_max_kN)).Unit("kN").NonNegative()
+          .Note("the amplitude box must contain 0").Doc("upper bound of Pi_U (Eq. 20); > u_min_kN")
+          .From("conventions"),
+      Bind("learning.du_max_kN", M(learning.du_max_kN)).Unit("kN").Positive()
+          .Doc("adjacent-sample increment bound of Pi_V, |u[k] - u[k-1]| <= this (Eq. 20)").From("conventions"),
+      Bind("learning.accept_loss_pp", M(learning.accept_loss_pp)).Unit("percent").NonNegative()
+          .Doc("acceptance: contact loss may grow by at most this many percentage points over the last "
+               "accepted trial")
+          .From("conventions"),
+      Bind("learning.accept_reengagements", M(learning.accept_reengagements)).In(0, 1e9)
+          .Doc("acceptance: re-engagements may grow by at most this many").From("conventions"),
+      Bind("learning.accept_peak_ratio", M(learning.accept_peak_ratio)).AtLeast(1)
+          .Doc("acceptance: the window peak |F_mesh| may grow by at most this factor").From("conventions"),
+      Bind("learning.selection_rms_fraction", M(learning.selection_rms_fraction)).In(0, 1, true, false)
+          .Doc("trade-off pick: the smallest C_u among trials with S_RMS >= this x the best S_RMS (Eq. 23-24)")
+          .From("conventions"),
+      Bind("learning.rollback", M(learning.rollback))
+          .Doc("false (or run --no-rollback): the no-rollback comparator of Sec. 3.5 keeps every candidate")
+          .From("conventions"),
+      // what the learner measures: the DTE feedback and its noise (an experiment setting since 0.2.0)
+      Bind("measurement.noise_um", M(noise.amplitude_um)).Unit("um").NonNegative().Alias("learning.noise_um")
+          .Doc("amplitude of the white uniform (+-) measurement noise on the DTE feedback y_j (Eq. 17)")
+          .From("conventions: off nominally"),
+      Bind("measurement.noise_seed", M(noise.seed)).Alias("learning.noise_seed")
+          .Doc("seed of the measurement noise; trial j draws from the stream (seed, j)").From("conventions"),
+      // the perturbation batch (Sec. 3.6); the paper gives no spreads
+      Bind("perturb.sigma_stiffness", M(perturb.sigma_stiffness)).NonNegative()
+          .Doc("relative spread of k_m and every TVMS amplitude (the TVMS shape is kept)")
+          .From("A: geometry-derived, well known"),
+      Bind("perturb.sigma_speed", M(perturb.sigma_speed)).NonNegative()
+          .Doc("relative spread of omega_h and omega_l (t_1, t_2, T kept)").From("A: the duty cycle's spread"),
+      Bind("perturb.sigma_resistance", M(perturb.sigma_resistance)).NonNegative()
+          .Doc("relative spread of C_v and C_a").From("A: lumped, weakly identified (wider, as the paper says)"),
+      Bind("perturb.sigma_backlash", M(perturb.sigma_backlash)).NonNegative()
+          .Doc("relative spread of b_half").From("A: a tolerance-class spread"),
+      Bind("perturb.sigma_damping", M(perturb.sigma_damping)).NonNegative()
+          .Doc("relative spread of c_m (not c_sep)").From("A: lumped (wider)"),
+      Bind("perturb.sigma_load", M(perturb.sigma_load)).NonNegative()
+          .Doc("relative spread of F_static").From("A: operating load (wider)"),
+      Bind("perturb.sigma_te", M(perturb.sigma_te)).NonNegative()
+          .Doc("relative spread of e_a").From("A: manufacturing error amplitude"),
+      Bind("perturb.sigma_inertia_pinion", M(perturb.sigma_inertia_pinion)).NonNegative()
+          .Doc("relative spread of J_p").From("A: from mass properties"),
+      Bind("perturb.sigma_inertia_gear", M(perturb.sigma_inertia_gear)).NonNegative()
+          .Doc("relative spread of J_g").From("A: from mass properties"),
+      Bind("perturb.noise_scale_um", M(perturb.noise_scale_um)).Unit("um").NonNegative()
+          .Doc("each case's DTE-feedback noise amplitude is this x |N(0, 1)| (half-normal)").From("A"),
+      Bind("perturb.factor_floor", M(perturb.factor_floor)).In(0, 1, true, false)
+          .Doc("floor of every factor, f_p = max(1 + sigma_p xi, floor)").From("P: f_p = max(1 + sigma xi, 0.05)"),
+      Bind("perturb.seed", M(perturb.seed)).Doc("default batch seed (--seed overrides)").From("default"),
+      // the speed-channel comparators of Sec. 3.5
+      Bind("compare.accel_bound_rad_per_s2", M(compare.accel_bound_rad_per_s2)).Unit("rad/s2").Positive()
+          .Doc("bound of the PIDs' acceleration |a|, added to a_cmd")
+          .From("A: about 10 % of the run-up acceleration (209 rad/s2)"),
+      Bind("compare.pid_kp", M(compare.pid_kp)).Unit("rad/s2/um").NonNegative()
+          .Note("the sign convention is fixed: e = -DTE").Doc("positional PID: proportional gain on e = -DTE")
+          .From("A: stable and unsaturated on the nominal case"),
+      Bind("compare.pid_ki", M(compare.pid_ki)).Unit("rad/s3/um").NonNegative()
+          .Note("the sign convention is fixed: e = -DTE").Doc("positional PID: integral gain").From("A"),
+      Bind("compare.pid_kd", M(compare.pid_kd)).Unit("rad/s/um").NonNegative()
+          .Note("the sign convention is fixed: e = -DTE").Doc("positional PID: derivative gain").From("A"),
+      Bind("compare.ipid_kp", M(compare.ipid_kp)).Unit("rad/s2/um").NonNegative()
+          .Note("the sign convention is fixed: e = -DTE").Doc("incremental PID: proportional gain (its own tuning)")
+          .From("A"),
+      Bind("compare.ipid_ki", M(compare.ipid_ki)).Unit("rad/s3/um").NonNegative()
+          .Note("the sign convention is fixed: e = -DTE").Doc("incremental PID: integral gain").From("A"),
+      Bind("compare.ipid_kd", M(compare.ipid_kd)).Unit("rad/s/um").NonNegative()
+          .Note("the sign convention is fixed: e = -DTE").Doc("incremental PID: derivative gain").From("A"),
+  };
+  // booleans and words carry no unit
+  for (auto& k : t)
+    if (k.kind == Kind::kBoolean || k.kind == Kind::kChoice || k.kind == Kind::kList) k.unit.clear();
+  return t;
+}
+
+#undef M
+
+}  // namespace
+
+double ToMember(Conversion c, double v) {
+  switch (c) {
+    case Conversion::kNone: return v;
+    case Conversion::kMilli: return v * 1e-3;
+    case Conversion::kMicro: return v * 1e-6;
+    case Conversion::kDegree: return v * kPi / 180.0;
+    case Conversion::kRpm: return v * kRpm;
+  }
+  return v;
+}
+
+double ToFile(Conversion c, double v) {
+  switch (c) {
+    case Conversion::kNone: return v;
+    case Conversion::kMilli: return v * 1e3;
+    case Conversion::kMicro: return v * 1e6;
+    case Conversion::kDegree: return v * 180.0 / kPi;
+    case Conversion::kRpm: return v / kRpm;
+  }
+  return v;
+}
+
+const char* MemberUnit(Conversion c) {
+  switch (c) {
+    case Conversion::kNone: return "";
+    case Conversion::kMilli: return "m";
+    case Conversion::kMicro: return "m";
+    case Conversion::kDegree: return "rad";
+    case Conversion::kRpm: return "rad/s";
+  }
+  return "";
+}
+
+bool Range::Contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  const bool lo = min_open ? v > min : v >= min;
+  const bool hi = max_open ? v < max : v <= max;
+  return lo && hi;
+}
+
+std::string Range::Describe() const {
+  auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.15g", v);
+    return std::string(buf);
+  };
+  const bool no_lo = std::isinf(min), no_hi = std::isinf(max);
+  if (no_lo && no_hi) return "must be finite";
+  if (no_hi) {
+    if (min == 0.0 && min_open) return "must be positive";
+    return std::string(min_open ? "must exceed " : "must be >= ") + num(min);
+  }
+  if (no_lo) return std::string(max_open ? "must be below " : "must be <= ") + num(max);
+  return "must lie in " + std::string(min_open ? "(" : "[") + num(min) + ", " + num(max) + (max_open ? ")" : "]");
+}
+
+std::string Key::Name() const {
+  const auto dot = path.find_last_of('.');
+  return dot == std::string::npos ? path : path.substr(dot + 1);
+}
+
+const std::vector<Key>& Keys() {
+  static const std::vector<Key> table = MakeTable();
+  return table;
+}
+
+const Key* FindKey(std::string_view path) {
+  static const std::map<std::string, const Key*, std::less<>> index = [] {
+    std::map<std::string, const Key*, std::less<>> m;
+    for (const auto& k : Keys()) {
+      m[k.path] = &k;
+      for (const auto& a : k.aliases) m[a] = &k;
+      for (const auto& f : k.fields) m[f.path] = &f;
+    }
+    return m;
+  }();
+  const auto it = index.find(path);
+  return it == index.end() ? nullptr : it->second;
+}
+
+}  // namespace gearilc::config

@@ -1,0 +1,80 @@
+// The key table: every entry complete, bindings that reach their members, conversions that
+// invert, and a resolved YAML that names every key.
+
+#include <catch2/catch.hpp>
+
+#include <set>
+
+#include "gearilc/config/config.hpp"
+#include "gearilc/config/key_table.hpp"
+#include "test_support.hpp"
+
+using namespace gearilc;
+using namespace gearilc::config;
+
+TEST_CASE("every key has a unique path, a doc line and a provenance", "[keys]") {
+  std::set<std::string> paths;
+  for (const auto& k : Keys()) {
+    INFO(k.path);
+    CHECK(paths.insert(k.path).second);
+    CHECK_FALSE(k.doc.empty());
+    CHECK_FALSE(k.provenance.empty());
+    CHECK(k.path.find('.') != std::string::npos);
+    if (k.kind == Kind::kChoice) CHECK(k.choices.size() >= 2);
+    for (const auto& f : k.fields) CHECK_FALSE(f.doc.empty());
+  }
+  CHECK(paths.size() >= 85);
+}
+
+TEST_CASE("bindings write and read their own member", "[keys]") {
+  // write a distinct value through each binding; reading every other key must not see it
+  for (const auto& k : Keys()) {
+    if (k.kind != Kind::kNumber) continue;
+    INFO(k.path);
+    Config c = testing::Nominal();
+    const Config before = c;
+    k.set(c, 0, Value(123.25));
+    CHECK(std::get<double>(k.get(c, 0)) == 123.25);
+    int changed = 0;
+    for (const auto& other : Keys())
+      if (other.kind == Kind::kNumber && other.get(c, 0) != other.get(before, 0)) ++changed;
+    CHECK(changed == 1);
+  }
+}
+
+TEST_CASE("unit conversions invert and match the units in the names", "[keys]") {
+  CHECK(ToMember(Conversion::kMicro, 150.0) == 150.0 * 1e-6);
+  CHECK(ToMember(Conversion::kMilli, 3.0) == 3.0e-3);
+  CHECK(ToMember(Conversion::kDegree, 180.0) == Approx(3.141592653589793));
+  CHECK(ToMember(Conversion::kRpm, 60.0) == Approx(2 * 3.141592653589793));
+  for (auto c : {Conversion::kMicro, Conversion::kMilli, Conversion::kDegree, Conversion::kRpm})
+    CHECK(ToFile(c, ToMember(c, 17.5)) == Approx(17.5).epsilon(1e-15));
+  const Config n = testing::Nominal();
+  CHECK(std::get<double>(FindKey("contact.half_backlash_um")->get(n, 0)) == Approx(150e-6));
+  CHECK(std::get<double>(FindKey("task.high_speed_rpm")->get(n, 0)) == Approx(104.7197551));
+}
+
+TEST_CASE("aliases resolve to their key; unknown paths do not resolve", "[keys]") {
+  REQUIRE(FindKey("learning.noise_um") != nullptr);
+  CHECK(FindKey("learning.noise_um")->path == "measurement.noise_um");
+  CHECK(FindKey("stiffness.harmonics[].order") != nullptr);
+  CHECK(FindKey("gear.no_such_key") == nullptr);
+}
+
+TEST_CASE("the resolved YAML names every key once", "[keys]") {
+  const std::string y = ToYaml(testing::Nominal());
+  for (const auto& k : Keys()) {
+    INFO(k.path);
+    CHECK(y.find(" " + k.Name() + ":") != std::string::npos);
+  }
+}
+
+TEST_CASE("ranges describe themselves the way the messages say", "[keys]") {
+  CHECK(Range{0, std::numeric_limits<double>::infinity(), true, false}.Describe() == "must be positive");
+  CHECK(Range{0, std::numeric_limits<double>::infinity()}.Describe() == "must be >= 0");
+  CHECK(Range{0, 1, true, false}.Describe() == "must lie in (0, 1]");
+  CHECK_FALSE(Range{}.Contains(std::numeric_limits<double>::infinity()));
+  CHECK_FALSE(Range{0, 1}.Contains(std::nan("")));
+  CHECK(Range{0, 1}.Contains(1.0));
+  CHECK_FALSE(Range{0, 1, false, true}.Contains(1.0));
+}

@@ -31,7 +31,9 @@ add_library(gearilc
   src/config/docs.cpp
   src/model/params.cpp
   src/model/plant.cpp
+  src/model/contact_law.cpp
   src/integrate/integrator.cpp
+  src/integrate/segment_driver.cpp
   src/integrate/cvode_stepper.cpp
   src/integrate/rk4_stepper.cpp
   src/metrics/metrics.cpp

@@ -9,8 +9,13 @@ add_executable(gearsim_tests
   config/docs_test.cpp
   model/mesh_test.cpp
   model/params_test.cpp
+  model/contact_law_test.cpp
+  model/plant_test.cpp
   integrate/integrator_test.cpp
   integrate/input_response_test.cpp
+  integrate/segment_driver_test.cpp
+  integrate/cvode_stepper_test.cpp
+  integrate/rk4_stepper_test.cpp
   metrics/metrics_test.cpp
   learner/lowpass_test.cpp
   learner/projection_test.cpp

@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -49,9 +50,6 @@ std::string Describe(const YAML::Node& n) {
   if (n.IsNull()) return "nothing";
   return "'" + n.Scalar() + "'";
 }
-
-// "a.b[3].c" -> "a.b[].c": the table path of a list element's field
-std::string TablePath(const std::string& path) { return std::regex_replace(path, std::regex(R"(\[\d+\])"), "[]"); }
 
 std::string Join(const std::string& prefix, const std::string& name) {
   return prefix.empty() ? name : prefix + "." + name;
@@ -295,7 +293,8 @@ std::string RangeMessage(const Key& key) {
 double AsNumber(const Value& v) {
   if (auto d = std::get_if<double>(&v)) return *d;
   if (auto i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-  return std::get<bool>(v) ? 1.0 : 0.0;
+  if (auto b = std::get_if<bool>(&v)) return *b ? 1.0 : 0.0;
+  return 0.0;
 }
 
 bool Ranged(const Key& key) { return key.kind == Kind::kNumber || key.kind == Kind::kInteger; }
@@ -305,6 +304,9 @@ void ReadKey(Context* ctx, const Key& key, const std::string& path, std::size_t 
   auto it = ctx->values.find(path);
   if (it == ctx->values.end()) return;
   Value v = ReadValue(*ctx, key, path, it->second);
+  // a choice held as a word takes the word, one held as an enum its index
+  if (key.kind == Kind::kChoice && std::holds_alternative<std::string>(key.get(*c, element)))
+    v = key.choices.at(static_cast<std::size_t>(std::get<std::int64_t>(v)));
   if (Ranged(key) && !key.range.Contains(AsNumber(v))) ctx->Fail(ctx->OriginOf(path), path, RangeMessage(key));
   if (auto d = std::get_if<double>(&v)) v = config::ToMember(key.conversion, *d);
   key.set(*c, element, v);
@@ -456,12 +458,22 @@ void EmitValue(YAML::Emitter& e, const Key& key, const Config& c, std::size_t el
     case Kind::kNumber: e << config::ToFile(key.conversion, std::get<double>(v)); break;
     case Kind::kInteger: e << static_cast<long long>(std::get<std::int64_t>(v)); break;
     case Kind::kBoolean: e << std::get<bool>(v); break;
-    case Kind::kChoice: e << key.choices.at(static_cast<std::size_t>(std::get<std::int64_t>(v))); break;
+    case Kind::kChoice:
+      if (auto word = std::get_if<std::string>(&v)) e << *word;
+      else e << key.choices.at(static_cast<std::size_t>(std::get<std::int64_t>(v)));
+      break;
     case Kind::kList: break;
   }
 }
 
 std::optional<Invalid> CheckRange(const Key& key, const Config& c, std::size_t element, const std::string& path) {
+  if (key.kind == Kind::kChoice) {
+    const Value v = key.get(c, element);
+    const auto* word = std::get_if<std::string>(&v);
+    if (word && std::find(key.choices.begin(), key.choices.end(), *word) == key.choices.end())
+      return Invalid{path, "unknown choice '" + *word + "'"};
+    return std::nullopt;
+  }
   if (!Ranged(key)) return std::nullopt;
   const Value v = key.get(c, element);
   double file = AsNumber(v);

@@ -67,7 +67,9 @@ std::string DefaultText(const Key& k, const Config& c, std::size_t element = 0) 
     case Kind::kNumber: return Num(ToFile(k.conversion, std::get<double>(v)));
     case Kind::kInteger: return std::to_string(std::get<std::int64_t>(v));
     case Kind::kBoolean: return std::get<bool>(v) ? "true" : "false";
-    case Kind::kChoice: return "`" + k.choices.at(static_cast<std::size_t>(std::get<std::int64_t>(v))) + "`";
+    case Kind::kChoice:
+      if (auto w = std::get_if<std::string>(&v)) return "`" + *w + "`";
+      return "`" + k.choices.at(static_cast<std::size_t>(std::get<std::int64_t>(v))) + "`";
     default: return "";
   }
 }
@@ -144,7 +146,10 @@ Json SchemaOf(const Key& k, const Config& defaults) {
     if (k.kind == Kind::kNumber) s["default"] = ToFile(k.conversion, std::get<double>(v));
     if (k.kind == Kind::kInteger) s["default"] = std::get<std::int64_t>(v);
     if (k.kind == Kind::kBoolean) s["default"] = std::get<bool>(v);
-    if (k.kind == Kind::kChoice) s["default"] = k.choices.at(static_cast<std::size_t>(std::get<std::int64_t>(v)));
+    if (k.kind == Kind::kChoice)
+      s["default"] = std::holds_alternative<std::string>(v)
+                         ? std::get<std::string>(v)
+                         : k.choices.at(static_cast<std::size_t>(std::get<std::int64_t>(v)));
   }
   return s;
 }

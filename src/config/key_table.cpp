@@ -5,12 +5,17 @@
 
 #include "gearilc/config/key_table.hpp"
 
+// GCC 12 warns -Wrestrict inside std::string concatenation at -O2 (a known false positive,
+// GCC bug 105329); the strings built here are ordinary
+#pragma GCC diagnostic ignored "-Wrestrict"
+
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <type_traits>
 
 #include "gearilc/config/config.hpp"
+#include "gearilc/model/contact_law.hpp"
 
 namespace gearilc::config {
 
@@ -31,6 +36,7 @@ Value GetMember(const Config& c, std::size_t i) {
   const auto& m = F{}(const_cast<Config&>(c), i);
   using T = MemberOf<F>;
   if constexpr (std::is_same_v<T, bool>) return Value(m);
+  else if constexpr (std::is_same_v<T, std::string>) return Value(m);
   else if constexpr (std::is_floating_point_v<T>) return Value(static_cast<double>(m));
   else return Value(static_cast<std::int64_t>(m));
 }
@@ -40,6 +46,7 @@ void SetMember(Config& c, std::size_t i, const Value& v) {
   auto& m = F{}(c, i);
   using T = MemberOf<F>;
   if constexpr (std::is_same_v<T, bool>) m = std::get<bool>(v);
+  else if constexpr (std::is_same_v<T, std::string>) m = std::get<std::string>(v);
   else if constexpr (std::is_floating_point_v<T>) m = std::get<double>(v);
   else m = static_cast<T>(std::get<std::int64_t>(v));
 }
@@ -48,7 +55,7 @@ template <class T>
 constexpr Kind KindOf() {
   if constexpr (std::is_same_v<T, bool>) return Kind::kBoolean;
   else if constexpr (std::is_floating_point_v<T>) return Kind::kNumber;
-  else if constexpr (std::is_enum_v<T>) return Kind::kChoice;
+  else if constexpr (std::is_enum_v<T> || std::is_same_v<T, std::string>) return Kind::kChoice;
   else return Kind::kInteger;
 }
 
@@ -167,7 +174,7 @@ std::vector<Key> MakeTable() {
       Bind("transmission_error.amplitude_um", M(gear.te_amplitude_m)).Unit("um", C::kMicro).Symbol("e_a")
           .NonNegative().Required().Doc("TE amplitude e_a, e = e_a sin(Z_p theta_avg) (Eq. 8)").From("C"),
       // contact (Eq. 10-14)
-      Bind("contact.law", M(gear.contact_law)).Choices({"unilateral", "linear"})
+      Bind("contact.law", M(gear.contact_law)).Choices(ContactLawNames())
           .Doc("unilateral: Eq. 14, compressive only, a tensile trial force is clipped to zero; linear: a "
                "two-sided linear spring-damper that never releases (the Table 2 'no contact nonlinearity' "
                "ablation)")

@@ -53,7 +53,7 @@ const std::vector<AblationCase>& AblationCases() {
       {"no_contact_nonlinearity", "No contact nonlinearity",
        [](Config* c) {
          c->terms.backlash = false;
-         c->gear.contact_law = ContactLaw::kLinear;
+         c->gear.contact_law = "linear";
        },
        {19.58, 1.586, 0, 0}, "19.65 / 1.584 / 0 / 0", false},
       {"no_tvms", "No TVMS", [](Config* c) { c->terms.tvms = false; }, {18.78, 1.176, 0, 0},

@@ -18,11 +18,21 @@ const char* EventKindName(EventKind kind) {
   return "unknown";
 }
 
+const char* SurfaceName(Surface s) {
+  switch (s) {
+    case Surface::kUpperGap: return "upper_gap";
+    case Surface::kLowerGap: return "lower_gap";
+    case Surface::kTrialForce: return "trial_force";
+    case Surface::kFloor: return "stiffness_floor";
+  }
+  return "unknown";
+}
+
 Plant::Plant(const GearParams& gear, const Task& task)
-    : gear_(gear), task_(task), derived_(ComputeDerived(gear)) {
+    : gear_(gear), task_(task), derived_(ComputeDerived(gear)), law_(MakeContactLaw(gear.contact_law)) {
   k_floor_N_per_m_ = mesh::StiffnessFloor(gear_);
   for (int s = 0; s < 3; ++s) stage_accel_[s] = task_.StageAcceleration(s);
-  linear_law_ = gear_.contact_law == ContactLaw::kLinear;
+  dead_zone_ = law_->HasDeadZone(gear_.half_backlash_m);
   // the floor can only be reached if the harmonics can pull k_raw down to k_min
   double swing = 0.0;
   for (const auto& h : gear_.harmonics) swing += std::fabs(h.amplitude_N_per_m);
@@ -41,16 +51,17 @@ Mode Plant::ClassifyMode(const State& x) const {
   const double b = gear_.half_backlash_m;
   const double phi = mesh::StiffnessPhase(gear_, derived_, theta, x[0]);
   m.floored = floor_possible_ && mesh::RawStiffness(gear_, phi) < k_floor_N_per_m_;
-  if (linear_law_ && b == 0.0) {
+  if (!dead_zone_) {
     m.flank = Flank::kPositive;  // one smooth two-sided law: no dead zone to track
     return m;
   }
   if (x_gap > b) m.flank = Flank::kPositive;
   else if (x_gap < -b) m.flank = Flank::kNegative;
-  if (m.flank != Flank::kNone && !linear_law_) {
+  if (m.flank != Flank::kNone && law_->Clips()) {
     const double k_t = m.floored ? k_floor_N_per_m_ : mesh::RawStiffness(gear_, phi);
-    const double s = static_cast<double>(m.flank);
-    const double trial = k_t * (s * x_gap - b) + gear_.contact_damping_N_s_per_m * s * x_gap_rate;
+    double trial = 0.0;
+    law_->Force(static_cast<double>(m.flank), false, x_gap, x_gap_rate, k_t, b, gear_.contact_damping_N_s_per_m,
+                &trial);
     m.clipped = trial < 0.0;
   }
   return m;
@@ -67,15 +78,8 @@ double Plant::MeshForce(const State& x, const Mode& mode, double* k_t, double* x
   *k_t = mode.floored ? k_floor_N_per_m_ : mesh::RawStiffness(gear_, phi_k);
   *trial = 0.0;
   if (mode.flank == Flank::kNone) return 0.0;
-  const double s = static_cast<double>(mode.flank);
-  const double c = gear_.contact_damping_N_s_per_m;
-  if (linear_law_) {
-    // two-sided: k_t f_b + c x_gap_dot, with f_b taken on the mode's flank
-    return *k_t * (*x_gap - s * gear_.half_backlash_m) + c * *x_gap_rate;
-  }
-  // unilateral: delta = s x_gap - b on the active flank, delta_dot = s x_gap_dot
-  *trial = *k_t * (s * *x_gap - gear_.half_backlash_m) + c * s * *x_gap_rate;
-  return mode.clipped ? 0.0 : s * *trial;
+  return law_->Force(static_cast<double>(mode.flank), mode.clipped, *x_gap, *x_gap_rate, *k_t,
+                     gear_.half_backlash_m, gear_.contact_damping_N_s_per_m, trial);
 }
 
 // Eq. 4 in a fixed mode and stage
@@ -90,48 +94,49 @@ void Plant::Rhs(const State& x, const Mode& mode, int stage, const HeldInput& he
 }
 
 // witness values: active surfaces give their function, inactive ones a constant
-void Plant::Witnesses(const State& x, const Mode& mode, std::array<double, kNumSurfaces>* g) const {
+void Plant::Witnesses(const State& x, const Mode& mode, PerSurface<double>* g) const {
   double k_t, x_gap, x_gap_rate, trial;
   MeshForce(x, mode, &k_t, &x_gap, &x_gap_rate, &trial);
   const double b = gear_.half_backlash_m;
   const auto dir = Directions(mode);
-  (*g)[0] = dir[0] ? x_gap - b : 1.0;
-  (*g)[1] = dir[1] ? x_gap + b : 1.0;
-  (*g)[2] = dir[2] ? trial : 1.0;
-  if (dir[3]) {
+  auto on = [&](Surface s) { return dir[s] != Direction::kInactive; };
+  (*g)[Surface::kUpperGap] = on(Surface::kUpperGap) ? x_gap - b : 1.0;
+  (*g)[Surface::kLowerGap] = on(Surface::kLowerGap) ? x_gap + b : 1.0;
+  (*g)[Surface::kTrialForce] = on(Surface::kTrialForce) ? trial : 1.0;
+  if (on(Surface::kFloor)) {
     const double phi_k = mesh::StiffnessPhase(gear_, derived_, x[2], x[0]);
-    (*g)[3] = mesh::RawStiffness(gear_, phi_k) - k_floor_N_per_m_;
+    (*g)[Surface::kFloor] = mesh::RawStiffness(gear_, phi_k) - k_floor_N_per_m_;
   } else {
-    (*g)[3] = 1.0;
+    (*g)[Surface::kFloor] = 1.0;
   }
 }
 
 // the crossing that matters for each surface, given the mode
-std::array<int, kNumSurfaces> Plant::Directions(const Mode& mode) const {
-  std::array<int, kNumSurfaces> d{0, 0, 0, 0};
-  const bool dead_zone = !(linear_law_ && gear_.half_backlash_m == 0.0);
-  if (dead_zone) {
+PerSurface<Direction> Plant::Directions(const Mode& mode) const {
+  PerSurface<Direction> d;  // all inactive
+  if (dead_zone_) {
     if (mode.flank == Flank::kNone) {
-      d[0] = +1;  // gap rises through +b_half: positive-flank contact
-      d[1] = -1;  // gap falls through -b_half: negative-flank contact
+      d[Surface::kUpperGap] = Direction::kRising;   // gap rises through +b_half: positive-flank contact
+      d[Surface::kLowerGap] = Direction::kFalling;  // gap falls through -b_half: negative-flank contact
     } else if (mode.flank == Flank::kPositive) {
-      d[0] = -1;  // gap falls back into the dead zone
+      d[Surface::kUpperGap] = Direction::kFalling;  // gap falls back into the dead zone
     } else {
-      d[1] = +1;
+      d[Surface::kLowerGap] = Direction::kRising;
     }
   }
-  if (!linear_law_ && mode.flank != Flank::kNone) d[2] = mode.clipped ? +1 : -1;
-  if (floor_possible_) d[3] = mode.floored ? +1 : -1;
+  if (law_->Clips() && mode.flank != Flank::kNone)
+    d[Surface::kTrialForce] = mode.clipped ? Direction::kRising : Direction::kFalling;
+  if (floor_possible_) d[Surface::kFloor] = mode.floored ? Direction::kRising : Direction::kFalling;
   return d;
 }
 
 // mode after a located crossing; dead-zone boundaries take precedence over the clip
-Mode Plant::Transition(const Mode& mode, const std::array<bool, kNumSurfaces>& crossed) const {
+Mode Plant::Transition(const Mode& mode, const Crossings& crossed) const {
   Mode m = mode;
-  const bool gap_crossed = crossed[0] || crossed[1];
+  const bool gap_crossed = crossed[Surface::kUpperGap] || crossed[Surface::kLowerGap];
   if (gap_crossed) {
     if (mode.flank == Flank::kNone) {
-      m.flank = crossed[0] ? Flank::kPositive : Flank::kNegative;
+      m.flank = crossed[Surface::kUpperGap] ? Flank::kPositive : Flank::kNegative;
     } else if (gear_.half_backlash_m == 0.0) {
       // a dead zone of zero width: the gap passes straight onto the other flank
       m.flank = mode.flank == Flank::kPositive ? Flank::kNegative : Flank::kPositive;
@@ -140,10 +145,10 @@ Mode Plant::Transition(const Mode& mode, const std::array<bool, kNumSurfaces>& c
     }
     // entering contact the trial force is c * delta_dot >= 0 by the crossing direction
     m.clipped = false;
-  } else if (crossed[2]) {
+  } else if (crossed[Surface::kTrialForce]) {
     m.clipped = !mode.clipped;
   }
-  if (crossed[3]) m.floored = !mode.floored;
+  if (crossed[Surface::kFloor]) m.floored = !mode.floored;
   return m;
 }
 
@@ -165,7 +170,7 @@ Observation Plant::Observe(const State& x, const Mode& mode, double F_c_N) const
   o.F_load_N = mesh::Load(gear_, x[3]);
   o.F_c_N = F_c_N;
   o.I_c = mode.I_c();
-  if (linear_law_ && gear_.half_backlash_m == 0.0) {
+  if (!dead_zone_) {
     // reporting only: the flank of a two-sided law is the sign of the gap
     o.s_c = o.x_gap_m > 0 ? 1 : (o.x_gap_m < 0 ? -1 : 0);
     o.F_n_N = o.s_c * o.F_mesh_N;

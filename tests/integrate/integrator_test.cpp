@@ -49,7 +49,7 @@ TEST_CASE("free linear oscillation at sqrt(k / m_eq)", "[integrator]") {
   Config c = testing::Reduced();
   c.terms.backlash = false;
   c.terms.contact_damping = false;
-  c.gear.contact_law = ContactLaw::kLinear;
+  c.gear.contact_law = "linear";
   const Plant plant = MakePlant(c);
   const double x_bias = plant.derived().x_bias_m;
   TrialInput in;

@@ -28,8 +28,9 @@ double ToMember(Conversion c, double file_value);
 double ToFile(Conversion c, double member_value);
 const char* MemberUnit(Conversion c);  // "m", "rad", "rad/s"; "" for kNone
 
-// a member's value: numbers as double, integers and choice indices as int64, booleans
-using Value = std::variant<double, std::int64_t, bool>;
+// a member's value: numbers as double, integers and the index of an enum choice as int64,
+// booleans, and the word of a choice held as a string
+using Value = std::variant<double, std::int64_t, bool, std::string>;
 
 // closed or open bounds, in the file's units
 struct Range {

@@ -25,11 +25,6 @@ struct StiffnessHarmonic {
   double phase_rad = 0.0;          // psi_i
 };
 
-enum class ContactLaw {
-  kUnilateral,  // Eq. 14: compressive only, tensile trial force clipped to zero
-  kLinear,      // two-sided linear spring-damper, never released (Table 2 ablation)
-};
-
 // the gear pair, its mesh and its load (Eq. 2-14, Eq. 3)
 struct GearParams {
   double module_m = 3.0e-3;                 // m
@@ -45,7 +40,7 @@ struct GearParams {
   double half_backlash_m = 150.0e-6;        // b_half (Eq. 10)
   double contact_damping_N_s_per_m = 4783.0;   // c_m (Eq. 13)
   double separated_damping_N_s_per_m = 0.0;    // c_sep: no effect by Eq. 14, kept as a parameter
-  ContactLaw contact_law = ContactLaw::kUnilateral;
+  std::string contact_law = "unilateral";  // a name of ContactLaws() (contact_law.hpp)
   double static_load_N = 2500.0;               // F_static (Eq. 3)
   double speed_linear_N_s_per_rad = 2.040;     // C_v
   double speed_quadratic_N_s2_per_rad2 = 0.04472;  // C_a

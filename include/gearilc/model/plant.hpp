@@ -6,8 +6,10 @@
 // integrators locate every switch as a root of a witness function and then change mode.
 
 #include <array>
+#include <memory>
 #include <string>
 
+#include "gearilc/model/contact_law.hpp"
 #include "gearilc/model/mesh.hpp"
 #include "gearilc/model/params.hpp"
 
@@ -35,6 +37,27 @@ enum class Surface : int {
   kFloor = 3,       // k_raw - k_min   (stiffness floor)
 };
 inline constexpr int kNumSurfaces = 4;
+inline constexpr std::array<Surface, kNumSurfaces> kSurfaces = {Surface::kUpperGap, Surface::kLowerGap,
+                                                                 Surface::kTrialForce, Surface::kFloor};
+const char* SurfaceName(Surface s);  // "upper_gap", "lower_gap", "trial_force", "stiffness_floor"
+
+// one value per surface, indexed by the surface
+template <class T>
+struct PerSurface {
+  std::array<T, kNumSurfaces> values{};
+  T& operator[](Surface s) { return values[static_cast<std::size_t>(s)]; }
+  const T& operator[](Surface s) const { return values[static_cast<std::size_t>(s)]; }
+  bool operator==(const PerSurface&) const = default;
+};
+using Crossings = PerSurface<bool>;
+inline bool Any(const Crossings& c) {
+  for (bool b : c.values)
+    if (b) return true;
+  return false;
+}
+
+// the crossing of a witness that matters in a mode
+enum class Direction : int { kFalling = -1, kInactive = 0, kRising = 1 };
 
 // kinds of located events, as written to the event table
 enum class EventKind : int {
@@ -49,14 +72,6 @@ enum class EventKind : int {
 };
 inline constexpr int kNumEventKinds = 8;
 const char* EventKindName(EventKind kind);
-
-// a witness function: its value at a state, the direction of crossing that matters in the
-// current mode (+1 rising, -1 falling, 0 inactive in that mode)
-struct Witness {
-  Surface surface;
-  double value;
-  int direction;
-};
 
 // what is held constant on a sample: the line-of-action force (Eq. 18) and, for speed-channel
 // controllers, an acceleration added to the prescribed a_cmd (Eq. 15)
@@ -80,6 +95,7 @@ class Plant {
   const GearParams& gear() const { return gear_; }
   const Derived& derived() const { return derived_; }
   const Task& task() const { return task_; }
+  const ContactLaw& law() const { return *law_; }
 
   // initial state of every trial (Eq. 16)
   State InitialState() const;
@@ -90,11 +106,11 @@ class Plant {
   void Rhs(const State& x, const Mode& mode, int stage, const HeldInput& held, State* dxdt) const;
 
   // witness values of all surfaces in mode (inactive ones return a constant 1)
-  void Witnesses(const State& x, const Mode& mode, std::array<double, kNumSurfaces>* g) const;
+  void Witnesses(const State& x, const Mode& mode, PerSurface<double>* g) const;
   // the crossing direction watched for each surface in mode
-  std::array<int, kNumSurfaces> Directions(const Mode& mode) const;
-  // mode after the given surfaces were crossed at state x (precedence: dead zone first)
-  Mode Transition(const Mode& mode, const std::array<bool, kNumSurfaces>& crossed) const;
+  PerSurface<Direction> Directions(const Mode& mode) const;
+  // mode after the given surfaces were crossed (precedence: dead zone first)
+  Mode Transition(const Mode& mode, const Crossings& crossed) const;
   // event kind of a mode change; last_flank is the flank of the previous contact
   static EventKind KindOf(const Mode& from, const Mode& to, Flank last_flank, Surface surface);
 
@@ -109,9 +125,10 @@ class Plant {
   GearParams gear_;
   Task task_;
   Derived derived_;
+  std::shared_ptr<const ContactLaw> law_;
   double k_floor_N_per_m_;
   double stage_accel_[3];
-  bool linear_law_;
+  bool dead_zone_;       // the law tracks a dead zone at this b_half
   bool floor_possible_;  // false when no harmonic mix can reach the floor
 };
 

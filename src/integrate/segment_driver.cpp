@@ -1,0 +1,370 @@
+// The segment driver: one fixed contact mode per integration segment, every switch located
+// as a root of a named witness (by the stepper, or here by bisection), the mode changed
+// there and the stepper restarted. Samples of the grid come from the stepper's dense output.
+
+#include "gearilc/integrate/segment_driver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace gearilc {
+
+std::vector<Segment> BuildSegments(const Task& task, const Sampling& sampling, const std::vector<double>& u_kN,
+                                   bool every_sample) {
+  const double fs = sampling.rate_Hz;
+  const long n_last = std::lround(task.horizon_s * fs);
+  // breakpoints as grid indices: stage switches and input changes
+  std::vector<long> stops = {std::lround(task.accel_end_s * fs), std::lround(task.brake_end_s * fs), n_last};
+  if (every_sample) {
+    for (long k = 1; k < n_last; ++k) stops.push_back(k);
+  } else if (!u_kN.empty()) {
+    for (long k = 1; k < n_last; ++k)
+      if (u_kN[static_cast<std::size_t>(k)] != u_kN[static_cast<std::size_t>(k - 1)]) stops.push_back(k);
+  }
+  std::sort(stops.begin(), stops.end());
+  stops.erase(std::unique(stops.begin(), stops.end()), stops.end());
+  std::vector<Segment> segs;
+  // the stage of a segment from the same grid indices as the stops, not from k / fs
+  const long k_accel = std::lround(task.accel_end_s * fs), k_brake = std::lround(task.brake_end_s * fs);
+  long k0 = 0;
+  for (long k1 : stops) {
+    if (k1 <= k0 || k1 > n_last) continue;
+    const double F = u_kN.empty() ? 0.0 : 1000.0 * u_kN[static_cast<std::size_t>(k0)];
+    segs.push_back({k0, k1, k0 >= k_brake ? 2 : (k0 >= k_accel ? 1 : 0), F});
+    k0 = k1;
+  }
+  return segs;
+}
+
+Crossings Crossed(const PerSurface<double>& g0, const PerSurface<double>& g1, const PerSurface<Direction>& dir) {
+  Crossings c;
+  for (Surface s : kSurfaces) {
+    if (dir[s] == Direction::kRising) c[s] = g0[s] < 0.0 && g1[s] >= 0.0;
+    else if (dir[s] == Direction::kFalling) c[s] = g0[s] > 0.0 && g1[s] <= 0.0;
+  }
+  return c;
+}
+
+namespace {
+
+// the equations of a segment in plant coordinates, or in z = x - x_c for a held input
+class SegmentSystem : public OdeSystem {
+ public:
+  SegmentSystem(const Plant& plant, const InputResponse* split) : plant_(plant), split_(split) {}
+  Mode mode;
+  int stage = 0;
+  HeldInput held;  // direct coordinates: the segment's held input
+
+  void Rhs(double t, const State& y, State* dx) const override {
+    if (!split_) {
+      plant_.Rhs(y, mode, stage, held, dx);
+      return;
+    }
+    // z'' = (F_load - F_mesh(x, v)) / m + (k x_c + c v_c) / m: the held force is in x_c
+    double xc, vc;
+    split_->At(t, &xc, &vc);
+    plant_.Rhs({y[0] + xc, y[1] + vc, y[2], y[3]}, mode, stage, HeldInput{}, dx);
+    (*dx)[0] = y[1];
+    (*dx)[1] += (split_->k() * xc + split_->c() * vc) / split_->m();
+  }
+  void Witnesses(double t, const State& y, PerSurface<double>* g) const override {
+    plant_.Witnesses(ToPlant(t, y), mode, g);
+  }
+  State ToPlant(double t, const State& y) const {
+    if (!split_) return y;
+    double xc, vc;
+    split_->At(t, &xc, &vc);
+    return {y[0] + xc, y[1] + vc, y[2], y[3]};
+  }
+  State FromPlant(double t, const State& x) const {
+    if (!split_) return x;
+    double xc, vc;
+    split_->At(t, &xc, &vc);
+    return {x[0] - xc, x[1] - vc, x[2], x[3]};
+  }
+  // the input held at t, in direct coordinates
+  HeldInput HeldAt(double t) const { return split_ ? HeldInput{split_->ForceAt(t), 0.0} : held; }
+
+ private:
+  const Plant& plant_;
+  const InputResponse* split_;
+};
+
+class Driver {
+ public:
+  Driver(const Plant& plant, const Sampling& sampling, const Numerics& numerics, const TrialInput& input,
+         Stepper* stepper, const InputResponse* split)
+      : plant_(plant), numerics_(numerics), input_(input), stepper_(stepper), sys_(plant, split),
+        fs_(sampling.rate_Hz), start_(std::chrono::steady_clock::now()) {
+    n_samples_ = std::lround(plant.task().horizon_s * fs_) + 1;
+    if (!input.u_kN.empty() && static_cast<long>(input.u_kN.size()) != n_samples_)
+      throw std::invalid_argument("input sequence has " + std::to_string(input.u_kN.size()) +
+                                  " samples, the grid has " + std::to_string(n_samples_));
+    x_ = input.x0 ? *input.x0 : plant.InitialState();
+    sys_.mode = plant.ClassifyMode(x_);
+    sys_.held = HeldInput{InputForce(0), 0.0};
+    last_flank_ = sys_.mode.flank;
+    result_.trace.Reserve(static_cast<std::size_t>(n_samples_));
+  }
+
+  TrialResult Run(const std::vector<Segment>& segments) {
+    if (input_.controller) input_.controller->Reset();
+    for (const auto& seg : segments) RunSegment(seg);
+    stepper_->AddStats(&result_.stats);
+    result_.stats.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    return std::move(result_);
+  }
+
+ private:
+  double GridTime(long k) const { return static_cast<double>(k) / fs_; }
+  double InputForce(long k) const {
+    return input_.u_kN.empty() ? 0.0 : 1000.0 * input_.u_kN[static_cast<std::size_t>(k)];
+  }
+  long next_sample() const { return static_cast<long>(result_.trace.size()); }
+  void Emit(long k, const State& x) { result_.trace.Append(GridTime(k), x, plant_.Observe(x, sys_.mode, InputForce(k))); }
+  void EmitThrough(long k_last, const State& x) {
+    while (next_sample() <= k_last) Emit(next_sample(), x);
+  }
+  [[noreturn]] void Fail(const std::string& what) const { throw SolverFailure(what, t_, x_, sys_.mode); }
+
+  // a segment: its stage and held input, a restart where the equations jump, then steps
+  void RunSegment(const Segment& seg) {
+    const double t_end = GridTime(seg.k_end);
+    const int prev_stage = sys_.stage;
+    const HeldInput prev_held = sys_.held;
+    if (seg.stage != sys_.stage && seg.k_begin > 0)
+      result_.events.push_back({t_, EventKind::kStageSwitch, static_cast<int>(sys_.mode.flank)});
+    sys_.stage = seg.stage;
+    if (input_.controller) input_.controller->Act(seg.k_begin, t_, x_, &sys_.held);
+    else sys_.held = HeldInput{seg.F_c_N, 0.0};
+    // restart where the right-hand side jumps, or where the last segment ended with a change
+    // the stepper has not seen (a mode change at its stop time, a bridged round-off gap)
+    if (first_ || dirty_ || seg.stage != prev_stage || !(sys_.held == prev_held)) {
+      Restart(t_end);
+      dirty_ = false;
+    } else {
+      stepper_->SetStopTime(t_end);
+    }
+    // sample 0 in the settled mode; a controller's decision written into its sample
+    if (seg.k_begin == 0) Emit(0, x_);
+    if (input_.controller) PatchHeld(seg.k_begin, sys_.held);
+    while (!StepOnce(seg, t_end)) {
+    }
+  }
+
+  // restart at (t, x) in the current mode: settled, witnesses re-armed, stop time set
+  void Restart(double t_stop) {
+    if (!first_) ++result_.stats.reinits;
+    first_ = false;
+    sys_.mode = Settle(sys_.mode);
+    try {
+      stepper_->Restart(&sys_, t_, sys_.FromPlant(t_, x_), plant_.Directions(sys_.mode));
+      stepper_->SetStopTime(t_stop);
+    } catch (const StepperError& e) {
+      Fail(e.what());
+    }
+  }
+
+  // one step; true when the segment is done
+  bool StepOnce(const Segment& seg, double t_end) {
+    // a stop time within round-off of t: a stepper would refuse it; bridge it explicitly
+    if (t_end - t_ < 1e-12 * std::max(1.0, std::fabs(t_))) {
+      Bridge(seg, t_end);
+      return true;
+    }
+    PerSurface<double> g0;
+    if (!stepper_->LocatesRoots()) plant_.Witnesses(x_, sys_.mode, &g0);
+    StepResult r;
+    try {
+      r = stepper_->Step(t_end);
+    } catch (const StepperError& e) {
+      Fail(e.what());
+    }
+    if (!stepper_->LocatesRoots()) Isolate(g0, &r);
+    // fill the grid up to the time reached from the dense output of this step
+    const long k_hi = r.at_stop ? seg.k_end - 1 : seg.k_end;
+    while (next_sample() <= k_hi && GridTime(next_sample()) <= r.t) {
+      const double tk = GridTime(next_sample());
+      State yk;
+      try {
+        yk = stepper_->StateAt(tk);
+      } catch (const StepperError& e) {
+        Fail(e.what());
+      }
+      Emit(next_sample(), sys_.ToPlant(tk, yk));
+    }
+    t_ = r.at_stop ? t_end : r.t;
+    x_ = sys_.ToPlant(t_, r.y);
+    if (++steps_ > numerics_.max_steps)
+      Fail("step budget exceeded (" + std::to_string(numerics_.max_steps) + " steps)");
+    if (r.root) {
+      // a located switch: the new mode from the surfaces that fired, then restart there
+      sys_.mode = HandleCrossing(sys_.mode, r.roots);
+      if (r.at_stop) {
+        EmitThrough(seg.k_end, x_);
+        dirty_ = true;  // the new mode is not armed in the stepper yet
+        return true;
+      }
+      Restart(t_end);
+      return false;
+    }
+    if (r.at_stop) {
+      Emit(seg.k_end, x_);
+      return true;
+    }
+    return false;
+  }
+
+  // for a stepper that locates no roots: bisect the step for the earliest watched crossing
+  void Isolate(const PerSurface<double>& g0, StepResult* r) {
+    const auto dir = plant_.Directions(sys_.mode);
+    PerSurface<double> g1;
+    plant_.Witnesses(sys_.ToPlant(r->t, r->y), sys_.mode, &g1);
+    result_.stats.witness_evals += 2;
+    Crossings crossed = Crossed(g0, g1, dir);
+    if (!Any(crossed)) return;
+    const double t0 = t_, h = r->t - t_;
+    double lo = 0.0, hi = h;
+    State y_hi = r->y;
+    while (hi - lo > numerics_.event_time_tol_s) {
+      const double mid = 0.5 * (lo + hi);
+      const State ym = stepper_->StateAt(t0 + mid);
+      plant_.Witnesses(sys_.ToPlant(t0 + mid, ym), sys_.mode, &g1);
+      ++result_.stats.witness_evals;
+      const Crossings c = Crossed(g0, g1, dir);
+      if (Any(c)) {
+        hi = mid;
+        y_hi = ym;
+        crossed = c;
+      } else {
+        lo = mid;
+      }
+    }
+    // switch just past the crossing; the rest of the step is taken in the new mode
+    if (hi < h) {
+      r->t = t0 + hi;
+      r->at_stop = false;
+    }
+    r->y = y_hi;
+    r->root = true;
+    r->roots = crossed;
+  }
+
+  // one explicit Euler step across a round-off gap, its witnesses checked across it
+  void Bridge(const Segment& seg, double t_end) {
+    PerSurface<double> g0, g1;
+    plant_.Witnesses(x_, sys_.mode, &g0);
+    State dx;
+    plant_.Rhs(x_, sys_.mode, sys_.stage, sys_.HeldAt(t_), &dx);
+    for (int i = 0; i < 4; ++i) x_[i] += (t_end - t_) * dx[i];
+    ++result_.stats.rhs_evals;
+    t_ = t_end;
+    plant_.Witnesses(x_, sys_.mode, &g1);
+    const Crossings crossed = Crossed(g0, g1, plant_.Directions(sys_.mode));
+    if (Any(crossed)) sys_.mode = HandleCrossing(sys_.mode, crossed);
+    EmitThrough(seg.k_end, x_);
+    dirty_ = true;  // x moved outside the stepper
+  }
+
+  // a crossing was located at t: change mode, log events, guard against chattering
+  Mode HandleCrossing(const Mode& mode, const Crossings& crossed) {
+    const Mode next = plant_.Transition(mode, crossed);
+    const bool gap = crossed[Surface::kUpperGap] || crossed[Surface::kLowerGap];
+    // one event per surface crossed; a dead-zone crossing takes the clip with it
+    for (Surface s : kSurfaces) {
+      if (!crossed[s] || (s == Surface::kTrialForce && gap)) continue;
+      result_.events.push_back({t_, Plant::KindOf(mode, next, last_flank_, s), static_cast<int>(next.flank)});
+      ++result_.stats.root_returns;
+      ++n_events_;
+      recent_.push_back(t_);
+    }
+    if (next.flank != Flank::kNone) last_flank_ = next.flank;
+    // chattering: too many events in a vanishing interval end the trial with a report
+    while (static_cast<int>(recent_.size()) > numerics_.chatter_max_events) recent_.pop_front();
+    if (static_cast<int>(recent_.size()) == numerics_.chatter_max_events &&
+        recent_.back() - recent_.front() <= numerics_.chatter_window_s)
+      throw SolverFailure("chattering: " + std::to_string(numerics_.chatter_max_events) +
+                              " switching events within " + std::to_string(numerics_.chatter_window_s) + " s",
+                          t_, x_, next);
+    if (n_events_ > numerics_.max_events)
+      throw SolverFailure("event budget exceeded (" + std::to_string(numerics_.max_events) + ")", t_, x_, next);
+    return next;
+  }
+
+  // make the mode agree with the state at a restart: a watched surface already on its far
+  // side, or exactly on it and moving across (a root function zero at the restart would
+  // never be reported), is handled here
+  Mode Settle(Mode mode) {
+    const HeldInput held = sys_.HeldAt(t_);
+    for (int pass = 0; pass < kNumSurfaces; ++pass) {
+      PerSurface<double> g;
+      plant_.Witnesses(x_, mode, &g);
+      const auto dir = plant_.Directions(mode);
+      Crossings pending;
+      bool zero = false;
+      for (Surface s : kSurfaces) {
+        pending[s] = (dir[s] == Direction::kRising && g[s] > 0.0) || (dir[s] == Direction::kFalling && g[s] < 0.0);
+        zero = zero || (dir[s] != Direction::kInactive && g[s] == 0.0);
+      }
+      if (zero) {
+        // exactly on a surface: probe which way the state moves with a tiny Euler step
+        State dx, probe;
+        plant_.Rhs(x_, mode, sys_.stage, held, &dx);
+        for (int j = 0; j < 4; ++j) probe[j] = x_[j] + 1e-9 * dx[j];
+        PerSurface<double> gp;
+        plant_.Witnesses(probe, mode, &gp);
+        for (Surface s : kSurfaces)
+          if (g[s] == 0.0)
+            pending[s] = (dir[s] == Direction::kRising && gp[s] > 0.0) || (dir[s] == Direction::kFalling && gp[s] < 0.0);
+      }
+      if (!Any(pending)) return mode;
+      mode = HandleCrossing(mode, pending);
+    }
+    throw SolverFailure("the contact mode could not be made consistent with the state", t_, x_, mode);
+  }
+
+  void PatchHeld(long k, const HeldInput& held) {
+    result_.trace.F_c_N[static_cast<std::size_t>(k)] = held.F_c_N;
+    result_.trace.a_ctrl_rad_per_s2[static_cast<std::size_t>(k)] = held.a_extra_rad_per_s2;
+  }
+
+  const Plant& plant_;
+  const Numerics& numerics_;
+  const TrialInput& input_;
+  Stepper* stepper_;
+  SegmentSystem sys_;
+  double fs_;
+  long n_samples_ = 0;
+  double t_ = 0.0;
+  State x_{};
+  bool first_ = true, dirty_ = false;
+  long steps_ = 0, n_events_ = 0;
+  Flank last_flank_ = Flank::kNone;
+  std::deque<double> recent_;  // times of the latest events, for the chattering guard
+  std::chrono::steady_clock::time_point start_;
+  TrialResult result_;
+};
+
+}  // namespace
+
+TrialResult DriveTrial(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+                       const TrialInput& input, Stepper* stepper, bool split) {
+  // with the split coordinates the held input needs no stop times: only the stages do
+  InputResponse response;
+  const bool use_split = split && !input.u_kN.empty() && !input.controller;
+  if (use_split) {
+    std::vector<double> F(input.u_kN.size());
+    for (std::size_t k = 0; k < F.size(); ++k) F[k] = 1000.0 * input.u_kN[k];
+    const auto& g = plant.gear();
+    response = InputResponse(F, sampling.rate_Hz, plant.derived().equivalent_mass_kg, g.mesh_stiffness_N_per_m,
+                             g.contact_damping_N_s_per_m);
+  }
+  // an online controller decides at every sample, so every sample is a stop
+  const auto segments = BuildSegments(plant.task(), sampling, use_split ? std::vector<double>{} : input.u_kN,
+                                      input.controller != nullptr);
+  Driver d(plant, sampling, numerics, input, stepper, use_split ? &response : nullptr);
+  return d.Run(segments);
+}
+
+}  // namespace gearilc

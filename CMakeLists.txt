@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(gearsim VERSION 0.1.0 LANGUAGES CXX)
+project(gearsim VERSION 0.2.0 LANGUAGES CXX)
 
 # options are namespaced so a parent project can tell them apart
 option(GEARSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
@@ -38,14 +38,17 @@ add_library(gearilc
   src/integrate/rk4_stepper.cpp
   src/metrics/metrics.cpp
   src/experiments/trial.cpp
+  src/experiments/ablate.cpp
   src/experiments/learning.cpp
   src/experiments/perturb.cpp
   src/experiments/batch.cpp
   src/experiments/compare.cpp
-  src/io/atomic_file.cpp
-  src/io/h5_writer.cpp
-  src/io/csv_writer.cpp
+  src/io/output_stage.cpp
+  src/io/trace_h5.cpp
+  src/io/trace_csv.cpp
+  src/io/batch_folder.cpp
   src/io/summary_json.cpp
+  src/io/reference.cpp
 )
 add_library(gearilc::gearilc ALIAS gearilc)
 target_include_directories(gearilc PUBLIC
@@ -59,6 +62,10 @@ target_link_libraries(gearilc PUBLIC
   Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json ${HDF5_LIBRARIES} Threads::Threads)
 target_compile_options(gearilc PRIVATE ${GEARSIM_WARNINGS})
 configure_file(include/gearilc/version.hpp.in generated/gearilc/version.hpp @ONLY)
+# the published reference figures, one data file for the C++ code and scripts/plot.py
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/reference.json GEARSIM_REFERENCE_JSON)
+configure_file(include/gearilc/reference_data.hpp.in generated/gearilc/reference_data.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/reference.json)
 
 # the command-line tool: one file per subcommand
 add_executable(gearsim

@@ -26,26 +26,39 @@ try:
 except ImportError:  # CSV traces still work without it
     h5py = None
 
-# the paper's published figures, for the report and the reference marks
-PAPER = {
-    "table1": {"baseline": {"dte": 19.39, "force": 1.433, "loss": 3.35, "reeng": 29},
-               "tradeoff": {"dte": 17.16, "force": 1.077, "loss": 0.55, "reeng": 5, "trial": 6},
-               "dte_reduction": 11.52, "force_reduction": 24.85},
-    "table2": {"full": (19.42, 1.437, 3.28, 31), "no_backlash": (19.58, 1.586, 0, 0),
-               "no_contact_nonlinearity": (19.58, 1.586, 0, 0), "no_tvms": (18.78, 1.176, 0, 0),
-               "no_contact_damping": (21.24, 2.066, 12.33, 77),
-               "no_speed_resistance": (19.39, 1.388, 7.22, 55),
-               "combined_removal": (119.89, 6.958, 40.48, 104)},
-    "pid": (19.39, 1.431, 3.15, 28),
-    "cf_ilc_table2": (17.54, 1.100, 0.55, 5),
-    "norollback_terminal": (18.600, 1.885, 11.144, 56),
-    "cfilc_terminal": (16.812, 1.211, 1.599, 16),
-    "perturb": {"dte_mean": 12.64, "dte_median": 10.71, "dte_q1": 8.49, "dte_q3": 13.17,
-                "force_mean": 30.45, "force_median": 26.51, "force_q1": 17.26, "force_q3": 40.31,
-                "both_positive": 94, "dte_nonnegative": 99, "force_nonnegative": 100,
-                "loss_median": 0.55, "reeng_median": 5, "unsafe_executed": 194, "unsafe_retained": 0,
-                "norollback_unsafe_executed": 252, "fallback": 5},
-}
+# the paper's published figures, for the report and the reference marks: from the one data
+# file the C++ code embeds too (data/reference.json)
+def load_paper(path=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "reference.json")):
+    with open(path) as f:
+        ref = json.load(f)["paper"]
+    row = lambda m: (m["dte_ac_rms_um"], m["mesh_force_ac_rms_kN"], m["contact_loss_pct"], m["reengagements"])
+    short = lambda m: {"dte": m["dte_ac_rms_um"], "force": m["mesh_force_ac_rms_kN"], "loss": m["contact_loss_pct"],
+                       "reeng": m["reengagements"], **({"trial": m["trial"]} if "trial" in m else {})}
+    t1, t2, s35, s36 = ref["table1"], ref["table2"], ref["section_3_5"], ref["section_3_6"]
+    return {
+        "table1": {"baseline": short(t1["baseline"]), "tradeoff": short(t1["tradeoff"]),
+                   "dte_reduction": t1["dte_reduction_pct"], "force_reduction": t1["force_reduction_pct"]},
+        "table2": {k: row(v) for k, v in t2.items() if k not in ("pid", "cf_ilc")},
+        "pid": row(t2["pid"]),
+        "cf_ilc_table2": row(t2["cf_ilc"]),
+        "norollback_terminal": row(s35["norollback_terminal"]),
+        "cfilc_terminal": row(s35["cfilc_terminal"]),
+        "perturb": {"dte_mean": s36["dte_suppression_pct"]["mean"], "dte_median": s36["dte_suppression_pct"]["median"],
+                    "dte_q1": s36["dte_suppression_pct"]["q1"], "dte_q3": s36["dte_suppression_pct"]["q3"],
+                    "force_mean": s36["force_suppression_pct"]["mean"],
+                    "force_median": s36["force_suppression_pct"]["median"],
+                    "force_q1": s36["force_suppression_pct"]["q1"], "force_q3": s36["force_suppression_pct"]["q3"],
+                    "both_positive": s36["both_positive"], "dte_nonnegative": s36["dte_nonnegative"],
+                    "force_nonnegative": s36["force_nonnegative"],
+                    "loss_median": s36["selected_contact_loss_pct_median"],
+                    "reeng_median": s36["selected_reengagements_median"],
+                    "unsafe_executed": s36["unsafe_executed"], "unsafe_retained": s36["unsafe_retained"],
+                    "norollback_unsafe_executed": s36["norollback_unsafe_executed"],
+                    "fallback": s36["fallback_to_baseline"]},
+    }
+
+
+PAPER = load_paper()
 
 plt.rcParams.update({"figure.dpi": 100, "savefig.dpi": 150, "font.size": 10, "axes.grid": True,
                      "grid.alpha": 0.3, "legend.fontsize": 9})
@@ -61,7 +74,7 @@ def load_summary(d):
 def kind_of(summary):
     cmd = summary.get("command", "")
     if cmd.startswith("run"):
-        return "norollback" if "no-rollback" in cmd else "run"
+        return "norollback" if ("no-rollback" in cmd or summary.get("rollback") is False) else "run"
     return cmd
 
 

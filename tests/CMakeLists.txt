@@ -22,11 +22,13 @@ add_executable(gearsim_tests
   learner/supervisor_test.cpp
   learner/selection_test.cpp
   experiments/trial_test.cpp
+  experiments/ablate_test.cpp
   experiments/learning_test.cpp
   experiments/random_test.cpp
   experiments/perturb_test.cpp
   experiments/batch_test.cpp
   experiments/pid_test.cpp
+  io/batch_folder_test.cpp
 )
 target_link_libraries(gearsim_tests PRIVATE gearilc::gearilc Catch2::Catch2)
 target_include_directories(gearsim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -2,7 +2,10 @@
 
 #include "common.hpp"
 #include "gearilc/experiments/compare.hpp"
-#include "gearilc/io/io.hpp"
+#include "gearilc/io/output_stage.hpp"
+#include "gearilc/io/reference.hpp"
+#include "gearilc/io/trace_csv.hpp"
+#include "gearilc/io/trace_h5.hpp"
 
 namespace gearsim {
 
@@ -18,24 +21,7 @@ void Compare(const CompareCmdOptions& opt) {
   const Config cfg = LoadOrFail(opt.config);
   const CompareResult res = RunCompare(cfg);
 
-  io::Json summary = io::SummaryHeader(cfg, "compare");
-  summary["accel_bound_rad_per_s2"] = cfg.compare.accel_bound_rad_per_s2;
-  summary["force_bound_kN"] = std::max(cfg.learning.u_max_kN, -cfg.learning.u_min_kN);
-  io::Json rows;
-  for (const auto& r : res.rows) {
-    io::Json j = io::TrialJson(r.trial);
-    j["label"] = r.label;
-    j["dte_suppression_pct"] = r.dte_suppression_pct;
-    j["force_suppression_pct"] = r.force_suppression_pct;
-    if (r.key == "pid" || r.key == "incremental_pid") j["peak_accel_over_bound"] = r.peak_ratio;
-    if (r.key == "cf_ilc") {
-      j["peak_force_over_bound"] = r.peak_ratio;
-      j["trial"] = res.learning.selection.tradeoff;
-    }
-    j["max_speed_deviation_rad_per_s"] = r.max_speed_deviation_rad_per_s;
-    rows[r.key] = j;
-  }
-  summary["controllers"] = rows;
+  const io::Json summary = io::CompareSummary(Invoked("compare"), cfg, res);
 
   std::vector<io::NamedTrial> traces;
   for (const auto& r : res.rows) traces.push_back({r.key, &r.trial.result});
@@ -59,7 +45,15 @@ void Compare(const CompareCmdOptions& opt) {
                 m.mesh_force_ac_rms_kN, r.dte_suppression_pct, r.force_suppression_pct, m.contact_loss_pct,
                 m.reengagements, peak, r.max_speed_deviation_rad_per_s);
   }
-  std::printf("paper (Table 2): PID 19.39 um / 1.431 kN / 3.15 %% / 28; CF-ILC 17.54 / 1.100 / 0.55 %% / 5\n");
+  auto row = [](const char* key) {
+    const auto& p = io::PaperTable2(key);
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.2f um / %.3f kN / %.2f %% / %.0f", p["dte_ac_rms_um"].get<double>(),
+                  p["mesh_force_ac_rms_kN"].get<double>(), p["contact_loss_pct"].get<double>(),
+                  p["reengagements"].get<double>());
+    return std::string(buf);
+  };
+  std::printf("paper (Table 2): PID %s; CF-ILC %s\n", row("pid").c_str(), row("cf_ilc").c_str());
 }
 
 }  // namespace

@@ -3,8 +3,8 @@
 #include <filesystem>
 
 #include "common.hpp"
-#include "gearilc/experiments/batch.hpp"
-#include "gearilc/io/io.hpp"
+#include "gearilc/io/batch_folder.hpp"
+#include "gearilc/io/output_stage.hpp"
 
 namespace gearsim {
 
@@ -17,9 +17,9 @@ struct MergeOptions {
 
 void Merge(const MergeOptions& opt) {
   using namespace gearilc;
-  MergedBatch m;
+  io::MergedBatch m;
   try {
-    m = MergeFolders(opt.dirs);
+    m = io::MergeFolders(opt.dirs, Invoked("merge"));
   } catch (const BatchMismatch& e) {
     throw CommandError{kExitBadInput, e.what()};
   }
@@ -29,9 +29,9 @@ void Merge(const MergeOptions& opt) {
   for (const auto& r : m.records) {
     char name[40];
     std::snprintf(name, sizeof name, "cases/case_%06ld.json", r.index);
-    stage.WriteText(name, JournalEntry(m.key, r));
+    stage.WriteText(name, io::JournalEntry(m.key, r));
   }
-  stage.WriteText("cases.csv", CasesCsv(m.records));
+  stage.WriteText("cases.csv", io::CasesCsv(m.records));
   stage.WriteText("summary.json", m.summary.dump(2) + "\n");
   stage.Commit();
   std::printf("gearsim merge: %zu cases from %zu folders -> %s\n", m.records.size(), opt.dirs.size(),

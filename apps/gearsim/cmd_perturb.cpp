@@ -8,7 +8,9 @@
 
 #include "common.hpp"
 #include "gearilc/experiments/batch.hpp"
-#include "gearilc/io/io.hpp"
+#include "gearilc/io/batch_folder.hpp"
+#include "gearilc/io/output_stage.hpp"
+#include "gearilc/io/reference.hpp"
 
 namespace gearsim {
 
@@ -56,28 +58,34 @@ class Progress {
   double last_t_ = 0;
 };
 
-void PrintStatistics(const gearilc::io::Json& st) {
-  const auto& d = st["dte_suppression_pct"];
-  const auto& f = st["force_suppression_pct"];
+// the statistics beside the paper's (Sec. 3.6, a 100-case batch)
+void PrintStatistics(const gearilc::BatchStatistics& st) {
+  const auto& p = gearilc::io::Reference()["paper"]["section_3_6"];
+  auto n = [&](const char* k) { return p[k].get<double>(); };
+  const auto &pd = p["dte_suppression_pct"], &pf = p["force_suppression_pct"];
+  const auto &d = st.dte_suppression_pct, &f = st.force_suppression_pct;
   std::printf("%-34s %10s %10s %18s\n", "", "mean", "median", "IQR");
-  std::printf("%-34s %10.2f %10.2f %8.2f - %7.2f   (paper 12.64 / 10.71 / 8.49-13.17)\n", "DTE suppression %",
-              d["mean"].get<double>(), d["median"].get<double>(), d["q1"].get<double>(), d["q3"].get<double>());
-  std::printf("%-34s %10.2f %10.2f %8.2f - %7.2f   (paper 30.45 / 26.51 / 17.26-40.31)\n", "mesh-force suppression %",
-              f["mean"].get<double>(), f["median"].get<double>(), f["q1"].get<double>(), f["q3"].get<double>());
-  std::printf("cases %ld, completed %ld, failed %ld\n", st["cases"].get<long>(), st["completed"].get<long>(),
-              st["failed"].get<long>());
-  std::printf("both positive %ld (paper 94), DTE >= 0 %ld (99), force >= 0 %ld (100)\n",
-              st["both_positive"].get<long>(), st["dte_nonnegative"].get<long>(), st["force_nonnegative"].get<long>());
-  std::printf("selected trials: median contact loss %.3f %% (paper 0.55), median re-engagements %.1f (5)\n",
-              st["selected_contact_loss_pct_median"].get<double>(), st["selected_reengagements_median"].get<double>());
+  std::printf("%-34s %10.2f %10.2f %8.2f - %7.2f   (paper %.2f / %.2f / %.2f-%.2f)\n", "DTE suppression %", d.mean,
+              d.median, d.q1, d.q3, pd["mean"].get<double>(), pd["median"].get<double>(), pd["q1"].get<double>(),
+              pd["q3"].get<double>());
+  std::printf("%-34s %10.2f %10.2f %8.2f - %7.2f   (paper %.2f / %.2f / %.2f-%.2f)\n", "mesh-force suppression %",
+              f.mean, f.median, f.q1, f.q3, pf["mean"].get<double>(), pf["median"].get<double>(),
+              pf["q1"].get<double>(), pf["q3"].get<double>());
+  std::printf("cases %ld, completed %ld, failed %ld\n", st.cases, st.completed, st.failed);
+  std::printf("both positive %ld (paper %.0f), DTE >= 0 %ld (%.0f), force >= 0 %ld (%.0f)\n", st.both_positive,
+              n("both_positive"), st.dte_nonnegative, n("dte_nonnegative"), st.force_nonnegative,
+              n("force_nonnegative"));
+  std::printf("selected trials: median contact loss %.3f %% (paper %.2f), median re-engagements %.1f (%.0f)\n",
+              st.selected_contact_loss_pct_median, n("selected_contact_loss_pct_median"),
+              st.selected_reengagements_median, n("selected_reengagements_median"));
   std::printf("selected-trial histogram:");
-  for (const auto& [k, v] : st["selected_trial_histogram"].items()) std::printf(" %s:%ld", k.c_str(), v.get<long>());
-  const auto& a = st["audit"];
-  std::printf("\naudit: unsafe executed %ld, retained %ld (paper 194, 0); without rollback executed %ld (252), "
-              "retained %ld; fell back to baseline %ld (5)\n",
-              a["unsafe_executed"].get<long>(), a["unsafe_retained"].get<long>(),
-              a["norollback_unsafe_executed"].get<long>(), a["norollback_unsafe_retained"].get<long>(),
-              st["fallback_to_baseline"].get<long>());
+  for (std::size_t j = 0; j < st.selected_trial_histogram.size(); ++j)
+    std::printf(" %zu:%ld", j, st.selected_trial_histogram[j]);
+  std::printf("\naudit: unsafe executed %ld, retained %ld (paper %.0f, %.0f); without rollback executed %ld (%.0f), "
+              "retained %ld; fell back to baseline %ld (%.0f)\n",
+              st.unsafe_executed, st.unsafe_retained, n("unsafe_executed"), n("unsafe_retained"),
+              st.norollback_unsafe_executed, n("norollback_unsafe_executed"), st.norollback_unsafe_retained,
+              st.fallback_to_baseline, n("fallback_to_baseline"));
 }
 
 void Perturb(const PerturbCmdOptions& opt) {
@@ -96,19 +104,20 @@ void Perturb(const PerturbCmdOptions& opt) {
   b.jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   b.shard_index = si;
   b.shard_count = sn;
-  b.out = opt.out;
   Progress progress;
   b.on_progress = [&](long d, long t, long r) { progress(d, t, r); };
   BatchResult res;
   try {
-    res = RunBatch(cfg, b);
+    io::FolderJournal journal(opt.out, BatchKey(cfg, b.seed));
+    res = RunBatch(cfg, b, &journal);
   } catch (const BatchMismatch& e) {
     throw CommandError{kExitBadInput, e.what()};
   }
-  const io::Json summary =
-      BatchSummary(cfg, opt.config.path, b.seed, b.cases, res.records, sn > 1 ? opt.shard : std::string());
+  const BatchStatistics stats = ComputeBatchStatistics(res.records, cfg.learning.trials);
+  const io::Json summary = io::BatchSummary(
+      Invoked("perturb"), io::BatchHeaderOf(cfg, b.seed, b.cases, sn > 1 ? opt.shard : std::string()), stats);
   io::OutputStage stage(opt.out);
-  stage.WriteText("cases.csv", CasesCsv(res.records));
+  stage.WriteText("cases.csv", io::CasesCsv(res.records));
   stage.WriteText("summary.json", summary.dump(2) + "\n");
   stage.Commit();
   std::printf("gearsim perturb %s --cases %ld --seed %llu%s -> %s\n", opt.config.path.c_str(), b.cases,
@@ -116,7 +125,7 @@ void Perturb(const PerturbCmdOptions& opt) {
               opt.out.c_str());
   std::printf("%zu cases (%ld resumed) in %.1f s wall with %d jobs\n", res.records.size(), res.resumed, res.wall_s,
               b.jobs);
-  PrintStatistics(summary["statistics"]);
+  PrintStatistics(stats);
 }
 
 }  // namespace

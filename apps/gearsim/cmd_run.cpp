@@ -4,7 +4,9 @@
 #include <cmath>
 
 #include "common.hpp"
-#include "gearilc/io/io.hpp"
+#include "gearilc/io/output_stage.hpp"
+#include "gearilc/io/trace_csv.hpp"
+#include "gearilc/io/trace_h5.hpp"
 #include "gearilc/experiments/learning.hpp"
 
 namespace gearsim {
@@ -19,48 +21,6 @@ struct RunOptions {
   bool no_rollback = false;
   int trials = -1;     // override of learning.trials (-1: the config's)
 };
-
-using gearilc::io::Json;
-
-Json ScoresJson(const gearilc::learner::Scores& s) {
-  return Json{{"I_dte_rms_pct", s.I_dte_rms},     {"I_mesh_force_rms_pct", s.I_force_rms},
-              {"I_dte_p2p_pct", s.I_dte_p2p},     {"I_mesh_force_p2p_pct", s.I_force_p2p},
-              {"S_RMS", s.S_rms},                 {"S_P2P", s.S_p2p},
-              {"J_mid", s.J_mid},                 {"u_hf_rms_kN", s.u_hf_rms_kN},
-              {"jerk_rms_kN_per_s2", s.jerk_rms_kN_per_s2}, {"C_u", s.C_u}};
-}
-
-Json LearningTrialJson(const gearilc::LearningTrial& t) {
-  Json j{{"name", "trial_" + std::to_string(t.trial)}, {"trial", t.trial}};
-  j.update(gearilc::io::MetricsJson(t.metrics));
-  j["gamma"] = t.decision.gamma_used;
-  j["gamma_next"] = t.decision.gamma_next;
-  j["accepted"] = t.decision.retained;
-  j["safe"] = t.decision.safe;
-  j["failed_limits"] = t.decision.failed;
-  j["input_peak_kN"] = t.input_peak_kN;
-  j["input_max_step_kN"] = t.input_max_step_kN;
-  j.update(ScoresJson(t.scores));
-  j["solver"] = gearilc::io::StatsJson(t.stats);
-  if (t.check) j["check"] = gearilc::io::CheckJson(*t.check);
-  return j;
-}
-
-// improvement rates of a selected trial (0: the baseline itself)
-Json SelectedJson(const gearilc::LearningRun& run, int trial) {
-  Json j{{"trial", trial}};
-  if (trial == 0) {
-    j["fallback_to_baseline"] = true;
-    return j;
-  }
-  const auto& t = run.trials[static_cast<std::size_t>(trial - 1)];
-  j.update(ScoresJson(t.scores));
-  j["dte_ac_rms_um"] = t.metrics.dte_ac_rms_um;
-  j["mesh_force_ac_rms_kN"] = t.metrics.mesh_force_ac_rms_kN;
-  j["contact_loss_pct"] = t.metrics.contact_loss_pct;
-  j["reengagements"] = t.metrics.reengagements;
-  return j;
-}
 
 // the per-trial table (the data of Figure 3) and Table 1
 void PrintLearning(const gearilc::LearningRun& run) {
@@ -121,31 +81,7 @@ void Run(const RunOptions& opt) {
   // simulate everything first: nothing is written unless every trial finished
   const LearningRun run = RunLearning(cfg, opt.check);
 
-  Json summary = io::SummaryHeader(cfg, opt.no_rollback ? "run --no-rollback" : "run");
-  Json base = io::TrialJson(run.baseline);
-  base["trial"] = 0;
-  Json trials = Json::array({base});
-  for (const auto& t : run.trials) trials.push_back(LearningTrialJson(t));
-  summary["trials"] = trials;
-  summary["rollback"] = run.rollback;
-  summary["selected"] = Json{{"performance", SelectedJson(run, run.selection.performance)},
-                             {"p2p", SelectedJson(run, run.selection.p2p)},
-                             {"tradeoff", SelectedJson(run, run.selection.tradeoff)}};
-  summary["rejected"] = run.rejected;
-  Json bounds = Json::array();
-  bool all_ok = true;
-  for (const auto& t : run.trials) {
-    bounds.push_back(Json{{"trial", t.trial}, {"max_abs_u_kN", t.input_peak_kN},
-                          {"max_abs_du_kN", t.input_max_step_kN}, {"ok", t.bounds_ok}});
-    all_ok = all_ok && t.bounds_ok;
-  }
-  summary["input_bounds"] = Json{{"u_min_kN", cfg.learning.u_min_kN}, {"u_max_kN", cfg.learning.u_max_kN},
-                                 {"du_max_kN", cfg.learning.du_max_kN}, {"all_ok", all_ok}, {"trials", bounds}};
-  summary["audit"] = Json{{"unsafe_executed", run.unsafe_executed}, {"unsafe_retained", run.unsafe_retained}};
-  const auto& term = run.MetricsOf(run.terminal_trial);
-  summary["terminal"] = Json{{"trial", run.terminal_trial}, {"dte_ac_rms_um", term.dte_ac_rms_um},
-                             {"mesh_force_ac_rms_kN", term.mesh_force_ac_rms_kN},
-                             {"contact_loss_pct", term.contact_loss_pct}, {"reengagements", term.reengagements}};
+  const io::Json summary = io::RunSummary(Invoked("run"), cfg, run);
 
   // traces: the baseline, the trade-off trial, and u_exec of every trial
   io::OutputStage stage(opt.out);
@@ -164,20 +100,7 @@ void Run(const RunOptions& opt) {
       io::WriteTraceCsv(stage.Path("tradeoff.csv"), tradeoff_result);
       io::WriteEventsCsv(stage.Path("tradeoff_events.csv"), tradeoff_result);
     }
-    std::string csv = "t_s";
-    for (std::size_t j = 0; j < run.u_exec_kN.size(); ++j) csv += ",u_exec_" + std::to_string(j) + "_kN";
-    csv += "\n";
-    char buf[40];
-    for (std::size_t k = 0; k < run.u_exec_kN[0].size(); ++k) {
-      std::snprintf(buf, sizeof buf, "%.17g", static_cast<double>(k) / cfg.sampling.rate_Hz);
-      csv += buf;
-      for (const auto& row : run.u_exec_kN) {
-        std::snprintf(buf, sizeof buf, ",%.17g", row[k]);
-        csv += buf;
-      }
-      csv += "\n";
-    }
-    stage.WriteText("u_exec.csv", csv);
+    stage.WriteText("u_exec.csv", io::InputsCsv(run.u_exec_kN, cfg.sampling.rate_Hz));
   }
   stage.WriteText("summary.json", summary.dump(2) + "\n");
   stage.Commit();

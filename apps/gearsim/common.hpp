@@ -9,6 +9,7 @@
 
 #include "gearilc/config/config.hpp"
 #include "gearilc/experiments/trial.hpp"
+#include "gearilc/io/summary_json.hpp"
 
 namespace gearsim {
 
@@ -34,6 +35,10 @@ void AddConfigOptions(CLI::App* cmd, ConfigArgs* args);
 // load a config with its overrides (extra: the subcommand's own flags, as key=value, after
 // the --set ones); a bad one becomes a CommandError with exit code 2 before anything runs
 gearilc::Config LoadOrFail(const ConfigArgs& args, const std::vector<std::string>& extra = {});
+
+// the command line, for the summary header
+void SetArgv(int argc, char** argv);
+gearilc::io::Invocation Invoked(const std::string& command);
 
 // one row per trial: the window metrics, and the convergence verdict when checked
 void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials);

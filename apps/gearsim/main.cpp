@@ -9,6 +9,16 @@
 
 namespace gearsim {
 
+namespace {
+std::vector<std::string>& Argv() {
+  static std::vector<std::string> argv;
+  return argv;
+}
+}  // namespace
+
+void SetArgv(int argc, char** argv) { Argv().assign(argv, argv + argc); }
+gearilc::io::Invocation Invoked(const std::string& command) { return {command, Argv()}; }
+
 void AddConfigOptions(CLI::App* cmd, ConfigArgs* args) {
   cmd->add_option("config", args->path, "YAML config file ('-': standard input)")->required();
   cmd->add_option("--set", args->sets,
@@ -49,6 +59,7 @@ void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials) 
 }  // namespace gearsim
 
 int main(int argc, char** argv) {
+  gearsim::SetArgv(argc, argv);
   CLI::App app{"gearsim: nonsmooth spur-gear contact vibration and bounded line-of-action force learning"};
   app.set_version_flag("--version", std::string("gearsim ") + gearilc::kVersion);
   app.require_subcommand(1);

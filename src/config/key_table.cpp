@@ -64,8 +64,8 @@ template <class T>
 Range IntegerLimits() {
   if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
     constexpr double lo = std::is_signed_v<T> ? static_cast<double>(std::numeric_limits<T>::min()) : 0.0;
-    // int64 and uint64 members: bounded by what an int64 holds exactly in a double
-    constexpr double hi = sizeof(T) >= 8 ? 9007199254740992.0 : static_cast<double>(std::numeric_limits<T>::max());
+    // 64-bit members: what the file's int64 can spell (2^63 - 1, which a double rounds to 2^63)
+    constexpr double hi = sizeof(T) >= 8 ? 9223372036854775807.0 : static_cast<double>(std::numeric_limits<T>::max());
     return Range{lo, hi, false, false};
   }
   return Range{};

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 
 #include "gearilc/experiments/learning.hpp"
 #include "gearilc/experiments/random.hpp"
@@ -103,95 +102,6 @@ CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index) {
   return r;
 }
 
-nlohmann::ordered_json CaseToJson(const CaseRecord& r) {
-  nlohmann::ordered_json f;
-  for (int g = 0; g < kNumFactorGroups; ++g)
-    f[FactorGroupName(static_cast<FactorGroup>(g))] = r.draw.factor[static_cast<std::size_t>(g)];
-  return {{"case", r.index},
-          {"factors", f},
-          {"noise_um", r.draw.noise_um},
-          {"failed", r.failed},
-          {"failure", r.failure},
-          {"baseline", {{"dte_ac_rms_um", r.base_dte_um}, {"mesh_force_ac_rms_kN", r.base_force_kN},
-                        {"contact_loss_pct", r.base_loss_pct}, {"reengagements", r.base_reeng}}},
-          {"selected_trial", r.selected_trial},
-          {"selected", {{"dte_ac_rms_um", r.sel_dte_um}, {"mesh_force_ac_rms_kN", r.sel_force_kN},
-                        {"contact_loss_pct", r.sel_loss_pct}, {"reengagements", r.sel_reeng}}},
-          {"dte_suppression_pct", r.dte_suppression_pct},
-          {"force_suppression_pct", r.force_suppression_pct},
-          {"rollbacks", r.rollbacks},
-          {"unsafe_executed", r.unsafe_executed},
-          {"unsafe_retained", r.unsafe_retained},
-          {"norollback_unsafe_executed", r.nr_unsafe_executed},
-          {"norollback_unsafe_retained", r.nr_unsafe_retained},
-          {"wall_s", r.wall_s}};
-}
-
-CaseRecord CaseFromJson(const nlohmann::ordered_json& j) {
-  CaseRecord r;
-  r.index = j.at("case").get<long>();
-  for (int g = 0; g < kNumFactorGroups; ++g)
-    r.draw.factor[static_cast<std::size_t>(g)] = j.at("factors").at(FactorGroupName(static_cast<FactorGroup>(g)));
-  r.draw.noise_um = j.at("noise_um");
-  r.failed = j.at("failed");
-  r.failure = j.at("failure");
-  const auto& b = j.at("baseline");
-  r.base_dte_um = b.at("dte_ac_rms_um");
-  r.base_force_kN = b.at("mesh_force_ac_rms_kN");
-  r.base_loss_pct = b.at("contact_loss_pct");
-  r.base_reeng = b.at("reengagements");
-  r.selected_trial = j.at("selected_trial");
-  const auto& s = j.at("selected");
-  r.sel_dte_um = s.at("dte_ac_rms_um");
-  r.sel_force_kN = s.at("mesh_force_ac_rms_kN");
-  r.sel_loss_pct = s.at("contact_loss_pct");
-  r.sel_reeng = s.at("reengagements");
-  r.dte_suppression_pct = j.at("dte_suppression_pct");
-  r.force_suppression_pct = j.at("force_suppression_pct");
-  r.rollbacks = j.at("rollbacks");
-  r.unsafe_executed = j.at("unsafe_executed");
-  r.unsafe_retained = j.at("unsafe_retained");
-  r.nr_unsafe_executed = j.at("norollback_unsafe_executed");
-  r.nr_unsafe_retained = j.at("norollback_unsafe_retained");
-  r.wall_s = j.at("wall_s");
-  return r;
-}
-
-std::string CasesCsvHeader() {
-  std::string h = "case";
-  for (int g = 0; g < kNumFactorGroups; ++g) h += std::string(",f_") + FactorGroupName(static_cast<FactorGroup>(g));
-  h += ",noise_um,baseline_dte_um,baseline_force_kN,baseline_loss_pct,baseline_reeng,selected_trial,"
-       "selected_dte_um,selected_force_kN,selected_loss_pct,selected_reeng,dte_suppression_pct,"
-       "force_suppression_pct,rollbacks,unsafe_executed,unsafe_retained,norollback_unsafe_executed,"
-       "norollback_unsafe_retained,fell_back,failure\n";
-  return h;
-}
-
-std::string CaseCsvRow(const CaseRecord& r) {
-  char buf[512];
-  std::string row = std::to_string(r.index);
-  for (double f : r.draw.factor) {
-    std::snprintf(buf, sizeof buf, ",%.17g", f);
-    row += buf;
-  }
-  std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%.17g,%ld,%d", r.draw.noise_um, r.base_dte_um, r.base_force_kN,
-                r.base_loss_pct, r.base_reeng, r.selected_trial);
-  row += buf;
-  std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%ld,%.17g,%.17g", r.sel_dte_um, r.sel_force_kN, r.sel_loss_pct,
-                r.sel_reeng, r.dte_suppression_pct, r.force_suppression_pct);
-  row += buf;
-  std::snprintf(buf, sizeof buf, ",%ld,%ld,%ld,%ld,%ld,%d", r.rollbacks, r.unsafe_executed, r.unsafe_retained,
-                r.nr_unsafe_executed, r.nr_unsafe_retained, !r.failed && r.selected_trial == 0 ? 1 : 0);
-  row += buf;
-  // the failure text, quoted, with its quotes doubled
-  std::string f = r.failure;
-  std::string q = "\"";
-  for (char ch : f) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  q += "\"";
-  row += "," + (r.failed ? q : std::string()) + "\n";
-  return row;
-}
-
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -201,32 +111,31 @@ double Percentile(std::vector<double> v, double p) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-nlohmann::ordered_json BatchStatistics(const std::vector<CaseRecord>& cases, int learning_trials) {
+BatchStatistics ComputeBatchStatistics(const std::vector<CaseRecord>& cases, int learning_trials) {
+  BatchStatistics st;
   std::vector<double> dte, force, loss, reeng;
-  long both = 0, dte_nonneg = 0, force_nonneg = 0, fallback = 0, failed = 0;
-  long unsafe_exec = 0, unsafe_ret = 0, nr_exec = 0, nr_ret = 0, rollbacks = 0;
-  std::vector<long> histogram(static_cast<std::size_t>(learning_trials) + 1, 0);
-  std::vector<long> failed_cases;
+  st.selected_trial_histogram.assign(static_cast<std::size_t>(learning_trials) + 1, 0);
   for (const auto& c : cases) {
     if (c.failed) {
-      ++failed;
-      failed_cases.push_back(c.index);
+      ++st.failed;
+      st.failed_cases.push_back(c.index);
       continue;
     }
     dte.push_back(c.dte_suppression_pct);
     force.push_back(c.force_suppression_pct);
     loss.push_back(c.sel_loss_pct);
     reeng.push_back(static_cast<double>(c.sel_reeng));
-    if (c.dte_suppression_pct > 0 && c.force_suppression_pct > 0) ++both;
-    if (c.dte_suppression_pct >= 0) ++dte_nonneg;
-    if (c.force_suppression_pct >= 0) ++force_nonneg;
-    if (c.selected_trial == 0) ++fallback;
-    if (c.selected_trial >= 0 && c.selected_trial <= learning_trials) ++histogram[static_cast<std::size_t>(c.selected_trial)];
-    unsafe_exec += c.unsafe_executed;
-    unsafe_ret += c.unsafe_retained;
-    nr_exec += c.nr_unsafe_executed;
-    nr_ret += c.nr_unsafe_retained;
-    rollbacks += c.rollbacks;
+    if (c.dte_suppression_pct > 0 && c.force_suppression_pct > 0) ++st.both_positive;
+    if (c.dte_suppression_pct >= 0) ++st.dte_nonnegative;
+    if (c.force_suppression_pct >= 0) ++st.force_nonnegative;
+    if (c.selected_trial == 0) ++st.fallback_to_baseline;
+    if (c.selected_trial >= 0 && c.selected_trial <= learning_trials)
+      ++st.selected_trial_histogram[static_cast<std::size_t>(c.selected_trial)];
+    st.unsafe_executed += c.unsafe_executed;
+    st.unsafe_retained += c.unsafe_retained;
+    st.norollback_unsafe_executed += c.nr_unsafe_executed;
+    st.norollback_unsafe_retained += c.nr_unsafe_retained;
+    st.rollbacks += c.rollbacks;
   }
   auto mean = [](const std::vector<double>& v) {
     double s = 0;
@@ -234,30 +143,22 @@ nlohmann::ordered_json BatchStatistics(const std::vector<CaseRecord>& cases, int
     return v.empty() ? 0.0 : s / static_cast<double>(v.size());
   };
   auto dist = [&](const std::vector<double>& v) {
-    return nlohmann::ordered_json{{"mean", mean(v)}, {"median", Percentile(v, 50)}, {"q1", Percentile(v, 25)},
-                                  {"q3", Percentile(v, 75)}, {"min", v.empty() ? 0.0 : *std::min_element(v.begin(), v.end())},
-                                  {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
+    Distribution d;
+    d.mean = mean(v);
+    d.median = Percentile(v, 50);
+    d.q1 = Percentile(v, 25);
+    d.q3 = Percentile(v, 75);
+    d.min = v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
+    d.max = v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+    return d;
   };
-  nlohmann::ordered_json hist;
-  for (std::size_t j = 0; j < histogram.size(); ++j) hist[std::to_string(j)] = histogram[j];
-  return {{"cases", static_cast<long>(cases.size())},
-          {"completed", static_cast<long>(dte.size())},
-          {"failed", failed},
-          {"failed_cases", failed_cases},
-          {"dte_suppression_pct", dist(dte)},
-          {"force_suppression_pct", dist(force)},
-          {"both_positive", both},
-          {"dte_nonnegative", dte_nonneg},
-          {"force_nonnegative", force_nonneg},
-          {"selected_contact_loss_pct_median", Percentile(loss, 50)},
-          {"selected_reengagements_median", Percentile(reeng, 50)},
-          {"selected_trial_histogram", hist},
-          {"audit", {{"rollbacks", rollbacks},
-                     {"unsafe_executed", unsafe_exec},
-                     {"unsafe_retained", unsafe_ret},
-                     {"norollback_unsafe_executed", nr_exec},
-                     {"norollback_unsafe_retained", nr_ret}}},
-          {"fallback_to_baseline", fallback}};
+  st.cases = static_cast<long>(cases.size());
+  st.completed = static_cast<long>(dte.size());
+  st.dte_suppression_pct = dist(dte);
+  st.force_suppression_pct = dist(force);
+  st.selected_contact_loss_pct_median = Percentile(loss, 50);
+  st.selected_reengagements_median = Percentile(reeng, 50);
+  return st;
 }
 
 }  // namespace gearilc

@@ -1,7 +1,89 @@
-#include "gearilc/io/io.hpp"
+#include "gearilc/io/summary_json.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <sstream>
+
+#include "gearilc/experiments/ablate.hpp"
+#include "gearilc/io/reference.hpp"
 #include "gearilc/version.hpp"
 
 namespace gearilc::io {
+
+namespace {
+
+std::string UtcNow() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// a learning trial j >= 1 as the run summary lists it
+Json LearningTrialJson(const LearningTrial& t) {
+  Json j{{"name", "trial_" + std::to_string(t.trial)}, {"trial", t.trial}};
+  j.update(MetricsJson(t.metrics));
+  j["gamma"] = t.decision.gamma_used;
+  j["gamma_next"] = t.decision.gamma_next;
+  j["accepted"] = t.decision.retained;
+  j["safe"] = t.decision.safe;
+  j["failed_limits"] = t.decision.failed;
+  j["input_peak_kN"] = t.input_peak_kN;
+  j["input_max_step_kN"] = t.input_max_step_kN;
+  j.update(ScoresJson(t.scores));
+  j["solver"] = StatsJson(t.stats);
+  if (t.check) j["check"] = CheckJson(*t.check);
+  return j;
+}
+
+// improvement rates of a selected trial (0: the baseline itself)
+Json SelectedJson(const LearningRun& run, int trial) {
+  Json j{{"trial", trial}};
+  if (trial == 0) {
+    j["fallback_to_baseline"] = true;
+    return j;
+  }
+  const auto& t = run.trials[static_cast<std::size_t>(trial - 1)];
+  j.update(ScoresJson(t.scores));
+  j["dte_ac_rms_um"] = t.metrics.dte_ac_rms_um;
+  j["mesh_force_ac_rms_kN"] = t.metrics.mesh_force_ac_rms_kN;
+  j["contact_loss_pct"] = t.metrics.contact_loss_pct;
+  j["reengagements"] = t.metrics.reengagements;
+  return j;
+}
+
+Json WindowMetrics(const TrialMetrics& m) {
+  return Json{{"dte_ac_rms_um", m.dte_ac_rms_um},
+              {"mesh_force_ac_rms_kN", m.mesh_force_ac_rms_kN},
+              {"contact_loss_pct", m.contact_loss_pct},
+              {"reengagements", m.reengagements}};
+}
+
+Json DistributionJson(const Distribution& d) {
+  return Json{{"mean", d.mean}, {"median", d.median}, {"q1", d.q1}, {"q3", d.q3}, {"min", d.min}, {"max", d.max}};
+}
+
+}  // namespace
+
+Json SummaryHeader(const Invocation& inv, const std::string& config_source, const std::string& config_hash,
+                   const std::vector<std::string>& overrides) {
+  return Json{{"schema_version", kSummarySchemaVersion},
+              {"gearsim_version", kVersion},
+              {"command", inv.command},
+              {"invocation", Json{{"argv", inv.argv}, {"created_utc", UtcNow()}}},
+              {"config_source", config_source},
+              {"config_hash", config_hash},
+              {"overrides", overrides}};
+}
+
+Json SummaryHeader(const Invocation& inv, const Config& config) {
+  Json j = SummaryHeader(inv, config.source, ConfigHash(config), config.overrides);
+  j["derived"] = DerivedJson(ComputeDerived(ApplyTerms(config.gear, config.terms)));
+  return j;
+}
 
 Json MetricsJson(const TrialMetrics& m) {
   Json j;
@@ -53,13 +135,185 @@ Json DerivedJson(const Derived& d) {
               {"G_yu_kN_per_um", d.G_yu_kN_per_um}};
 }
 
-Json SummaryHeader(const Config& config, const std::string& command) {
-  return Json{{"gearsim_version", kVersion},
-              {"command", command},
-              {"config_source", config.source},
-              {"config_hash", ConfigHash(config)},
-              {"overrides", config.overrides},
-              {"derived", DerivedJson(ComputeDerived(ApplyTerms(config.gear, config.terms)))}};
+Json ScoresJson(const learner::Scores& s) {
+  return Json{{"I_dte_rms_pct", s.I_dte_rms},     {"I_mesh_force_rms_pct", s.I_force_rms},
+              {"I_dte_p2p_pct", s.I_dte_p2p},     {"I_mesh_force_p2p_pct", s.I_force_p2p},
+              {"S_RMS", s.S_rms},                 {"S_P2P", s.S_p2p},
+              {"J_mid", s.J_mid},                 {"u_hf_rms_kN", s.u_hf_rms_kN},
+              {"jerk_rms_kN_per_s2", s.jerk_rms_kN_per_s2}, {"C_u", s.C_u}};
+}
+
+Json RunSummary(const Invocation& inv, const Config& cfg, const LearningRun& run) {
+  Json summary = SummaryHeader(inv, cfg);
+  Json base = TrialJson(run.baseline);
+  base["trial"] = 0;
+  Json trials = Json::array({base});
+  for (const auto& t : run.trials) trials.push_back(LearningTrialJson(t));
+  summary["trials"] = trials;
+  summary["rollback"] = run.rollback;
+  summary["selected"] = Json{{"performance", SelectedJson(run, run.selection.performance)},
+                             {"p2p", SelectedJson(run, run.selection.p2p)},
+                             {"tradeoff", SelectedJson(run, run.selection.tradeoff)}};
+  summary["rejected"] = run.rejected;
+  Json bounds = Json::array();
+  bool all_ok = true;
+  for (const auto& t : run.trials) {
+    bounds.push_back(Json{{"trial", t.trial}, {"max_abs_u_kN", t.input_peak_kN},
+                          {"max_abs_du_kN", t.input_max_step_kN}, {"ok", t.bounds_ok}});
+    all_ok = all_ok && t.bounds_ok;
+  }
+  summary["input_bounds"] = Json{{"u_min_kN", cfg.learning.u_min_kN}, {"u_max_kN", cfg.learning.u_max_kN},
+                                 {"du_max_kN", cfg.learning.du_max_kN}, {"all_ok", all_ok}, {"trials", bounds}};
+  summary["audit"] = Json{{"unsafe_executed", run.unsafe_executed}, {"unsafe_retained", run.unsafe_retained}};
+  Json terminal{{"trial", run.terminal_trial}};
+  terminal.update(WindowMetrics(run.MetricsOf(run.terminal_trial)));
+  summary["terminal"] = terminal;
+  return summary;
+}
+
+Json AblationSummary(const Invocation& inv, const Config& cfg, const std::vector<TrialOutcome>& rows) {
+  Json summary = SummaryHeader(inv, cfg);
+  Json cases;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    Json j = TrialJson(rows[i]);
+    const auto& c = AblationCases()[i];
+    j["label"] = c.label;
+    j["vibro_impact"] = c.vibro_impact;
+    j["paper"] = PaperTable2(c.key);
+    cases[c.key] = j;
+  }
+  summary["cases"] = cases;
+  return summary;
+}
+
+std::string AblationMarkdown(const std::vector<TrialOutcome>& rows) {
+  const auto& cases = AblationCases();
+  std::ostringstream md;
+  md << "# Table 2: uncontrolled ablation cases\n\n"
+     << "Window 0.40-0.60 s. `paper` is Table 2 of the paper; `reference` is the conventions "
+        "page's independent implementation (DTE / F / loss / re-engagements).\n\n"
+     << "| case | DTE AC RMS um (paper) | F_mesh AC RMS kN (paper) | contact loss % (paper) | "
+        "re-engagements (paper) | reference | converged |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  char buf[512];
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& m = rows[i].metrics;
+    const auto& c = cases[i];
+    const auto& p = PaperTable2(c.key);
+    std::string conv = "not checked";
+    if (rows[i].check) conv = rows[i].check->all_converged ? "yes" : "**no** (vibro-impact: regime only)";
+    std::snprintf(buf, sizeof buf, "| %s | %.2f (%.2f) | %.3f (%.3f) | %.2f (%.2f) | %ld (%.0f) | %s | %s |\n",
+                  c.label.c_str(), m.dte_ac_rms_um, p["dte_ac_rms_um"].get<double>(), m.mesh_force_ac_rms_kN,
+                  p["mesh_force_ac_rms_kN"].get<double>(), m.contact_loss_pct, p["contact_loss_pct"].get<double>(),
+                  m.reengagements, p["reengagements"].get<double>(), ConventionsTable2(c.key).c_str(), conv.c_str());
+    md << buf;
+  }
+  md << "\nRows marked vibro-impact (no contact damping, combined removal) are sensitive to the "
+        "integrator: only their regime is meaningful. Run with `--check` to see it.\n";
+  return md.str();
+}
+
+Json CompareSummary(const Invocation& inv, const Config& cfg, const CompareResult& res) {
+  Json summary = SummaryHeader(inv, cfg);
+  summary["accel_bound_rad_per_s2"] = cfg.compare.accel_bound_rad_per_s2;
+  summary["force_bound_kN"] = std::max(cfg.learning.u_max_kN, -cfg.learning.u_min_kN);
+  Json rows;
+  for (const auto& r : res.rows) {
+    Json j = TrialJson(r.trial);
+    j["label"] = r.label;
+    j["dte_suppression_pct"] = r.dte_suppression_pct;
+    j["force_suppression_pct"] = r.force_suppression_pct;
+    if (r.key == "pid" || r.key == "incremental_pid") j["peak_accel_over_bound"] = r.peak_ratio;
+    if (r.key == "cf_ilc") {
+      j["peak_force_over_bound"] = r.peak_ratio;
+      j["trial"] = res.learning.selection.tradeoff;
+    }
+    j["max_speed_deviation_rad_per_s"] = r.max_speed_deviation_rad_per_s;
+    rows[r.key] = j;
+  }
+  summary["controllers"] = rows;
+  return summary;
+}
+
+BatchHeader BatchHeaderOf(const Config& config, std::uint64_t seed, long cases, const std::string& shard) {
+  BatchHeader h;
+  h.config_source = config.source;
+  h.config_hash = ConfigHash(config);
+  h.overrides = config.overrides;
+  h.seed = seed;
+  h.cases_requested = cases;
+  h.learning_trials = config.learning.trials;
+  h.shard = shard;
+  h.sigma = config.perturb;
+  return h;
+}
+
+namespace {
+// the sigma block: its names and the members they hold
+const std::vector<std::pair<const char*, double PerturbOptions::*>>& SigmaFields() {
+  static const std::vector<std::pair<const char*, double PerturbOptions::*>> f = {
+      {"stiffness", &PerturbOptions::sigma_stiffness},   {"speed", &PerturbOptions::sigma_speed},
+      {"resistance", &PerturbOptions::sigma_resistance}, {"backlash", &PerturbOptions::sigma_backlash},
+      {"damping", &PerturbOptions::sigma_damping},       {"load", &PerturbOptions::sigma_load},
+      {"te", &PerturbOptions::sigma_te},                 {"inertia_pinion", &PerturbOptions::sigma_inertia_pinion},
+      {"inertia_gear", &PerturbOptions::sigma_inertia_gear}, {"noise_scale_um", &PerturbOptions::noise_scale_um},
+      {"factor_floor", &PerturbOptions::factor_floor}};
+  return f;
+}
+}  // namespace
+
+BatchHeader BatchHeaderFromJson(const Json& s) {
+  BatchHeader h;
+  try {
+    h.config_source = s.at("config_source").get<std::string>();
+    h.config_hash = s.at("config_hash").get<std::string>();
+    h.overrides = s.value("overrides", std::vector<std::string>{});
+    h.seed = s.at("seed").get<std::uint64_t>();
+    h.cases_requested = s.at("cases_requested").get<long>();
+    h.learning_trials = s.at("learning_trials").get<int>();
+    h.shard = s.value("shard", std::string());
+    for (const auto& [name, member] : SigmaFields()) h.sigma.*member = s.at("sigma").at(name).get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(std::string("not a perturb summary: ") + e.what());
+  }
+  return h;
+}
+
+Json StatisticsJson(const BatchStatistics& st) {
+  Json hist;
+  for (std::size_t j = 0; j < st.selected_trial_histogram.size(); ++j)
+    hist[std::to_string(j)] = st.selected_trial_histogram[j];
+  return Json{{"cases", st.cases},
+              {"completed", st.completed},
+              {"failed", st.failed},
+              {"failed_cases", st.failed_cases},
+              {"dte_suppression_pct", DistributionJson(st.dte_suppression_pct)},
+              {"force_suppression_pct", DistributionJson(st.force_suppression_pct)},
+              {"both_positive", st.both_positive},
+              {"dte_nonnegative", st.dte_nonnegative},
+              {"force_nonnegative", st.force_nonnegative},
+              {"selected_contact_loss_pct_median", st.selected_contact_loss_pct_median},
+              {"selected_reengagements_median", st.selected_reengagements_median},
+              {"selected_trial_histogram", hist},
+              {"audit", {{"rollbacks", st.rollbacks},
+                         {"unsafe_executed", st.unsafe_executed},
+                         {"unsafe_retained", st.unsafe_retained},
+                         {"norollback_unsafe_executed", st.norollback_unsafe_executed},
+                         {"norollback_unsafe_retained", st.norollback_unsafe_retained}}},
+              {"fallback_to_baseline", st.fallback_to_baseline}};
+}
+
+Json BatchSummary(const Invocation& inv, const BatchHeader& h, const BatchStatistics& stats) {
+  Json j = SummaryHeader(inv, h.config_source, h.config_hash, h.overrides);
+  j["seed"] = h.seed;
+  j["cases_requested"] = h.cases_requested;
+  j["learning_trials"] = h.learning_trials;
+  if (!h.shard.empty()) j["shard"] = h.shard;
+  Json sigma;
+  for (const auto& [name, member] : SigmaFields()) sigma[name] = h.sigma.*member;
+  j["sigma"] = sigma;
+  j["statistics"] = StatisticsJson(stats);
+  return j;
 }
 
 }  // namespace gearilc::io

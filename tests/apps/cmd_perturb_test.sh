@@ -8,6 +8,13 @@ cfg="$src/configs/nominal.yaml"
 args=(--cases 4 --trials 2 --seed 11)
 fail=0; passed=0
 check() { if eval "$2"; then passed=$((passed + 1)); else echo "FAIL: $1"; fail=$((fail + 1)); fi; }
+# two summaries equal in everything but their invocation block (command line, UTC time)
+same_summary() {
+  python3 -c 'import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+for s in (a, b): s.pop("invocation", None)
+sys.exit(0 if a == b else 1)' "$1" "$2"
+}
 
 "$gearsim" perturb "$cfg" "${args[@]}" --out "$work/whole" > /dev/null 2>&1
 check "whole run" "[ -s '$work/whole/summary.json' ]"
@@ -18,7 +25,7 @@ parallel --will-cite "$gearsim" perturb "$cfg" "${args[@]}" --jobs 1 --shard {}/
 check "parallel shards" "[ -s '$work/shard1/summary.json' ] && [ -s '$work/shard2/summary.json' ]"
 "$gearsim" merge "$work/shard1" "$work/shard2" --out "$work/merged" > /dev/null 2>&1
 check "merge exit 0" "[ $? -eq 0 ]"
-check "merged summary equals the whole run" "cmp -s '$work/whole/summary.json' '$work/merged/summary.json'"
+check "merged summary equals the whole run" "same_summary '$work/whole/summary.json' '$work/merged/summary.json'"
 check "merged cases equal the whole run" "cmp -s '$work/whole/cases.csv' '$work/merged/cases.csv'"
 "$gearsim" merge "$work/shard1" --out "$work/partial" > /dev/null 2> "$work/partial.err"
 check "merge of an incomplete set fails with exit 2" "[ $? -eq 2 ] && grep -q missing '$work/partial.err'"
@@ -37,7 +44,7 @@ check "interrupted before the end" "[ $n_before -ge 1 ] && [ $n_before -lt 6 ] &
 "$gearsim" perturb "$cfg" --cases 6 --trials 2 --seed 11 --jobs 2 --out "$work/int" > "$work/resume.txt" 2>&1
 check "resume reports resumed cases" "grep -q '($n_before resumed)' '$work/resume.txt'"
 "$gearsim" perturb "$cfg" --cases 6 --trials 2 --seed 11 --jobs 2 --out "$work/fresh" > /dev/null 2>&1
-check "resumed summary equals an uninterrupted run" "cmp -s '$work/int/summary.json' '$work/fresh/summary.json'"
+check "resumed summary equals an uninterrupted run" "same_summary '$work/int/summary.json' '$work/fresh/summary.json'"
 check "resumed cases equal an uninterrupted run" "cmp -s '$work/int/cases.csv' '$work/fresh/cases.csv'"
 
 echo "perturb cli: $passed passed, $fail failed"

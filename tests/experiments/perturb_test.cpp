@@ -41,23 +41,6 @@ TEST_CASE("a draw scales its groups together", "[perturb]") {
   CHECK(c.noise.amplitude_um == 0.2);
 }
 
-TEST_CASE("a case record round-trips exactly through its JSON", "[perturb]") {
-  CaseRecord r;
-  r.index = 42;
-  r.draw.factor = {1.0 / 3.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8};
-  r.draw.noise_um = 0.123456789012345678;
-  r.base_dte_um = 19.664771234567891;
-  r.dte_suppression_pct = -0.1;
-  r.selected_trial = 5;
-  r.failed = true;
-  r.failure = "chattering \"quoted\" at t = 0.5";
-  const CaseRecord back = CaseFromJson(CaseToJson(r));
-  CHECK(CaseToJson(back).dump() == CaseToJson(r).dump());
-  CHECK(back.draw.factor[0] == r.draw.factor[0]);
-  CHECK(back.base_dte_um == r.base_dte_um);
-  CHECK(CaseCsvRow(r).find("\"chattering \"\"quoted\"\" at t = 0.5\"") != std::string::npos);
-}
-
 TEST_CASE("percentiles interpolate linearly (numpy's default)", "[perturb]") {
   const std::vector<double> v{7, 1, 3, 5};  // sorted 1 3 5 7
   CHECK(Percentile(v, 50) == Approx(4.0));
@@ -83,18 +66,18 @@ TEST_CASE("batch statistics on hand-built records", "[perturb]") {
   failed.index = 5;
   failed.failed = true;
   cs.push_back(failed);
-  const auto s = BatchStatistics(cs, 10);
-  CHECK(s["cases"] == 6);
-  CHECK(s["completed"] == 5);
-  CHECK(s["failed"] == 1);
-  CHECK(s["failed_cases"][0] == 5);
-  CHECK(s["dte_suppression_pct"]["mean"].get<double>() == Approx(41.0 / 5));
-  CHECK(s["dte_suppression_pct"]["median"].get<double>() == Approx(10.0));
-  CHECK(s["both_positive"] == 3);     // cases 0, 1, 4
-  CHECK(s["dte_nonnegative"] == 4);   // 0 counts
-  CHECK(s["force_nonnegative"] == 5);
-  CHECK(s["fallback_to_baseline"] == 1);
-  CHECK(s["selected_trial_histogram"]["5"] == 2);
-  CHECK(s["audit"]["unsafe_executed"] == 10);
-  CHECK(s["audit"]["norollback_unsafe_executed"] == 20);
+  const auto s = ComputeBatchStatistics(cs, 10);
+  CHECK(s.cases == 6);
+  CHECK(s.completed == 5);
+  CHECK(s.failed == 1);
+  CHECK(s.failed_cases == std::vector<long>{5});
+  CHECK(s.dte_suppression_pct.mean == Approx(41.0 / 5));
+  CHECK(s.dte_suppression_pct.median == Approx(10.0));
+  CHECK(s.both_positive == 3);     // cases 0, 1, 4
+  CHECK(s.dte_nonnegative == 4);   // 0 counts
+  CHECK(s.force_nonnegative == 5);
+  CHECK(s.fallback_to_baseline == 1);
+  CHECK(s.selected_trial_histogram[5] == 2);
+  CHECK(s.unsafe_executed == 10);
+  CHECK(s.norollback_unsafe_executed == 20);
 }

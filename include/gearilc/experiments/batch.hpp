@@ -1,8 +1,8 @@
 #pragma once
 // Running the perturbation batch: cases spread over worker threads, each finished case
-// journaled to DIR/cases/case_NNNNNN.json (written under a temporary name, then renamed),
-// so an interrupted batch resumes from its finished cases, and shards of one batch merge
-// into exactly the summary of a whole run.
+// handed to a CaseStore at once (io/batch_folder.hpp keeps them as a journal in the output
+// folder), so an interrupted batch resumes from its finished cases, and shards of one
+// batch merge into exactly the statistics of a whole run.
 
 #include <functional>
 #include <stdexcept>
@@ -20,48 +20,35 @@ class BatchMismatch : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// where finished cases are kept: read back on resume, written as each case ends
+class CaseStore {
+ public:
+  virtual ~CaseStore() = default;
+  virtual std::vector<CaseRecord> Load() = 0;    // the finished cases of this batch
+  virtual void Save(const CaseRecord& r) = 0;    // called from the worker threads
+};
+
 struct BatchOptions {
   long cases = 100;          // cases 0 .. cases-1 make up the batch
   std::uint64_t seed = 2026;
   int jobs = 1;              // worker threads
   int shard_index = 1;       // this shard runs the cases with case % shard_count == shard_index - 1
   int shard_count = 1;
-  std::string out;           // output folder (journal, cases.csv, summary.json)
   // called after each finished case with (done, total, resumed): the progress display
   std::function<void(long, long, long)> on_progress;
 };
 
 struct BatchResult {
   std::vector<CaseRecord> records;  // this shard's cases, by index
-  long resumed = 0;                 // cases read back from the journal
+  long resumed = 0;                 // cases read back from the store
   double wall_s = 0;
 };
 
 // the cases of a shard
 std::vector<long> ShardCases(long cases, int shard_index, int shard_count);
-// the identity a journal entry must match: a hash of the resolved config and the seed
+// the identity every stored case must match: a hash of the resolved config and the seed
 std::string BatchKey(const Config& config, std::uint64_t seed);
 
-BatchResult RunBatch(const Config& config, const BatchOptions& options);
-
-// the summary.json of a set of cases (what merge and a whole run both write)
-nlohmann::ordered_json BatchSummary(const Config& config, const std::string& config_source,
-                                    std::uint64_t seed, long cases_requested,
-                                    const std::vector<CaseRecord>& records, const std::string& shard);
-std::string CasesCsv(const std::vector<CaseRecord>& records);
-
-// read the journal of an output folder; throws std::runtime_error
-std::vector<CaseRecord> ReadJournal(const std::string& dir, const std::string& expected_key);
-
-// shards of one batch combined: the whole-run summary and every record, by index.
-// Throws std::runtime_error when the folders belong to different batches, disagree on a
-// case, or leave cases missing.
-struct MergedBatch {
-  nlohmann::ordered_json summary;
-  std::vector<CaseRecord> records;
-  std::string key;
-};
-MergedBatch MergeFolders(const std::vector<std::string>& dirs);
-std::string JournalEntry(const std::string& key, const CaseRecord& r);
+BatchResult RunBatch(const Config& config, const BatchOptions& options, CaseStore* store);
 
 }  // namespace gearilc

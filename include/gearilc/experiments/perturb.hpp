@@ -5,8 +5,6 @@
 // are therefore the same whatever the number of threads and however the cases are split
 // into shards; the batch statistics are computed from the case records in case order.
 
-#include <nlohmann/json.hpp>
-
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -64,13 +62,26 @@ struct CaseRecord {
 // run one case; a solver failure is recorded in the record, not thrown
 CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index);
 
-nlohmann::ordered_json CaseToJson(const CaseRecord& r);
-CaseRecord CaseFromJson(const nlohmann::ordered_json& j);
-std::string CasesCsvHeader();
-std::string CaseCsvRow(const CaseRecord& r);
+// a distribution over the completed cases
+struct Distribution {
+  double mean = 0, median = 0, q1 = 0, q3 = 0, min = 0, max = 0;
+};
 
-// the section 3.6 statistics over the finished cases (sorted by index)
-nlohmann::ordered_json BatchStatistics(const std::vector<CaseRecord>& cases, int learning_trials);
+// the section 3.6 statistics of a set of cases
+struct BatchStatistics {
+  long cases = 0, completed = 0, failed = 0;
+  std::vector<long> failed_cases;
+  Distribution dte_suppression_pct, force_suppression_pct;
+  long both_positive = 0, dte_nonnegative = 0, force_nonnegative = 0;
+  double selected_contact_loss_pct_median = 0, selected_reengagements_median = 0;
+  std::vector<long> selected_trial_histogram;  // [j]: cases whose trade-off pick is trial j
+  long rollbacks = 0, unsafe_executed = 0, unsafe_retained = 0;
+  long norollback_unsafe_executed = 0, norollback_unsafe_retained = 0;
+  long fallback_to_baseline = 0;
+};
+
+// over the finished cases (sorted by index)
+BatchStatistics ComputeBatchStatistics(const std::vector<CaseRecord>& cases, int learning_trials);
 
 // percentile with linear interpolation between order statistics (numpy's default)
 double Percentile(std::vector<double> v, double p);

@@ -1,9 +1,8 @@
 #pragma once
-// Experiments compose the plant, the integrators and the metrics: an uncontrolled trial
-// with an optional convergence check, and the Table 2 ablation. They return plain data;
-// src/io formats it and computes nothing.
+// An executed trial: the plant a config describes, one trial on it with an optional
+// convergence check at tightened tolerances, and what was measured. Experiments return
+// plain data; src/io formats it and computes nothing.
 
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,19 +43,5 @@ struct TrialOutcome {
 // one uncontrolled trial of config (u = 0 unless input is given); throws SolverFailure
 TrialOutcome RunTrial(const Config& config, const std::string& name, bool check,
                       const TrialInput& input = {});
-
-// Table 2: the ablation cases, the config change each makes, and the published figures
-struct AblationCase {
-  std::string key;    // summary key, e.g. "no_tvms"
-  std::string label;  // table label
-  std::function<void(Config*)> apply;
-  // paper (Table 2) and conventions-page reference values, in the order
-  // DTE AC RMS um, F_mesh AC RMS kN, contact loss %, re-engagements
-  std::array<double, 4> paper;
-  std::string reference;  // the conventions page's figures, as printed there
-  bool vibro_impact;      // undamped rows: only the regime is meaningful
-};
-const std::vector<AblationCase>& AblationCases();
-std::vector<TrialOutcome> RunAblation(const Config& config, bool check);
 
 }  // namespace gearilc

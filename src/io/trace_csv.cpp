@@ -2,7 +2,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "gearilc/io/io.hpp"
+#include "gearilc/io/trace_csv.hpp"
 
 namespace gearilc::io {
 
@@ -40,6 +40,24 @@ void WriteEventsCsv(const std::string& path, const TrialResult& trial) {
   for (const auto& e : trial.events)
     std::fprintf(f.get(), "%.17g,%s,%d\n", e.t_s, EventKindName(e.kind), e.flank);
   if (std::ferror(f.get())) throw std::runtime_error("error writing " + path);
+}
+
+std::string InputsCsv(const std::vector<std::vector<double>>& u_exec_kN, double fs) {
+  std::string csv = "t_s";
+  for (std::size_t j = 0; j < u_exec_kN.size(); ++j) csv += ",u_exec_" + std::to_string(j) + "_kN";
+  csv += "\n";
+  char buf[40];
+  const std::size_t n = u_exec_kN.empty() ? 0 : u_exec_kN[0].size();
+  for (std::size_t k = 0; k < n; ++k) {
+    std::snprintf(buf, sizeof buf, "%.17g", static_cast<double>(k) / fs);
+    csv += buf;
+    for (const auto& row : u_exec_kN) {
+      std::snprintf(buf, sizeof buf, ",%.17g", row[k]);
+      csv += buf;
+    }
+    csv += "\n";
+  }
+  return csv;
 }
 
 }  // namespace gearilc::io

@@ -1,6 +1,6 @@
 #include <H5Cpp.h>
 
-#include "gearilc/io/io.hpp"
+#include "gearilc/io/trace_h5.hpp"
 #include "gearilc/version.hpp"
 
 namespace gearilc::io {

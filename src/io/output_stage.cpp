@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <unistd.h>
 
-#include "gearilc/io/io.hpp"
+#include "gearilc/io/output_stage.hpp"
 
 namespace gearilc::io {
 

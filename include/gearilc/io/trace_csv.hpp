@@ -1,0 +1,17 @@
+#pragma once
+// CSV traces: one row per grid sample with SI units in the header, the located events,
+// and the executed inputs of every trial.
+
+#include <string>
+#include <vector>
+
+#include "gearilc/integrate/trace.hpp"
+
+namespace gearilc::io {
+
+void WriteTraceCsv(const std::string& path, const TrialResult& trial);
+void WriteEventsCsv(const std::string& path, const TrialResult& trial);
+// t_s, then u_exec_<j>_kN per trial; fs sets the time column
+std::string InputsCsv(const std::vector<std::vector<double>>& u_exec_kN, double fs);
+
+}  // namespace gearilc::io

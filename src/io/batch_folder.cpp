@@ -1,0 +1,221 @@
+#include "gearilc/io/batch_folder.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <thread>
+#include <unistd.h>
+
+namespace gearilc::io {
+
+namespace fs = std::filesystem;
+
+Json CaseToJson(const CaseRecord& r) {
+  Json f;
+  for (int g = 0; g < kNumFactorGroups; ++g)
+    f[FactorGroupName(static_cast<FactorGroup>(g))] = r.draw.factor[static_cast<std::size_t>(g)];
+  return {{"case", r.index},
+          {"factors", f},
+          {"noise_um", r.draw.noise_um},
+          {"failed", r.failed},
+          {"failure", r.failure},
+          {"baseline", {{"dte_ac_rms_um", r.base_dte_um}, {"mesh_force_ac_rms_kN", r.base_force_kN},
+                        {"contact_loss_pct", r.base_loss_pct}, {"reengagements", r.base_reeng}}},
+          {"selected_trial", r.selected_trial},
+          {"selected", {{"dte_ac_rms_um", r.sel_dte_um}, {"mesh_force_ac_rms_kN", r.sel_force_kN},
+                        {"contact_loss_pct", r.sel_loss_pct}, {"reengagements", r.sel_reeng}}},
+          {"dte_suppression_pct", r.dte_suppression_pct},
+          {"force_suppression_pct", r.force_suppression_pct},
+          {"rollbacks", r.rollbacks},
+          {"unsafe_executed", r.unsafe_executed},
+          {"unsafe_retained", r.unsafe_retained},
+          {"norollback_unsafe_executed", r.nr_unsafe_executed},
+          {"norollback_unsafe_retained", r.nr_unsafe_retained},
+          {"wall_s", r.wall_s}};
+}
+
+CaseRecord CaseFromJson(const Json& j) {
+  CaseRecord r;
+  r.index = j.at("case").get<long>();
+  for (int g = 0; g < kNumFactorGroups; ++g)
+    r.draw.factor[static_cast<std::size_t>(g)] = j.at("factors").at(FactorGroupName(static_cast<FactorGroup>(g)));
+  r.draw.noise_um = j.at("noise_um");
+  r.failed = j.at("failed");
+  r.failure = j.at("failure");
+  const auto& b = j.at("baseline");
+  r.base_dte_um = b.at("dte_ac_rms_um");
+  r.base_force_kN = b.at("mesh_force_ac_rms_kN");
+  r.base_loss_pct = b.at("contact_loss_pct");
+  r.base_reeng = b.at("reengagements");
+  r.selected_trial = j.at("selected_trial");
+  const auto& s = j.at("selected");
+  r.sel_dte_um = s.at("dte_ac_rms_um");
+  r.sel_force_kN = s.at("mesh_force_ac_rms_kN");
+  r.sel_loss_pct = s.at("contact_loss_pct");
+  r.sel_reeng = s.at("reengagements");
+  r.dte_suppression_pct = j.at("dte_suppression_pct");
+  r.force_suppression_pct = j.at("force_suppression_pct");
+  r.rollbacks = j.at("rollbacks");
+  r.unsafe_executed = j.at("unsafe_executed");
+  r.unsafe_retained = j.at("unsafe_retained");
+  r.nr_unsafe_executed = j.at("norollback_unsafe_executed");
+  r.nr_unsafe_retained = j.at("norollback_unsafe_retained");
+  r.wall_s = j.at("wall_s");
+  return r;
+}
+
+namespace {
+
+std::string CasesCsvHeader() {
+  std::string h = "case";
+  for (int g = 0; g < kNumFactorGroups; ++g) h += std::string(",f_") + FactorGroupName(static_cast<FactorGroup>(g));
+  h += ",noise_um,baseline_dte_um,baseline_force_kN,baseline_loss_pct,baseline_reeng,selected_trial,"
+       "selected_dte_um,selected_force_kN,selected_loss_pct,selected_reeng,dte_suppression_pct,"
+       "force_suppression_pct,rollbacks,unsafe_executed,unsafe_retained,norollback_unsafe_executed,"
+       "norollback_unsafe_retained,fell_back,failure\n";
+  return h;
+}
+
+std::string CaseCsvRow(const CaseRecord& r) {
+  char buf[512];
+  std::string row = std::to_string(r.index);
+  for (double f : r.draw.factor) {
+    std::snprintf(buf, sizeof buf, ",%.17g", f);
+    row += buf;
+  }
+  std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%.17g,%ld,%d", r.draw.noise_um, r.base_dte_um, r.base_force_kN,
+                r.base_loss_pct, r.base_reeng, r.selected_trial);
+  row += buf;
+  std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%ld,%.17g,%.17g", r.sel_dte_um, r.sel_force_kN, r.sel_loss_pct,
+                r.sel_reeng, r.dte_suppression_pct, r.force_suppression_pct);
+  row += buf;
+  std::snprintf(buf, sizeof buf, ",%ld,%ld,%ld,%ld,%ld,%d", r.rollbacks, r.unsafe_executed, r.unsafe_retained,
+                r.nr_unsafe_executed, r.nr_unsafe_retained, !r.failed && r.selected_trial == 0 ? 1 : 0);
+  row += buf;
+  // the failure text, quoted, with its quotes doubled
+  std::string f = r.failure;
+  std::string q = "\"";
+  for (char ch : f) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  q += "\"";
+  row += "," + (r.failed ? q : std::string()) + "\n";
+  return row;
+}
+}  // namespace
+
+std::string CasesCsv(const std::vector<CaseRecord>& records) {
+  std::string s = CasesCsvHeader();
+  for (const auto& r : records) s += CaseCsvRow(r);
+  return s;
+}
+
+std::string JournalEntry(const std::string& key, const CaseRecord& r) {
+  return Json{{"batch", key}, {"record", CaseToJson(r)}}.dump(1) + "\n";
+}
+
+namespace {
+
+std::string CasePath(const std::string& dir, long index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "case_%06ld.json", index);
+  return (fs::path(dir) / "cases" / name).string();
+}
+
+// write a file whole or not at all
+void WriteAtomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid()) + "_" +
+                          std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+Json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  return Json::parse(in);
+}
+
+}  // namespace
+
+std::vector<CaseRecord> ReadJournal(const std::string& dir, const std::string& expected_key) {
+  std::vector<CaseRecord> out;
+  const fs::path cases = fs::path(dir) / "cases";
+  if (!fs::exists(cases)) return out;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(cases)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("case_", 0) == 0 && e.path().extension() == ".json") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    const Json j = ReadJson(f.string());
+    if (j.at("batch").get<std::string>() != expected_key)
+      throw BatchMismatch(f.string() + " belongs to another batch (" + j.at("batch").get<std::string>() +
+                          ", expected " + expected_key + "): use a fresh output folder");
+    out.push_back(CaseFromJson(j.at("record")));
+  }
+  return out;
+}
+
+FolderJournal::FolderJournal(std::string dir, std::string key) : dir_(std::move(dir)), key_(std::move(key)) {
+  fs::create_directories(fs::path(dir_) / "cases");
+}
+
+std::vector<CaseRecord> FolderJournal::Load() { return ReadJournal(dir_, key_); }
+
+void FolderJournal::Save(const CaseRecord& r) { WriteAtomic(CasePath(dir_, r.index), JournalEntry(key_, r)); }
+
+MergedBatch MergeFolders(const std::vector<std::string>& dirs, const Invocation& inv) {
+  if (dirs.empty()) throw BatchMismatch("merge: no folders given");
+  auto header_of = [](const std::string& dir) {
+    const std::string path = (fs::path(dir) / "summary.json").string();
+    if (!fs::exists(path)) throw BatchMismatch(path + ": no summary.json (is this a perturb output folder?)");
+    return BatchHeaderFromJson(ReadJson(path));
+  };
+  const BatchHeader first = header_of(dirs.front());
+  MergedBatch m;
+  m.key = first.config_hash + "-seed-" + std::to_string(first.seed);
+  std::map<long, CaseRecord> all;
+  for (const auto& dir : dirs) {
+    const BatchHeader h = header_of(dir);
+    // the config path may differ between machines: the hash says whether it is the same config
+    if (h.config_hash != first.config_hash || h.seed != first.seed ||
+        h.cases_requested != first.cases_requested || h.learning_trials != first.learning_trials)
+      throw BatchMismatch(dir + ": the config hash, seed, case count or trial count differs from " + dirs.front() +
+                          " (another batch)");
+    for (auto& r : ReadJournal(dir, m.key)) {
+      auto [it, fresh] = all.emplace(r.index, r);
+      // the same case from two folders must agree in everything but its wall time
+      auto content = [](const CaseRecord& c) {
+        auto j = CaseToJson(c);
+        j.erase("wall_s");
+        return j.dump();
+      };
+      if (!fresh && content(it->second) != content(r))
+        throw BatchMismatch(dir + ": case " + std::to_string(r.index) + " differs between folders");
+    }
+  }
+  std::string missing;
+  for (long i = 0; i < first.cases_requested; ++i) {
+    auto it = all.find(i);
+    if (it == all.end()) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
+    else m.records.push_back(it->second);
+  }
+  if (!missing.empty()) throw BatchMismatch("merge: cases missing from the folders: " + missing);
+  // the whole-run summary: the shards' header without the shard, statistics over every case
+  BatchHeader whole = first;
+  whole.shard.clear();
+  // a merged folder is a perturb folder: its summary is perturb's, its invocation the merge's
+  m.summary = BatchSummary(Invocation{"perturb", inv.argv}, whole,
+                           ComputeBatchStatistics(m.records, whole.learning_trials));
+  return m;
+}
+
+}  // namespace gearilc::io

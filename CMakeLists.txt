@@ -32,6 +32,7 @@ add_library(gearilc
   src/model/params.cpp
   src/model/plant.cpp
   src/model/contact_law.cpp
+  src/integrate/trace.cpp
   src/integrate/integrator.cpp
   src/integrate/segment_driver.cpp
   src/integrate/cvode_stepper.cpp

@@ -16,9 +16,14 @@ add_executable(gearsim_tests
   integrate/segment_driver_test.cpp
   integrate/cvode_stepper_test.cpp
   integrate/rk4_stepper_test.cpp
+  integrate/trace_test.cpp
   metrics/metrics_test.cpp
   learner/lowpass_test.cpp
   learner/projection_test.cpp
+  learner/dc_removal_test.cpp
+  learner/window_test.cpp
+  learner/update_test.cpp
+  learner/options_test.cpp
   learner/supervisor_test.cpp
   learner/selection_test.cpp
   experiments/trial_test.cpp
@@ -28,13 +33,22 @@ add_executable(gearsim_tests
   experiments/perturb_test.cpp
   experiments/batch_test.cpp
   experiments/pid_test.cpp
+  experiments/compare_test.cpp
   io/batch_folder_test.cpp
+  io/output_stage_test.cpp
+  io/reference_test.cpp
+  io/summary_json_test.cpp
+  io/trace_csv_test.cpp
+  io/trace_h5_test.cpp
 )
 target_link_libraries(gearsim_tests PRIVATE gearilc::gearilc Catch2::Catch2)
 target_include_directories(gearsim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(gearsim_tests PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(gearsim_tests PRIVATE ${GEARSIM_WARNINGS})
 catch_discover_tests(gearsim_tests)
+
+# the tree mirrors the flow: a header and a test for every source file
+add_test(NAME layout COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.sh ${PROJECT_SOURCE_DIR})
 
 # the command line: exit codes, error lines, nothing half-written
 add_test(NAME cli_errors

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -155,6 +156,49 @@ std::string Where(const std::string& file, const Origin& o) {
   return file + ":" + std::to_string(o.mark.line + 1) + ":" + std::to_string(o.mark.column + 1);
 }
 
+void Scan(Context* ctx, const std::string& file, const YAML::Node& node, const std::string& section,
+          const std::string& path, const std::string& assignment,
+          const std::map<std::string, std::string>& assigned);
+
+// pass 1, a key the table knows: its value under the canonical path (aliases resolved);
+// a list's elements are scanned as sections of their own
+void ScanKey(Context* ctx, const std::string& file, const Key& key, const std::string& table_child,
+             const std::string& child, const Origin& key_origin, const Origin& value_origin, const YAML::Node& value,
+             const std::map<std::string, std::string>& assigned) {
+  std::string canonical = child;
+  if (table_child != key.path) {
+    canonical = key.path;
+    WarnDeprecated(Where(file, key_origin), table_child, key.path);
+  }
+  if (ctx->values.count(canonical))
+    ctx->Fail(key_origin, child, "given twice (also as " + canonical + " or its old spelling)");
+  ctx->Remember(canonical, value_origin);
+  ctx->values[canonical] = value;
+  if (key.kind != Kind::kList) return;
+  if (!value.IsSequence()) ctx->Fail(value_origin, canonical, "expected a sequence, got " + Describe(value));
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const std::string element = canonical + "[" + std::to_string(i) + "]";
+    ctx->Remember(element, Origin{value[i].Mark(), value_origin.assignment});
+    ctx->sections.insert(element);
+    Scan(ctx, file, value[i], key.path + "[]", element, value_origin.assignment, assigned);
+  }
+}
+
+// the nearest name known at a level: a few edits, or a quarter of a long name (a dropped
+// unit suffix); empty when none is near
+std::string NearestName(const std::string& section, const std::string& name) {
+  const Shape& shape = TheShape();
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, name.size() / 4) + 1;
+  auto known = shape.children.find(section);
+  if (known != shape.children.end())
+    for (const auto& n : known->second) {
+      const auto d = Distance(name, n);
+      if (d < best_d) best_d = d, best = n;
+    }
+  return best;
+}
+
 // pass 1: the document's shape. section: the table path of this mapping; path: its real path
 void Scan(Context* ctx, const std::string& file, const YAML::Node& node, const std::string& section,
           const std::string& path, const std::string& assignment,
@@ -178,29 +222,7 @@ void Scan(Context* ctx, const std::string& file, const YAML::Node& node, const s
     seen[name] = kv.first.Mark();
     auto k = shape.keys.find(table_child);
     if (k != shape.keys.end()) {
-      const Key& key = *k->second;
-      // the canonical path of this value: an alias becomes its key's path
-      std::string canonical = child;
-      if (table_child != key.path) {
-        canonical = key.path;
-        WarnDeprecated(Where(file, key_origin), table_child, key.path);
-      }
-      if (ctx->values.count(canonical))
-        ctx->Fail(key_origin, child, "given twice (also as " + canonical + " or its old spelling)");
-      ctx->Remember(canonical, value_origin);
-      if (key.kind == Kind::kList) {
-        if (!kv.second.IsSequence())
-          ctx->Fail(value_origin, canonical, "expected a sequence, got " + Describe(kv.second));
-        ctx->values[canonical] = kv.second;
-        for (std::size_t i = 0; i < kv.second.size(); ++i) {
-          const std::string element = canonical + "[" + std::to_string(i) + "]";
-          ctx->Remember(element, Origin{kv.second[i].Mark(), why});
-          ctx->sections.insert(element);
-          Scan(ctx, file, kv.second[i], key.path + "[]", element, why, assigned);
-        }
-      } else {
-        ctx->values[canonical] = kv.second;
-      }
+      ScanKey(ctx, file, *k->second, table_child, child, key_origin, value_origin, kv.second, assigned);
       continue;
     }
     if (shape.sections.count(table_child)) {
@@ -210,64 +232,61 @@ void Scan(Context* ctx, const std::string& file, const YAML::Node& node, const s
       continue;
     }
     // unknown: suggest the nearest name known at this level
-    // a near miss: a few edits, or a quarter of a long name (a dropped unit suffix)
-    std::string best;
-    std::size_t best_d = std::max<std::size_t>(2, name.size() / 4) + 1;
-    auto known = shape.children.find(section);
-    if (known != shape.children.end())
-      for (const auto& n : known->second) {
-        const auto d = Distance(name, n);
-        if (d < best_d) best_d = d, best = n;
-      }
+    const std::string best = NearestName(section, name);
     ctx->Fail(key_origin, child,
               "unknown key" + (best.empty() ? std::string() : " (did you mean '" + best + "'?)"));
   }
 }
 
-// pass 2: one value of a key, checked for its kind, syntax and range
+// pass 2: one value of a key, checked for its kind and syntax (its range comes after)
+using Fail = std::function<void(const std::string&)>;
+
+double ReadNumber(const YAML::Node& n, bool plain, const Fail& fail) {
+  if (!n.IsScalar()) fail("expected a number, got " + Describe(n));
+  if (!plain) fail("expected a number, got the string " + Describe(n) + " (quoted or tagged)");
+  static const std::regex number(R"(^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$)");
+  if (!std::regex_match(n.Scalar(), number)) fail("expected a number, got " + Describe(n));
+  double v = 0.0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::BadConversion&) {
+    fail("must be finite: " + Describe(n) + " is beyond the range of a double");
+  }
+  if (!std::isfinite(v)) fail("must be finite (got " + Describe(n) + ")");
+  return v;
+}
+
+std::int64_t ReadInteger(const YAML::Node& n, bool plain, const Fail& fail) {
+  if (!n.IsScalar()) fail("expected an integer, got " + Describe(n));
+  if (!plain) fail("expected an integer, got the string " + Describe(n) + " (quoted or tagged)");
+  const std::string& s = n.Scalar();
+  static const std::regex integer(R"(^[-+]?[0-9]+$)");
+  if (!std::regex_match(s, integer)) fail("expected an integer, got " + Describe(n));
+  const std::size_t digits = s.find_first_not_of("+-");
+  if (s.size() - digits > 1 && s[digits] == '0')
+    fail("expected a decimal integer, got " + Describe(n) + " (a leading zero would read as octal)");
+  std::int64_t v = 0;
+  const char* first = s.data() + (s[0] == '+' ? 1 : 0);
+  const auto r = std::from_chars(first, s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) fail("the integer " + Describe(n) + " is out of range");
+  return v;
+}
+
 Value ReadValue(const Context& ctx, const Key& key, const std::string& path, const YAML::Node& n) {
   const Origin& at = ctx.OriginOf(path);
-  auto fail = [&](const std::string& msg) { ctx.Fail(at, path, msg); };
+  const Fail fail = [&](const std::string& msg) { ctx.Fail(at, path, msg); };
   const bool plain = n.IsScalar() && n.Tag() == "?";
   switch (key.kind) {
-    case Kind::kNumber: {
-      if (!n.IsScalar()) fail("expected a number, got " + Describe(n));
-      if (!plain) fail("expected a number, got the string " + Describe(n) + " (quoted or tagged)");
-      static const std::regex number(R"(^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$)");
-      if (!std::regex_match(n.Scalar(), number)) fail("expected a number, got " + Describe(n));
-      double v = 0.0;
-      try {
-        v = n.as<double>();
-      } catch (const YAML::BadConversion&) {
-        fail("must be finite: " + Describe(n) + " is beyond the range of a double");
-      }
-      if (!std::isfinite(v)) fail("must be finite (got " + Describe(n) + ")");
-      return v;
-    }
-    case Kind::kInteger: {
-      if (!n.IsScalar()) fail("expected an integer, got " + Describe(n));
-      if (!plain) fail("expected an integer, got the string " + Describe(n) + " (quoted or tagged)");
-      const std::string& s = n.Scalar();
-      static const std::regex integer(R"(^[-+]?[0-9]+$)");
-      if (!std::regex_match(s, integer)) fail("expected an integer, got " + Describe(n));
-      const std::size_t digits = s.find_first_not_of("+-");
-      if (s.size() - digits > 1 && s[digits] == '0')
-        fail("expected a decimal integer, got " + Describe(n) + " (a leading zero would read as octal)");
-      std::int64_t v = 0;
-      const char* first = s.data() + (s[0] == '+' ? 1 : 0);
-      const auto r = std::from_chars(first, s.data() + s.size(), v);
-      if (r.ec != std::errc() || r.ptr != s.data() + s.size())
-        fail("the integer " + Describe(n) + " is out of range");
-      return v;
-    }
-    case Kind::kBoolean: {
+    case Kind::kNumber: return ReadNumber(n, plain, fail);
+    case Kind::kInteger: return ReadInteger(n, plain, fail);
+    case Kind::kBoolean:
       try {
         if (!plain) throw YAML::BadConversion(n.Mark());
         return n.as<bool>();
       } catch (const YAML::BadConversion&) {
         fail("expected true or false, got " + Describe(n));
       }
-    }
+      break;
     case Kind::kChoice: {
       const std::string v = n.IsScalar() ? n.Scalar() : "";
       for (std::size_t i = 0; i < key.choices.size(); ++i)
@@ -275,6 +294,7 @@ Value ReadValue(const Context& ctx, const Key& key, const std::string& path, con
       std::string list;
       for (const auto& o : key.choices) list += (list.empty() ? "" : ", ") + o;
       fail("expected one of " + list + ", got " + Describe(n));
+      break;
     }
     case Kind::kList: break;
   }

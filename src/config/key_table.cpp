@@ -106,6 +106,8 @@ Entry Bind(std::string path, F) {
   return e;
 }
 
+using C = Conversion;
+
 // stiffness.harmonics: a list whose amplitude is written as a fraction of k_m
 std::vector<Key> HarmonicFields() {
   Entry amplitude;
@@ -144,10 +146,9 @@ Key HarmonicList() {
   return k;
 }
 
-std::vector<Key> MakeTable() {
-  using C = Conversion;
-  std::vector<Key> t = {
-      // gear pair (Eq. 2)
+// gear pair (Eq. 2)
+std::vector<Key> GearKeys() {
+  return {
       Bind("gear.module_mm", M(gear.module_m)).Unit("mm", C::kMilli).Symbol("m").Positive().Required()
           .Doc("module m, for the base radii r_p, r_g (Eq. 2)").From("C"),
       Bind("gear.teeth_pinion", M(gear.teeth_pinion)).Symbol("Z_p").In(1, 10000).Required()
@@ -162,7 +163,12 @@ std::vector<Key> MakeTable() {
           .From("C (gives r_p 35.24 mm, m_eq 11.30 kg, f_n 748.6 Hz)"),
       Bind("gear.inertia_gear_kg_m2", M(gear.inertia_gear_kg_m2)).Unit("kg m2").Symbol("J_g").Positive()
           .Required().Doc("gear inertia J_g, for m_eq (Eq. 2)").From("C"),
-      // mesh stiffness (Eq. 5-7)
+  };
+}
+
+// mesh stiffness (Eq. 5-7)
+std::vector<Key> StiffnessKeys() {
+  return {
       Bind("stiffness.mean_N_per_m", M(gear.mesh_stiffness_N_per_m)).Unit("N/m").Symbol("k_m").Positive()
           .Required().Doc("mean mesh stiffness k_m (Eq. 6); also in Eq. 16-17 (x_bias, G_yu)")
           .From("D: F_static / k_m = 10 um (Sec. 2.1.5)"),
@@ -170,10 +176,20 @@ std::vector<Key> MakeTable() {
           .Note("k_min must satisfy 0 < k_min <= k_m").Doc("stiffness floor k_min / k_m (Eq. 7)")
           .From("P: k_min = 0.5 k_m (Eq. 7)"),
       HarmonicList(),
-      // transmission error (Eq. 8)
+  };
+}
+
+// transmission error (Eq. 8)
+std::vector<Key> TransmissionErrorKeys() {
+  return {
       Bind("transmission_error.amplitude_um", M(gear.te_amplitude_m)).Unit("um", C::kMicro).Symbol("e_a")
           .NonNegative().Required().Doc("TE amplitude e_a, e = e_a sin(Z_p theta_avg) (Eq. 8)").From("C"),
-      // contact (Eq. 10-14)
+  };
+}
+
+// contact (Eq. 10-14)
+std::vector<Key> ContactKeys() {
+  return {
       Bind("contact.law", M(gear.contact_law)).Choices(ContactLawNames())
           .Doc("unilateral: Eq. 14, compressive only, a tensile trial force is clipped to zero; linear: a "
                "two-sided linear spring-damper that never releases (the Table 2 'no contact nonlinearity' "
@@ -190,7 +206,12 @@ std::vector<Key> MakeTable() {
           .Symbol("c_sep").NonNegative()
           .Doc("separated-state damping c_sep (Eq. 13); no force results, because Eq. 14 multiplies by I_c")
           .From("A: c_sep has no effect on the force (Eq. 14)"),
-      // load (Eq. 3)
+  };
+}
+
+// load (Eq. 3)
+std::vector<Key> LoadKeys() {
+  return {
       Bind("load.static_N", M(gear.static_load_N)).Unit("N").Symbol("F_static").Required()
           .Doc("static preload F_static (Eq. 3); its sign sets the loaded flank and x_rel(0) (Eq. 16); non-zero")
           .From("P: F_static = 2.5 kN"),
@@ -198,7 +219,12 @@ std::vector<Key> MakeTable() {
           .Required().Doc("C_v, load term C_v omega_avg (Eq. 3)").From("C"),
       Bind("load.speed_quadratic_N_s2_per_rad2", M(gear.speed_quadratic_N_s2_per_rad2)).Unit("N s2/rad2")
           .Symbol("C_a").Required().Doc("C_a, load term C_a omega_avg |omega_avg| (Eq. 3)").From("C"),
-      // task (Eq. 15)
+  };
+}
+
+// task (Eq. 15)
+std::vector<Key> TaskKeys() {
+  return {
       Bind("task.high_speed_rpm", M(task.high_speed_rad_per_s)).Unit("rpm", C::kRpm).Symbol("omega_h")
           .Positive().Required().Doc("omega_h, speed at the end of acceleration (Eq. 15)").From("P: 1000 rpm"),
       Bind("task.low_speed_rpm", M(task.low_speed_rad_per_s)).Unit("rpm", C::kRpm).Symbol("omega_l")
@@ -210,18 +236,33 @@ std::vector<Key> MakeTable() {
       Bind("task.horizon_s", M(task.horizon_s)).Unit("s").Symbol("T").Positive().Required()
           .Doc("trial length T; the trial covers [0, T], a whole number of samples (Sec. 2.1.5)")
           .From("P: 2.0 s"),
-      // sampling grid
+  };
+}
+
+// sampling grid
+std::vector<Key> SamplingKeys() {
+  return {
       Bind("sampling.rate_Hz", M(sampling.rate_Hz)).Unit("Hz").Symbol("fs").Positive()
           .Doc("fs of the uniform grid for inputs, traces and metrics (both ends of [0, T] included)")
           .From("conventions: 10 kHz (the paper's loss percentages are integers over 2001)"),
-      // windows (Sec. 3.1)
+  };
+}
+
+// windows (Sec. 3.1)
+std::vector<Key> WindowKeys() {
+  return {
       Bind("windows.mid_start_s", M(windows.mid_start_s)).Unit("s").NonNegative()
           .Doc("start of the mid-transient window (inclusive)").From("P: Sec. 3.1"),
       Bind("windows.mid_end_s", M(windows.mid_end_s)).Unit("s").NonNegative()
           .Doc("end of the mid-transient window (inclusive); > mid_start_s, <= T").From("P: Sec. 3.1"),
       Bind("windows.steady_start_s", M(windows.steady_start_s)).Unit("s").NonNegative()
           .Doc("start of the steady window, t >= this up to T (Omega_std of Eq. 24)").From("P: Sec. 3.1"),
-      // model terms: the ablation switches of Table 2
+  };
+}
+
+// model terms: the ablation switches of Table 2
+std::vector<Key> TermKeys() {
+  return {
       Bind("terms.tvms", M(terms.tvms)).Doc("false: no harmonics of Eq. 6, k_raw = k_m").From("default"),
       Bind("terms.stiffness_floor", M(terms.stiffness_floor)).Doc("false: no k_min clip of Eq. 7")
           .From("default"),
@@ -233,7 +274,12 @@ std::vector<Key> MakeTable() {
       Bind("terms.contact_damping", M(terms.contact_damping)).Doc("false: c_m = 0 (Eq. 13)").From("default"),
       Bind("terms.speed_resistance", M(terms.speed_resistance)).Doc("false: C_v = C_a = 0 (Eq. 3)")
           .From("default"),
-      // numerics
+  };
+}
+
+// numerics
+std::vector<Key> NumericsKeys() {
+  return {
       Bind("numerics.integrator", M(numerics.integrator)).Choices({"cvode", "rk4"})
           .Doc("cvode: CVODE with root-finding, the default; rk4: fixed-step RK4 with event bisection, the "
                "cross-check")
@@ -271,18 +317,33 @@ std::vector<Key> MakeTable() {
           .Doc("chattering guard: the event count").From("default"),
       Bind("numerics.max_events", M(numerics.max_events)).In(1, 1e12)
           .Doc("switching-event budget of one trial").From("default"),
-      // --check
+  };
+}
+
+// --check
+std::vector<Key> CheckKeys() {
+  return {
       Bind("check.tighten_factor", M(check.tighten_factor)).In(1, kInf, true)
           .Doc("--check repeats every trial with the tolerances divided by this")
           .From("A: --check repeats with tolerances / 10"),
       Bind("check.rel_threshold", M(check.rel_threshold)).Positive()
           .Doc("a metric whose relative change between the two runs is at most this counts as converged")
           .From("A: a 0.2 % relative change marks a metric unconverged"),
-      // output
+  };
+}
+
+// output
+std::vector<Key> OutputKeys() {
+  return {
       Bind("output.format", M(output.format)).Choices({"h5", "csv"})
           .Doc("trace format: trace.h5, or one CSV per trace; summary.json is written either way")
           .From("default"),
-      // CF-ILC (Sec. 2.2, Algorithm 1)
+  };
+}
+
+// CF-ILC (Sec. 2.2, Algorithm 1)
+std::vector<Key> LearningKeys() {
+  return {
       Bind("learning.trials", M(learning.trials)).In(0, 1000)
           .Doc("learning trials after the baseline trial 0").From("conventions"),
       Bind("learning.q_f", M(learning.q_f)).Symbol("q_f").In(0, 1)
@@ -327,13 +388,23 @@ std::vector<Key> MakeTable() {
       Bind("learning.rollback", M(learning.rollback))
           .Doc("false (or run --no-rollback): the no-rollback comparator of Sec. 3.5 keeps every candidate")
           .From("conventions"),
-      // what the learner measures: the DTE feedback and its noise (an experiment setting since 0.2.0)
+  };
+}
+
+// what the learner measures: the DTE feedback and its noise (an experiment setting since 0.2.0)
+std::vector<Key> MeasurementKeys() {
+  return {
       Bind("measurement.noise_um", M(noise.amplitude_um)).Unit("um").NonNegative().Alias("learning.noise_um")
           .Doc("amplitude of the white uniform (+-) measurement noise on the DTE feedback y_j (Eq. 17)")
           .From("conventions: off nominally"),
       Bind("measurement.noise_seed", M(noise.seed)).Alias("learning.noise_seed")
           .Doc("seed of the measurement noise; trial j draws from the stream (seed, j)").From("conventions"),
-      // the perturbation batch (Sec. 3.6); the paper gives no spreads
+  };
+}
+
+// the perturbation batch (Sec. 3.6); the paper gives no spreads
+std::vector<Key> PerturbKeys() {
+  return {
       Bind("perturb.sigma_stiffness", M(perturb.sigma_stiffness)).NonNegative()
           .Doc("relative spread of k_m and every TVMS amplitude (the TVMS shape is kept)")
           .From("A: geometry-derived, well known"),
@@ -358,7 +429,12 @@ std::vector<Key> MakeTable() {
       Bind("perturb.factor_floor", M(perturb.factor_floor)).In(0, 1, true, false)
           .Doc("floor of every factor, f_p = max(1 + sigma_p xi, floor)").From("P: f_p = max(1 + sigma xi, 0.05)"),
       Bind("perturb.seed", M(perturb.seed)).Doc("default batch seed (--seed overrides)").From("default"),
-      // the speed-channel comparators of Sec. 3.5
+  };
+}
+
+// the speed-channel comparators of Sec. 3.5
+std::vector<Key> CompareKeys() {
+  return {
       Bind("compare.accel_bound_rad_per_s2", M(compare.accel_bound_rad_per_s2)).Unit("rad/s2").Positive()
           .Doc("bound of the PIDs' acceleration |a|, added to a_cmd")
           .From("A: about 10 % of the run-up acceleration (209 rad/s2)"),
@@ -377,6 +453,15 @@ std::vector<Key> MakeTable() {
       Bind("compare.ipid_kd", M(compare.ipid_kd)).Unit("rad/s/um").NonNegative()
           .Note("the sign convention is fixed: e = -DTE").Doc("incremental PID: derivative gain").From("A"),
   };
+}
+
+// the table in the order of the resolved YAML, one function per section
+std::vector<Key> MakeTable() {
+  std::vector<Key> t;
+  for (auto section : {GearKeys, StiffnessKeys, TransmissionErrorKeys, ContactKeys, LoadKeys, TaskKeys,
+                       SamplingKeys, WindowKeys, TermKeys, NumericsKeys, CheckKeys, OutputKeys, LearningKeys,
+                       MeasurementKeys, PerturbKeys, CompareKeys})
+    for (auto& k : section()) t.push_back(std::move(k));
   // booleans and words carry no unit
   for (auto& k : t)
     if (k.kind == Kind::kBoolean || k.kind == Kind::kChoice || k.kind == Kind::kList) k.unit.clear();

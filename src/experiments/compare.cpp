@@ -18,6 +18,7 @@ double MaxSpeedDeviation(const Trace& tr, const Task& task) {
 }  // namespace
 
 CompareResult RunCompare(const Config& config) {
+  Validate(config);
   CompareResult out;
   const Plant plant = MakePlant(config);
   const double x_bias = plant.derived().x_bias_m;

@@ -25,9 +25,33 @@ std::vector<double> Feedback(const Trace& tr, double x_bias_m, const NoiseOption
   return y;
 }
 
+// scores against the baseline; the input cost is normalised over the retained trials,
+// then the representatives are picked among them
+void ScoreAndSelect(const Config& config, const learner::LowPass& lp, LearningRun* run_out) {
+  LearningRun& run = *run_out;
+  const auto& o = config.learning;
+  const auto perf0 = PerformanceOf(run.baseline.metrics);
+  const auto steady = SamplesBetween(config.windows.steady_start_s, config.task.horizon_s, config.sampling,
+                                     static_cast<long>(run.u_exec_kN[0].size()));
+  std::vector<learner::Scores*> candidates, all;
+  std::vector<int> ids;
+  for (auto& t : run.trials) {
+    t.scores = learner::Score(perf0, PerformanceOf(t.metrics), o.epsilon);
+    learner::InputQuality(run.u_exec_kN[static_cast<std::size_t>(t.trial)], lp,
+                          static_cast<std::size_t>(steady.begin), config.sampling.rate_Hz, &t.scores);
+    all.push_back(&t.scores);
+    if (t.decision.retained) candidates.push_back(&t.scores), ids.push_back(t.trial);
+  }
+  learner::NormaliseCost(candidates, all);
+  std::vector<learner::Scores> cand_scores;
+  for (auto* s : candidates) cand_scores.push_back(*s);
+  run.selection = learner::Select(ids, cand_scores, o.selection_rms_fraction);
+}
+
 }  // namespace
 
 LearningRun RunLearning(const Config& config, bool check, const LearningRun* replay) {
+  Validate(config);
   const Plant plant = MakePlant(config);
   const auto& o = config.learning;
   const std::size_t n = static_cast<std::size_t>(std::lround(config.task.horizon_s * config.sampling.rate_Hz)) + 1;
@@ -77,24 +101,7 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
     run.trials.push_back(std::move(lt));
   }
 
-  // scores against the baseline; the input cost is normalised over the retained trials
-  const auto perf0 = PerformanceOf(run.baseline.metrics);
-  const auto steady = SamplesBetween(config.windows.steady_start_s, config.task.horizon_s, config.sampling,
-                                     static_cast<long>(n));
-  const learner::LowPass& lp = sup.operators().lowpass;
-  std::vector<learner::Scores*> candidates, all;
-  std::vector<int> ids;
-  for (auto& t : run.trials) {
-    t.scores = learner::Score(perf0, PerformanceOf(t.metrics), o.epsilon);
-    learner::InputQuality(run.u_exec_kN[static_cast<std::size_t>(t.trial)], lp,
-                          static_cast<std::size_t>(steady.begin), config.sampling.rate_Hz, &t.scores);
-    all.push_back(&t.scores);
-    if (t.decision.retained) candidates.push_back(&t.scores), ids.push_back(t.trial);
-  }
-  learner::NormaliseCost(candidates, all);
-  std::vector<learner::Scores> cand_scores;
-  for (auto* s : candidates) cand_scores.push_back(*s);
-  run.selection = learner::Select(ids, cand_scores, o.selection_rms_fraction);
+  ScoreAndSelect(config, sup.operators().lowpass, &run);
   return run;
 }
 

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "gearilc/experiments/compare.hpp"
+#include "gearilc/experiments/trial.hpp"
 #include "gearilc/experiments/pid.hpp"
 #include "test_support.hpp"
 
@@ -66,17 +66,3 @@ TEST_CASE("a PID trial: CVODE and RK4 agree, the bound holds on the trace", "[pi
   CHECK(dev > 0.1);   // and the mean speed is an integrated state that it moved
 }
 
-TEST_CASE("compare: line-of-action learning beats the speed-channel PIDs on both metrics", "[pid][compare]") {
-  const CompareResult r = RunCompare(testing::Nominal());
-  REQUIRE(r.rows.size() == 4);
-  const auto& pid = r.rows[1];
-  const auto& ipid = r.rows[2];
-  const auto& cf = r.rows[3];
-  CHECK(r.rows[0].dte_suppression_pct == 0.0);
-  CHECK(pid.peak_ratio <= 1.0);
-  CHECK(ipid.peak_ratio <= 1.0);
-  CHECK(cf.peak_ratio <= 1.0 + 1e-12);
-  CHECK(cf.dte_suppression_pct > 5.0 * std::fabs(pid.dte_suppression_pct));
-  CHECK(cf.force_suppression_pct > 5.0 * std::fabs(pid.force_suppression_pct));
-  CHECK(cf.max_speed_deviation_rad_per_s < 1e-9);  // CF-ILC leaves the task alone
-}

@@ -1,12 +1,10 @@
-// Pi_U and Pi_V: idempotent, never violate their bounds; D_P; the window.
+// Pi_U and Pi_V: idempotent, never violate their bounds, the forward pass of Pi_V.
 
 #include <catch2/catch.hpp>
 
 #include <random>
 
-#include "gearilc/learner/dc_removal.hpp"
 #include "gearilc/learner/projection.hpp"
-#include "gearilc/learner/window.hpp"
 
 using namespace gearilc::learner;
 
@@ -28,41 +26,11 @@ TEST_CASE("Pi_U and Pi_V are idempotent and never violate their bounds", "[learn
   }
 }
 
-TEST_CASE("D_P makes the plateau mean zero and leaves every other sample untouched", "[learner][dc]") {
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> d(-1, 1);
-  const auto win = MakeWindow(20001, 1e4, 0.30, 1.95, 0.05);
-  std::vector<double> u(20001);
-  for (auto& v : u) v = 0.3 + d(rng);
-  const auto r = RemovePlateauMean(u, win.plateau);
-  double sum = 0;
-  long n = 0;
-  for (std::size_t k = 0; k < u.size(); ++k) {
-    if (win.plateau[k]) {
-      sum += r[k];
-      ++n;
-    } else {
-      REQUIRE(r[k] == u[k]);
-    }
-  }
-  CHECK(n == 15501);  // 0.35 .. 1.90 s at 10 kHz, both ends included
-  CHECK(std::fabs(sum / n) < 1e-14);
-}
-
-TEST_CASE("raised-cosine window values at the ramp ends", "[learner][window]") {
-  const auto win = MakeWindow(20001, 1e4, 0.30, 1.95, 0.05);
-  CHECK(win.w[2999] == 0.0);
-  CHECK(win.w[3000] == Approx(0.0).margin(1e-15));
-  CHECK(win.w[3250] == Approx(0.5).epsilon(1e-12));
-  CHECK(win.w[3500] == Approx(1.0).epsilon(1e-15));
-  CHECK(win.w[10000] == 1.0);
-  CHECK(win.w[19000] == Approx(1.0).epsilon(1e-15));
-  CHECK(win.w[19250] == Approx(0.5).epsilon(1e-12));
-  CHECK(win.w[19500] == Approx(0.0).margin(1e-15));
-  CHECK(win.w[19501] == 0.0);
-  CHECK_FALSE(win.plateau[3499]);
-  CHECK(win.plateau[3500]);
-  CHECK(win.plateau[19000]);
-  CHECK_FALSE(win.plateau[19001]);
-  for (std::size_t k = 3001; k < 3500; ++k) REQUIRE(win.w[k] > win.w[k - 1]);  // monotone ramp
+TEST_CASE("Pi_V is the sequential forward pass, not a symmetric clip", "[learner][projection]") {
+  // hand-worked: from 0, steps of at most 0.2 toward 1, 1, then down to -1
+  const std::vector<double> u{0.0, 1.0, 1.0, -1.0, -1.0};
+  const auto v = ProjectIncrement(u, 0.2);
+  const std::vector<double> expect{0.0, 0.2, 0.4, 0.2, 0.0};
+  for (std::size_t k = 0; k < u.size(); ++k) CHECK(v[k] == Approx(expect[k]).margin(1e-15));
+  CHECK(ProjectAmplitude({-2.0, 0.5, 2.0}, -0.7, 0.7) == std::vector<double>{-0.7, 0.5, 0.7});
 }

@@ -74,16 +74,10 @@ CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index) {
     nr_cfg.learning.rollback = false;
     const LearningRun nr = RunLearning(nr_cfg, false, &rb);
     const auto& b = rb.baseline.metrics;
-    r.base_dte_um = b.dte_ac_rms_um;
-    r.base_force_kN = b.mesh_force_ac_rms_kN;
-    r.base_loss_pct = b.contact_loss_pct;
-    r.base_reeng = b.reengagements;
+    r.baseline = {b.dte_ac_rms_um, b.mesh_force_ac_rms_kN, b.contact_loss_pct, b.reengagements};
     r.selected_trial = rb.selection.tradeoff;
     const TrialMetrics& s = rb.MetricsOf(r.selected_trial);
-    r.sel_dte_um = s.dte_ac_rms_um;
-    r.sel_force_kN = s.mesh_force_ac_rms_kN;
-    r.sel_loss_pct = s.contact_loss_pct;
-    r.sel_reeng = s.reengagements;
+    r.selected = {s.dte_ac_rms_um, s.mesh_force_ac_rms_kN, s.contact_loss_pct, s.reengagements};
     if (r.selected_trial > 0) {
       const auto& sc = rb.trials[static_cast<std::size_t>(r.selected_trial - 1)].scores;
       r.dte_suppression_pct = sc.I_dte_rms;
@@ -123,8 +117,8 @@ BatchStatistics ComputeBatchStatistics(const std::vector<CaseRecord>& cases, int
     }
     dte.push_back(c.dte_suppression_pct);
     force.push_back(c.force_suppression_pct);
-    loss.push_back(c.sel_loss_pct);
-    reeng.push_back(static_cast<double>(c.sel_reeng));
+    loss.push_back(c.selected.contact_loss_pct);
+    reeng.push_back(static_cast<double>(c.selected.reengagements));
     if (c.dte_suppression_pct > 0 && c.force_suppression_pct > 0) ++st.both_positive;
     if (c.dte_suppression_pct >= 0) ++st.dte_nonnegative;
     if (c.force_suppression_pct >= 0) ++st.force_nonnegative;

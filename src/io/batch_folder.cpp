@@ -9,6 +9,21 @@
 #include <thread>
 #include <unistd.h>
 
+namespace gearilc {
+// a case's window figures under their summary.json names (nlohmann's DEFINE_TYPE macros of
+// Debian 12's 3.11.2 serve nlohmann::json only, not the ordered_json the summaries use)
+void to_json(io::Json& j, const CaseRecord::Figures& f) {
+  j = io::Json{{"dte_ac_rms_um", f.dte_ac_rms_um}, {"mesh_force_ac_rms_kN", f.mesh_force_ac_rms_kN},
+               {"contact_loss_pct", f.contact_loss_pct}, {"reengagements", f.reengagements}};
+}
+void from_json(const io::Json& j, CaseRecord::Figures& f) {
+  j.at("dte_ac_rms_um").get_to(f.dte_ac_rms_um);
+  j.at("mesh_force_ac_rms_kN").get_to(f.mesh_force_ac_rms_kN);
+  j.at("contact_loss_pct").get_to(f.contact_loss_pct);
+  j.at("reengagements").get_to(f.reengagements);
+}
+}  // namespace gearilc
+
 namespace gearilc::io {
 
 namespace fs = std::filesystem;
@@ -22,11 +37,9 @@ Json CaseToJson(const CaseRecord& r) {
           {"noise_um", r.draw.noise_um},
           {"failed", r.failed},
           {"failure", r.failure},
-          {"baseline", {{"dte_ac_rms_um", r.base_dte_um}, {"mesh_force_ac_rms_kN", r.base_force_kN},
-                        {"contact_loss_pct", r.base_loss_pct}, {"reengagements", r.base_reeng}}},
+          {"baseline", r.baseline},
           {"selected_trial", r.selected_trial},
-          {"selected", {{"dte_ac_rms_um", r.sel_dte_um}, {"mesh_force_ac_rms_kN", r.sel_force_kN},
-                        {"contact_loss_pct", r.sel_loss_pct}, {"reengagements", r.sel_reeng}}},
+          {"selected", r.selected},
           {"dte_suppression_pct", r.dte_suppression_pct},
           {"force_suppression_pct", r.force_suppression_pct},
           {"rollbacks", r.rollbacks},
@@ -45,17 +58,9 @@ CaseRecord CaseFromJson(const Json& j) {
   r.draw.noise_um = j.at("noise_um");
   r.failed = j.at("failed");
   r.failure = j.at("failure");
-  const auto& b = j.at("baseline");
-  r.base_dte_um = b.at("dte_ac_rms_um");
-  r.base_force_kN = b.at("mesh_force_ac_rms_kN");
-  r.base_loss_pct = b.at("contact_loss_pct");
-  r.base_reeng = b.at("reengagements");
+  r.baseline = j.at("baseline").get<CaseRecord::Figures>();
   r.selected_trial = j.at("selected_trial");
-  const auto& s = j.at("selected");
-  r.sel_dte_um = s.at("dte_ac_rms_um");
-  r.sel_force_kN = s.at("mesh_force_ac_rms_kN");
-  r.sel_loss_pct = s.at("contact_loss_pct");
-  r.sel_reeng = s.at("reengagements");
+  r.selected = j.at("selected").get<CaseRecord::Figures>();
   r.dte_suppression_pct = j.at("dte_suppression_pct");
   r.force_suppression_pct = j.at("force_suppression_pct");
   r.rollbacks = j.at("rollbacks");
@@ -86,11 +91,11 @@ std::string CaseCsvRow(const CaseRecord& r) {
     std::snprintf(buf, sizeof buf, ",%.17g", f);
     row += buf;
   }
-  std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%.17g,%ld,%d", r.draw.noise_um, r.base_dte_um, r.base_force_kN,
-                r.base_loss_pct, r.base_reeng, r.selected_trial);
+  std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%.17g,%ld,%d", r.draw.noise_um, r.baseline.dte_ac_rms_um,
+                r.baseline.mesh_force_ac_rms_kN, r.baseline.contact_loss_pct, r.baseline.reengagements, r.selected_trial);
   row += buf;
-  std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%ld,%.17g,%.17g", r.sel_dte_um, r.sel_force_kN, r.sel_loss_pct,
-                r.sel_reeng, r.dte_suppression_pct, r.force_suppression_pct);
+  std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%ld,%.17g,%.17g", r.selected.dte_ac_rms_um,
+                r.selected.mesh_force_ac_rms_kN, r.selected.contact_loss_pct, r.selected.reengagements, r.dte_suppression_pct, r.force_suppression_pct);
   row += buf;
   std::snprintf(buf, sizeof buf, ",%ld,%ld,%ld,%ld,%ld,%d", r.rollbacks, r.unsafe_executed, r.unsafe_retained,
                 r.nr_unsafe_executed, r.nr_unsafe_retained, !r.failed && r.selected_trial == 0 ? 1 : 0);

@@ -5,16 +5,13 @@
 
 #include <cmath>
 
+#include "oscillator.hpp"
 #include "gearilc/integrate/cvode_stepper.hpp"
 
 using namespace gearilc;
+using gearilc::testing::Oscillator;
 
 namespace {
-struct Oscillator : OdeSystem {
-  double w = 2.0 * 3.141592653589793 * 50.0;
-  void Rhs(double, const State& y, State* d) const override { *d = {y[1], -w * w * y[0], 0.0, 0.0}; }
-  void Witnesses(double, const State& y, PerSurface<double>* g) const override { g->values = {y[0], 1, 1, 1}; }
-};
 Numerics Tight() {
   Numerics n;
   n.rtol = 1e-10;

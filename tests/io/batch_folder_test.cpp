@@ -22,7 +22,7 @@ TEST_CASE("a case record round-trips exactly through its JSON", "[perturb]") {
   r.index = 42;
   r.draw.factor = {1.0 / 3.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8};
   r.draw.noise_um = 0.123456789012345678;
-  r.base_dte_um = 19.664771234567891;
+  r.baseline.dte_ac_rms_um = 19.664771234567891;
   r.dte_suppression_pct = -0.1;
   r.selected_trial = 5;
   r.failed = true;
@@ -30,7 +30,7 @@ TEST_CASE("a case record round-trips exactly through its JSON", "[perturb]") {
   const CaseRecord back = io::CaseFromJson(io::CaseToJson(r));
   CHECK(io::CaseToJson(back).dump() == io::CaseToJson(r).dump());
   CHECK(back.draw.factor[0] == r.draw.factor[0]);
-  CHECK(back.base_dte_um == r.base_dte_um);
+  CHECK(back.baseline.dte_ac_rms_um == r.baseline.dte_ac_rms_um);
   CHECK(io::CasesCsv({r}).find("\"chattering \"\"quoted\"\" at t = 0.5\"") != std::string::npos);
 }
 

@@ -47,11 +47,13 @@ struct CaseRecord {
   bool failed = false;
   std::string failure;  // the solver's report when failed
   // baseline and selected (trade-off) trial, window metrics
-  double base_dte_um = 0, base_force_kN = 0, base_loss_pct = 0;
-  long base_reeng = 0;
+  struct Figures {
+    double dte_ac_rms_um = 0, mesh_force_ac_rms_kN = 0, contact_loss_pct = 0;
+    long reengagements = 0;
+  };
+  Figures baseline;
   int selected_trial = 0;  // 0: fell back to the baseline
-  double sel_dte_um = 0, sel_force_kN = 0, sel_loss_pct = 0;
-  long sel_reeng = 0;
+  Figures selected;
   double dte_suppression_pct = 0, force_suppression_pct = 0;
   long rollbacks = 0;                      // rejected trials with rollback
   long unsafe_executed = 0, unsafe_retained = 0;        // with rollback

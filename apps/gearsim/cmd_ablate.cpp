@@ -17,8 +17,8 @@ struct AblateOptions {
 void Ablate(const AblateOptions& opt) {
   using namespace gearilc;
   const Config cfg = LoadOrFail(opt.config);
+  io::OutputStage stage(opt.out);  // writable, checked before anything is simulated
   const auto rows = RunAblation(cfg, opt.check);
-  io::OutputStage stage(opt.out);
   stage.WriteText("summary.json", io::AblationSummary(Invoked("ablate"), cfg, rows).dump(2) + "\n");
   stage.WriteText("table2.md", io::AblationMarkdown(rows));
   stage.Commit();

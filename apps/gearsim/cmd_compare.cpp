@@ -19,13 +19,13 @@ struct CompareCmdOptions {
 void Compare(const CompareCmdOptions& opt) {
   using namespace gearilc;
   const Config cfg = LoadOrFail(opt.config);
+  io::OutputStage stage(opt.out);  // writable, checked before anything is simulated
   const CompareResult res = RunCompare(cfg);
 
   const io::Json summary = io::CompareSummary(Invoked("compare"), cfg, res);
 
   std::vector<io::NamedTrial> traces;
   for (const auto& r : res.rows) traces.push_back({r.key, &r.trial.result});
-  io::OutputStage stage(opt.out);
   if (cfg.output.format == TraceFormat::kH5) {
     io::WriteTraceH5(stage.Path("trace.h5"), traces, {}, cfg);
   } else {

@@ -13,10 +13,21 @@ namespace {
 struct MergeOptions {
   std::vector<std::string> dirs;
   std::string out = "out/perturb";
+  bool force = false;
 };
 
 void Merge(const MergeOptions& opt) {
   using namespace gearilc;
+  namespace fs = std::filesystem;
+  // a folder that holds something is not replaced silently
+  std::error_code ec;
+  if (!opt.force && fs::exists(opt.out) && !fs::is_empty(opt.out, ec))
+    throw CommandError{kExitBadInput, "--out " + opt.out + " is not empty" +
+                                          (fs::exists(fs::path(opt.out) / "summary.json") ? " (it holds a summary.json)" : "") +
+                                          ": give another --out, or --force to replace it"};
+  for (const auto& d : opt.dirs)
+    if (fs::exists(opt.out) && fs::equivalent(d, opt.out, ec))
+      throw CommandError{kExitBadInput, "--out " + opt.out + " is one of the folders being merged"};
   io::MergedBatch m;
   try {
     m = io::MergeFolders(opt.dirs, Invoked("merge"));
@@ -25,7 +36,6 @@ void Merge(const MergeOptions& opt) {
   }
   // the merged folder is a complete batch folder: journal, cases.csv, summary.json
   io::OutputStage stage(opt.out);
-  std::filesystem::create_directories(std::filesystem::path(opt.out) / "cases");
   for (const auto& r : m.records) {
     char name[40];
     std::snprintf(name, sizeof name, "cases/case_%06ld.json", r.index);
@@ -44,7 +54,8 @@ void SetupMerge(CLI::App& app) {
   auto opt = std::make_shared<MergeOptions>();
   auto* cmd = app.add_subcommand("merge", "Combine perturb shard folders into the summary of the whole batch");
   cmd->add_option("dirs", opt->dirs, "shard output folders")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--out", opt->out, "output folder")->capture_default_str();
+  cmd->add_option("--out", opt->out, "output folder (must be empty or absent)")->capture_default_str();
+  cmd->add_flag("--force", opt->force, "replace a non-empty --out");
   cmd->callback([opt]() { Merge(*opt); });
 }
 

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <sched.h>
 #include <thread>
 
 #include "common.hpp"
@@ -59,6 +60,14 @@ class Progress {
 };
 
 // the statistics beside the paper's (Sec. 3.6, a 100-case batch)
+// the cores this process may run on (its affinity mask: a Slurm task or taskset limit)
+int UsableCores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 void PrintStatistics(const gearilc::BatchStatistics& st) {
   const auto& p = gearilc::io::Reference()["paper"]["section_3_6"];
   auto n = [&](const char* k) { return p[k].get<double>(); };
@@ -101,9 +110,13 @@ void Perturb(const PerturbCmdOptions& opt) {
   BatchOptions b;
   b.cases = opt.cases;
   b.seed = opt.seed >= 0 ? static_cast<std::uint64_t>(opt.seed) : cfg.perturb.seed;
-  b.jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  b.jobs = opt.jobs > 0 ? opt.jobs : UsableCores();
   b.shard_index = si;
   b.shard_count = sn;
+  // the folder: writable, ours alone, and no completion mark of an earlier run left in it
+  io::OutputStage stage(opt.out, io::OutputStage::Mode::kInPlace);
+  const io::FolderLock lock(opt.out);
+  io::RemoveCompletionMark(opt.out);
   Progress progress;
   b.on_progress = [&](long d, long t, long r) { progress(d, t, r); };
   BatchResult res;
@@ -116,7 +129,6 @@ void Perturb(const PerturbCmdOptions& opt) {
   const BatchStatistics stats = ComputeBatchStatistics(res.records, cfg.learning.trials);
   const io::Json summary = io::BatchSummary(
       Invoked("perturb"), io::BatchHeaderOf(cfg, b.seed, b.cases, sn > 1 ? opt.shard : std::string()), stats);
-  io::OutputStage stage(opt.out);
   stage.WriteText("cases.csv", io::CasesCsv(res.records));
   stage.WriteText("summary.json", summary.dump(2) + "\n");
   stage.Commit();
@@ -125,7 +137,14 @@ void Perturb(const PerturbCmdOptions& opt) {
               opt.out.c_str());
   std::printf("%zu cases (%ld resumed) in %.1f s wall with %d jobs\n", res.records.size(), res.resumed, res.wall_s,
               b.jobs);
+  if (res.records.empty()) {
+    std::printf("no cases in this shard (%ld cases split %d ways): statistics are null\n", b.cases, sn);
+    return;
+  }
   PrintStatistics(stats);
+  if (stats.completed == 0)
+    throw CommandError{kExitSolver, "every case failed (the solver's reports are in " + opt.out +
+                                        "/cases.csv); the statistics are null"};
 }
 
 }  // namespace
@@ -136,7 +155,8 @@ void SetupPerturb(CLI::App& app) {
   AddConfigOptions(cmd, &opt->config);
   cmd->add_option("--cases", opt->cases, "number of cases in the batch")->capture_default_str();
   cmd->add_option("--seed", opt->seed, "batch seed (default: perturb.seed)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--jobs,-j", opt->jobs, "worker threads (default: the number of cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--jobs,-j", opt->jobs, "worker threads, 1-1024 (default: the cores this process may use)")
+      ->check(CLI::Range(0, 1024));
   cmd->add_option("--shard", opt->shard, "run only shard i of n (cases with case % n == i - 1)")->capture_default_str();
   cmd->add_option("--out", opt->out, "output folder (re-running into it resumes)")->capture_default_str();
   cmd->add_option("--trials", opt->trials, "learning trials per case (default: learning.trials)")

@@ -79,12 +79,12 @@ void Run(const RunOptions& opt) {
   if (opt.trials >= 0) flags.push_back("learning.trials=" + std::to_string(opt.trials));
   const Config cfg = LoadOrFail(opt.config, flags);
   // simulate everything first: nothing is written unless every trial finished
+  io::OutputStage stage(opt.out);  // writable, checked before anything is simulated
   const LearningRun run = RunLearning(cfg, opt.check);
 
   const io::Json summary = io::RunSummary(Invoked("run"), cfg, run);
 
   // traces: the baseline, the trade-off trial, and u_exec of every trial
-  io::OutputStage stage(opt.out);
   const int tradeoff = run.selection.tradeoff;
   const auto& tradeoff_result = run.results[static_cast<std::size_t>(tradeoff)];
   if (cfg.output.format == TraceFormat::kH5) {

@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
   CLI::App app{"gearsim: nonsmooth spur-gear contact vibration and bounded line-of-action force learning"};
   app.set_version_flag("--version", std::string("gearsim ") + gearilc::kVersion);
   app.require_subcommand(1);
+  app.footer(
+      "Exit codes: 0 done; 2 bad input (config, --set or flags), nothing written; 3 a solver failure, reported "
+      "with its time and state, nothing written (perturb: every case failed, the summary says which); 4 an IO or "
+      "other runtime error, naming the path; 130 interrupted (Ctrl-C: finished perturb cases stay journaled).");
   gearsim::SetupRun(app);
   gearsim::SetupAblate(app);
   gearsim::SetupPerturb(app);
@@ -88,6 +92,9 @@ int main(int argc, char** argv) {
     return gearsim::kExitSolver;
   } catch (const std::exception& e) {
     std::cerr << "gearsim: error: " << e.what() << "\n";
+    return gearsim::kExitRuntime;
+  } catch (...) {
+    std::cerr << "gearsim: error: an unexpected failure (not a std::exception)\n";
     return gearsim::kExitRuntime;
   }
   return 0;

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <regex>
@@ -302,11 +303,23 @@ Value ReadValue(const Context& ctx, const Key& key, const std::string& path, con
   return {};
 }
 
-// a range failure's sentence: "b_half must be >= 0"
-std::string RangeMessage(const Key& key) {
-  std::string m = key.range.Describe();
+// a range failure's sentence, for the side that failed: "b_half must be >= 0", or past a
+// sanity bound "b_half must be <= 10000 (a sanity bound: ...)"
+std::string RangeMessage(const Key& key, double v) {
+  config::Range r = key.range;
+  std::string note = key.range_note;
+  if (!key.sanity_note.empty()) {
+    const bool above = r.max_open ? v >= r.max : v > r.max;
+    if (above) {
+      r.min = -std::numeric_limits<double>::infinity();
+      note = key.sanity_note;
+    } else {
+      r.max = std::numeric_limits<double>::infinity();
+    }
+  }
+  std::string m = r.Describe();
   if (!key.symbol.empty()) m = key.symbol + " " + m;
-  if (!key.range_note.empty()) m += " (" + key.range_note + ")";
+  if (!note.empty()) m += " (" + note + ")";
   return m;
 }
 
@@ -327,7 +340,8 @@ void ReadKey(Context* ctx, const Key& key, const std::string& path, std::size_t 
   // a choice held as a word takes the word, one held as an enum its index
   if (key.kind == Kind::kChoice && std::holds_alternative<std::string>(key.get(*c, element)))
     v = key.choices.at(static_cast<std::size_t>(std::get<std::int64_t>(v)));
-  if (Ranged(key) && !key.range.Contains(AsNumber(v))) ctx->Fail(ctx->OriginOf(path), path, RangeMessage(key));
+  if (Ranged(key) && !key.range.Contains(AsNumber(v)))
+    ctx->Fail(ctx->OriginOf(path), path, RangeMessage(key, AsNumber(v)));
   if (auto d = std::get_if<double>(&v)) v = config::ToMember(key.conversion, *d);
   key.set(*c, element, v);
 }
@@ -498,7 +512,7 @@ std::optional<Invalid> CheckRange(const Key& key, const Config& c, std::size_t e
   const Value v = key.get(c, element);
   double file = AsNumber(v);
   if (std::holds_alternative<double>(v)) file = config::ToFile(key.conversion, file);
-  if (!key.range.Contains(file)) return Invalid{path, RangeMessage(key)};
+  if (!key.range.Contains(file)) return Invalid{path, RangeMessage(key, file)};
   return std::nullopt;
 }
 
@@ -522,13 +536,19 @@ std::optional<Invalid> Config::Check() const {
   if (auto bad = gear.Check()) return bad;
   if (auto bad = task.Check()) return bad;
   if (auto bad = sampling.Check(task)) return bad;
-  if (auto bad = windows.Check(task)) return bad;
+  if (auto bad = windows.Check(task, sampling)) return bad;
   if (auto bad = numerics.Check(sampling)) return bad;
   if (auto bad = learning.Check()) return Invalid{"learning." + bad->field, bad->message};
   if (!(learning.window_start_s < task.horizon_s))
     return Invalid{"learning.window_start_s", "the learning window lies outside the horizon"};
   if (!(learning.window_end_s <= task.horizon_s))
     return Invalid{"learning.window_end_s", "must exceed learning.window_start_s and lie in the horizon"};
+  // a learning run keeps the record of every trial
+  const double samples = std::round(task.horizon_s * sampling.rate_Hz) + 1.0;
+  if (samples * (learning.trials + 1) > 11.0 * Sampling::kMaxSamples)
+    return Invalid{"learning.trials", "a run of " + std::to_string(learning.trials + 1) + " trials of " +
+                                          std::to_string(static_cast<long long>(samples)) +
+                                          " samples keeps more trace than fits (at most 11 x 2000001 samples)"};
   return std::nullopt;
 }
 

@@ -90,6 +90,7 @@ std::string RangeText(const Key& k) {
   else if (hi) s = std::string(r.max_open ? "< " : "<= ") + Num(r.max);
   if (k.kind == Kind::kInteger) s = "integer " + s;
   if (!k.range_note.empty()) s += " (" + k.range_note + ")";
+  if (!k.sanity_note.empty()) s += " (upper: " + k.sanity_note + ")";
   return s;
 }
 

@@ -84,6 +84,13 @@ struct Entry {
   Entry& NonNegative() { return In(0.0, kInf); }
   Entry& AtLeast(double lo) { return In(lo, kInf); }
   Entry& Note(std::string n) { k.range_note = std::move(n); return *this; }
+  // a sanity bound: no gear this tool models is beyond it, and past it the results are garbage
+  // or the memory is not there; the reason goes into the message
+  Entry& AtMost(double hi, std::string why) {
+    k.range.max = hi;
+    k.sanity_note = "a sanity bound: " + why;
+    return *this;
+  }
   Entry& Required() { k.required = true; return *this; }
   Entry& Choices(std::vector<std::string> c) { k.choices = std::move(c); return *this; }
   Entry& Doc(std::string d) { k.doc = std::move(d); return *this; }
@@ -149,7 +156,7 @@ Key HarmonicList() {
 // gear pair (Eq. 2)
 std::vector<Key> GearKeys() {
   return {
-      Bind("gear.module_mm", M(gear.module_m)).Unit("mm", C::kMilli).Symbol("m").Positive().Required()
+      Bind("gear.module_mm", M(gear.module_m)).Unit("mm", C::kMilli).Symbol("m").Positive().AtMost(100, "100 mm is past the largest industrial gears").Required()
           .Doc("module m, for the base radii r_p, r_g (Eq. 2)").From("C"),
       Bind("gear.teeth_pinion", M(gear.teeth_pinion)).Symbol("Z_p").In(1, 10000).Required()
           .Doc("pinion tooth count Z_p (Eq. 2); also sets the mesh phases phi_k, phi_e (Eq. 5, 8)").From("C"),
@@ -158,10 +165,10 @@ std::vector<Key> GearKeys() {
       Bind("gear.pressure_angle_deg", M(gear.pressure_angle_rad)).Unit("deg", C::kDegree).Symbol("alpha_0")
           .In(0, 90, true, true).Note("degrees").Required()
           .Doc("pressure angle alpha_0 (Eq. 2)").From("A: the standard involute pressure angle"),
-      Bind("gear.inertia_pinion_kg_m2", M(gear.inertia_pinion_kg_m2)).Unit("kg m2").Symbol("J_p").Positive()
+      Bind("gear.inertia_pinion_kg_m2", M(gear.inertia_pinion_kg_m2)).Unit("kg m2").Symbol("J_p").Positive().AtMost(1e6, "1e6 kg m2 is a ship's main gear")
           .Required().Doc("pinion inertia J_p, for m_eq (Eq. 2)")
           .From("C (gives r_p 35.24 mm, m_eq 11.30 kg, f_n 748.6 Hz)"),
-      Bind("gear.inertia_gear_kg_m2", M(gear.inertia_gear_kg_m2)).Unit("kg m2").Symbol("J_g").Positive()
+      Bind("gear.inertia_gear_kg_m2", M(gear.inertia_gear_kg_m2)).Unit("kg m2").Symbol("J_g").Positive().AtMost(1e6, "1e6 kg m2 is a ship's main gear")
           .Required().Doc("gear inertia J_g, for m_eq (Eq. 2)").From("C"),
   };
 }
@@ -169,7 +176,7 @@ std::vector<Key> GearKeys() {
 // mesh stiffness (Eq. 5-7)
 std::vector<Key> StiffnessKeys() {
   return {
-      Bind("stiffness.mean_N_per_m", M(gear.mesh_stiffness_N_per_m)).Unit("N/m").Symbol("k_m").Positive()
+      Bind("stiffness.mean_N_per_m", M(gear.mesh_stiffness_N_per_m)).Unit("N/m").Symbol("k_m").Positive().AtMost(1e12, "ISO 6336 gives about 2e10 N/m per metre of face width")
           .Required().Doc("mean mesh stiffness k_m (Eq. 6); also in Eq. 16-17 (x_bias, G_yu)")
           .From("D: F_static / k_m = 10 um (Sec. 2.1.5)"),
       Bind("stiffness.min_ratio", M(gear.stiffness_floor_ratio)).Symbol("k_min/k_m").In(0, 1, true, false)
@@ -183,7 +190,7 @@ std::vector<Key> StiffnessKeys() {
 std::vector<Key> TransmissionErrorKeys() {
   return {
       Bind("transmission_error.amplitude_um", M(gear.te_amplitude_m)).Unit("um", C::kMicro).Symbol("e_a")
-          .NonNegative().Required().Doc("TE amplitude e_a, e = e_a sin(Z_p theta_avg) (Eq. 8)").From("C"),
+          .NonNegative().AtMost(1000, "1 mm is past any manufacturing error").Required().Doc("TE amplitude e_a, e = e_a sin(Z_p theta_avg) (Eq. 8)").From("C"),
   };
 }
 
@@ -196,11 +203,11 @@ std::vector<Key> ContactKeys() {
                "ablation)")
           .From("P: Eq. 14"),
       Bind("contact.half_backlash_um", M(gear.half_backlash_m)).Unit("um", C::kMicro).Symbol("b_half")
-          .NonNegative().Required()
+          .NonNegative().AtMost(10000, "10 mm is past the backlash of any gear pair").Required()
           .Doc("half-backlash b_half of the dead zone (Eq. 10-11); enters x_rel(0) and x_bias (Eq. 16-17)")
           .From("D: x_rel(0) = 160 um with F_static/k_m = 10 um (Eq. 16)"),
       Bind("contact.damping_N_s_per_m", M(gear.contact_damping_N_s_per_m)).Unit("N s/m").Symbol("c_m")
-          .NonNegative().Required().Doc("contact damping c_m, active while I_c = 1 (Eq. 13-14)")
+          .NonNegative().AtMost(1e9, "far past critical damping of any mesh").Required().Doc("contact damping c_m, active while I_c = 1 (Eq. 13-14)")
           .From("C: damping ratio 0.045"),
       Bind("contact.separated_damping_N_s_per_m", M(gear.separated_damping_N_s_per_m)).Unit("N s/m")
           .Symbol("c_sep").NonNegative()
@@ -212,12 +219,14 @@ std::vector<Key> ContactKeys() {
 // load (Eq. 3)
 std::vector<Key> LoadKeys() {
   return {
-      Bind("load.static_N", M(gear.static_load_N)).Unit("N").Symbol("F_static").Required()
+      Bind("load.static_N", M(gear.static_load_N)).Unit("N").Symbol("F_static").In(-1e9, 1e9).Required()
           .Doc("static preload F_static (Eq. 3); its sign sets the loaded flank and x_rel(0) (Eq. 16); non-zero")
           .From("P: F_static = 2.5 kN"),
       Bind("load.speed_linear_N_s_per_rad", M(gear.speed_linear_N_s_per_rad)).Unit("N s/rad").Symbol("C_v")
+          .In(-1e9, 1e9)
           .Required().Doc("C_v, load term C_v omega_avg (Eq. 3)").From("C"),
       Bind("load.speed_quadratic_N_s2_per_rad2", M(gear.speed_quadratic_N_s2_per_rad2)).Unit("N s2/rad2")
+          .In(-1e9, 1e9)
           .Symbol("C_a").Required().Doc("C_a, load term C_a omega_avg |omega_avg| (Eq. 3)").From("C"),
   };
 }
@@ -226,14 +235,14 @@ std::vector<Key> LoadKeys() {
 std::vector<Key> TaskKeys() {
   return {
       Bind("task.high_speed_rpm", M(task.high_speed_rad_per_s)).Unit("rpm", C::kRpm).Symbol("omega_h")
-          .Positive().Required().Doc("omega_h, speed at the end of acceleration (Eq. 15)").From("P: 1000 rpm"),
+          .Positive().AtMost(1e5, "100 000 rpm is past any geared drive").Required().Doc("omega_h, speed at the end of acceleration (Eq. 15)").From("P: 1000 rpm"),
       Bind("task.low_speed_rpm", M(task.low_speed_rad_per_s)).Unit("rpm", C::kRpm).Symbol("omega_l")
-          .NonNegative().Required().Doc("omega_l, speed after braking (Eq. 15)").From("P: 200 rpm"),
+          .NonNegative().AtMost(1e5, "100 000 rpm is past any geared drive").Required().Doc("omega_l, speed after braking (Eq. 15)").From("P: 200 rpm"),
       Bind("task.accel_end_s", M(task.accel_end_s)).Unit("s").Symbol("t_1").Positive().Required()
           .Doc("t_1, end of acceleration (Eq. 15); on the sampling grid").From("P: 0.5 s"),
       Bind("task.brake_end_s", M(task.brake_end_s)).Unit("s").Symbol("t_2").Positive().Required()
           .Doc("t_2, end of braking (Eq. 15); > t_1, <= T, on the sampling grid").From("P: 0.8 s"),
-      Bind("task.horizon_s", M(task.horizon_s)).Unit("s").Symbol("T").Positive().Required()
+      Bind("task.horizon_s", M(task.horizon_s)).Unit("s").Symbol("T").Positive().AtMost(3600, "an hour of trial at the grid rate is already gigabytes of trace").Required()
           .Doc("trial length T; the trial covers [0, T], a whole number of samples (Sec. 2.1.5)")
           .From("P: 2.0 s"),
   };
@@ -242,7 +251,7 @@ std::vector<Key> TaskKeys() {
 // sampling grid
 std::vector<Key> SamplingKeys() {
   return {
-      Bind("sampling.rate_Hz", M(sampling.rate_Hz)).Unit("Hz").Symbol("fs").Positive()
+      Bind("sampling.rate_Hz", M(sampling.rate_Hz)).Unit("Hz").Symbol("fs").In(1, 1e6).AtMost(1e6, "the mesh frequency of any gear is far below 500 kHz")
           .Doc("fs of the uniform grid for inputs, traces and metrics (both ends of [0, T] included)")
           .From("conventions: 10 kHz (the paper's loss percentages are integers over 2001)"),
   };

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "gearilc/config/config.hpp"
+#include "gearilc/version.hpp"
 
 namespace gearilc {
 
@@ -16,9 +17,11 @@ std::vector<long> ShardCases(long cases, int shard_index, int shard_count) {
   return out;
 }
 
-std::string BatchKey(const Config& config, std::uint64_t seed) {
-  return ConfigHash(config) + "-seed-" + std::to_string(seed);
+std::string BatchKey(const std::string& config_hash, std::uint64_t seed, const std::string& version) {
+  return config_hash + "-seed-" + std::to_string(seed) + "-gearsim-" + version;
 }
+
+std::string BatchKey(const Config& config, std::uint64_t seed) { return BatchKey(ConfigHash(config), seed, kVersion); }
 
 BatchResult RunBatch(const Config& config, const BatchOptions& o, CaseStore* store) {
   Validate(config);

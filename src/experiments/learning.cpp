@@ -88,8 +88,7 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
                    lt.input_max_step_kN <= o.du_max_kN + 1e-12;
     lt.decision = sup.Report(Feedback(r.trace, x_bias, config.noise, j), MeasuresOf(lt.metrics));
     if (check) {
-      const Numerics tight = config.numerics.Tightened(config.check.tighten_factor);
-      const TrialResult rt = SimulateTrial(plant, config.sampling, tight, in);
+      const TrialResult rt = SimulateTightened(plant, config, in);
       lt.check = CompareMetrics(lt.metrics, ComputeMetrics(rt, config.windows, config.sampling), config.check);
     }
     if (!lt.decision.safe) ++run.unsafe_executed;

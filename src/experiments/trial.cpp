@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdio>
 
 #include "gearilc/experiments/trial.hpp"
 
@@ -26,6 +27,17 @@ ConvergenceReport CompareMetrics(const TrialMetrics& nominal, const TrialMetrics
   return r;
 }
 
+TrialResult SimulateTightened(const Plant& plant, const Config& config, const TrialInput& input) {
+  const Numerics tight = config.numerics.Tightened(config.check.tighten_factor);
+  try {
+    return SimulateTrial(plant, config.sampling, tight, input);
+  } catch (const SolverFailure& e) {
+    char ctx[96];
+    std::snprintf(ctx, sizeof ctx, "in the --check repeat (tolerances / %g)", config.check.tighten_factor);
+    throw e.In(ctx);
+  }
+}
+
 TrialOutcome RunTrial(const Config& config, const std::string& name, bool check,
                       const TrialInput& input) {
   Validate(config);
@@ -36,8 +48,7 @@ TrialOutcome RunTrial(const Config& config, const std::string& name, bool check,
   out.metrics = ComputeMetrics(out.result, config.windows, config.sampling);
   if (check) {
     // the same trial at tolerances tightened by the configured factor
-    const Numerics tight = config.numerics.Tightened(config.check.tighten_factor);
-    const TrialResult r = SimulateTrial(plant, config.sampling, tight, input);
+    const TrialResult r = SimulateTightened(plant, config, input);
     out.check = CompareMetrics(out.metrics, ComputeMetrics(r, config.windows, config.sampling),
                                config.check);
   }

@@ -11,6 +11,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <cstdlib>
 #include <string>
 
 namespace gearilc {
@@ -158,8 +159,11 @@ class CvodeStepper : public Stepper {
 
   void Check(int flag, const char* call) const {
     if (flag >= 0) return;
-    throw StepperError(std::string(call) + " failed (" + CVodeGetReturnFlagName(flag) + ")" +
-                       (last_error_.empty() ? "" : ": " + last_error_));
+    // CVodeGetReturnFlagName returns a malloc'ed string: ours to free
+    char* name = CVodeGetReturnFlagName(flag);
+    const std::string flag_name = name ? name : "unknown flag";
+    std::free(name);
+    throw StepperError(std::string(call) + " failed (" + flag_name + ")" + (last_error_.empty() ? "" : ": " + last_error_));
   }
 
   const Numerics numerics_;

@@ -20,7 +20,7 @@ std::string DescribeFailure(const std::string& what, double t, const State& x, c
 }  // namespace
 
 SolverFailure::SolverFailure(const std::string& what, double t_s, const State& x, const Mode& mode)
-    : std::runtime_error(DescribeFailure(what, t_s, x, mode)), t_s_(t_s), x_(x), mode_(mode) {}
+    : std::runtime_error(DescribeFailure(what, t_s, x, mode)), reason_(what), t_s_(t_s), x_(x), mode_(mode) {}
 
 TrialResult SimulateTrial(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
                           const TrialInput& input) {

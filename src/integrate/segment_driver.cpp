@@ -196,6 +196,8 @@ class Driver {
     }
     t_ = r.at_stop ? t_end : r.t;
     x_ = sys_.ToPlant(t_, r.y);
+    for (double v : x_)
+      if (!std::isfinite(v)) Fail("the state is no longer finite (the model diverged)");
     if (++steps_ > numerics_.max_steps)
       Fail("step budget exceeded (" + std::to_string(numerics_.max_steps) + " steps)");
     if (r.root) {

@@ -7,7 +7,12 @@
 #include <map>
 #include <stdexcept>
 #include <thread>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 namespace gearilc {
 // a case's window figures under their summary.json names (nlohmann's DEFINE_TYPE macros of
@@ -149,7 +154,7 @@ Json ReadJson(const std::string& path) {
 
 }  // namespace
 
-std::vector<CaseRecord> ReadJournal(const std::string& dir, const std::string& expected_key) {
+std::vector<CaseRecord> ReadJournal(const std::string& dir, const std::string& expected_key, Corrupt policy) {
   std::vector<CaseRecord> out;
   const fs::path cases = fs::path(dir) / "cases";
   if (!fs::exists(cases)) return out;
@@ -160,13 +165,53 @@ std::vector<CaseRecord> ReadJournal(const std::string& dir, const std::string& e
   }
   std::sort(files.begin(), files.end());
   for (const auto& f : files) {
-    const Json j = ReadJson(f.string());
+    Json j;
+    CaseRecord r;
+    try {
+      j = ReadJson(f.string());
+      r = CaseFromJson(j.at("record"));
+      (void)j.at("batch").get<std::string>();
+    } catch (const std::exception& e) {
+      const std::string what = f.string() + " is not a complete journal entry (" + e.what() + ")";
+      if (policy == Corrupt::kFail) throw BatchMismatch(what);
+      std::fprintf(stderr, "gearsim: warning: %s: the case will be computed again\n", what.c_str());
+      continue;
+    }
     if (j.at("batch").get<std::string>() != expected_key)
       throw BatchMismatch(f.string() + " belongs to another batch (" + j.at("batch").get<std::string>() +
                           ", expected " + expected_key + "): use a fresh output folder");
-    out.push_back(CaseFromJson(j.at("record")));
+    out.push_back(std::move(r));
   }
   return out;
+}
+
+FolderLock::FolderLock(const std::string& dir) {
+  const std::string path = (fs::path(dir) / ".lock").string();
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot open the lock file " + path + ": " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char buf[32] = {0};
+    const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    const std::string holder = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string("?");
+    throw BatchMismatch(dir + " is in use by another gearsim (pid " + holder.substr(0, holder.find('\n')) +
+                        "); wait for it to finish, or use another --out");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+    // the lock holds without the pid; only the message of a second process is poorer
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+}
+
+void RemoveCompletionMark(const std::string& dir) {
+  std::error_code ec;
+  fs::remove(fs::path(dir) / "summary.json", ec);
+  if (ec) throw std::runtime_error("cannot remove " + (fs::path(dir) / "summary.json").string() + ": " + ec.message());
 }
 
 FolderJournal::FolderJournal(std::string dir, std::string key) : dir_(std::move(dir)), key_(std::move(key)) {
@@ -181,21 +226,35 @@ MergedBatch MergeFolders(const std::vector<std::string>& dirs, const Invocation&
   if (dirs.empty()) throw BatchMismatch("merge: no folders given");
   auto header_of = [](const std::string& dir) {
     const std::string path = (fs::path(dir) / "summary.json").string();
-    if (!fs::exists(path)) throw BatchMismatch(path + ": no summary.json (is this a perturb output folder?)");
-    return BatchHeaderFromJson(ReadJson(path));
+    if (!fs::exists(path))
+      throw BatchMismatch(path + ": no summary.json (not a perturb output folder, or its run did not finish)");
+    Json j;
+    try {
+      j = ReadJson(path);
+    } catch (const std::exception& e) {
+      throw BatchMismatch(path + ": not valid JSON (a truncated file?): " + e.what());
+    }
+    if (j.value("command", std::string()) != "perturb")
+      throw BatchMismatch(path + ": the summary of a '" + j.value("command", std::string("?")) +
+                          "' folder, not of a perturb batch");
+    try {
+      return BatchHeaderFromJson(j);
+    } catch (const std::exception& e) {
+      throw BatchMismatch(path + ": " + e.what());
+    }
   };
   const BatchHeader first = header_of(dirs.front());
   MergedBatch m;
-  m.key = first.config_hash + "-seed-" + std::to_string(first.seed);
+  m.key = BatchKey(first.config_hash, first.seed, first.gearsim_version);
   std::map<long, CaseRecord> all;
   for (const auto& dir : dirs) {
     const BatchHeader h = header_of(dir);
     // the config path may differ between machines: the hash says whether it is the same config
-    if (h.config_hash != first.config_hash || h.seed != first.seed ||
+    if (h.config_hash != first.config_hash || h.seed != first.seed || h.gearsim_version != first.gearsim_version ||
         h.cases_requested != first.cases_requested || h.learning_trials != first.learning_trials)
-      throw BatchMismatch(dir + ": the config hash, seed, case count or trial count differs from " + dirs.front() +
+      throw BatchMismatch(dir + ": the config hash, seed, gearsim version, case count or trial count differs from " + dirs.front() +
                           " (another batch)");
-    for (auto& r : ReadJournal(dir, m.key)) {
+    for (auto& r : ReadJournal(dir, m.key, Corrupt::kFail)) {
       auto [it, fresh] = all.emplace(r.index, r);
       // the same case from two folders must agree in everything but its wall time
       auto content = [](const CaseRecord& c) {

@@ -239,6 +239,7 @@ BatchHeader BatchHeaderOf(const Config& config, std::uint64_t seed, long cases, 
   BatchHeader h;
   h.config_source = config.source;
   h.config_hash = ConfigHash(config);
+  h.gearsim_version = kVersion;
   h.overrides = config.overrides;
   h.seed = seed;
   h.cases_requested = cases;
@@ -267,6 +268,7 @@ BatchHeader BatchHeaderFromJson(const Json& s) {
   try {
     h.config_source = s.at("config_source").get<std::string>();
     h.config_hash = s.at("config_hash").get<std::string>();
+    h.gearsim_version = s.at("gearsim_version").get<std::string>();
     h.overrides = s.value("overrides", std::vector<std::string>{});
     h.seed = s.at("seed").get<std::uint64_t>();
     h.cases_requested = s.at("cases_requested").get<long>();
@@ -287,13 +289,14 @@ Json StatisticsJson(const BatchStatistics& st) {
               {"completed", st.completed},
               {"failed", st.failed},
               {"failed_cases", st.failed_cases},
-              {"dte_suppression_pct", DistributionJson(st.dte_suppression_pct)},
-              {"force_suppression_pct", DistributionJson(st.force_suppression_pct)},
+              // no completed case has no distribution: null, not zeros that look like results
+              {"dte_suppression_pct", st.completed ? DistributionJson(st.dte_suppression_pct) : Json()},
+              {"force_suppression_pct", st.completed ? DistributionJson(st.force_suppression_pct) : Json()},
               {"both_positive", st.both_positive},
               {"dte_nonnegative", st.dte_nonnegative},
               {"force_nonnegative", st.force_nonnegative},
-              {"selected_contact_loss_pct_median", st.selected_contact_loss_pct_median},
-              {"selected_reengagements_median", st.selected_reengagements_median},
+              {"selected_contact_loss_pct_median", st.completed ? Json(st.selected_contact_loss_pct_median) : Json()},
+              {"selected_reengagements_median", st.completed ? Json(st.selected_reengagements_median) : Json()},
               {"selected_trial_histogram", hist},
               {"audit", {{"rollbacks", st.rollbacks},
                          {"unsafe_executed", st.unsafe_executed},

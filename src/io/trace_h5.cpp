@@ -3,6 +3,8 @@
 #include "gearilc/io/trace_h5.hpp"
 #include "gearilc/version.hpp"
 
+#include <stdexcept>
+
 namespace gearilc::io {
 
 namespace {
@@ -32,8 +34,21 @@ void IntSet(H5::Group& g, const std::string& name, const std::vector<int>& v, co
 
 }  // namespace
 
+void WriteTraceH5Unchecked(const std::string& path, const std::vector<NamedTrial>& trials,
+                           const std::vector<Matrix>& matrices, const Config& config);
+
 void WriteTraceH5(const std::string& path, const std::vector<NamedTrial>& trials,
                   const std::vector<Matrix>& matrices, const Config& config) {
+  // H5::Exception is not a std::exception: say what failed, with the path, as every io error
+  try {
+    WriteTraceH5Unchecked(path, trials, matrices, config);
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error("cannot write " + path + ": HDF5 " + e.getFuncName() + ": " + e.getDetailMsg());
+  }
+}
+
+void WriteTraceH5Unchecked(const std::string& path, const std::vector<NamedTrial>& trials,
+                           const std::vector<Matrix>& matrices, const Config& config) {
   H5::Exception::dontPrint();
   H5::H5File file(path, H5F_ACC_TRUNC);
   H5::Group root = file.openGroup("/");

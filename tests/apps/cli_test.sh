@@ -58,5 +58,66 @@ check "nothing written on bad --set" "[ ! -e '$work/badset' ]"
 check "keys lists every key" "[ \$(\"$gearsim\" keys | wc -l) -gt 85 ]"
 check "keys --schema is JSON" "\"$gearsim\" keys --schema | grep -q '\"\$schema\"'"
 
+# --- faults: nothing lost, nothing that looks valid and is not
+# an output folder that cannot be written: exit 4 naming it, before anything is simulated
+start=$(date +%s)
+"$gearsim" run "$src/configs/nominal.yaml" --out /proc/gearsim_cannot_write > /dev/null 2> "$work/ro.err"
+check "unwritable output exit 4" "[ $? -eq 4 ]"
+check "unwritable output named" "grep -q '/proc/gearsim_cannot_write' '$work/ro.err'"
+check "unwritable output found before simulating" "[ \$(( \$(date +%s) - start )) -lt 5 ]"
+# a dangling symbolic link as --out
+ln -s "$work/nowhere" "$work/dangling"
+"$gearsim" run "$src/configs/nominal.yaml" --trials 0 --out "$work/dangling" > /dev/null 2> "$work/dl.err"
+check "dangling link exit 4" "[ $? -eq 4 ] && grep -q 'dangling symbolic link' '$work/dl.err'"
+# a new run replaces the folder: no file of an earlier run survives beside the new summary
+"$gearsim" run "$src/configs/nominal.yaml" --trials 0 --format csv --out "$work/csv" > /dev/null 2>&1
+check "stale tradeoff.csv removed" "[ ! -e '$work/csv/tradeoff.csv' ] && [ ! -e '$work/csv/u_exec.csv.tmp' ] && [ -s '$work/csv/summary.json' ]"
+check "no staging folder left" "[ -z \"\$(ls -A '$work' | grep '^\.')\" ]"
+
+# merge: never over a non-empty folder without --force; a run folder or a truncated summary is named
+"$gearsim" perturb "$src/configs/nominal.yaml" --cases 2 --trials 1 --out "$work/p" > /dev/null 2>&1
+"$gearsim" merge "$work/p" --out "$work/ok" > /dev/null 2> "$work/m1.err"
+check "merge over a non-empty folder exit 2" "[ $? -eq 2 ] && grep -q 'force' '$work/m1.err'"
+"$gearsim" merge "$work/p" --out "$work/ok" --force > /dev/null 2>&1
+check "merge --force replaces it" "[ $? -eq 0 ] && [ -s '$work/ok/cases.csv' ] && [ ! -e '$work/ok/trace.h5' ]"
+"$gearsim" merge "$work/stdin" --out "$work/m2" > /dev/null 2> "$work/m2.err"
+check "merge of a run folder exit 2, named" "[ $? -eq 2 ] && grep -q 'stdin/summary.json: the summary of a .run. folder' '$work/m2.err'"
+cp -r "$work/p" "$work/trunc"; head -c 100 "$work/p/summary.json" > "$work/trunc/summary.json"
+"$gearsim" merge "$work/trunc" --out "$work/m3" > /dev/null 2> "$work/m3.err"
+check "merge of a truncated summary exit 2, named" "[ $? -eq 2 ] && grep -q 'trunc/summary.json: not valid JSON' '$work/m3.err'"
+
+# a corrupt journal entry is computed again, with a warning, to the same result
+cp "$work/p/cases.csv" "$work/p_cases.csv"
+printf '{"batch": "x", "rec' > "$work/p/cases/case_000001.json"
+"$gearsim" perturb "$src/configs/nominal.yaml" --cases 2 --trials 1 --out "$work/p" > "$work/res.out" 2> "$work/res.err"
+check "corrupt entry recomputed" "[ $? -eq 0 ] && grep -q 'case_000001.json is not a complete journal entry' '$work/res.err' && grep -q '(1 resumed)' '$work/res.out'"
+check "recomputed cases equal" "cmp -s '$work/p/cases.csv' '$work/p_cases.csv'"
+
+# one process per batch folder
+"$gearsim" perturb "$src/configs/nominal.yaml" --cases 4 --trials 2 --jobs 1 --out "$work/lock" > /dev/null 2>&1 &
+first=$!
+for _ in $(seq 1 100); do [ -e "$work/lock/.lock" ] && break; sleep 0.05; done
+"$gearsim" perturb "$src/configs/nominal.yaml" --cases 4 --trials 2 --jobs 1 --out "$work/lock" > /dev/null 2> "$work/lock.err"
+check "a second process is refused" "[ $? -eq 4 ] && grep -q 'in use by another gearsim (pid $first)' '$work/lock.err'"
+wait "$first"
+check "the first process finishes" "[ $? -eq 0 ] && [ -s '$work/lock/summary.json' ]"
+
+# an all-failed batch is not a success; an empty shard says so
+"$gearsim" perturb "$src/configs/nominal.yaml" --cases 2 --trials 1 --set numerics.max_steps=50 --out "$work/allfail" > /dev/null 2> "$work/af.err"
+check "all-failed batch exit 3" "[ $? -eq 3 ] && grep -q 'every case failed' '$work/af.err'"
+check "all-failed statistics null" "grep -q '\"dte_suppression_pct\": null' '$work/allfail/summary.json'"
+"$gearsim" perturb "$src/configs/nominal.yaml" --cases 2 --trials 1 --shard 3/3 --out "$work/empty" > "$work/empty.out" 2>&1
+check "empty shard exit 0, says no cases" "[ $? -eq 0 ] && grep -q 'no cases in this shard' '$work/empty.out'"
+
+# --jobs: the affinity mask, and a clear range
+if command -v taskset > /dev/null; then
+  taskset -c 0 "$gearsim" perturb "$src/configs/nominal.yaml" --cases 1 --trials 0 --out "$work/aff" > "$work/aff.out" 2>&1
+  check "jobs follow the affinity mask" "grep -q 'with 1 jobs' '$work/aff.out'"
+fi
+"$gearsim" perturb "$src/configs/nominal.yaml" --jobs -1 > /dev/null 2> "$work/jobs.err"
+check "bad --jobs exit 2, short message" "[ $? -eq 2 ] && [ \$(wc -c < '$work/jobs.err') -lt 300 ]"
+"$gearsim" --help | grep -q 'Exit codes: 0 done; 2 bad input'
+check "exit codes in --help" "[ $? -eq 0 ]"
+
 echo "cli: $passed passed, $fail failed"
 [ "$fail" -eq 0 ]

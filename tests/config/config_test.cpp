@@ -222,3 +222,43 @@ TEST_CASE("Config::Check validates a config built in code, naming the key", "[co
   CHECK(c.Check()->key == "learning.gamma_max");
   CHECK_THROWS_AS(Validate(c), ConfigError);
 }
+
+namespace {
+std::string SetError(const std::vector<std::string>& sets) {
+  try {
+    LoadConfigFromString(NominalText(), "n.yaml", sets);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("sizes and physics past any gear are refused, not run", "[config][bounds]") {
+  struct Case {
+    std::string set, fragment;
+  };
+  const std::vector<Case> cases = {
+      {"task.horizon_s=1.0e6", "sanity bound"},
+      {"sampling.rate_Hz=1.0e7", "fs must be <= 1000000 (a sanity bound"},
+      {"sampling.rate_Hz=1.0e-12", "fs must be >= 1"},
+      {"contact.half_backlash_um=1.0e300", "sanity bound"},
+      {"transmission_error.amplitude_um=1.0e6", "sanity bound"},
+  };
+  for (const auto& c : cases) {
+    const std::string err = SetError({c.set});
+    INFO(c.set << " -> " << err);
+    CHECK(err.find("--set " + c.set + ": ") == 0);
+    CHECK(err.find(c.fragment) != std::string::npos);
+  }
+  // each key in its range, together too many samples for memory
+  CHECK(SetError({"task.horizon_s=300", "sampling.rate_Hz=10000"}).find("samples (T x fs + 1)") != std::string::npos);
+  CHECK(SetError({"task.horizon_s=100", "learning.trials=30"}).find("keeps more trace than fits") != std::string::npos);
+  // a window with no sample in it would give NaN metrics
+  CHECK(SetError({"windows.mid_start_s=0.40001", "windows.mid_end_s=0.40002"}).find("the mid window holds 0 samples") !=
+        std::string::npos);
+  // a list longer than any measured spectrum resolves
+  std::string many = "[";
+  for (int i = 0; i < 65; ++i) many += std::string(i ? ", " : "") + "{order: 1, amplitude_ratio: 0.001, phase_rad: 0}";
+  CHECK(SetError({"stiffness.harmonics=" + many + "]"}).find("the list has 65 entries") != std::string::npos);
+}

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "batch_support.hpp"
+#include "gearilc/version.hpp"
 
 using namespace gearilc;
 using namespace gearilc::testing;
@@ -63,4 +64,11 @@ TEST_CASE("batch: a failing case is recorded and the batch goes on", "[batch]") 
   const auto s = ComputeBatchStatistics(r.records, c.learning.trials);
   CHECK(s.failed == failed);
   CHECK(s.completed == 6 - failed);
+}
+
+TEST_CASE("the batch key names the config, the seed and the gearsim version", "[batch]") {
+  const Config c = Small();
+  const std::string k = BatchKey(c, 7);
+  CHECK(k == ConfigHash(c) + "-seed-7-gearsim-" + kVersion);
+  CHECK(BatchKey(ConfigHash(c), 7, "0.1.0") != k);
 }

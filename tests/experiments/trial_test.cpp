@@ -72,3 +72,15 @@ TEST_CASE("CVODE and the RK4 cross-check agree within 0.2 % on the nominal basel
   CHECK(cv.metrics.reengagements == rk.metrics.reengagements);
 }
 
+
+TEST_CASE("a solver failure in the --check repeat says so", "[experiment][check]") {
+  Config c = testing::Nominal();
+  c.check.tighten_factor = 1e12;  // rtol 1e-20: below what CVODE can deliver
+  try {
+    RunTrial(c, "baseline", true);
+    FAIL("no error");
+  } catch (const SolverFailure& e) {
+    CHECK(std::string(e.what()).find("in the --check repeat (tolerances / 1e+12)") == 0);
+    CHECK(std::string(e.what()).find("at t = ") != std::string::npos);
+  }
+}

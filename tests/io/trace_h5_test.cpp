@@ -40,3 +40,16 @@ TEST_CASE("trace.h5 holds the signals with units, the events and the config", "[
   f.close();
   std::filesystem::remove(path);
 }
+
+TEST_CASE("an HDF5 write failure is an error naming the path, not an abort", "[io][h5]") {
+  TrialResult r;
+  Observation o{};
+  for (int k = 0; k < 50000; ++k) r.trace.Append(k * 1e-4, {0.0, 0.0, 0.0, 0.0}, o);
+  // /dev/full takes the open and refuses every write with ENOSPC: a full disk
+  try {
+    io::WriteTraceH5("/dev/full", {{"baseline", &r}}, {}, testing::Nominal());
+    FAIL("no error");
+  } catch (const std::runtime_error& e) {
+    CHECK(std::string(e.what()).find("cannot write /dev/full") == 0);
+  }
+}

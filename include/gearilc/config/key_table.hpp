@@ -49,6 +49,7 @@ struct Key {
   std::string symbol;        // the paper's symbol, named in range messages
   Range range;
   std::string range_note;    // appended to a range message
+  std::string sanity_note;   // the reason of an upper bound no real gear reaches (named when it is passed)
   bool required = false;
   std::vector<std::string> choices;  // kChoice: the words, in the enum's order
   std::string doc;           // one line

@@ -46,7 +46,9 @@ struct BatchResult {
 
 // the cases of a shard
 std::vector<long> ShardCases(long cases, int shard_index, int shard_count);
-// the identity every stored case must match: a hash of the resolved config and the seed
+// the identity every stored case must match: a hash of the resolved config, the seed and
+// the gearsim version (builds that differ numerically never resume into one batch)
+std::string BatchKey(const std::string& config_hash, std::uint64_t seed, const std::string& version);
 std::string BatchKey(const Config& config, std::uint64_t seed);
 
 BatchResult RunBatch(const Config& config, const BatchOptions& options, CaseStore* store);

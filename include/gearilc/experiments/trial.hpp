@@ -40,6 +40,10 @@ struct TrialOutcome {
   std::optional<ConvergenceReport> check;  // set with --check
 };
 
+// the same trial at the tolerances of --check (numerics tightened by check.tighten_factor);
+// a solver failure there says so
+TrialResult SimulateTightened(const Plant& plant, const Config& config, const TrialInput& input);
+
 // one uncontrolled trial of config (u = 0 unless input is given); throws SolverFailure
 TrialOutcome RunTrial(const Config& config, const std::string& name, bool check,
                       const TrialInput& input = {});

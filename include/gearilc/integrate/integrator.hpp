@@ -41,8 +41,12 @@ class SolverFailure : public std::runtime_error {
   double t_s() const { return t_s_; }
   const State& state() const { return x_; }
   const Mode& mode() const { return mode_; }
+  const std::string& reason() const { return reason_; }  // what failed, without the time and state
+  // the same failure, said to have happened in context (e.g. the --check repeat)
+  SolverFailure In(const std::string& context) const { return SolverFailure(context + ": " + reason_, t_s_, x_, mode_); }
 
  private:
+  std::string reason_;
   double t_s_;
   State x_;
   Mode mode_;

@@ -28,8 +28,29 @@ class FolderJournal : public CaseStore {
   std::string dir_, key_;
 };
 
-// read the journal of an output folder; throws BatchMismatch for another batch's entries
-std::vector<CaseRecord> ReadJournal(const std::string& dir, const std::string& expected_key);
+// read the journal of an output folder; throws BatchMismatch for another batch's entries. A
+// corrupt or truncated entry (a kill mid-write on a file system without atomic rename, a
+// full disk) is, with kSkip, reported on stderr and left out so the case is computed again;
+// with kFail (merge) it is an error naming the file.
+enum class Corrupt { kSkip, kFail };
+std::vector<CaseRecord> ReadJournal(const std::string& dir, const std::string& expected_key,
+                                    Corrupt policy = Corrupt::kSkip);
+
+// one process per batch folder: an advisory lock (DIR/.lock, holding the holder's pid),
+// released when this object goes; a second process gets a clear error naming the holder
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// a perturb folder's completion mark is its summary.json: a run removes it first
+void RemoveCompletionMark(const std::string& dir);
 
 // shards of one batch combined: the whole-run summary and every record, by index. Throws
 // BatchMismatch when the folders belong to different batches, disagree on a case, or

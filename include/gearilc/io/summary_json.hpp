@@ -50,7 +50,7 @@ std::string AblationMarkdown(const std::vector<TrialOutcome>& rows);
 
 // the perturbation batch: what identifies it, and its statistics
 struct BatchHeader {
-  std::string config_source, config_hash;
+  std::string config_source, config_hash, gearsim_version;
   std::vector<std::string> overrides;
   std::uint64_t seed = 0;
   long cases_requested = 0;

@@ -80,6 +80,8 @@ struct Task {
 // the uniform sampling grid on which inputs, traces and metrics live
 struct Sampling {
   double rate_Hz = 10000.0;  // fs; conventions: 10 kHz, both ends of [0, T] included
+  // samples a trial may hold: 15 signals x 8 bytes x 2e6 = 240 MB per trace
+  static constexpr double kMaxSamples = 2000001.0;
 
   double period_s() const { return 1.0 / rate_Hz; }
   std::optional<Invalid> Check(const Task& task) const;
@@ -92,6 +94,8 @@ struct Windows {
   double steady_start_s = 1.0;  // steady window t >= this, to the horizon
 
   std::optional<Invalid> Check(const Task& task) const;
+  // and every window holds samples at the grid's rate
+  std::optional<Invalid> Check(const Task& task, const Sampling& sampling) const;
 };
 
 enum class IntegratorKind { kCvode, kRk4 };

@@ -6,12 +6,15 @@
 
 #include "gearilc/config/config.hpp"
 
+#include <sys/resource.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -46,11 +49,19 @@ std::size_t Distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+// a node as a message may quote it: one line, at most 60 characters
 std::string Describe(const YAML::Node& n) {
   if (n.IsMap()) return "a mapping";
   if (n.IsSequence()) return "a sequence";
   if (n.IsNull()) return "nothing";
-  return "'" + n.Scalar() + "'";
+  std::string v;
+  for (char ch : n.Scalar()) {
+    if (ch == '\n') v += "\\n";
+    else if (static_cast<unsigned char>(ch) < 0x20) v += '?';
+    else v += ch;
+  }
+  if (v.size() > 60) v = v.substr(0, 57) + "...";
+  return "'" + v + "'";
 }
 
 std::string Join(const std::string& prefix, const std::string& name) {
@@ -214,6 +225,10 @@ void Scan(Context* ctx, const std::string& file, const YAML::Node& node, const s
       ctx->Fail(Origin{kv.first.Mark(), assignment}, path.empty() ? "(top level)" : path,
                 "a key must be a plain word, got " + Describe(kv.first));
     const std::string name = kv.first.Scalar();
+    static const std::regex key_name(R"(^[A-Za-z_][A-Za-z0-9_]*$)");
+    if (!std::regex_match(name, key_name))
+      ctx->Fail(Origin{kv.first.Mark(), assignment}, path.empty() ? "(top level)" : path,
+                Describe(kv.first) + " is not a key (a key is letters, digits and _)");
     const std::string child = Join(path, name), table_child = Join(section, name);
     auto a = assigned.find(child);
     const std::string why = a != assigned.end() ? a->second : assignment;
@@ -385,6 +400,52 @@ void ReadAll(Context* ctx, Config* c) {
   }
 }
 
+// yaml-cpp 0.7 can loop allocating forever on some malformed input (a stray ',' at the
+// start of a line, an unclosed '[:'; yaml-cpp issues 499 and 1040): the parse runs under
+// an address-space bound 2 GiB above what the process holds, so such input costs a
+// bad_alloc, not the machine. Sanitizer builds reserve huge address ranges: no bound there.
+class ParseMemoryBound {
+ public:
+  ParseMemoryBound() {
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+    long pages = 0;
+    if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+      if (std::fscanf(f, "%ld", &pages) != 1) pages = 0;
+      std::fclose(f);
+    }
+    if (pages <= 0 || ::getrlimit(RLIMIT_AS, &old_) != 0) return;
+    const rlim_t bound = static_cast<rlim_t>(pages) * static_cast<rlim_t>(::sysconf(_SC_PAGESIZE)) + (rlim_t{2} << 30);
+    if (old_.rlim_cur != RLIM_INFINITY && old_.rlim_cur <= bound) return;
+    rlimit r = old_;
+    r.rlim_cur = bound;
+    active_ = ::setrlimit(RLIMIT_AS, &r) == 0;
+#endif
+  }
+  ~ParseMemoryBound() {
+    if (active_) ::setrlimit(RLIMIT_AS, &old_);
+  }
+  ParseMemoryBound(const ParseMemoryBound&) = delete;
+  ParseMemoryBound& operator=(const ParseMemoryBound&) = delete;
+
+ private:
+  rlimit old_{};
+  bool active_ = false;
+};
+
+std::vector<YAML::Node> ParseYaml(const std::string& text, const std::string& source) {
+  try {
+    const ParseMemoryBound bound;
+    return YAML::LoadAll(text);
+  } catch (const YAML::ParserException& e) {
+    std::ostringstream os;
+    os << source << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": (syntax): " << e.msg;
+    throw ConfigError(os.str());
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(source + ":1:1: (syntax): the YAML parser ran away on this text (a known fault of "
+                               "yaml-cpp on malformed YAML, often a stray ',' or an unclosed '[' or '{')");
+  }
+}
+
 // --set key.path=value: the value (YAML) replaces or adds the node at the path
 void ApplyOverride(YAML::Node root, const std::string& text, std::map<std::string, std::string>* assigned) {
   const auto eq = text.find('=');
@@ -395,9 +456,10 @@ void ApplyOverride(YAML::Node root, const std::string& text, std::map<std::strin
   if (!std::regex_match(path, shape)) fail("'" + path + "' is not a key path (like contact.half_backlash_um)");
   YAML::Node value;
   try {
-    value = YAML::Load(value_text);
-  } catch (const YAML::Exception& e) {
-    fail("the value is not valid YAML: " + e.msg);
+    const std::vector<YAML::Node> docs = ParseYaml(value_text, "--set " + text);
+    value = docs.empty() ? YAML::Node() : docs.front();
+  } catch (const ConfigError& e) {
+    fail("the value is not valid YAML (" + std::string(e.what()).substr(std::string(e.what()).rfind(": ") + 2) + ")");
   }
   // walk to the parent, making sections on the way
   std::vector<std::string> parts;
@@ -436,14 +498,7 @@ void ApplyOverride(YAML::Node root, const std::string& text, std::map<std::strin
 
 Config Parse(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
   Context ctx(source);
-  std::vector<YAML::Node> docs;
-  try {
-    docs = YAML::LoadAll(text);
-  } catch (const YAML::ParserException& e) {
-    std::ostringstream os;
-    os << source << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": (syntax): " << e.msg;
-    throw ConfigError(os.str());
-  }
+  const std::vector<YAML::Node> docs = ParseYaml(text, source);
   if (docs.size() > 1)
     ctx.Fail(Origin{docs[1].Mark(), ""}, "(top level)",
              "a second YAML document: a config is one document (remove the '---' and what follows)");
@@ -486,10 +541,43 @@ class Writer {
   std::vector<std::string> open_;
 };
 
+// the shortest decimal that reads back to exactly this member (through the unit's
+// conversion), so the resolved YAML round-trips bit for bit: 50 um stays "50", not the
+// 49.999999999999986 that 50e-6 x 1e6 gives
+std::string FileNumber(config::Conversion conv, double member) {
+  char buf[40];
+  // the fewest significant digits that map back, then that double in its shortest spelling
+  auto exact = [&](double f, std::string* out) {
+    for (int prec = 1; prec <= 17; ++prec) {
+      std::snprintf(buf, sizeof buf, "%.*g", prec, f);
+      const double d = std::strtod(buf, nullptr);
+      if (config::ToMember(conv, d) == member) {
+        const auto r = std::to_chars(buf, buf + sizeof buf, d);
+        *out = std::string(buf, r.ptr);
+        return true;
+      }
+    }
+    return false;
+  };
+  std::string out;
+  const double f = config::ToFile(conv, member);
+  if (exact(f, &out)) return out;
+  // no decimal of the converted value maps back: the neighbouring doubles may
+  double up = f, down = f;
+  for (int i = 0; i < 16; ++i) {
+    up = std::nextafter(up, std::numeric_limits<double>::infinity());
+    if (exact(up, &out)) return out;
+    down = std::nextafter(down, -std::numeric_limits<double>::infinity());
+    if (exact(down, &out)) return out;
+  }
+  const auto r = std::to_chars(buf, buf + sizeof buf, f);
+  return std::string(buf, r.ptr);
+}
+
 void EmitValue(YAML::Emitter& e, const Key& key, const Config& c, std::size_t element) {
   const Value v = key.get(c, element);
   switch (key.kind) {
-    case Kind::kNumber: e << config::ToFile(key.conversion, std::get<double>(v)); break;
+    case Kind::kNumber: e << FileNumber(key.conversion, std::get<double>(v)); break;
     case Kind::kInteger: e << static_cast<long long>(std::get<std::int64_t>(v)); break;
     case Kind::kBoolean: e << std::get<bool>(v); break;
     case Kind::kChoice:

@@ -262,3 +262,15 @@ TEST_CASE("sizes and physics past any gear are refused, not run", "[config][boun
   for (int i = 0; i < 65; ++i) many += std::string(i ? ", " : "") + "{order: 1, amplitude_ratio: 0.001, phase_rad: 0}";
   CHECK(SetError({"stiffness.harmonics=" + many + "]"}).find("the list has 65 entries") != std::string::npos);
 }
+
+TEST_CASE("YAML that makes the parser run away is refused, not allowed to take the machine", "[config][bounds]") {
+#if defined(__SANITIZE_ADDRESS__)
+  SUCCEED("sanitizer builds reserve huge address ranges: the parse bound is off there, so is this test");
+#else
+  // yaml-cpp 0.7 allocates forever on a stray ',' at the start of a line (its issue 1040)
+  const std::string err = ErrorOf(Edit("gear:\n", ",gear:\n"));
+  CHECK(err.rfind("bad.yaml:1:1: (syntax): the YAML parser ran away", 0) == 0);
+  // and the process is whole afterwards: a good config still loads
+  CHECK(testing::Nominal().gear.teeth_pinion == 25);
+#endif
+}

@@ -12,10 +12,8 @@ learner::TrialMeasures MeasuresOf(const TrialMetrics& m) {
   return {m.contact_loss_pct, m.reengagements, m.mesh_force_peak_kN};
 }
 
-namespace {
-
 // DTE feedback y_j = (x_rel - x_bias) 1e6 um, plus white noise uniform in +-noise_um
-std::vector<double> Feedback(const Trace& tr, double x_bias_m, const NoiseOptions& o, int trial) {
+std::vector<double> MeasuredFeedback(const Trace& tr, double x_bias_m, const NoiseOptions& o, int trial) {
   std::vector<double> y(tr.size());
   Random rng(o.seed, static_cast<std::uint64_t>(trial));
   for (std::size_t k = 0; k < y.size(); ++k) {
@@ -24,6 +22,9 @@ std::vector<double> Feedback(const Trace& tr, double x_bias_m, const NoiseOption
   }
   return y;
 }
+
+namespace {
+
 
 // scores against the baseline; the input cost is normalised over the retained trials,
 // then the representatives are picked among them
@@ -67,7 +68,7 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
   }
   const double x_bias = plant.derived().x_bias_m;
   learner::Supervisor sup(learner::UpdateOperators(o, n, config.sampling.rate_Hz, plant.derived().G_yu_kN_per_um));
-  sup.Start(Feedback(run.baseline.result.trace, x_bias, config.noise, 0), MeasuresOf(run.baseline.metrics));
+  sup.Start(MeasuredFeedback(run.baseline.result.trace, x_bias, config.noise, 0), MeasuresOf(run.baseline.metrics));
   run.u_exec_kN.push_back(std::vector<double>(n, 0.0));
   run.results.push_back(run.baseline.result);
 
@@ -86,7 +87,7 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
     lt.input_max_step_kN = learner::MaxIncrement(in.u_kN);
     lt.bounds_ok = lt.input_peak_kN <= std::max(-o.u_min_kN, o.u_max_kN) + 1e-12 &&
                    lt.input_max_step_kN <= o.du_max_kN + 1e-12;
-    lt.decision = sup.Report(Feedback(r.trace, x_bias, config.noise, j), MeasuresOf(lt.metrics));
+    lt.decision = sup.Report(MeasuredFeedback(r.trace, x_bias, config.noise, j), MeasuresOf(lt.metrics));
     if (check) {
       const TrialResult rt = SimulateTightened(plant, config, in);
       lt.check = CompareMetrics(lt.metrics, ComputeMetrics(rt, config.windows, config.sampling), config.check);

@@ -40,3 +40,26 @@ TEST_CASE("no-rollback comparator keeps the unsafe candidate and reports it", "[
   CHECK(run.unsafe_retained == run.unsafe_executed);
   CHECK(run.terminal_trial == 10);
 }
+
+TEST_CASE("the measured feedback: DTE in um plus uniform noise from the trial's own stream", "[learning][noise]") {
+  Trace tr;
+  Observation o{};
+  for (int k = 0; k < 20000; ++k) tr.Append(k * 1e-4, {160e-6 + 1e-6 * std::sin(k * 0.01), 0, 0, 0}, o);
+  NoiseOptions off;
+  const auto clean = MeasuredFeedback(tr, 160e-6, off, 3);
+  CHECK(clean[100] == Approx(std::sin(1.0)).margin(1e-9));  // (x - x_bias) in um
+  NoiseOptions on{0.5, 42};
+  const auto y3 = MeasuredFeedback(tr, 160e-6, on, 3), y3b = MeasuredFeedback(tr, 160e-6, on, 3);
+  const auto y4 = MeasuredFeedback(tr, 160e-6, on, 4);
+  CHECK(y3 == y3b);  // a function of (seed, trial) alone
+  CHECK(y3 != y4);   // each trial its own stream
+  double mean = 0, sq = 0, worst = 0;
+  for (std::size_t k = 0; k < y3.size(); ++k) {
+    const double n = y3[k] - clean[k];
+    mean += n, sq += n * n, worst = std::max(worst, std::fabs(n));
+  }
+  mean /= y3.size();
+  CHECK(worst <= 0.5);
+  CHECK(std::fabs(mean) < 0.01);
+  CHECK(std::sqrt(sq / y3.size()) == Approx(0.5 / std::sqrt(3.0)).epsilon(0.02));  // uniform in +-a
+}

@@ -21,6 +21,48 @@ TEST_CASE("case draws depend only on (seed, case) and respect the floor", "[pert
   }
 }
 
+TEST_CASE("every factor group scales exactly its members, and the floor binds", "[perturb]") {
+  const Config base = testing::Nominal();
+  // one group at a time at 1.5: its members scale by 1.5, everything else is untouched
+  struct Member {
+    FactorGroup group;
+    double (*get)(const Config&);
+  };
+  const Member members[] = {
+      {FactorGroup::kStiffness, [](const Config& c) { return c.gear.mesh_stiffness_N_per_m; }},
+      {FactorGroup::kStiffness, [](const Config& c) { return c.gear.harmonics[0].amplitude_N_per_m; }},
+      {FactorGroup::kSpeed, [](const Config& c) { return c.task.high_speed_rad_per_s; }},
+      {FactorGroup::kSpeed, [](const Config& c) { return c.task.low_speed_rad_per_s; }},
+      {FactorGroup::kResistance, [](const Config& c) { return c.gear.speed_linear_N_s_per_rad; }},
+      {FactorGroup::kResistance, [](const Config& c) { return c.gear.speed_quadratic_N_s2_per_rad2; }},
+      {FactorGroup::kBacklash, [](const Config& c) { return c.gear.half_backlash_m; }},
+      {FactorGroup::kDamping, [](const Config& c) { return c.gear.contact_damping_N_s_per_m; }},
+      {FactorGroup::kLoad, [](const Config& c) { return c.gear.static_load_N; }},
+      {FactorGroup::kTe, [](const Config& c) { return c.gear.te_amplitude_m; }},
+      {FactorGroup::kInertiaPinion, [](const Config& c) { return c.gear.inertia_pinion_kg_m2; }},
+      {FactorGroup::kInertiaGear, [](const Config& c) { return c.gear.inertia_gear_kg_m2; }},
+  };
+  for (int g = 0; g < kNumFactorGroups; ++g) {
+    CaseDraw d;
+    d.factor.fill(1.0);
+    d.factor[static_cast<std::size_t>(g)] = 1.5;
+    const Config c = ApplyDraw(base, d, 1, 0);
+    for (const auto& m : members) {
+      INFO("group " << FactorGroupName(static_cast<FactorGroup>(g)) << ", member of " << FactorGroupName(m.group));
+      CHECK(m.get(c) == Approx(m.get(base) * (static_cast<int>(m.group) == g ? 1.5 : 1.0)).epsilon(1e-15));
+    }
+    CHECK(c.task.accel_end_s == base.task.accel_end_s);
+    CHECK(c.gear.separated_damping_N_s_per_m == base.gear.separated_damping_N_s_per_m);
+  }
+  // f = max(1 + sigma xi, floor): with sigma 100 about half the draws are below the floor
+  PerturbOptions o;
+  o.sigma_load = 100.0;
+  int floored = 0;
+  for (long i = 0; i < 400; ++i) floored += DrawCase(o, 3, i).factor[static_cast<int>(FactorGroup::kLoad)] == 0.05;
+  CHECK(floored > 150);
+  CHECK(floored < 250);
+}
+
 TEST_CASE("a draw scales its groups together", "[perturb]") {
   const Config base = testing::Nominal();
   CaseDraw d;

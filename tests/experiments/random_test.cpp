@@ -43,9 +43,17 @@ TEST_CASE("a stream depends only on (seed, stream)", "[random]") {
     REQUIRE(x != c.Next());
     REQUIRE(x != d.Next());
   }
-  // fixed values: the generator must not change under us (SplitMix64, produced by this code)
+  // fixed values from an independent implementation: Vigna's SplitMix64 written in Python
+  // (state = mix(seed ^ mix(stream + golden)); next = mix(state += golden)), run once
   Random r(1, 0);
-  const auto first = r.Next();
-  Random again(1, 0);
-  CHECK(again.Next() == first);
+  CHECK(r.Next() == 0x85c61a300ec70fa1ULL);
+  CHECK(r.Next() == 0x4952c2a6e1ef0b78ULL);
+  CHECK(r.Next() == 0xf30f1e318359884bULL);
+  Random s(2026, 7);
+  CHECK(s.Next() == 0xf242361e16c835a8ULL);
+  CHECK(s.Next() == 0x6f8b989992a7280eULL);
+  // Box-Muller on the first two draws of (5, 3), by the same Python: r cos a, then r sin a
+  Random n(5, 3);
+  CHECK(n.Normal() == Approx(1.1243827643564852).epsilon(1e-15));
+  CHECK(n.Normal() == Approx(-1.4308907788829954).epsilon(1e-15));
 }

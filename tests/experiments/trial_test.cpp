@@ -42,7 +42,18 @@ TEST_CASE("sampled trace invariants on the nominal baseline", "[experiment][inva
       REQUIRE(std::fabs(tr.x_gap_m[k]) >= 150e-6 - 1e-12);
       if (tr.F_n_N[k] == 0.0) ++in_contact_clipped;
     }
-    REQUIRE(tr.F_mesh_N[k] == Approx(tr.s_c[k] * tr.F_n_N[k]));
+    // the normal force from Eq. 11-14 recomputed from the sampled state: k_t delta + c delta',
+    // clipped at 0, with delta' = s (v_rel - e') including the TE rate
+    if (tr.I_c[k] == 1) {
+      const GearParams& g = testing::Nominal().gear;
+      const double s = tr.x_gap_m[k] > 0 ? 1.0 : -1.0;
+      const double e_rate = g.te_amplitude_m * g.teeth_pinion * tr.omega_avg_rad_per_s[k] *
+                            std::cos(g.teeth_pinion * tr.theta_avg_rad[k]);
+      const double trial = tr.k_t_N_per_m[k] * (std::fabs(tr.x_gap_m[k]) - 150e-6) +
+                           g.contact_damping_N_s_per_m * s * (tr.v_rel_m_per_s[k] - e_rate);
+      REQUIRE(tr.F_n_N[k] == Approx(std::max(0.0, trial)).margin(1e-6));
+      REQUIRE(tr.s_c[k] == static_cast<int>(s));
+    }
     // the task is followed exactly: theta and omega are the closed-form profile
     REQUIRE(tr.omega_avg_rad_per_s[k] == Approx(task.SpeedAt(tr.t_s[k])).margin(1e-8));
   }

@@ -52,3 +52,31 @@ TEST_CASE("input cost is normalised by the maximum over the candidates", "[learn
   CHECK(s[1].C_u == Approx(0.6 * 1.0 + 0.4 * 0.5));
   CHECK(s[2].C_u == Approx(0.6 * 2.0 + 0.4 * 4.0));
 }
+
+TEST_CASE("C_u's terms: u_HF is u minus its low-pass, the jerk a second difference", "[learner][selection]") {
+  const std::size_t n = 2001;
+  const double fs = 1e3;
+  const LowPass lp(n, fs, 100.0);
+  // a constant and a ramp pass the low-pass whole and have no second difference: both zero,
+  // where RMS(u) or a first difference would not be
+  std::vector<double> u(n);
+  for (std::size_t k = 0; k < n; ++k) u[k] = 0.3 + 1e-4 * static_cast<double>(k);
+  Scores s;
+  InputQuality(u, lp, 1000, fs, &s);
+  CHECK(s.jerk_rms_kN_per_s2 < 1e-6);
+  // a 400 Hz tone of amplitude a: u_HF RMS = a / sqrt(2), jerk RMS = a w^2 ... sampled:
+  // the second difference of sin is -4 sin^2(w / 2 fs) sin, so jerk RMS = fs^2 4 sin^2(pi f / fs) a / sqrt(2)
+  const double a = 0.05, f = 400.0;
+  for (std::size_t k = 0; k < n; ++k) u[k] = a * std::sin(2 * M_PI * f * static_cast<double>(k) / fs);
+  InputQuality(u, lp, 1000, fs, &s);
+  CHECK(s.u_hf_rms_kN == Approx(a / std::sqrt(2.0)).epsilon(2e-3));
+  const double jerk = fs * fs * 4.0 * std::pow(std::sin(M_PI * f / fs), 2) * a / std::sqrt(2.0);
+  CHECK(s.jerk_rms_kN_per_s2 == Approx(jerk).epsilon(2e-3));
+  // and C_u weighs them 0.6 / 0.4 after normalising by the candidates' maxima
+  Scores x = s, y = s;
+  y.u_hf_rms_kN *= 0.5;
+  y.jerk_rms_kN_per_s2 *= 0.25;
+  NormaliseCost({&x, &y}, {&x, &y});
+  CHECK(x.C_u == Approx(1.0));
+  CHECK(y.C_u == Approx(0.6 * 0.5 + 0.4 * 0.25));
+}

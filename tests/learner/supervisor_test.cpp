@@ -100,3 +100,54 @@ TEST_CASE("driving the learner from another simulator: it suppresses the synthet
   }
   CHECK(rms_in_plateau(y) < 0.5 * rms0);
 }
+
+TEST_CASE("a rollback restores u, y and the reference measures of the last accepted trial", "[learner][supervisor]") {
+  const SyntheticRig rig;
+  Supervisor sup(Ops());
+  sup.Start(rig.Respond(std::vector<double>(kN, 0.0)), {1.0, 10, 5.0});
+  // trial 1 accepted with feedback y1 and measures m1
+  const auto exec1 = sup.Propose();
+  const auto y1 = rig.Respond(exec1);
+  const TrialMeasures m1{1.0, 10, 5.0};
+  REQUIRE(sup.Report(y1, m1).retained);
+  const std::vector<double> u1 = sup.retained_input();
+  // trial 2 rejected (peak force) with a different feedback and a tiny contact loss
+  sup.Propose();
+  std::vector<double> y2(kN, 7.0);
+  const auto d2 = sup.Report(y2, {0.0, 0, 9.0});
+  REQUIRE_FALSE(d2.retained);
+  // the next proposal is made from (u1, y1) at the halved gain, computed here independently
+  const auto& op = sup.operators();
+  const auto expect = ExecutedInput(op, StoredCandidate(op, RawCandidate(op, u1, y1, d2.gamma_next)));
+  CHECK(sup.Propose() == expect);
+  // and it is judged against m1, not against the rejected trial: 1.2 % loss is within 1.0 + 0.25
+  // (against the rejected trial's 0 % it would fail)
+  CHECK(sup.Report(rig.Respond(sup.executed_input()), {1.2, 10, 5.0}).retained);
+}
+
+TEST_CASE("the gain schedule over a full sequence: x1.25 up to the cap, x0.5 on a rollback", "[learner][supervisor]") {
+  const SyntheticRig rig;
+  Options o;
+  o.gamma0 = 0.05;
+  o.gamma_max = 0.2;
+  Supervisor sup(Ops(o));
+  sup.Start(rig.Respond(std::vector<double>(kN, 0.0)), {0.0, 0, 5.0});
+  const TrialMeasures ok{0.0, 0, 5.0}, bad{5.0, 0, 5.0};
+  // accept, accept, accept, accept, reject, accept, reject, reject, accept
+  const bool accept[] = {true, true, true, true, false, true, false, false, true};
+  double g = 0.05;
+  for (bool a : accept) {
+    const auto& exec = sup.Propose();
+    const auto d = sup.Report(rig.Respond(exec), a ? ok : bad);
+    CHECK(d.gamma_used == Approx(g).epsilon(1e-15));
+    g = a ? std::min(g * 1.25, 0.2) : g * 0.5;
+    CHECK(d.gamma_next == Approx(g).epsilon(1e-15));
+  }
+  // the cap was reached (0.05 x 1.25^4 = 0.122, then x1.25 would pass 0.2 only later): check it holds
+  Options fast = o;
+  fast.gamma0 = 0.19;
+  Supervisor s2(Ops(fast));
+  s2.Start(rig.Respond(std::vector<double>(kN, 0.0)), ok);
+  s2.Propose();
+  CHECK(s2.Report(rig.Respond(s2.executed_input()), ok).gamma_next == 0.2);
+}

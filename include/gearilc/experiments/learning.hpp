@@ -42,6 +42,10 @@ struct LearningRun {
   }
 };
 
+// the DTE feedback the learner sees for trial j: y = (x_rel - x_bias) 1e6 um, plus white
+// noise uniform in +-noise.amplitude_um drawn from the stream (noise.seed, j)
+std::vector<double> MeasuredFeedback(const Trace& trace, double x_bias_m, const NoiseOptions& noise, int trial);
+
 // performance measures of a trial in the learner's terms
 learner::Performance PerformanceOf(const TrialMetrics& m);
 learner::TrialMeasures MeasuresOf(const TrialMetrics& m);

@@ -215,3 +215,37 @@ TEST_CASE("steady response to TE at constant speed: the frequency response of th
     CHECK(std::hypot(as, ac) == Approx(expect).epsilon(2e-3));
   }
 }
+
+TEST_CASE("a grazing contact shorter than a step: a documented limit that max_step controls", "[closed_form][graze]") {
+  // free flight against the load up to an apex 10 pm past the gap surface: the gap witness is
+  // positive for about 0.6 us. A root finder that checks signs at step ends (CVODE, and the
+  // driver's check for RK4) cannot see a graze that starts and ends inside one step:
+  // numerics.max_step_s bounds how short a contact can be and still be seen.
+  Config c = testing::Reduced();
+  c.gear.static_load_N = -2500.0;  // the load pulls toward the negative flank
+  c.task.horizon_s = 0.01;
+  c.task.accel_end_s = 0.004;
+  c.task.brake_end_s = 0.008;
+  c.windows = {0.0, 0.01, 0.005};
+  c.learning.window_start_s = 0.0;
+  c.learning.window_end_s = 0.01;
+  c.learning.window_ramp_s = 0.001;
+  const Plant plant = MakePlant(c);
+  const double a = 2500.0 / plant.derived().equivalent_mass_kg, b = c.gear.half_backlash_m, eps = 1e-11;
+  TrialInput in;
+  in.x0 = State{0.0, std::sqrt(2.0 * a * (b + eps)), 0.0, 0.0};  // apex at b + eps
+  const double t_apex = in.x0->at(1) / a;
+  auto contacts = [&](double max_step) {
+    Numerics n = c.numerics;
+    n.max_step_s = max_step;
+    const auto r = SimulateTrial(plant, c.sampling, n, in);
+    std::vector<double> t;
+    for (const auto& e : r.events)
+      if (e.kind == EventKind::kReengagement && e.flank == 1) t.push_back(e.t_s);  // not the loaded flank later
+    return t;
+  };
+  CHECK(contacts(1e-4).empty());  // the default step (one sample) steps over it
+  const auto seen = contacts(1e-7);
+  REQUIRE(seen.size() == 1);      // a step below the graze's length finds it, once
+  CHECK(seen[0] == Approx(t_apex).margin(1e-6));
+}

@@ -163,16 +163,18 @@ def main():
     print(f"mutation: cloning the committed tree into {work}", flush=True)
     subprocess.run(["git", "clone", "--quiet", "--no-hardlinks", src, work], check=True)
     build = os.path.join(work, "build")
-    if sh(["cmake", "-S", work, "-B", build, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
+    # -O1: a mutant costs mostly its rebuild (a header reaches many files), and the tests
+    # chosen for it run in seconds either way
+    if sh(["cmake", "-S", work, "-B", build, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=None", "-DCMAKE_CXX_FLAGS=-O1",
            "-DGEARSIM_BUILD_BENCH=OFF"], work, 600) != 0:
         sys.exit("mutation: configure failed")
     tests = os.path.join(build, "tests", "gearsim_tests")
     if sh(["ninja", "-C", build, "gearsim_tests"], work, 1800) != 0:
         sys.exit("mutation: the unmutated build fails")
     mutants = [m for m in MUTANTS if not only or only in m[0]]
-    for name, _, _, _, flt in mutants:
-        if sh([tests, flt], work, 600) != 0:
-            sys.exit(f"mutation: the unmutated suite fails {flt} (for '{name}')")
+    filters = ",".join(sorted({f for m in mutants for f in m[4].split(",")}))
+    if sh([tests, filters], work, 1800) != 0:
+        sys.exit(f"mutation: the unmutated suite fails {filters}")
     killed, survived, stillborn = [], [], []
     t0 = time.time()
     for i, (name, rel, old, new, flt) in enumerate(mutants, 1):

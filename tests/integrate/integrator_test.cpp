@@ -159,8 +159,12 @@ TEST_CASE("simultaneous roots: undamped separation crosses the gap and the clip 
   const auto r = SimulateTrial(plant, c.sampling, c.numerics, in);
   const auto n = r.EventCounts();
   CHECK(n[static_cast<int>(EventKind::kContactLoss)] > 0);
-  // each loss is a single event, not a release followed by a loss
+  // each loss is a single event, not a release (or a recovery) logged beside it
   CHECK(n[static_cast<int>(EventKind::kTensileRelease)] == 0);
+  CHECK(n[static_cast<int>(EventKind::kForceRecovery)] == 0);
+  CHECK(static_cast<long>(r.events.size()) == n[static_cast<int>(EventKind::kContactLoss)] +
+                                                  n[static_cast<int>(EventKind::kReengagement)] +
+                                                  n[static_cast<int>(EventKind::kStageSwitch)]);
   // the grid never shows force in the dead zone
   for (std::size_t k = 0; k < r.trace.size(); ++k)
     if (r.trace.I_c[k] == 0) REQUIRE(r.trace.F_mesh_N[k] == 0.0);
@@ -235,19 +239,26 @@ TEST_CASE("a solver failure reports time and state", "[integrator]") {
 }
 
 TEST_CASE("zero-order hold: the held input acts between samples and moves the equilibrium", "[integrator]") {
+  // the same in the three ways a held input is integrated: CVODE in split coordinates, CVODE
+  // restarted at each input change, and RK4 (the last two through the plant's own F_c term)
   Config c = testing::Reduced();
   const Plant plant = MakePlant(c);
   TrialInput in;
   in.u_kN.assign(20001, 0.0);
   for (std::size_t k = 10000; k < in.u_kN.size(); ++k) in.u_kN[k] = 0.5;  // +0.5 kN from t = 1 s
-  c.numerics.max_step_s = 1e-4;
-  const auto r = SimulateTrial(plant, c.sampling, c.numerics, in);
-  CHECK(r.trace.F_c_N[9999] == 0.0);
-  CHECK(r.trace.F_c_N[10000] == 500.0);
-  // before the step nothing moves; the mean afterwards is the new static deflection
-  CHECK(r.trace.x_rel_m[10000] == Approx(160e-6).margin(1e-13));
-  double mean = 0;
-  for (std::size_t k = 15000; k < 20001; ++k) mean += r.trace.x_rel_m[k];
-  mean /= 5001;
-  CHECK(mean == Approx(160e-6 + 500.0 / 2.5e8).margin(0.05e-6));
+  for (int way = 0; way < 3; ++way) {
+    Numerics n = c.numerics;
+    n.zoh_split = way == 0;
+    if (way == 2) n.integrator = IntegratorKind::kRk4;
+    const auto r = SimulateTrial(plant, c.sampling, n, in);
+    INFO("way " << way);
+    CHECK(r.trace.F_c_N[9999] == 0.0);
+    CHECK(r.trace.F_c_N[10000] == 500.0);
+    // before the step nothing moves; the mean afterwards is the new static deflection
+    CHECK(r.trace.x_rel_m[10000] == Approx(160e-6).margin(1e-13));
+    double mean = 0;
+    for (std::size_t k = 15000; k < 20001; ++k) mean += r.trace.x_rel_m[k];
+    mean /= 5001;
+    CHECK(mean == Approx(160e-6 + 500.0 / 2.5e8).margin(0.05e-6));  // +2 um: the input pushes x_rel up
+  }
 }

@@ -66,8 +66,9 @@ TEST_CASE("C_u's terms: u_HF is u minus its low-pass, the jerk a second differen
   CHECK(s.jerk_rms_kN_per_s2 < 1e-6);
   // a 400 Hz tone of amplitude a: u_HF RMS = a / sqrt(2), jerk RMS = a w^2 ... sampled:
   // the second difference of sin is -4 sin^2(w / 2 fs) sin, so jerk RMS = fs^2 4 sin^2(pi f / fs) a / sqrt(2)
+  // on a 0.3 kN offset, which the low-pass keeps and u_HF must not count
   const double a = 0.05, f = 400.0;
-  for (std::size_t k = 0; k < n; ++k) u[k] = a * std::sin(2 * M_PI * f * static_cast<double>(k) / fs);
+  for (std::size_t k = 0; k < n; ++k) u[k] = 0.3 + a * std::sin(2 * M_PI * f * static_cast<double>(k) / fs);
   InputQuality(u, lp, 1000, fs, &s);
   CHECK(s.u_hf_rms_kN == Approx(a / std::sqrt(2.0)).epsilon(2e-3));
   const double jerk = fs * fs * 4.0 * std::pow(std::sin(M_PI * f / fs), 2) * a / std::sqrt(2.0);

@@ -125,6 +125,19 @@ TEST_CASE("a rollback restores u, y and the reference measures of the last accep
   CHECK(sup.Report(rig.Respond(sup.executed_input()), {1.2, 10, 5.0}).retained);
 }
 
+TEST_CASE("acceptance is judged against the last accepted trial, not the baseline", "[learner][supervisor]") {
+  const SyntheticRig rig;
+  Supervisor sup(Ops());
+  sup.Start(rig.Respond(std::vector<double>(kN, 0.0)), {3.0, 30, 5.0});  // the baseline
+  sup.Propose();
+  REQUIRE(sup.Report(rig.Respond(sup.executed_input()), {1.0, 10, 4.0}).retained);  // better: the new reference
+  // 2 % loss is within the baseline's 3 + 0.25 but not within trial 1's 1 + 0.25
+  sup.Propose();
+  const auto d = sup.Report(rig.Respond(sup.executed_input()), {2.0, 10, 4.0});
+  CHECK_FALSE(d.retained);
+  CHECK(d.failed == std::vector<std::string>{"contact_loss"});
+}
+
 TEST_CASE("the gain schedule over a full sequence: x1.25 up to the cap, x0.5 on a rollback", "[learner][supervisor]") {
   const SyntheticRig rig;
   Options o;

@@ -3,7 +3,7 @@
 fresh clone of the committed tree, rebuild the Catch2 suite, run the tests that should catch it,
 and report which mutants the suite kills. A mutant survives when its tests still pass.
 
-    tests/mutation/run.sh [--only SUBSTRING] [--keep]
+    tests/mutation/run.sh [--only 'SUBSTRING|SUBSTRING...'] [--keep]
 
 Outside the default ctest (it takes about half an hour on two cores). Target: >= 95 % killed;
 every survivor must be listed in EQUIVALENT with why the suite cannot (or need not) tell it
@@ -33,7 +33,7 @@ MUTANTS = [
      "return g.teeth_pinion * (theta_avg + x_rel / (d.base_radius_pinion_m + d.base_radius_gear_m));",
      "return g.teeth_pinion * theta_avg;", "[closed_form],[mesh],[experiment]"),
     ("held force with the wrong sign", "src/model/plant.cpp",
-     "(F_load + held.F_c_N - F_mesh)", "(F_load - held.F_c_N - F_mesh)", "[integrator],[segment_driver]"),
+     "(F_load + held.F_c_N - F_mesh)", "(F_load - held.F_c_N - F_mesh)", "[integrator],[segment_driver],[input_response]"),
     ("floor witness directions swapped", "src/model/plant.cpp",
      "d[Surface::kFloor] = mode.floored ? Direction::kRising : Direction::kFalling;",
      "d[Surface::kFloor] = mode.floored ? Direction::kFalling : Direction::kRising;", "[closed_form],[plant]"),
@@ -158,7 +158,7 @@ def sh(cmd, cwd, timeout):
 
 def main():
     src = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    only = sys.argv[sys.argv.index("--only") + 1] if "--only" in sys.argv else None
+    only = sys.argv[sys.argv.index("--only") + 1].split("|") if "--only" in sys.argv else None
     work = tempfile.mkdtemp(prefix="gearsim_mutation_")
     print(f"mutation: cloning the committed tree into {work}", flush=True)
     subprocess.run(["git", "clone", "--quiet", "--no-hardlinks", src, work], check=True)
@@ -171,7 +171,7 @@ def main():
     tests = os.path.join(build, "tests", "gearsim_tests")
     if sh(["ninja", "-C", build, "gearsim_tests"], work, 1800) != 0:
         sys.exit("mutation: the unmutated build fails")
-    mutants = [m for m in MUTANTS if not only or only in m[0]]
+    mutants = [m for m in MUTANTS if not only or any(o in m[0] for o in only)]
     filters = ",".join(sorted({f for m in mutants for f in m[4].split(",")}))
     if sh([tests, filters], work, 1800) != 0:
         sys.exit(f"mutation: the unmutated suite fails {filters}")

@@ -1,5 +1,5 @@
 # gearsim nominal case: the paper's spur-gear pair and task, as fixed by the conventions page
-# (shared/spec/conventions.md). Provenance of each value after '#':
+# (every key, its reason and source: docs/config.md). Provenance of each value after '#':
 #   P = stated in the paper, D = derived from the paper's numbers,
 #   C = calibrated so the uncontrolled rows of Table 2 are reproduced, A = assumed.
 # Every key is documented in docs/config.md (unit, default, range, meaning).

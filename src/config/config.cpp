@@ -632,7 +632,7 @@ std::optional<Invalid> Config::Check() const {
   if (!(learning.window_end_s <= task.horizon_s))
     return Invalid{"learning.window_end_s", "must exceed learning.window_start_s and lie in the horizon"};
   // a learning run keeps the record of every trial
-  const double samples = std::round(task.horizon_s * sampling.rate_Hz) + 1.0;
+  const double samples = sampling.SamplesOf(task);
   if (samples * (learning.trials + 1) > 11.0 * Sampling::kMaxSamples)
     return Invalid{"learning.trials", "a run of " + std::to_string(learning.trials + 1) + " trials of " +
                                           std::to_string(static_cast<long long>(samples)) +

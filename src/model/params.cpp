@@ -51,7 +51,7 @@ std::optional<Invalid> Task::Check() const {
 // sampling: the horizon must be a whole number of samples
 std::optional<Invalid> Sampling::Check(const Task& task) const {
   // memory: every trace holds 15 signals per sample, and a learning run keeps one per trial
-  const double samples = std::round(task.horizon_s * rate_Hz) + 1.0;
+  const double samples = SamplesOf(task);
   if (samples > kMaxSamples)
     return Invalid{"sampling.rate_Hz", "the grid would hold " + std::to_string(static_cast<long long>(samples)) +
                                            " samples (T x fs + 1); at most " +
@@ -90,12 +90,11 @@ std::optional<Invalid> Windows::Check(const Task& task) const {
 std::optional<Invalid> Windows::Check(const Task& task, const Sampling& sampling) const {
   if (auto bad = Check(task)) return bad;
   // a window without samples has no mean, so its metrics would be NaN
-  const double fs = sampling.rate_Hz, eps = 1e-9;
-  const double mid = std::floor(mid_end_s * fs + eps) - std::ceil(mid_start_s * fs - eps) + 1.0;
+  const double mid = sampling.SamplesBetween(mid_start_s, mid_end_s);
   if (mid < 2.0)
     return Invalid{"windows.mid_end_s", "the mid window holds " + std::to_string(static_cast<long>(mid)) +
                                             " samples at sampling.rate_Hz; it needs at least 2"};
-  const double steady = std::floor(task.horizon_s * fs + eps) - std::ceil(steady_start_s * fs - eps) + 1.0;
+  const double steady = sampling.SamplesBetween(steady_start_s, task.horizon_s);
   if (steady < 3.0)
     return Invalid{"windows.steady_start_s", "the steady window holds " + std::to_string(static_cast<long>(steady)) +
                                                  " samples at sampling.rate_Hz; it needs at least 3 (a second difference)"};

@@ -6,6 +6,7 @@
 // the Check() functions here hold only what relates one member to another, and name the
 // config key that carries the problem.
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -84,6 +85,13 @@ struct Sampling {
   static constexpr double kMaxSamples = 2000001.0;
 
   double period_s() const { return 1.0 / rate_Hz; }
+  // grid samples with t_a <= t <= t_b, counted the way the metrics index them (a 1e-9 sample
+  // tolerance absorbs round-off in k / fs)
+  double SamplesBetween(double t_a, double t_b) const {
+    return std::floor(t_b * rate_Hz + 1e-9) - std::ceil(t_a * rate_Hz - 1e-9) + 1.0;
+  }
+  // samples of a trial, both ends of [0, T] included
+  double SamplesOf(const Task& task) const { return std::round(task.horizon_s * rate_Hz) + 1.0; }
   std::optional<Invalid> Check(const Task& task) const;
 };
 

@@ -11,7 +11,43 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-find_package(SUNDIALS REQUIRED)
+# CVODE: the optimised build that scripts/build_sundials.sh makes from Debian's source package,
+# or the system library. Debian 12's libsundials-dev is compiled without optimisation (its
+# packaging replaces -O2 by -fcommon), which makes a gearsim trial 2-3x slower; the numbers
+# are the same. auto takes the optimised build when it is there and warns when it is not.
+set(GEARSIM_SUNDIALS "auto" CACHE STRING "CVODE to link: auto | optimised | system")
+set_property(CACHE GEARSIM_SUNDIALS PROPERTY STRINGS auto optimised system)
+set(GEARSIM_SUNDIALS_PREFIX "${CMAKE_CURRENT_SOURCE_DIR}/build/sundials" CACHE PATH
+    "Prefix of the optimised CVODE (scripts/build_sundials.sh)")
+if(NOT GEARSIM_SUNDIALS MATCHES "^(auto|optimised|system)$")
+  message(FATAL_ERROR "GEARSIM_SUNDIALS must be auto, optimised or system, not '${GEARSIM_SUNDIALS}'")
+endif()
+set(_gearsim_opt_config "${GEARSIM_SUNDIALS_PREFIX}/lib/cmake/sundials/SUNDIALSConfig.cmake")
+if(GEARSIM_SUNDIALS STREQUAL "optimised" AND NOT EXISTS "${_gearsim_opt_config}")
+  message(FATAL_ERROR "GEARSIM_SUNDIALS=optimised but ${GEARSIM_SUNDIALS_PREFIX} has no CVODE: "
+                      "run scripts/build_sundials.sh (or scripts/bootstrap.sh)")
+endif()
+if(NOT GEARSIM_SUNDIALS STREQUAL "system" AND EXISTS "${_gearsim_opt_config}")
+  # SUNDIALS_DIR is cached: point it here, so a tree that once took the system one switches
+  set(SUNDIALS_DIR "${GEARSIM_SUNDIALS_PREFIX}/lib/cmake/sundials" CACHE PATH "" FORCE)
+  find_package(SUNDIALS 6.4 REQUIRED NO_DEFAULT_PATH)
+  set(GEARSIM_SUNDIALS_KIND "optimised")
+  set(GEARSIM_SUNDIALS_LIBS SUNDIALS::cvode_static SUNDIALS::nvecserial_static
+      SUNDIALS::sunlinsoldense_static SUNDIALS::sunnonlinsolfixedpoint_static)
+else()
+  if(SUNDIALS_DIR MATCHES "^${GEARSIM_SUNDIALS_PREFIX}")
+    unset(SUNDIALS_DIR CACHE)
+  endif()
+  find_package(SUNDIALS 6.4 REQUIRED)
+  set(GEARSIM_SUNDIALS_KIND "system")
+  set(GEARSIM_SUNDIALS_LIBS SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+      SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
+  if(GEARSIM_SUNDIALS STREQUAL "auto")
+    message(WARNING "gearsim: linking the system CVODE (${SUNDIALS_DIR}). Debian 12's is built "
+                    "without optimisation: run scripts/build_sundials.sh for a 2-3x faster trial.")
+  endif()
+endif()
+message(STATUS "gearsim: CVODE ${SUNDIALS_VERSION} (${GEARSIM_SUNDIALS_KIND}) from ${SUNDIALS_DIR}")
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -58,8 +94,7 @@ target_include_directories(gearilc PUBLIC
 # HDF5's C++ headers are system headers: keep their warnings out of ours
 target_include_directories(gearilc SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(gearilc PUBLIC
-  SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
-  SUNDIALS::sunnonlinsolfixedpoint_shared
+  ${GEARSIM_SUNDIALS_LIBS}
   Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json ${HDF5_LIBRARIES} Threads::Threads)
 target_compile_options(gearilc PRIVATE ${GEARSIM_WARNINGS})
 configure_file(include/gearilc/version.hpp.in generated/gearilc/version.hpp @ONLY)

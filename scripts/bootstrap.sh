@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake ninja-build g++ pkg-config libsundials-dev libeigen3-dev libyaml-cpp-dev catch2
-          libcli11-dev libhdf5-dev nlohmann-json3-dev parallel)
+          libcli11-dev libhdf5-dev nlohmann-json3-dev parallel dpkg-dev xz-utils)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -31,6 +31,9 @@ if command -v python3 > /dev/null; then
 else
   echo "bootstrap: warning: no python3; plotting will not work (the simulator does)"
 fi
+
+# an optimised CVODE from Debian's sundials source package (Debian's binary is unoptimised)
+scripts/build_sundials.sh
 
 cmake --preset release
 cmake --build --preset release

@@ -4,7 +4,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 
 #include "gearilc/learner/lowpass.hpp"
 
@@ -61,22 +63,55 @@ TEST_CASE("low-pass has zero phase and keeps DC", "[learner][lowpass]") {
   CHECK(MaxAbsDiff(lp.Apply(Tone(649.0, 0.0)), Tone(649.0, 0.0)) < 1e-9);
 }
 
-TEST_CASE("the chirp-z DFT equals the direct DFT on awkward lengths", "[learner][lowpass]") {
-  for (std::size_t n : {97u, 1001u, 1024u, 3u * 59u}) {
-    gearilc::learner::Dft dft(n);
-    std::vector<std::complex<double>> x(n), X, back;
-    for (std::size_t j = 0; j < n; ++j) x[j] = {std::sin(0.3 * j) + 0.1 * j, std::cos(1.7 * j)};
-    dft.Transform(x, &X, false);
-    double err = 0, scale = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      std::complex<double> s = 0;
-      for (std::size_t j = 0; j < n; ++j) s += x[j] * std::polar(1.0, -2 * M_PI * double((j * k) % n) / n);
-      err = std::max(err, std::abs(s - X[k]));
-      scale = std::max(scale, std::abs(s));
-    }
-    INFO("n = " << n);
-    CHECK(err < 1e-11 * scale);
-    dft.Transform(X, &back, true);  // unscaled inverse: n x
-    for (std::size_t j = 0; j < n; ++j) REQUIRE(std::abs(back[j] / double(n) - x[j]) < 1e-11 * scale);
+// the reference: mask the exact-length DFT, computed directly in O(n^2) with exact phases
+std::vector<double> DirectBrickWall(const std::vector<double>& x, double fs, double cutoff_Hz) {
+  const std::size_t n = x.size();
+  std::vector<std::complex<double>> X(n);
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t j = 0; j < n; ++j) X[k] += x[j] * std::polar(1.0, -2 * M_PI * double((j * k) % n) / n);
+  for (std::size_t k = 0; k < n; ++k)
+    if (double(std::min(k, n - k)) * fs / double(n) > cutoff_Hz) X[k] = 0.0;
+  std::vector<double> y(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    std::complex<double> s = 0;
+    for (std::size_t k = 0; k < n; ++k) s += X[k] * std::polar(1.0, 2 * M_PI * double((j * k) % n) / n);
+    y[j] = s.real() / double(n);
   }
+  return y;
+}
+
+TEST_CASE("the low-pass equals the direct-DFT brick wall on awkward lengths", "[learner][lowpass]") {
+  // odd, prime, a power of two, even with a Nyquist bin, 3 x 59; cutoffs on and between bins
+  for (std::size_t n : {97u, 1001u, 1024u, 1000u, 3u * 59u, 2u}) {
+    for (double cutoff : {0.0, 31.0, 100.0, 249.9, 500.0, 1e9}) {
+      const double fs = 1000.0;
+      std::vector<double> x(n);
+      for (std::size_t j = 0; j < n; ++j) x[j] = std::sin(0.3 * j) + 0.01 * j + std::cos(1.7 * j * j);
+      const LowPass lp(n, fs, cutoff);
+      const auto y = lp.Apply(x), ref = DirectBrickWall(x, fs, cutoff);
+      double scale = 0;
+      for (double v : x) scale = std::max(scale, std::fabs(v));
+      INFO("n = " << n << ", cutoff = " << cutoff << " Hz, transform size " << lp.transform_size());
+      REQUIRE(y.size() == n);
+      CHECK(MaxAbsDiff(y, ref) < 1e-12 * scale * std::sqrt(double(n)));
+    }
+  }
+}
+
+TEST_CASE("the low-pass transform size has small factors and covers the linear convolution",
+          "[learner][lowpass]") {
+  CHECK(gearilc::learner::FastFftSize(40001) == 40960);  // 2^13 x 5, the nominal record
+  for (std::size_t n = 1; n < 5000; n += 7) {
+    std::size_t m = gearilc::learner::FastFftSize(n), r = m;
+    REQUIRE(m >= n);
+    REQUIRE(m % 4 == 0);
+    for (std::size_t p : {2u, 3u, 5u})
+      while (r % p == 0) r /= p;
+    REQUIRE(r == 1);
+    REQUIRE(m < 2 * n + 8);  // never more than a doubling (a power of two is a candidate)
+  }
+  // the nominal record at 650 Hz: bin 1300 is 649.97 Hz (kept), bin 1301 is 650.47 Hz
+  const LowPass lp(kN, kFs, 650.0);
+  CHECK(lp.kept_bins() == 1300);
+  CHECK(lp.transform_size() == 40960);
 }

@@ -10,8 +10,8 @@ redesign (tests/regression/data, made by gearsim 0.1.0 at commit be36fc4 with
 
 ) and compare every number of every stored summary.json, and every cell of cases.csv,
 with today's output at the same path. Numbers must be bit-identical unless ALLOWED below
-names the path with a reason and a relative bound (at most 1e-12). Timing fields are not
-results and are skipped. Extra fields in today's output are fine (new outputs); a stored
+names the command and path with a reason and a bound. Timing fields are not results and
+are skipped. Extra fields in today's output are fine (new outputs); a stored
 field that is missing today is a failure unless RENAMED says where it went.
 
 usage: regression_test.py GEARSIM SOURCE_DIR
@@ -49,8 +49,38 @@ CHANGED = {
 # path in the stored summary -> path today, for fields the redesign moved (none yet)
 RENAMED = {}
 
-# path regex -> (max relative difference, reason); empty: everything bit-identical
-ALLOWED = {}
+# what may differ, and why: (command regex, path regex, max relative, absolute floor, reason).
+# A value passes when |old - new| <= max(relative x max(|old|, |new|), floor). Everything
+# else, and every uncontrolled number (ablate, the baselines trials[0]), is bit-identical.
+LEARNING = r"^(run|norollback|compare|perturb)$"
+TRIALS = (r"(trials\[[1-9]\d*\]|selected|terminal|cf_ilc|cases\.csv\[\d+\]|statistics\.[a-z_]+_pct"
+          r"|input_bounds\.trials\[[1-9]\d*\])")
+FFT = ("0.2.0: the learner's low-pass is computed as a convolution with its own kernel by real "
+       "transforms of 40960 points, not by Bluestein over 65536-point ones (the speed issue): the "
+       "input moves at round-off, that moves CVODE's step sequence, and the trials then differ "
+       "at the integration error (~1e-6), not at round-off")
+ALLOWED = [
+    (LEARNING, TRIALS + r"\.(.*(_um|_kN|_pct|_kN_per_s2|J_mid|C_u|S_RMS|S_P2P)|mean|median|q1|q3|min|max)$", 1e-4, 0.0,
+     FFT),
+    (LEARNING, r"input_bounds\.trials\[[0-9]+\]\.max_abs_d?u_kN$", 1e-4, 0.0, FFT),
+    # the improvements are percentages of a difference, I = 100 (1 - M / M0): a relative
+    # change r of M moves I by about 100 r points, so 1e-4 relative of M is 0.01 points of I
+    (LEARNING, TRIALS + r"\..*(I_[a-z0-9_]+_pct|S_RMS|S_P2P|suppression_pct)$", 0.0, 0.01, FFT),
+    # a speed deviation of the ideal speed loop is round-off of zero (1e-12 rad/s)
+    (LEARNING, r"max_speed_deviation_rad_per_s$", 0.0, 1e-10, FFT),
+    # the solver's counters follow the step sequence
+    (LEARNING, TRIALS + r"\.solver\.(steps|rhs_evals|witness_evals)$", 0.05, 0.0, FFT),
+    # learning trial 4 grazes F = 0 once: its third tensile release and the force recovery
+    # after it are there at rtol 3e-9, 1e-9 and 3e-10 and not at 1e-8, so they sit inside
+    # the integration error; the two events and the two restarts they cause come and go
+    (r"^(run|norollback)$", r"trials\[4\]\.(events|events_in_window)\.(tensile_release|force_recovery)$",
+     0.0, 1.0, FFT + "; the grazing event of trial 4 is inside the integration error"),
+    (r"^(run|norollback)$", r"trials\[4\]\.solver\.(root_returns|reinits)$", 0.0, 2.0,
+     FFT + "; the grazing event of trial 4 is inside the integration error"),
+]
+
+
+ALLOWED_SEEN = []  # paths that differed within ALLOWED, for the report
 
 
 def leaves(node, prefix=""):
@@ -79,7 +109,7 @@ def lookup(tree, path):
     return tree
 
 
-def same(path, old, new, problems):
+def same(name, path, old, new, problems):
     if isinstance(old, bool) or isinstance(new, bool) or isinstance(old, str) or old is None:
         if old != new:
             problems.append(f"{path}: {old!r} -> {new!r}")
@@ -89,11 +119,13 @@ def same(path, old, new, problems):
         return
     if old == new:
         return
-    rel = abs(old - new) / max(abs(old), abs(new))
-    for pattern, (bound, _reason) in ALLOWED.items():
-        if re.search(pattern, path) and rel <= bound:
+    diff = abs(old - new)
+    scale = max(abs(old), abs(new))
+    for command, pattern, rel, floor, _reason in ALLOWED:
+        if re.search(command, name) and re.search(pattern, path) and diff <= max(rel * scale, floor):
+            ALLOWED_SEEN.append(path)
             return
-    problems.append(f"{path}: {old!r} -> {new!r} (relative {rel:.3g})")
+    problems.append(f"{path}: {old!r} -> {new!r} (relative {diff / scale:.3g})")
 
 
 def compare_summary(name, old, new):
@@ -107,12 +139,12 @@ def compare_summary(name, old, new):
         except KeyError:
             problems.append(f"{path}: missing today")
             continue
-        same(path, value, now, problems)
+        same(name, path, value, now, problems)
         compared += 1
     return compared, problems
 
 
-def compare_csv(old_path, new_path):
+def compare_csv(name, old_path, new_path):
     with open(old_path) as f:
         old = list(csv.DictReader(f))
     with open(new_path) as f:
@@ -126,9 +158,9 @@ def compare_csv(old_path, new_path):
                 problems.append(f"cases.csv[{i}].{col}: missing today")
                 continue
             try:
-                same(f"cases.csv[{i}].{col}", float(v), float(b[col]), problems)
+                same(name, f"cases.csv[{i}].{col}", float(v), float(b[col]), problems)
             except ValueError:
-                same(f"cases.csv[{i}].{col}", v, b[col], problems)
+                same(name, f"cases.csv[{i}].{col}", v, b[col], problems)
             compared += 1
     return compared, problems
 
@@ -139,6 +171,7 @@ def main():
     failed, total = 0, 0
     with tempfile.TemporaryDirectory() as work:
         for name, args in COMMANDS.items():
+            ALLOWED_SEEN.clear()
             out = os.path.join(work, name)
             cmd = [gearsim] + [a.format(cfg=cfg) for a in args] + ["--out", out]
             r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -153,7 +186,7 @@ def main():
                 old = json.load(f)
             n, problems = compare_summary(name, old, new)
             if name == "perturb":
-                m, p2 = compare_csv(os.path.join(DATA, "perturb.cases.csv"), os.path.join(out, "cases.csv"))
+                m, p2 = compare_csv(name, os.path.join(DATA, "perturb.cases.csv"), os.path.join(out, "cases.csv"))
                 n, problems = n + m, problems + p2
             total += n
             if problems:
@@ -162,7 +195,8 @@ def main():
                 for p in problems[:30]:
                     print("   ", p)
             else:
-                print(f"ok   {name}: {n} values identical")
+                print(f"ok   {name}: {n} values, {n - len(ALLOWED_SEEN)} identical, "
+                      f"{len(ALLOWED_SEEN)} within ALLOWED")
     print(f"regression: {len(COMMANDS) - failed} passed, {failed} failed ({total} values compared)")
     return 1 if failed else 0
 

@@ -311,7 +311,8 @@ std::vector<Key> NumericsKeys() {
           .Doc("step budget of one trial (CVODE and RK4); going over it is a solver failure").From("default"),
       Bind("numerics.zoh_split", M(numerics.zoh_split))
           .Doc("CVODE, trials with an input: integrate z = x_rel - x_c (x_c the exact response of the linear "
-               "reference oscillator to the held input), so the held input needs no restart per sample; "
+               "reference oscillator to the held force) and theta - theta_c, omega - omega_c (the held "
+               "speed-channel acceleration integrated), so a held input needs no restart per sample; "
                "false: stop and restart at every input change")
           .From("default"),
       Bind("numerics.rk4_step_s", M(numerics.rk4_step_s)).Unit("s").Positive()

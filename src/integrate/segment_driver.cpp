@@ -48,7 +48,8 @@ Crossings Crossed(const PerSurface<double>& g0, const PerSurface<double>& g1, co
 
 namespace {
 
-// the equations of a segment in plant coordinates, or in z = x - x_c for a held input
+// the equations of a segment in plant coordinates, or in split coordinates z = x - x_c,
+// theta_z = theta - theta_c, omega_z = omega - omega_c for a held input (input_response.hpp)
 class SegmentSystem : public OdeSystem {
  public:
   SegmentSystem(const Plant& plant, const InputResponse* split) : plant_(plant), split_(split) {}
@@ -61,30 +62,44 @@ class SegmentSystem : public OdeSystem {
       plant_.Rhs(y, mode, stage, held, dx);
       return;
     }
-    // z'' = (F_load - F_mesh(x, v)) / m + (k x_c + c v_c) / m: the held force is in x_c
+    // z'' = (F_load - F_mesh(x, v)) / m + (k x_c + c v_c) / m: the held force is in x_c;
+    // theta_z' = omega_z and omega_z' = the stage's acceleration: the held one is in omega_c
     double xc, vc;
     split_->At(t, &xc, &vc);
-    plant_.Rhs({y[0] + xc, y[1] + vc, y[2], y[3]}, mode, stage, HeldInput{}, dx);
+    State x{y[0] + xc, y[1] + vc, y[2], y[3]};
+    if (split_->has_speed()) {
+      double thc, wc;
+      split_->SpeedAt(t, &thc, &wc);
+      x[2] += thc;
+      x[3] += wc;
+    }
+    plant_.Rhs(x, mode, stage, HeldInput{}, dx);
     (*dx)[0] = y[1];
     (*dx)[1] += (split_->k() * xc + split_->c() * vc) / split_->m();
+    (*dx)[2] = y[3];
   }
   void Witnesses(double t, const State& y, PerSurface<double>* g) const override {
     plant_.Witnesses(ToPlant(t, y), mode, g);
   }
   State ToPlant(double t, const State& y) const {
     if (!split_) return y;
-    double xc, vc;
+    double xc, vc, thc, wc;
     split_->At(t, &xc, &vc);
-    return {y[0] + xc, y[1] + vc, y[2], y[3]};
+    if (!split_->has_speed()) return {y[0] + xc, y[1] + vc, y[2], y[3]};
+    split_->SpeedAt(t, &thc, &wc);
+    return {y[0] + xc, y[1] + vc, y[2] + thc, y[3] + wc};
   }
   State FromPlant(double t, const State& x) const {
     if (!split_) return x;
-    double xc, vc;
+    double xc, vc, thc, wc;
     split_->At(t, &xc, &vc);
-    return {x[0] - xc, x[1] - vc, x[2], x[3]};
+    if (!split_->has_speed()) return {x[0] - xc, x[1] - vc, x[2], x[3]};
+    split_->SpeedAt(t, &thc, &wc);
+    return {x[0] - xc, x[1] - vc, x[2] - thc, x[3] - wc};
   }
   // the input held at t, in direct coordinates
-  HeldInput HeldAt(double t) const { return split_ ? HeldInput{split_->ForceAt(t), 0.0} : held; }
+  HeldInput HeldAt(double t) const { return split_ ? HeldInput{split_->ForceAt(t), split_->AccelAt(t)} : held; }
+  bool split() const { return split_ != nullptr; }
 
  private:
   const Plant& plant_;
@@ -93,9 +108,11 @@ class SegmentSystem : public OdeSystem {
 
 class Driver {
  public:
+  // split: the held input's reference response; online: the same object, extended here
+  // sample by sample as the controller decides (null for an input given in advance)
   Driver(const Plant& plant, const Sampling& sampling, const Numerics& numerics, const TrialInput& input,
-         Stepper* stepper, const InputResponse* split)
-      : plant_(plant), numerics_(numerics), input_(input), stepper_(stepper), sys_(plant, split),
+         Stepper* stepper, const InputResponse* split, InputResponse* online)
+      : plant_(plant), numerics_(numerics), input_(input), stepper_(stepper), sys_(plant, split), online_(online),
         fs_(sampling.rate_Hz), start_(std::chrono::steady_clock::now()) {
     n_samples_ = std::lround(plant.task().horizon_s * fs_) + 1;
     if (!input.u_kN.empty() && static_cast<long>(input.u_kN.size()) != n_samples_)
@@ -136,11 +153,17 @@ class Driver {
     if (seg.stage != sys_.stage && seg.k_begin > 0)
       result_.events.push_back({t_, EventKind::kStageSwitch, static_cast<int>(sys_.mode.flank)});
     sys_.stage = seg.stage;
-    if (input_.controller) input_.controller->Act(seg.k_begin, t_, x_, &sys_.held);
-    else sys_.held = HeldInput{seg.F_c_N, 0.0};
+    if (input_.controller) {
+      input_.controller->Act(seg.k_begin, t_, x_, &sys_.held);
+      if (online_) online_->Append(sys_.held.F_c_N, sys_.held.a_extra_rad_per_s2);
+    } else {
+      sys_.held = HeldInput{seg.F_c_N, 0.0};
+    }
     // restart where the right-hand side jumps, or where the last segment ended with a change
-    // the stepper has not seen (a mode change at its stop time, a bridged round-off gap)
-    if (first_ || dirty_ || seg.stage != prev_stage || !(sys_.held == prev_held)) {
+    // the stepper has not seen (a mode change at its stop time, a bridged round-off gap); in
+    // split coordinates a change of the held input is no jump
+    const bool held_jumps = !sys_.split() && !(sys_.held == prev_held);
+    if (first_ || dirty_ || seg.stage != prev_stage || held_jumps) {
       Restart(t_end);
       dirty_ = false;
     } else {
@@ -336,6 +359,7 @@ class Driver {
   const TrialInput& input_;
   Stepper* stepper_;
   SegmentSystem sys_;
+  InputResponse* online_;
   double fs_;
   long n_samples_ = 0;
   double t_ = 0.0;
@@ -352,20 +376,24 @@ class Driver {
 
 TrialResult DriveTrial(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
                        const TrialInput& input, Stepper* stepper, bool split) {
-  // with the split coordinates the held input needs no stop times: only the stages do
-  InputResponse response;
-  const bool use_split = split && !input.u_kN.empty() && !input.controller;
-  if (use_split) {
+  // with the split coordinates the held input needs no stop times: only the stages do (and,
+  // for an online controller, every sample, where it decides, but without a restart)
+  const bool online = input.controller != nullptr;
+  const bool use_split = split && (!input.u_kN.empty() || online);
+  const auto& g = plant.gear();
+  InputResponse response(sampling.rate_Hz, plant.derived().equivalent_mass_kg, g.mesh_stiffness_N_per_m,
+                         g.contact_damping_N_s_per_m);
+  if (use_split && !online) {
     std::vector<double> F(input.u_kN.size());
     for (std::size_t k = 0; k < F.size(); ++k) F[k] = 1000.0 * input.u_kN[k];
-    const auto& g = plant.gear();
     response = InputResponse(F, sampling.rate_Hz, plant.derived().equivalent_mass_kg, g.mesh_stiffness_N_per_m,
                              g.contact_damping_N_s_per_m);
+  } else if (use_split) {
+    response.Reserve(static_cast<std::size_t>(std::lround(plant.task().horizon_s * sampling.rate_Hz)) + 1);
   }
-  // an online controller decides at every sample, so every sample is a stop
-  const auto segments = BuildSegments(plant.task(), sampling, use_split ? std::vector<double>{} : input.u_kN,
-                                      input.controller != nullptr);
-  Driver d(plant, sampling, numerics, input, stepper, use_split ? &response : nullptr);
+  const auto segments = BuildSegments(plant.task(), sampling, use_split ? std::vector<double>{} : input.u_kN, online);
+  Driver d(plant, sampling, numerics, input, stepper, use_split ? &response : nullptr,
+           use_split && online ? &response : nullptr);
   return d.Run(segments);
 }
 

@@ -53,14 +53,15 @@ RENAMED = {}
 # A value passes when |old - new| <= max(relative x max(|old|, |new|), floor). Everything
 # else, and every uncontrolled number (ablate, the baselines trials[0]), is bit-identical.
 LEARNING = r"^(run|norollback|compare|perturb)$"
-TRIALS = (r"(trials\[[1-9]\d*\]|selected|terminal|cf_ilc|cases\.csv\[\d+\]|statistics\.[a-z_]+_pct"
+TRIALS = (r"(trials\[[1-9]\d*\]|selected|terminal|controllers\.(cf_ilc|pid|incremental_pid)|cases\.csv\[\d+\]"
+          r"|statistics\.[a-z_]+_pct"
           r"|input_bounds\.trials\[[1-9]\d*\])")
 FFT = ("0.2.0: the learner's low-pass is computed as a convolution with its own kernel by real "
        "transforms of 40960 points, not by Bluestein over 65536-point ones (the speed issue): the "
        "input moves at round-off, that moves CVODE's step sequence, and the trials then differ "
        "at the integration error (~1e-6), not at round-off")
 ALLOWED = [
-    (LEARNING, TRIALS + r"\.(.*(_um|_kN|_pct|_kN_per_s2|J_mid|C_u|S_RMS|S_P2P)|mean|median|q1|q3|min|max)$", 1e-4, 0.0,
+    (LEARNING, TRIALS + r"\.(.*(_um|_kN|_pct|_kN_per_s2|_rad_per_s|_over_bound|J_mid|C_u|S_RMS|S_P2P)|mean|median|q1|q3|min|max)$", 1e-4, 0.0,
      FFT),
     (LEARNING, r"input_bounds\.trials\[[0-9]+\]\.max_abs_d?u_kN$", 1e-4, 0.0, FFT),
     # the improvements are percentages of a difference, I = 100 (1 - M / M0): a relative
@@ -70,6 +71,11 @@ ALLOWED = [
     (LEARNING, r"max_speed_deviation_rad_per_s$", 0.0, 1e-10, FFT),
     # the solver's counters follow the step sequence
     (LEARNING, TRIALS + r"\.solver\.(steps|rhs_evals|witness_evals)$", 0.05, 0.0, FFT),
+    # the speed PIDs hold their output in split coordinates (omega_c, theta_c) instead of
+    # restarting CVODE at every sample: 20099 restarts and 180k steps became ~100 and 41k;
+    # their metrics moved at the integration error (within the bounds above)
+    (r"^compare$", r"controllers\.(pid|incremental_pid)\.solver\.", 1.0, 0.0,
+     "0.2.0: the PID trials integrate split coordinates, not one restart per sample"),
     # learning trial 4 grazes F = 0 once: its third tensile release and the force recovery
     # after it are there at rtol 3e-9, 1e-9 and 3e-10 and not at 1e-8, so they sit inside
     # the integration error; the two events and the two restarts they cause come and go

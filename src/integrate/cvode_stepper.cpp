@@ -84,7 +84,9 @@ class CvodeStepper : public Stepper {
     s->steps += steps_;
     s->rhs_evals += rhs_;
     s->witness_evals += g_;
-    steps_ = rhs_ = g_ = 0;
+    s->error_test_fails += etf_;
+    s->nonlinear_fails += ncf_;
+    steps_ = rhs_ = g_ = etf_ = ncf_ = 0;
   }
 
  private:
@@ -155,6 +157,10 @@ class CvodeStepper : public Stepper {
     rhs_ += n;
     CVodeGetNumGEvals(mem_, &n);
     g_ += n;
+    CVodeGetNumErrTestFails(mem_, &n);
+    etf_ += n;
+    CVodeGetNumNonlinSolvConvFails(mem_, &n);
+    ncf_ += n;
   }
 
   void Check(int flag, const char* call) const {
@@ -174,7 +180,7 @@ class CvodeStepper : public Stepper {
   SUNNonlinearSolver nls_ = nullptr;
   SUNMatrix A_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
-  long steps_ = 0, rhs_ = 0, g_ = 0;
+  long steps_ = 0, rhs_ = 0, g_ = 0, etf_ = 0, ncf_ = 0;
   std::string last_error_;
 };
 

@@ -103,7 +103,8 @@ Json MetricsJson(const TrialMetrics& m) {
 Json StatsJson(const SolverStats& s) {
   return Json{{"steps", s.steps},           {"rhs_evals", s.rhs_evals},
               {"witness_evals", s.witness_evals}, {"root_returns", s.root_returns},
-              {"reinits", s.reinits},       {"wall_s", s.wall_s}};
+              {"reinits", s.reinits},       {"error_test_fails", s.error_test_fails},
+              {"nonlinear_fails", s.nonlinear_fails}, {"wall_s", s.wall_s}};
 }
 
 Json CheckJson(const ConvergenceReport& r) {

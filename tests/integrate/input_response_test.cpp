@@ -152,3 +152,26 @@ TEST_CASE("a speed-PID trial: split coordinates, direct ReInit and RK4 agree", "
     }
   }
 }
+
+TEST_CASE("a decayed reference rests at zero, never in subnormal doubles", "[input_response]") {
+  // a force pulse, then 3 s of free decay (sigma = c / 2m = 212 /s: e^-636 is far below the
+  // smallest normal double): the state reaches exact zero instead of crawling through the
+  // subnormals, where arithmetic is ~100x slower
+  const double m = 11.3, k = 2.5e8, c = 4783.0, fs = 1e4;
+  std::vector<double> F(30000, 0.0);
+  for (std::size_t i = 0; i < 50; ++i) F[i] = 500.0;
+  const InputResponse r(F, fs, m, k, c);
+  for (std::size_t i = 0; i < F.size(); i += 7) {
+    double x, v;
+    r.At(i / fs + 0.3 / fs, &x, &v);
+    INFO("t = " << i / fs << " s: x_c = " << x << ", v_c = " << v);
+    REQUIRE((x == 0.0 || std::fabs(x) >= 1e-300));
+    REQUIRE((v == 0.0 || std::fabs(v) >= 1e-300));
+  }
+  double x, v;
+  r.At(2.9, &x, &v);
+  CHECK(x == 0.0);
+  CHECK(v == 0.0);
+  r.At(0.003, &x, &v);  // early on, the response is the closed form's
+  CHECK(std::fabs(x) > 1e-7);
+}

@@ -61,6 +61,10 @@ class InputResponse {
     speed_ = speed_ || a_rad_per_s2 != 0.0;
     double x, v, th, w;
     Step(i, 1.0 / fs_, &x, &v);
+    // a free response decays through the subnormal doubles, where every operation costs ~100x
+    // (a 16 s trial spent half its time there): at rest below 1e-200 m and m/s it is zero,
+    // which changes no sum with a displacement or velocity of the plant above 1e-184
+    if (std::fabs(x) < kRest && std::fabs(v) < kRest) x = v = 0.0;
     SpeedStep(i, 1.0 / fs_, &th, &w);
     X_.push_back(x);
     V_.push_back(v);
@@ -120,6 +124,7 @@ class InputResponse {
     *theta = TH_[i] + W_[i] * tau + 0.5 * A_[i] * tau * tau;
   }
 
+  static constexpr double kRest = 1e-200;
   double fs_ = 1.0, wn_ = 0, sigma_ = 0, wd_ = 1, k_ = 1, c_ = 0, m_ = 1;
   bool speed_ = false;
   std::vector<double> F_, A_;           // held force and acceleration per sample

@@ -24,6 +24,8 @@ struct SolverStats {
   long witness_evals = 0;  // root-function (witness) evaluations
   long root_returns = 0;   // located events
   long reinits = 0;        // integrator restarts (events, stage switches, input changes)
+  long error_test_fails = 0;  // steps rejected by the local error test (CVODE)
+  long nonlinear_fails = 0;   // steps rejected because the corrector did not converge (CVODE)
   double wall_s = 0.0;     // wall time of the trial
 };
 

@@ -1,0 +1,188 @@
+#!/usr/bin/env python3
+"""gearsim's speed in one run: the optimised CVODE (build/release) beside the system one
+(build/release-system-cvode), and optionally an older build of gearsim ("before").
+
+Prints four tables (CPU time unless it says wall; medians; one machine, one run, so the
+ratios are fair even when the machine is noisy):
+  1. units, in process (bench_speed): one uncontrolled trial, one low-pass call, one
+     learning run, one perturbation case, one compare;
+  2. whole commands: gearsim run, compare, perturb --cases 100 --jobs 2 (wall and CPU);
+  3. a learning run against its horizon (2, 4, 8, 16 s) and the ratio to the 2 s run;
+  4. perturb against its number of cases (optimised build);
+and whether the two builds' figures agree (every figure bench_speed prints, every number
+of the run and compare summaries): they are expected to be identical.
+
+usage: bench/speed.py [--config configs/nominal.yaml] [--repeats 5] [--quick]
+                      [--before BUILD_DIR]   (e.g. a build of an older commit)
+The system-CVODE tree is configured and built if it is missing:
+  cmake --preset release-system-cvode && cmake --build --preset release-system-cvode
+"""
+import argparse
+import json
+import os
+import re
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TIMING = re.compile(r"(^|\.)(wall_s|created_utc|argv|command|config_source|gearsim_version)(\[\d+\])?$")
+
+
+def build(preset, tree):
+    if not os.path.exists(os.path.join(ROOT, tree, "build.ninja")):
+        subprocess.run(["cmake", "--preset", preset], cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(["cmake", "--build", "--preset", preset], cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+
+
+def run_timed(cmd):
+    """(wall s, CPU s of the child and its threads) of one command."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run(cmd, cwd=ROOT, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu
+
+
+def median(v):
+    v = sorted(v)
+    return v[len(v) // 2]
+
+
+def bench_speed(tree, cfg, repeats, horizons):
+    exe = os.path.join(ROOT, tree, "bench_speed")
+    out = subprocess.run([exe, cfg, str(repeats), horizons], cwd=ROOT, check=True, capture_output=True,
+                         text=True).stdout
+    values, figures = {}, {}
+    for line in out.splitlines():
+        parts = line.split()
+        if parts[0] == "figure":
+            figures[parts[1]] = float(parts[2])
+        else:
+            values[parts[0]] = float(parts[1])
+    return values, figures
+
+
+def leaves(node, prefix=""):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from leaves(v, f"{prefix}.{k}" if prefix else k)
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from leaves(v, f"{prefix}[{i}]")
+    else:
+        yield prefix, node
+
+
+def differences(a, b, label):
+    out = []
+    for key in sorted(set(a) | set(b)):
+        if TIMING.search(key):
+            continue
+        if a.get(key) != b.get(key):
+            out.append(f"{label}{key}: {a.get(key)!r} vs {b.get(key)!r}")
+    return out
+
+
+def ratio(a, b):
+    return f"{a / b:6.2f}x" if a and b else "     -"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--config", default="configs/nominal.yaml")
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--quick", action="store_true", help="fewer repeats, horizons 2 and 4, 20 cases")
+    ap.add_argument("--before", help="a build folder of an older gearsim: whole commands only")
+    args = ap.parse_args()
+    repeats = 3 if args.quick else args.repeats
+    horizons = "2,4" if args.quick else "2,4,8,16"
+    batch = 20 if args.quick else 100
+    cfg = args.config
+
+    build("release", "build/release")
+    build("release-system-cvode", "build/release-system-cvode")
+    trees = {"system": "build/release-system-cvode", "optimised": "build/release"}
+    work = tempfile.mkdtemp(prefix="gearsim-speed-")
+    try:
+        units, figures, whole, summaries = {}, {}, {}, {}
+        for name, tree in trees.items():
+            units[name], figures[name] = bench_speed(tree, cfg, repeats, horizons)
+        exes = {name: os.path.join(ROOT, tree, "gearsim") for name, tree in trees.items()}
+        if args.before:
+            exes = {"before": os.path.join(os.path.abspath(args.before), "gearsim"), **exes}
+        for name, exe in exes.items():
+            w = whole.setdefault(name, {})
+            for cmd in ("run", "compare"):
+                times = []
+                for i in range(repeats):
+                    out = os.path.join(work, f"{name}-{cmd}-{i}")
+                    times.append(run_timed([exe, cmd, cfg, "--out", out]))
+                w[cmd] = (median([t[0] for t in times]), median([t[1] for t in times]))
+                with open(os.path.join(work, f"{name}-{cmd}-0", "summary.json")) as f:
+                    summaries[(name, cmd)] = dict(leaves(json.load(f)))
+            w["perturb"] = run_timed([exe, "perturb", cfg, "--cases", str(batch), "--jobs", "2",
+                                      "--out", os.path.join(work, f"{name}-perturb")])
+        cases = {}
+        for n in ((5, 10, 20) if args.quick else (10, 20, 40, 100)):
+            cases[n] = run_timed([exes["optimised"], "perturb", cfg, "--cases", str(n), "--jobs", "2",
+                                  "--out", os.path.join(work, f"cases-{n}")])
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+    s, o = units["system"], units["optimised"]
+    print(f"gearsim speed ({cfg}; {os.cpu_count()} cores; medians of {repeats}; CPU unless wall)\n")
+    print("1. units, in process                    system   optimised   speed-up   target")
+    rows = [("one uncontrolled trial", "trial_cpu_ms", "ms", "<= 15 ms"),
+            ("one low-pass call (20001 samples)", "lowpass_cpu_ms", "ms", "<= 1.5 ms"),
+            ("one learning run (baseline + 10)", "learning_cpu_ms", "ms", ""),
+            ("one perturb case", "perturb_case_cpu_ms", "ms", ""),
+            ("compare (no control, 2 PIDs, CF-ILC)", "compare_cpu_ms", "ms", "")]
+    for label, key, unit, target in rows:
+        print(f"   {label:<36} {s[key]:8.2f} {o[key]:10.2f}    {ratio(s[key], o[key])}   {target}")
+    print(f"   (uncontrolled trial: {int(o['trial_steps'])} steps)")
+
+    names = list(exes)
+    print("\n2. whole commands" + "".join(f"{n:>18}" for n in names) + "   target")
+    for cmd, target in (("run", "<= 0.25 s"), ("compare", "<= 0.5 s")):
+        print(f"   gearsim {cmd:<12} CPU s " + "".join(f"{whole[n][cmd][1]:18.3f}" for n in names) + f"   {target}")
+    print(f"   perturb {batch} --jobs 2 wall s" + "".join(f"{whole[n]['perturb'][0]:18.2f}" for n in names)
+          + ("   <= 25 s" if batch == 100 else ""))
+    print(f"   perturb {batch} --jobs 2 CPU s " + "".join(f"{whole[n]['perturb'][1]:18.2f}" for n in names)
+          + ("   <= 50 s" if batch == 100 else ""))
+    if "before" in names:
+        b, a = whole["before"], whole["optimised"]
+        print("   before -> optimised: run %s, compare %s, perturb wall %s" %
+              (ratio(b["run"][1], a["run"][1]).strip(), ratio(b["compare"][1], a["compare"][1]).strip(),
+               ratio(b["perturb"][0], a["perturb"][0]).strip()))
+
+    hs = [h for h in horizons.split(",")]
+    print("\n3. a learning run against its horizon (CPU ms; x: against the 2 s run; target 16 s <= 9x)")
+    print("   horizon s" + "".join(f"{h:>10}" for h in hs))
+    for name, u in (("system", s), ("optimised", o)):
+        base = u[f"horizon_{hs[0]}_learning_cpu_ms"]
+        print(f"   {name:<9}" + "".join(f"{u[f'horizon_{h}_learning_cpu_ms']:10.0f}" for h in hs))
+        print(f"   {'':<9}" + "".join(f"{u[f'horizon_{h}_learning_cpu_ms'] / base:9.2f}x" for h in hs))
+
+    print("\n4. perturb against its cases (optimised, --jobs 2)")
+    print("   cases    wall s    CPU s   cases/s wall   CPU s/case")
+    for n, (wall, cpu) in cases.items():
+        print(f"   {n:5d} {wall:9.2f} {cpu:8.2f} {n / wall:14.2f} {cpu / n:12.3f}")
+
+    diffs = differences(figures["system"], figures["optimised"], "bench_speed ")
+    for cmd in ("run", "compare"):
+        diffs += differences(summaries[("system", cmd)], summaries[("optimised", cmd)], f"{cmd} summary ")
+    n_fig = len(figures["optimised"]) + sum(len(summaries[("optimised", c)]) for c in ("run", "compare"))
+    print(f"\nagreement, system vs optimised CVODE: {n_fig - len(diffs)} of {n_fig} figures identical")
+    for d in diffs[:40]:
+        print("   differs:", d)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,6 +1,7 @@
 #include "gearilc/model/plant.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace gearilc {
 
@@ -67,13 +68,31 @@ Mode Plant::ClassifyMode(const State& x) const {
   return m;
 }
 
+namespace {
+// sin and cos of the TE phase, remembered for the next call with the same phase: the
+// corrector's iterates at one time and the witnesses after the step mostly share theta, so
+// most calls are answered without libm; the same argument gives the same bits
+void TeSinCos(double phi_e, double* s, double* c) {
+  thread_local double last = std::numeric_limits<double>::quiet_NaN(), last_s = 0.0, last_c = 1.0;
+  if (!(phi_e == last)) {
+    last = phi_e;
+    last_s = std::sin(phi_e);
+    last_c = std::cos(phi_e);
+  }
+  *s = last_s;
+  *c = last_c;
+}
+}  // namespace
+
 // the mesh force of a fixed mode, with no sign test on the state
 double Plant::MeshForce(const State& x, const Mode& mode, double* k_t, double* x_gap,
                         double* x_gap_rate, double* trial) const {
   const double theta = x[2], omega = x[3];
   const double phi_e = mesh::TePhase(gear_, theta);
-  *x_gap = x[0] - gear_.te_amplitude_m * std::sin(phi_e);
-  *x_gap_rate = x[1] - gear_.te_amplitude_m * gear_.teeth_pinion * omega * std::cos(phi_e);
+  double sin_e, cos_e;
+  TeSinCos(phi_e, &sin_e, &cos_e);
+  *x_gap = x[0] - gear_.te_amplitude_m * sin_e;
+  *x_gap_rate = x[1] - gear_.te_amplitude_m * gear_.teeth_pinion * omega * cos_e;
   const double phi_k = mesh::StiffnessPhase(gear_, derived_, theta, x[0]);
   *k_t = mode.floored ? k_floor_N_per_m_ : mesh::RawStiffness(gear_, phi_k);
   *trial = 0.0;

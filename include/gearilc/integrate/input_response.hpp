@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace gearilc {
@@ -110,11 +111,27 @@ class InputResponse {
     return std::min(i, F_.size() - 1);
   }
 
+  // exp(-sigma tau), cos(wd tau), sin(wd tau), remembered for the next call with the same
+  // tau: CVODE evaluates the right-hand side and the witnesses at one time several times
+  // per step (same argument, same bits; one response belongs to one trial, one thread)
+  void Decay(double tau, double* e, double* co, double* si) const {
+    if (!(tau == memo_tau_)) {
+      memo_tau_ = tau;
+      memo_e_ = std::exp(-sigma_ * tau);
+      memo_co_ = std::cos(wd_ * tau);
+      memo_si_ = std::sin(wd_ * tau);
+    }
+    *e = memo_e_;
+    *co = memo_co_;
+    *si = memo_si_;
+  }
+
   // closed-form free response plus the static part, tau after the start of sample i
   void Step(std::size_t i, double tau, double* x, double* v) const {
     const double xe = F_[i] / k_;
     const double d0 = X_[i] - xe, v0 = V_[i];
-    const double e = std::exp(-sigma_ * tau), co = std::cos(wd_ * tau), si = std::sin(wd_ * tau);
+    double e, co, si;
+    Decay(tau, &e, &co, &si);
     *x = xe + e * (d0 * co + (v0 + sigma_ * d0) / wd_ * si);
     *v = e * (v0 * co - (sigma_ * v0 + wn_ * wn_ * d0) / wd_ * si);
   }
@@ -127,6 +144,7 @@ class InputResponse {
   static constexpr double kRest = 1e-200;
   double fs_ = 1.0, wn_ = 0, sigma_ = 0, wd_ = 1, k_ = 1, c_ = 0, m_ = 1;
   bool speed_ = false;
+  mutable double memo_tau_ = std::numeric_limits<double>::quiet_NaN(), memo_e_ = 1, memo_co_ = 1, memo_si_ = 0;
   std::vector<double> F_, A_;           // held force and acceleration per sample
   std::vector<double> X_, V_, TH_, W_;  // the reference's state at each sample start
 };

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Perturbation batch scaling: wall time of `gearsim perturb` by cases and --jobs, the
-# parallel efficiency, and the 100-case batch against its 60 s target. Prints a table.
+# parallel efficiency, and the 100-case batch against its 25 s target. Prints a table.
 #   bench/bench_batch.sh [build/release/gearsim] [configs/nominal.yaml]
 set -euo pipefail
 gearsim="${1:-build/release/gearsim}"
@@ -28,4 +28,4 @@ for n in 10 20 40; do
   printf "%6d %5d %9.2f %9.2f %9.2f %11.2f\n" "$n" 2 "$w2" "$(calc "$n / $w2")" "$s" "$(calc "$s / 2")"
 done
 w=$(wall 100 2)
-printf "%6d %5d %9.2f %9.2f %9s %11s   target <= 60 s\n" 100 2 "$w" "$(calc "100 / $w")" "-" "-"
+printf "%6d %5d %9.2f %9.2f %9s %11s   target <= 25 s\n" 100 2 "$w" "$(calc "100 / $w")" "-" "-"

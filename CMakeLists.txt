@@ -65,6 +65,7 @@ add_library(gearilc
   src/config/config.cpp
   src/config/key_table.cpp
   src/config/docs.cpp
+  src/config/nominal.cpp
   src/model/params.cpp
   src/model/plant.cpp
   src/model/contact_law.cpp
@@ -102,6 +103,14 @@ configure_file(include/gearilc/version.hpp.in generated/gearilc/version.hpp @ONL
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/reference.json GEARSIM_REFERENCE_JSON)
 configure_file(include/gearilc/reference_data.hpp.in generated/gearilc/reference_data.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/reference.json)
+# the nominal case compiled in, from the one file (a change to it reconfigures)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/configs/nominal.yaml GEARSIM_NOMINAL_YAML)
+string(FIND "${GEARSIM_NOMINAL_YAML}" ")gs_nominal" _gearsim_delim)
+if(NOT _gearsim_delim EQUAL -1)
+  message(FATAL_ERROR "configs/nominal.yaml contains the raw-string delimiter )gs_nominal")
+endif()
+configure_file(include/gearilc/nominal_config_data.hpp.in generated/gearilc/nominal_config_data.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/configs/nominal.yaml)
 
 # the command-line tool: one file per subcommand
 add_executable(gearsim
@@ -112,6 +121,7 @@ add_executable(gearsim
   apps/gearsim/cmd_merge.cpp
   apps/gearsim/cmd_compare.cpp
   apps/gearsim/cmd_keys.cpp
+  apps/gearsim/cmd_config.cpp
 )
 target_link_libraries(gearsim PRIVATE gearilc::gearilc CLI11::CLI11)
 target_compile_options(gearsim PRIVATE ${GEARSIM_WARNINGS})

@@ -1,4 +1,4 @@
-# gearsim nominal case: the paper's spur-gear pair and task, as fixed by the conventions page
+# gearsim nominal case: the paper's spur-gear pair and task, as fixed in docs/model.md
 # (every key, its reason and source: docs/config.md). Provenance of each value after '#':
 #   P = stated in the paper, D = derived from the paper's numbers,
 #   C = calibrated so the uncontrolled rows of Table 2 are reproduced, A = assumed.
@@ -66,7 +66,7 @@ check:
 output:
   format: h5
 
-learning:                         # CF-ILC (Sec. 2.2, Algorithm 1); conventions page settings
+learning:                         # CF-ILC (Sec. 2.2, Algorithm 1); docs/model.md settings
   trials: 10                      # learning trials after the baseline trial 0
   q_f: 0.98                       # Eq. 19 retention factor
   gamma0: 0.012                   # initial learning gain

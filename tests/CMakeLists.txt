@@ -7,6 +7,7 @@ add_executable(gearsim_tests
   config/config_test.cpp
   config/key_table_test.cpp
   config/docs_test.cpp
+  config/nominal_test.cpp
   config/fuzz_test.cpp
   model/mesh_test.cpp
   model/params_test.cpp

@@ -23,7 +23,7 @@ void Ablate(const AblateOptions& opt) {
   stage.WriteText("table2.md", io::AblationMarkdown(rows));
   stage.Commit();
 
-  std::printf("gearsim ablate %s -> %s\n", opt.config.path.c_str(), opt.out.c_str());
+  std::printf("gearsim ablate %s -> %s\n", ConfigLabel(opt.config).c_str(), opt.out.c_str());
   std::vector<const TrialOutcome*> ptrs;
   for (const auto& r : rows) ptrs.push_back(&r);
   PrintMetricsTable(ptrs);

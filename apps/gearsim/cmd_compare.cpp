@@ -34,7 +34,7 @@ void Compare(const CompareCmdOptions& opt) {
   stage.WriteText("summary.json", summary.dump(2) + "\n");
   stage.Commit();
 
-  std::printf("gearsim compare %s -> %s\n", opt.config.path.c_str(), opt.out.c_str());
+  std::printf("gearsim compare %s -> %s\n", ConfigLabel(opt.config).c_str(), opt.out.c_str());
   std::printf("%-30s %9s %9s %8s %8s %7s %5s %12s %10s\n", "controller", "DTE_um", "F_kN", "S_DTE%", "S_F%",
               "loss%", "reeng", "peak/bound", "dw_max");
   for (const auto& r : res.rows) {

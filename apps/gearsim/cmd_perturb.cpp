@@ -132,7 +132,7 @@ void Perturb(const PerturbCmdOptions& opt) {
   stage.WriteText("cases.csv", io::CasesCsv(res.records));
   stage.WriteText("summary.json", summary.dump(2) + "\n");
   stage.Commit();
-  std::printf("gearsim perturb %s --cases %ld --seed %llu%s -> %s\n", opt.config.path.c_str(), b.cases,
+  std::printf("gearsim perturb %s --cases %ld --seed %llu%s -> %s\n", ConfigLabel(opt.config).c_str(), b.cases,
               static_cast<unsigned long long>(b.seed), sn > 1 ? (" --shard " + opt.shard).c_str() : "",
               opt.out.c_str());
   std::printf("%zu cases (%ld resumed) in %.1f s wall with %d jobs\n", res.records.size(), res.resumed, res.wall_s,

@@ -105,7 +105,7 @@ void Run(const RunOptions& opt) {
   stage.WriteText("summary.json", summary.dump(2) + "\n");
   stage.Commit();
 
-  std::printf("gearsim run %s -> %s\n", opt.config.path.c_str(), opt.out.c_str());
+  std::printf("gearsim run %s -> %s\n", ConfigLabel(opt.config).c_str(), opt.out.c_str());
   PrintMetricsTable({&run.baseline});
   const auto& s = run.baseline.result.stats;
   std::printf("baseline solver: %ld steps, %ld rhs evals, %ld events, %.3f s wall\n", s.steps, s.rhs_evals,

@@ -29,7 +29,9 @@ struct ConfigArgs {
   std::string path;
   std::vector<std::string> sets;  // key.path=value, applied in order
 };
-// the positional CONFIG and the repeatable --set of a subcommand
+// how a command's header names its config
+inline std::string ConfigLabel(const ConfigArgs& args) { return args.path.empty() ? "(built-in nominal)" : args.path; }
+// the positional CONFIG (optional: the built-in nominal case) and the repeatable --set
 void AddConfigOptions(CLI::App* cmd, ConfigArgs* args);
 
 // load a config with its overrides (extra: the subcommand's own flags, as key=value, after
@@ -50,5 +52,6 @@ void SetupPerturb(CLI::App& app);
 void SetupMerge(CLI::App& app);
 void SetupCompare(CLI::App& app);
 void SetupKeys(CLI::App& app);
+void SetupConfig(CLI::App& app);
 
 }  // namespace gearsim

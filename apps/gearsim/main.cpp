@@ -4,6 +4,8 @@
 #include <iostream>
 
 #include "common.hpp"
+
+#include "gearilc/config/nominal.hpp"
 #include "gearilc/integrate/integrator.hpp"
 #include "gearilc/version.hpp"
 
@@ -20,7 +22,8 @@ void SetArgv(int argc, char** argv) { Argv().assign(argv, argv + argc); }
 gearilc::io::Invocation Invoked(const std::string& command) { return {command, Argv()}; }
 
 void AddConfigOptions(CLI::App* cmd, ConfigArgs* args) {
-  cmd->add_option("config", args->path, "YAML config file ('-': standard input)")->required();
+  cmd->add_option("config", args->path,
+                  "YAML config file ('-': standard input; none: the built-in nominal case, see gearsim config)");
   cmd->add_option("--set", args->sets,
                   "override a config key, key.path=value (YAML value, repeatable; see gearsim keys)")
       ->allow_extra_args(false);
@@ -30,6 +33,11 @@ gearilc::Config LoadOrFail(const ConfigArgs& args, const std::vector<std::string
   std::vector<std::string> all = args.sets;
   all.insert(all.end(), extra.begin(), extra.end());
   try {
+    if (args.path.empty()) {
+      std::fprintf(stderr, "gearsim: no config given: running the built-in nominal case "
+                           "(configs/nominal.yaml; `gearsim config` prints it)\n");
+      return gearilc::LoadNominalConfig(all);
+    }
     return gearilc::LoadConfig(args.path, all);
   } catch (const gearilc::ConfigError& e) {
     throw CommandError{kExitBadInput, e.what()};
@@ -73,6 +81,7 @@ int main(int argc, char** argv) {
   gearsim::SetupCompare(app);
   gearsim::SetupMerge(app);
   gearsim::SetupKeys(app);
+  gearsim::SetupConfig(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

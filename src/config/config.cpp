@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -649,6 +650,35 @@ Config LoadConfigFromString(const std::string& text, const std::string& source,
   return Parse(text, source, overrides);
 }
 
+namespace {
+// why a config file cannot be read, with what to do about it
+std::string CannotOpen(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    std::string hint = "cannot open the config file: no such file";
+    // what there is to choose from: the file's own folder, else ./configs
+    fs::path dir = fs::path(path).parent_path();
+    if (dir.empty() || !fs::is_directory(dir, ec)) dir = "configs";
+    std::vector<std::string> found;
+    if (fs::is_directory(dir, ec))
+      for (const auto& entry : fs::directory_iterator(dir, ec))
+        if (entry.path().extension() == ".yaml" || entry.path().extension() == ".yml")
+          found.push_back(entry.path().string());
+    std::sort(found.begin(), found.end());
+    if (!found.empty()) {
+      hint += " (configs in " + dir.string() + ":";
+      for (const auto& f : found) hint += " " + f;
+      hint += ")";
+    }
+    return hint + "; without a config the command runs the built-in nominal case, and "
+                  "`gearsim config > my.yaml` writes it as a start for your own";
+  }
+  if (fs::is_directory(path, ec)) return "cannot open the config file: it is a folder";
+  return "cannot open the config file: permission denied or unreadable";
+}
+}  // namespace
+
 Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides) {
   std::stringstream ss;
   if (path == "-") {
@@ -656,7 +686,7 @@ Config LoadConfig(const std::string& path, const std::vector<std::string>& overr
     return LoadConfigFromString(ss.str(), "-", overrides);
   }
   std::ifstream in(path);
-  if (!in) throw ConfigError(path + ":1:1: (file): cannot open the config file");
+  if (!in) throw ConfigError(path + ":1:1: (file): " + CannotOpen(path));
   ss << in.rdbuf();
   return LoadConfigFromString(ss.str(), path, overrides);
 }

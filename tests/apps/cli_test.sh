@@ -54,6 +54,21 @@ check "bad --set exit 2" "[ $? -eq 2 ]"
 check "bad --set names the flag" "grep -qx 'gearsim: --set contact.half_backlash_um=-1: b_half must be >= 0' '$work/badset.err'"
 check "nothing written on bad --set" "[ ! -e '$work/badset' ]"
 
+# no config: the built-in nominal case, said on stderr, the same config hash as the file
+(cd "$work" && "$gearsim" run --trials 0 --out "$work/builtin" > /dev/null 2> "$work/builtin.err")
+check "no config exit 0" "[ $? -eq 0 ]"
+check "no config said on stderr" "grep -q 'built-in nominal case' '$work/builtin.err'"
+"$gearsim" run "$src/configs/nominal.yaml" --trials 0 --out "$work/file0" > /dev/null 2>&1
+hash_of() { grep -o '"config_hash": "[0-9a-f]*"' "$1/summary.json"; }
+check "built-in hash = file hash" "[ -n \"\$(hash_of '$work/builtin')\" ] && [ \"\$(hash_of '$work/builtin')\" = \"\$(hash_of '$work/file0')\" ]"
+check "gearsim config prints nominal.yaml" "\"$gearsim\" config | cmp -s - '$src/configs/nominal.yaml'"
+"$gearsim" config --resolved --set task.horizon_s=3 > "$work/resolved.yaml" 2> /dev/null
+check "config --resolved applies --set" "grep -q 'horizon_s: 3' '$work/resolved.yaml'"
+# a config that does not exist: exit 2 and a hint
+(cd "$src" && "$gearsim" run nominal.yaml --out "$work/missing" > /dev/null 2> "$work/missing.err")
+check "missing config exit 2" "[ $? -eq 2 ]"
+check "missing config hint lists configs/" "grep -q 'configs/nominal.yaml' '$work/missing.err' && grep -q 'gearsim config' '$work/missing.err'"
+
 # every key listed, and the reference page and schema print
 check "keys lists every key" "[ \$(\"$gearsim\" keys | wc -l) -gt 85 ]"
 check "keys --schema is JSON" "\"$gearsim\" keys --schema | grep -q '\"\$schema\"'"

@@ -1,5 +1,5 @@
 // The Table 2 ablation: each case is the config change it names, the converged rows match
-// the conventions page, the undamped ones are flagged.
+// docs/model.md, the undamped ones are flagged.
 
 #include <catch2/catch.hpp>
 
@@ -8,10 +8,10 @@
 
 using namespace gearilc;
 
-TEST_CASE("ablation: converged rows match the conventions page, undamped rows are flagged", "[experiment][ablation]") {
+TEST_CASE("ablation: converged rows match docs/model.md, undamped rows are flagged", "[experiment][ablation]") {
   const auto rows = RunAblation(testing::Nominal(), true);
   REQUIRE(rows.size() == 7);
-  // conventions page: DTE um, F kN, loss %, re-engagements
+  // docs/model.md: DTE um, F kN, loss %, re-engagements
   struct Ref { const char* key; double dte, f, loss; long re; };
   const Ref refs[] = {{"full", 19.66, 1.555, 3.10, 30},        {"no_backlash", 19.65, 1.586, 0, 0},
                       {"no_contact_nonlinearity", 19.65, 1.584, 0, 0}, {"no_tvms", 18.76, 1.174, 0, 0},

@@ -1,4 +1,4 @@
-// The nominal CF-ILC run against the conventions page, with the bounds checked on the
+// The nominal CF-ILC run against docs/model.md, with the bounds checked on the
 // executed inputs themselves.
 
 #include <catch2/catch.hpp>
@@ -8,8 +8,8 @@
 
 using namespace gearilc;
 
-TEST_CASE("nominal CF-ILC reproduces the conventions page's learning behaviour", "[learning]") {
-  // conventions page: trade-off trial 5, -12.0 % DTE, -25.3 % mesh force, trial 10 rejected
+TEST_CASE("nominal CF-ILC reproduces docs/model.md's learning behaviour", "[learning]") {
+  // docs/model.md: trade-off trial 5, -12.0 % DTE, -25.3 % mesh force, trial 10 rejected
   const LearningRun run = RunLearning(testing::Nominal());
   REQUIRE(run.trials.size() == 10);
   CHECK(run.selection.tradeoff == 5);

@@ -12,7 +12,7 @@ using namespace gearilc;
 
 TEST_CASE("nominal baseline: regression values", "[experiment][regression]") {
   // Produced by `gearsim run configs/nominal.yaml` (CVODE Adams, rtol 1e-8) on 2026-12-12;
-  // the conventions page's independent implementation gives 19.66 / 1.555 / 3.10 / 30.
+  // the independent implementation of docs/model.md gives 19.66 / 1.555 / 3.10 / 30.
   const auto t = RunTrial(testing::Nominal(), "baseline", false);
   CHECK(t.metrics.dte_ac_rms_um == Approx(19.6648).epsilon(1e-4));
   CHECK(t.metrics.mesh_force_ac_rms_kN == Approx(1.5554).epsilon(1e-4));
@@ -20,7 +20,7 @@ TEST_CASE("nominal baseline: regression values", "[experiment][regression]") {
   CHECK(t.metrics.mesh_force_p2p_kN == Approx(6.3925).epsilon(1e-4));
   CHECK(t.metrics.contact_loss_pct == Approx(100.0 * 62 / 2001));
   CHECK(t.metrics.reengagements == 30);
-  // acceptance against the conventions page: 0.5 % on the RMS values
+  // acceptance against docs/model.md: 0.5 % on the RMS values
   CHECK(t.metrics.dte_ac_rms_um == Approx(19.66).epsilon(0.005));
   CHECK(t.metrics.mesh_force_ac_rms_kN == Approx(1.555).epsilon(0.005));
 }

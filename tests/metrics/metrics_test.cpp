@@ -1,4 +1,4 @@
-// Window indexing and the metric definitions of the conventions page.
+// Window indexing and the metric definitions of docs/model.md.
 
 #include <catch2/catch.hpp>
 

@@ -7,7 +7,7 @@
 
 using namespace gearilc;
 
-TEST_CASE("derived quantities of the nominal gear match the conventions page", "[params]") {
+TEST_CASE("derived quantities of the nominal gear match docs/model.md", "[params]") {
   const Derived d = ComputeDerived(testing::Nominal().gear);
   CHECK(d.base_radius_pinion_m * 1e3 == Approx(35.24).margin(0.005));
   CHECK(d.base_radius_gear_m * 1e3 == Approx(70.48).margin(0.005));

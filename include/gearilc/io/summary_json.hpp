@@ -45,7 +45,7 @@ Json ScoresJson(const learner::Scores& s);
 Json RunSummary(const Invocation& inv, const Config& config, const LearningRun& run);
 Json AblationSummary(const Invocation& inv, const Config& config, const std::vector<TrialOutcome>& rows);
 Json CompareSummary(const Invocation& inv, const Config& config, const CompareResult& result);
-// table2.md: the ablation beside the paper's Table 2 and the conventions page's figures
+// table2.md: the ablation beside the paper's Table 2 and the independent implementation's figures (docs/model.md)
 std::string AblationMarkdown(const std::vector<TrialOutcome>& rows);
 
 // the perturbation batch: what identifies it, and its statistics

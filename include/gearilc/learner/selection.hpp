@@ -1,5 +1,5 @@
 #pragma once
-// Representative-trial selection (Eq. 22-24, conventions page): improvement rates against
+// Representative-trial selection (Eq. 22-24, docs/model.md): improvement rates against
 // the baseline, the scores S_RMS, S_P2P, J_mid, the steady-window input cost C_u, and the
 // performance-optimal, P2P-optimal and trade-off picks among the retained trials j >= 1.
 

@@ -95,7 +95,7 @@ struct Sampling {
   std::optional<Invalid> Check(const Task& task) const;
 };
 
-// evaluation windows (conventions page)
+// evaluation windows (docs/model.md)
 struct Windows {
   double mid_start_s = 0.40;   // mid-transient window, inclusive
   double mid_end_s = 0.60;     // inclusive

@@ -2,8 +2,10 @@ cmake_minimum_required(VERSION 3.25)
 project(gearsim VERSION 0.2.0 LANGUAGES CXX)
 
 # options are namespaced so a parent project can tell them apart
-option(GEARSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
-option(GEARSIM_BUILD_BENCH "Build the benchmark programs" ON)
+# tests and benchmarks default off when gearsim is a subproject of another build
+option(GEARSIM_BUILD_TESTS "Build the Catch2 test suite" ${PROJECT_IS_TOP_LEVEL})
+option(GEARSIM_BUILD_BENCH "Build the benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(GEARSIM_INSTALL "Install gearsim, the gearilc library, its CMake package and docs" ${PROJECT_IS_TOP_LEVEL})
 option(GEARSIM_WERROR "Treat our own warnings as errors" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -89,14 +91,18 @@ add_library(gearilc
   src/io/reference.cpp
 )
 add_library(gearilc::gearilc ALIAS gearilc)
+include(GNUInstallDirs)
 target_include_directories(gearilc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # HDF5's C++ headers are system headers: keep their warnings out of ours
-target_include_directories(gearilc SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(gearilc PUBLIC
-  ${GEARSIM_SUNDIALS_LIBS}
-  Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json ${HDF5_LIBRARIES} Threads::Threads)
+target_include_directories(gearilc SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+# the public headers need Eigen (the learner's FFT) and nlohmann/json (summaries); the rest
+# is the implementation's
+target_link_libraries(gearilc
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE ${GEARSIM_SUNDIALS_LIBS} yaml-cpp ${HDF5_LIBRARIES} Threads::Threads)
 target_compile_options(gearilc PRIVATE ${GEARSIM_WARNINGS})
 configure_file(include/gearilc/version.hpp.in generated/gearilc/version.hpp @ONLY)
 # the published reference figures, one data file for the C++ code and scripts/plot.py
@@ -132,6 +138,72 @@ if(GEARSIM_BUILD_BENCH)
     target_link_libraries(${bench} PRIVATE gearilc::gearilc)
     target_compile_options(${bench} PRIVATE ${GEARSIM_WARNINGS})
   endforeach()
+endif()
+
+# the man page, from --help and --version (help2man, where it is installed)
+find_program(GEARSIM_HELP2MAN help2man)
+if(GEARSIM_HELP2MAN)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/gearsim.1
+    COMMAND ${GEARSIM_HELP2MAN} --no-info --section=1
+            --name "spur-gear contact vibration under variable speed, and its suppression by CF-ILC"
+            --output=${CMAKE_CURRENT_BINARY_DIR}/gearsim.1 $<TARGET_FILE:gearsim>
+    DEPENDS gearsim VERBATIM)
+  add_custom_target(gearsim_man ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/gearsim.1)
+else()
+  message(STATUS "gearsim: help2man not found: no man page (scripts/bootstrap.sh installs it)")
+endif()
+
+if(GEARSIM_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS gearsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS gearilc EXPORT gearilcTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/gearilc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/gearilc/version.hpp
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gearilc)
+  # the optimised CVODE the static library was linked against comes along, whole
+  set(_gearsim_sundials_install "")
+  if(GEARSIM_SUNDIALS_KIND STREQUAL "optimised")
+    set(_gearsim_sundials_install "${CMAKE_INSTALL_LIBDIR}/gearsim/sundials")
+    install(DIRECTORY ${GEARSIM_SUNDIALS_PREFIX}/ DESTINATION ${_gearsim_sundials_install})
+  endif()
+  set(_gearsim_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/gearilc)
+  install(EXPORT gearilcTargets NAMESPACE gearilc:: DESTINATION ${_gearsim_cmake_dir})
+  configure_package_config_file(cmake/gearilcConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/gearilcConfig.cmake INSTALL_DESTINATION ${_gearsim_cmake_dir})
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/gearilcConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gearilcConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/gearilcConfigVersion.cmake DESTINATION ${_gearsim_cmake_dir})
+  # pkg-config: a static library lists everything it needs in Libs
+  set(GEARSIM_PC_LIBS "")
+  foreach(lib cvode nvecserial sunlinsoldense sunmatrixdense sunnonlinsolfixedpoint sunnonlinsolnewton)
+    if(_gearsim_sundials_install)
+      string(APPEND GEARSIM_PC_LIBS " \${libdir}/gearsim/sundials/lib/libsundials_${lib}.a")
+    else()
+      string(APPEND GEARSIM_PC_LIBS " -lsundials_${lib}")
+    endif()
+  endforeach()
+  if(_gearsim_sundials_install)
+    string(APPEND GEARSIM_PC_LIBS " \${libdir}/gearsim/sundials/lib/libsundials_generic.a")
+  endif()
+  foreach(lib ${HDF5_LIBRARIES})
+    string(APPEND GEARSIM_PC_LIBS " ${lib}")
+  endforeach()
+  string(APPEND GEARSIM_PC_LIBS " -lyaml-cpp -pthread")
+  # relocatable: the prefix is found from the .pc file's own folder, so --prefix at install works
+  file(RELATIVE_PATH GEARSIM_PC_UP /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+  string(REGEX REPLACE "/$" "" GEARSIM_PC_UP "${GEARSIM_PC_UP}")
+  configure_file(cmake/gearilc.pc.in ${CMAKE_CURRENT_BINARY_DIR}/gearilc.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gearilc.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+  install(FILES README.md CHANGELOG.md LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
+  install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+  install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gearsim/configs)
+  install(FILES scripts/gearsim-completion.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+          RENAME gearsim)
+  if(GEARSIM_HELP2MAN)
+    install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gearsim.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  endif()
 endif()
 
 if(GEARSIM_BUILD_TESTS)

@@ -46,6 +46,8 @@ add_executable(gearsim_tests
 )
 target_link_libraries(gearsim_tests PRIVATE gearilc::gearilc Catch2::Catch2)
 target_include_directories(gearsim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# the HDF5 tests open the files themselves
+target_include_directories(gearsim_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(gearsim_tests PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(gearsim_tests PRIVATE ${GEARSIM_WARNINGS})
 catch_discover_tests(gearsim_tests)
@@ -58,6 +60,13 @@ add_test(NAME cli_errors
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
 
 # the batch end to end: GNU parallel shards + merge, kill and resume
+add_test(NAME completion
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/completion_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+if(GEARSIM_INSTALL)
+  add_test(NAME install_find_package
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_find_package PROPERTIES TIMEOUT 900)
+endif()
 add_test(NAME perturb_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cmd_perturb_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
 

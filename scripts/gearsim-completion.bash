@@ -1,0 +1,52 @@
+# bash completion for gearsim: subcommands, their flags, and file names where a value is a
+# path. Installed as share/bash-completion/completions/gearsim; to use it from a checkout:
+#   source scripts/gearsim-completion.bash
+# tests/apps/completion_test.sh checks that every flag of every subcommand's --help is here.
+
+_gearsim() {
+  local cur prev sub i
+  cur="${COMP_WORDS[COMP_CWORD]}"
+  prev="${COMP_WORDS[COMP_CWORD-1]}"
+  local subcommands="run ablate compare perturb merge keys config"
+  sub=""
+  for ((i = 1; i < COMP_CWORD; i++)); do
+    case "${COMP_WORDS[i]}" in
+      run|ablate|compare|perturb|merge|keys|config) sub="${COMP_WORDS[i]}"; break ;;
+    esac
+  done
+  if [[ -z "$sub" ]]; then
+    COMPREPLY=($(compgen -W "$subcommands --help --version" -- "$cur"))
+    return
+  fi
+  # values of flags
+  case "$prev" in
+    --out) COMPREPLY=($(compgen -d -- "$cur")); return ;;
+    --format) COMPREPLY=($(compgen -W "h5 csv" -- "$cur")); return ;;
+    --set)
+      # key paths from the key table (the first column of gearsim keys), then =value
+      local keys
+      keys="$(gearsim keys 2> /dev/null | awk 'NR > 1 && $1 ~ /\./ {print $1 "="}')"
+      compopt -o nospace 2> /dev/null
+      COMPREPLY=($(compgen -W "$keys" -- "$cur"))
+      return ;;
+    --cases|--seed|--trials|--jobs|-j|--shard) return ;;
+  esac
+  local flags=""
+  case "$sub" in
+    run) flags="--set --out --format --trials --check --no-rollback" ;;
+    ablate) flags="--set --out --check" ;;
+    compare) flags="--set --out" ;;
+    perturb) flags="--set --cases --seed --jobs -j --shard --out --trials" ;;
+    merge) flags="--out --force" ;;
+    keys) flags="--markdown --schema" ;;
+    config) flags="--set --resolved" ;;
+  esac
+  if [[ "$cur" == -* ]]; then
+    COMPREPLY=($(compgen -W "$flags --help -h" -- "$cur"))
+  elif [[ "$sub" == merge ]]; then
+    COMPREPLY=($(compgen -d -- "$cur"))
+  else
+    COMPREPLY=($(compgen -f -X '!*.yaml' -- "$cur") $(compgen -f -X '!*.yml' -- "$cur") $(compgen -d -- "$cur"))
+  fi
+}
+complete -F _gearsim gearsim

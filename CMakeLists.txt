@@ -53,7 +53,7 @@ message(STATUS "gearsim: CVODE ${SUNDIALS_VERSION} (${GEARSIM_SUNDIALS_KIND}) fr
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS CXX HL)  # HL: dimension scales
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -102,7 +102,7 @@ target_include_directories(gearilc SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 # is the implementation's
 target_link_libraries(gearilc
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE ${GEARSIM_SUNDIALS_LIBS} yaml-cpp ${HDF5_LIBRARIES} Threads::Threads)
+  PRIVATE ${GEARSIM_SUNDIALS_LIBS} yaml-cpp ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES} Threads::Threads)
 target_compile_options(gearilc PRIVATE ${GEARSIM_WARNINGS})
 configure_file(include/gearilc/version.hpp.in generated/gearilc/version.hpp @ONLY)
 # the published reference figures, one data file for the C++ code and scripts/plot.py
@@ -187,7 +187,7 @@ if(GEARSIM_INSTALL)
   if(_gearsim_sundials_install)
     string(APPEND GEARSIM_PC_LIBS " \${libdir}/gearsim/sundials/lib/libsundials_generic.a")
   endif()
-  foreach(lib ${HDF5_LIBRARIES})
+  foreach(lib ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES})
     string(APPEND GEARSIM_PC_LIBS " ${lib}")
   endforeach()
   string(APPEND GEARSIM_PC_LIBS " -lyaml-cpp -pthread")

@@ -22,6 +22,7 @@ _gearsim() {
   case "$prev" in
     --out) COMPREPLY=($(compgen -d -- "$cur")); return ;;
     --format) COMPREPLY=($(compgen -W "h5 csv" -- "$cur")); return ;;
+    --save-trials) COMPREPLY=($(compgen -W "selected tradeoff all" -- "$cur")); return ;;
     --set)
       # key paths from the key table (the first column of gearsim keys), then =value
       local keys
@@ -33,7 +34,7 @@ _gearsim() {
   esac
   local flags=""
   case "$sub" in
-    run) flags="--set --out --format --trials --check --no-rollback" ;;
+    run) flags="--set --out --format --save-trials --trials --check --no-rollback" ;;
     ablate) flags="--set --out --check" ;;
     compare) flags="--set --out" ;;
     perturb) flags="--set --cases --seed --jobs -j --shard --out --trials" ;;

@@ -44,7 +44,7 @@ add_executable(gearsim_tests
   io/trace_csv_test.cpp
   io/trace_h5_test.cpp
 )
-target_link_libraries(gearsim_tests PRIVATE gearilc::gearilc Catch2::Catch2)
+target_link_libraries(gearsim_tests PRIVATE gearilc::gearilc Catch2::Catch2 ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(gearsim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # the HDF5 tests open the files themselves
 target_include_directories(gearsim_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -59,14 +59,16 @@ add_test(NAME layout COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.sh ${P
 add_test(NAME cli_errors
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
 
-# the batch end to end: GNU parallel shards + merge, kill and resume
+# the bash completion knows every flag of every --help
 add_test(NAME completion
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/completion_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+# cmake --install into a temporary prefix, and projects that use it
 if(GEARSIM_INSTALL)
   add_test(NAME install_find_package
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install_find_package PROPERTIES TIMEOUT 900)
 endif()
+# the batch end to end: GNU parallel shards + merge, kill and resume
 add_test(NAME perturb_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cmd_perturb_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
 
@@ -77,6 +79,9 @@ if(GEARSIM_PYTHON)
   # behaviour unchanged: every number of the stored pre-redesign summaries, bit for bit
   add_test(NAME regression_summaries
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/regression/regression_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+  # trace.h5 as h5py and xarray (h5netcdf) users open it
+  add_test(NAME trace_h5_tools
+    COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/trace_h5_tools_test.py $<TARGET_FILE:gearsim>)
   add_test(NAME plot_report
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
 else()

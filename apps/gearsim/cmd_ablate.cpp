@@ -3,6 +3,8 @@
 #include "common.hpp"
 #include "gearilc/experiments/ablate.hpp"
 #include "gearilc/io/output_stage.hpp"
+#include "gearilc/io/trace_csv.hpp"
+#include "gearilc/io/trace_h5.hpp"
 
 namespace gearsim {
 
@@ -19,6 +21,14 @@ void Ablate(const AblateOptions& opt) {
   const Config cfg = LoadOrFail(opt.config);
   io::OutputStage stage(opt.out);  // writable, checked before anything is simulated
   const auto rows = RunAblation(cfg, opt.check);
+  // one trace per case, named as in the summary
+  std::vector<io::NamedTrial> traces;
+  for (const auto& r : rows) traces.push_back({r.name, &r.result, "ablation case " + r.name});
+  if (cfg.output.format == TraceFormat::kH5) {
+    io::WriteTraceH5(stage.Path("trace.h5"), traces, {}, nullptr, cfg);
+  } else {
+    for (const auto& t : traces) io::WriteTraceCsv(stage.Path(t.group + ".csv"), *t.trial);
+  }
   stage.WriteText("summary.json", io::AblationSummary(Invoked("ablate"), cfg, rows).dump(2) + "\n");
   stage.WriteText("table2.md", io::AblationMarkdown(rows));
   stage.Commit();

@@ -25,9 +25,9 @@ void Compare(const CompareCmdOptions& opt) {
   const io::Json summary = io::CompareSummary(Invoked("compare"), cfg, res);
 
   std::vector<io::NamedTrial> traces;
-  for (const auto& r : res.rows) traces.push_back({r.key, &r.trial.result});
+  for (const auto& r : res.rows) traces.push_back({r.key, &r.trial.result, r.label});
   if (cfg.output.format == TraceFormat::kH5) {
-    io::WriteTraceH5(stage.Path("trace.h5"), traces, {}, cfg);
+    io::WriteTraceH5(stage.Path("trace.h5"), traces, {}, nullptr, cfg);
   } else {
     for (const auto& t : traces) io::WriteTraceCsv(stage.Path(t.group + ".csv"), *t.trial);
   }

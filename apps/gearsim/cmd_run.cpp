@@ -1,6 +1,7 @@
 // gearsim run CONFIG: the baseline trial 0 and the CF-ILC learning trials (Algorithm 1),
 // with representative selection; --no-rollback runs the matched comparator of section 3.5.
 
+#include <algorithm>
 #include <cmath>
 
 #include "common.hpp"
@@ -17,6 +18,7 @@ struct RunOptions {
   ConfigArgs config;
   std::string out = "out/run";
   std::string format;  // h5 | csv; empty: the config's output.format
+  std::string save_trials;  // selected | tradeoff | all; empty: the config's output.save_trials
   bool check = false;
   bool no_rollback = false;
   int trials = -1;     // override of learning.trials (-1: the config's)
@@ -70,11 +72,45 @@ void PrintLearning(const gearilc::LearningRun& run) {
   }
 }
 
+// the trials trace.h5 holds (output.save_trials), each as trial_J (the baseline as
+// baseline), and the roles as links to them: tradeoff, performance, p2p, terminal
+void TraceSelection(const gearilc::Config& cfg, const gearilc::LearningRun& run,
+                    std::vector<gearilc::io::NamedTrial>* named, std::vector<gearilc::io::GroupLink>* links) {
+  using gearilc::SaveTrials;
+  const auto& sel = run.selection;
+  auto group = [](int j) { return j == 0 ? std::string("baseline") : "trial_" + std::to_string(j); };
+  std::vector<std::pair<std::string, int>> roles = {{"tradeoff", sel.tradeoff}};
+  if (cfg.output.save_trials != SaveTrials::kTradeoff) {
+    roles.push_back({"performance", sel.performance});
+    roles.push_back({"p2p", sel.p2p});
+    roles.push_back({"terminal", run.terminal_trial});
+  }
+  std::vector<int> keep = {0};
+  for (const auto& [role, j] : roles) keep.push_back(j);
+  if (cfg.output.save_trials == SaveTrials::kSelected)
+    keep.insert(keep.end(), run.rejected.begin(), run.rejected.end());
+  if (cfg.output.save_trials == SaveTrials::kAll)
+    for (int j = 1; j < static_cast<int>(run.results.size()); ++j) keep.push_back(j);
+  std::sort(keep.begin(), keep.end());
+  keep.erase(std::unique(keep.begin(), keep.end()), keep.end());
+  for (int j : keep) {
+    std::string what = j == 0 ? "the same-initial-condition baseline (trial 0, no input)"
+                              : "learning trial " + std::to_string(j);
+    if (j > 0 && std::find(run.rejected.begin(), run.rejected.end(), j) != run.rejected.end())
+      what += ", rejected (rolled back)";
+    for (const auto& [role, r] : roles)
+      if (r == j) what += "; " + role;
+    named->push_back({group(j), &run.results[static_cast<std::size_t>(j)], what});
+  }
+  for (const auto& [role, j] : roles) links->push_back({role, group(j)});
+}
+
 void Run(const RunOptions& opt) {
   using namespace gearilc;
   // the flags are shorthands for keys: validated and recorded like --set
   std::vector<std::string> flags;
   if (!opt.format.empty()) flags.push_back("output.format=" + opt.format);
+  if (!opt.save_trials.empty()) flags.push_back("output.save_trials=" + opt.save_trials);
   if (opt.no_rollback) flags.push_back("learning.rollback=false");
   if (opt.trials >= 0) flags.push_back("learning.trials=" + std::to_string(opt.trials));
   const Config cfg = LoadOrFail(opt.config, flags);
@@ -88,11 +124,16 @@ void Run(const RunOptions& opt) {
   const int tradeoff = run.selection.tradeoff;
   const auto& tradeoff_result = run.results[static_cast<std::size_t>(tradeoff)];
   if (cfg.output.format == TraceFormat::kH5) {
-    std::vector<io::NamedTrial> named = {{"baseline", &run.results[0]}};
-    if (tradeoff > 0) named.push_back({"tradeoff", &tradeoff_result});
-    io::Matrix u{"u_exec", "kN", run.u_exec_kN.size(), run.u_exec_kN[0].size(), {}};
-    for (const auto& row : run.u_exec_kN) u.data.insert(u.data.end(), row.begin(), row.end());
-    io::WriteTraceH5(stage.Path("trace.h5"), named, {u}, cfg);
+    std::vector<io::NamedTrial> named;
+    std::vector<io::GroupLink> links;
+    TraceSelection(cfg, run, &named, &links);
+    io::InputRows u;
+    u.t_s = run.results[0].trace.t_s;
+    for (std::size_t j = 0; j < run.u_exec_kN.size(); ++j) {
+      u.trials.push_back(static_cast<int>(j));
+      u.u_kN.push_back(run.u_exec_kN[j]);
+    }
+    io::WriteTraceH5(stage.Path("trace.h5"), named, links, &u, cfg);
   } else {
     io::WriteTraceCsv(stage.Path("baseline.csv"), run.results[0]);
     io::WriteEventsCsv(stage.Path("baseline_events.csv"), run.results[0]);
@@ -122,6 +163,10 @@ void SetupRun(CLI::App& app) {
   cmd->add_option("--out", opt->out, "output folder")->capture_default_str();
   cmd->add_option("--format", opt->format, "trace format (default: the config's output.format)")
       ->check(CLI::IsMember({"h5", "csv"}));
+  cmd->add_option("--save-trials", opt->save_trials,
+                  "trials in trace.h5: selected (the representatives, rejected and terminal), tradeoff, all "
+                  "(default: output.save_trials)")
+      ->check(CLI::IsMember({"selected", "tradeoff", "all"}));
   cmd->add_option("--trials", opt->trials, "learning trials after the baseline (default: learning.trials)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--check", opt->check,

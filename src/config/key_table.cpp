@@ -348,6 +348,15 @@ std::vector<Key> OutputKeys() {
       Bind("output.format", M(output.format)).Choices({"h5", "csv"})
           .Doc("trace format: trace.h5, or one CSV per trace; summary.json is written either way")
           .From("default"),
+      Bind("output.save_trials", M(output.save_trials)).Choices({"selected", "tradeoff", "all"})
+          .Doc("run: the trials trace.h5 holds; selected: the baseline, the performance, P2P and trade-off "
+               "representatives, the rejected trials and the terminal one; tradeoff: the baseline and the "
+               "trade-off trial; all: every trial (CSV: the baseline and the trade-off trial)")
+          .From("default"),
+      Bind("output.h5_deflate_level", M(output.h5_deflate_level)).In(0, 9)
+          .Doc("trace.h5: deflate level of every dataset, with the shuffle filter; 0 writes them uncompressed")
+          .From("A: level 1 makes the nominal run's trace.h5 0.47 of its size (5.4 of 11.6 MB), as level 4 "
+                "does, for a third more CPU time of the run; 0 when writing speed matters"),
   };
 }
 

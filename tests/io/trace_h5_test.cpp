@@ -1,9 +1,11 @@
 // trace.h5 read back with the HDF5 library: a group per trace, every signal the trace's
-// length with its unit, the events, and the config.
+// length with CF units and a long name over the time scale, compressed, the events with an
+// enum kind, role links, the inputs over the trial and time scales, and the config.
 
 #include <catch2/catch.hpp>
 
 #include <H5Cpp.h>
+#include <hdf5_hl.h>
 
 #include <filesystem>
 
@@ -12,30 +14,78 @@
 
 using namespace gearilc;
 
+namespace {
+std::string StringAttr(const H5::H5Object& obj, const std::string& name) {
+  std::string v;
+  H5::Attribute a = obj.openAttribute(name);
+  a.read(a.getStrType(), v);
+  return v;
+}
+}  // namespace
+
 TEST_CASE("trace.h5 holds the signals with units, the events and the config", "[io][h5]") {
   TrialResult r;
   Observation o{1e-6, 0.1, 2e-6, 2.5e8, 100.0, 100.0, 2500.0, 5.0, 1, 1};
   for (int k = 0; k < 5; ++k) r.trace.Append(k * 1e-4, {160e-6, 0.0, 0.0, 0.0}, o);
-  r.events = {{1.5e-4, EventKind::kContactLoss, 0}};
+  r.events = {{1.5e-4, EventKind::kContactLoss, 0}, {2.5e-4, EventKind::kReengagement, 1}};
   const std::string path = (std::filesystem::temp_directory_path() / "gearsim_trace_test.h5").string();
-  io::Matrix m{"u_exec", "kN", 2, 3, {1, 2, 3, 4, 5, 6}};
-  io::WriteTraceH5(path, {{"baseline", &r}}, {m}, testing::Nominal());
+  io::InputRows in{r.trace.t_s, {0, 3}, {{0, 0, 0, 0, 0}, {0.1, 0.2, 0.3, 0.2, 0.1}}};
+  io::WriteTraceH5(path, {{"baseline", &r, "the baseline"}, {"trial_3", &r, "learning trial 3"}},
+                   {{"tradeoff", "trial_3"}}, &in, testing::Nominal());
   H5::H5File f(path, H5F_ACC_RDONLY);
   H5::DataSet x = f.openDataSet("/baseline/x_rel");
   hsize_t dims[2] = {0, 0};
   x.getSpace().getSimpleExtentDims(dims);
   CHECK(dims[0] == 5);
-  std::string unit;
-  H5::Attribute a = x.openAttribute("unit");
-  a.read(a.getStrType(), unit);
-  CHECK(unit == "m");
-  H5::DataSet ev = f.openDataSet("/baseline/events/time");
-  ev.getSpace().getSimpleExtentDims(dims);
-  CHECK(dims[0] == 1);
+  CHECK(StringAttr(x, "units") == "m");
+  CHECK(!StringAttr(x, "long_name").empty());
+  CHECK(StringAttr(f.openDataSet("/baseline/v_rel"), "units") == "m s-1");
+  CHECK(StringAttr(f.openDataSet("/baseline/k_t"), "units") == "N m-1");
+  // dte_um is x_rel in micrometres
+  double dte[5];
+  f.openDataSet("/baseline/dte_um").read(dte, H5::PredType::NATIVE_DOUBLE);
+  CHECK(dte[0] == Approx(160.0));
+  // t is a dimension scale, attached to the signals; the data are shuffled and deflated
+  H5::DataSet t = f.openDataSet("/baseline/t");
+  CHECK(H5DSis_scale(t.getId()) > 0);
+  CHECK(H5DSis_attached(x.getId(), t.getId(), 0) > 0);
+  const H5::DSetCreatPropList p = x.getCreatePlist();
+  CHECK(p.getLayout() == H5D_CHUNKED);
+  bool deflate = false, shuffle = false;
+  for (int i = 0; i < p.getNfilters(); ++i) {
+    unsigned flags = 0;
+    size_t nelem = 0;
+    unsigned cd[4];
+    char name[64];
+    unsigned config = 0;
+    const H5Z_filter_t id = p.getFilter(i, flags, nelem, cd, sizeof name, name, config);
+    deflate = deflate || id == H5Z_FILTER_DEFLATE;
+    shuffle = shuffle || id == H5Z_FILTER_SHUFFLE;
+  }
+  CHECK(deflate);
+  CHECK(shuffle);
+  // events: an enum kind with the names
+  H5::DataSet ek = f.openDataSet("/baseline/events/kind");
+  CHECK(ek.getTypeClass() == H5T_ENUM);
+  H5::EnumType et = ek.getEnumType();
+  int codes[2];
+  ek.read(codes, et);
+  CHECK(et.nameOf(&codes[0], 64) == EventKindName(EventKind::kContactLoss));
+  CHECK(et.nameOf(&codes[1], 64) == EventKindName(EventKind::kReengagement));
+  // a role is a link to a trial's group
+  CHECK(f.nameExists("/tradeoff/x_rel"));
+  CHECK(StringAttr(f.openGroup("/trial_3"), "description") == "learning trial 3");
+  // the inputs: [trial, t] over the trial and time scales
   H5::DataSet u = f.openDataSet("/u_exec");
   u.getSpace().getSimpleExtentDims(dims);
   CHECK(dims[0] == 2);
-  CHECK(dims[1] == 3);
+  CHECK(dims[1] == 5);
+  CHECK(StringAttr(u, "units") == "kN");
+  CHECK(H5DSis_attached(u.getId(), f.openDataSet("/trial").getId(), 0) > 0);
+  CHECK(H5DSis_attached(u.getId(), f.openDataSet("/t").getId(), 1) > 0);
+  int trials[2];
+  f.openDataSet("/trial").read(trials, H5::PredType::NATIVE_INT);
+  CHECK(trials[1] == 3);
   CHECK(f.openGroup("/").attrExists("config"));
   f.close();
   std::filesystem::remove(path);
@@ -47,7 +97,7 @@ TEST_CASE("an HDF5 write failure is an error naming the path, not an abort", "[i
   for (int k = 0; k < 50000; ++k) r.trace.Append(k * 1e-4, {0.0, 0.0, 0.0, 0.0}, o);
   // /dev/full takes the open and refuses every write with ENOSPC: a full disk
   try {
-    io::WriteTraceH5("/dev/full", {{"baseline", &r}}, {}, testing::Nominal());
+    io::WriteTraceH5("/dev/full", {{"baseline", &r, ""}}, {}, nullptr, testing::Nominal());
     FAIL("no error");
   } catch (const std::runtime_error& e) {
     CHECK(std::string(e.what()).find("cannot write /dev/full") == 0);

@@ -1,6 +1,15 @@
 #pragma once
-// trace.h5: one group per trace (the sampled signals in SI units, each with its unit, and
-// the located events), extra matrices at the root, and the resolved config as an attribute.
+// trace.h5, written for the tools people open it with (h5py, xarray/h5netcdf, HDFView):
+//   - one group per trace: every sampled signal in SI units plus dte_um, each 1-D over the
+//     group's time axis `t`, which is an HDF5 dimension scale (xarray: the coordinate);
+//     CF-style `units` (UDUNITS grammar: "m s-1", "N m-1", "1") and a `long_name` on every
+//     dataset; shuffle + deflate on every dataset (output.h5_deflate_level; 0: none);
+//   - `events` in each group: time, kind (an HDF5 enum of the event names) and the flank
+//     after the event;
+//   - soft links naming trials by role (tradeoff -> trial_5, ...);
+//   - at the root, for a learning run: u_exec[trial, t] in kN over the dimension scales
+//     `trial` (the trial index) and `t`;
+//   - the resolved config, its hash and the gearsim version as root attributes.
 
 #include <string>
 #include <vector>
@@ -10,19 +19,24 @@
 
 namespace gearilc::io {
 
-// a trace to store under a group name
+// a trace to store under a group name, with one line saying what it is
 struct NamedTrial {
   std::string group;
   const TrialResult* trial;
+  std::string description;
 };
-// an extra 2-D dataset (rows x columns, row-major) with a unit
-struct Matrix {
-  std::string name, unit;
-  std::size_t rows = 0, cols = 0;
-  std::vector<double> data;
+// another name for a group (an HDF5 soft link): e.g. tradeoff -> trial_5
+struct GroupLink {
+  std::string name, target;
+};
+// the executed inputs of a learning run, one row per trial, on the grid t_s
+struct InputRows {
+  std::vector<double> t_s;
+  std::vector<int> trials;                 // the trial index of each row
+  std::vector<std::vector<double>> u_kN;   // [row][sample]
 };
 
 void WriteTraceH5(const std::string& path, const std::vector<NamedTrial>& trials,
-                  const std::vector<Matrix>& matrices, const Config& config);
+                  const std::vector<GroupLink>& links, const InputRows* inputs, const Config& config);
 
 }  // namespace gearilc::io

@@ -1,0 +1,69 @@
+#!/usr/bin/env python3
+"""trace.h5 as its users open it: h5py sees CF units, long names, the enum event kinds and
+the role links; xarray (engine h5netcdf) gives `t` as the coordinate of every signal and
+u_exec over (trial, t); ablate writes a group per case, compare one per controller.
+
+usage: trace_h5_tools_test.py GEARSIM
+"""
+import os
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+import xarray as xr
+
+failed = passed = 0
+
+
+def check(name, ok):
+    global failed, passed
+    if ok:
+        passed += 1
+    else:
+        failed += 1
+        print("FAIL:", name)
+
+
+def main():
+    gearsim = sys.argv[1]
+    with tempfile.TemporaryDirectory() as work:
+        run = os.path.join(work, "run")
+        subprocess.run([gearsim, "run", "--trials", "3", "--out", run], check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        path = os.path.join(run, "trace.h5")
+        with h5py.File(path, "r") as f:
+            x = f["baseline/x_rel"]
+            check("units attribute", x.attrs["units"] == "m")
+            check("long_name attribute", len(x.attrs["long_name"]) > 10)
+            check("v_rel units in UDUNITS grammar", f["baseline/v_rel"].attrs["units"] == "m s-1")
+            check("compressed", x.compression == "gzip" and x.shuffle)
+            check("dte_um is x_rel in um", np.allclose(f["baseline/dte_um"][:], x[:] * 1e6))
+            kinds = h5py.check_enum_dtype(f["baseline/events/kind"].dtype)
+            check("event kinds are an enum with names", kinds is not None and "contact_loss" in kinds)
+            check("the events are there", f["baseline/events/time"].shape[0] > 10)
+            check("tradeoff is a link to a trial", "tradeoff" in f and "x_rel" in f["tradeoff"]
+                  and f.get("tradeoff", getlink=True).__class__.__name__ == "SoftLink")
+            check("config attribute", "config" in f.attrs and "gearsim_version" in f.attrs)
+        ds = xr.open_dataset(path, group="baseline", engine="h5netcdf")
+        check("xarray: t is the coordinate", "t" in ds.coords and ds["x_rel"].dims == ("t",))
+        check("xarray: units carried", ds["F_mesh"].attrs.get("units") == "N")
+        check("xarray: no phony dimensions", not any(d.startswith("phony") for d in ds.dims))
+        ds.close()
+        root = xr.open_dataset(path, engine="h5netcdf")
+        check("xarray: u_exec over (trial, t)", root["u_exec"].dims == ("trial", "t"))
+        check("xarray: trial index", list(root["trial"].values) == [0, 1, 2, 3])
+        root.close()
+
+        abl = os.path.join(work, "ablate")
+        subprocess.run([gearsim, "ablate", "--out", abl], check=True, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL)
+        with h5py.File(os.path.join(abl, "trace.h5"), "r") as f:
+            check("ablate: a group per case", {"full", "no_tvms", "combined_removal"} <= set(f.keys()))
+    print(f"trace.h5 tools: {passed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -355,8 +355,8 @@ std::vector<Key> OutputKeys() {
           .From("default"),
       Bind("output.h5_deflate_level", M(output.h5_deflate_level)).In(0, 9)
           .Doc("trace.h5: deflate level of every dataset, with the shuffle filter; 0 writes them uncompressed")
-          .From("A: level 1 makes the nominal run's trace.h5 0.47 of its size (5.4 of 11.6 MB), as level 4 "
-                "does, for a third more CPU time of the run; 0 when writing speed matters"),
+          .From("A: off by default: level 1 makes the nominal run's trace.h5 0.47 of its size (5.4 of "
+                "11.6 MB, as level 4 does) but adds a third to the run's CPU time (zlib)"),
   };
 }
 

@@ -18,7 +18,7 @@ void StringAttribute(H5::H5Object& obj, const std::string& name, const std::stri
 }
 
 // the deflate level of the file being written (output.h5_deflate_level); 0: contiguous
-thread_local int g_deflate_level = 1;
+thread_local int g_deflate_level = 0;
 
 // chunked (the whole row up to 64 Ki values), shuffled and deflated
 H5::DSetCreatPropList Compressed(int rank, const hsize_t* dims) {

@@ -30,8 +30,10 @@ TEST_CASE("trace.h5 holds the signals with units, the events and the config", "[
   r.events = {{1.5e-4, EventKind::kContactLoss, 0}, {2.5e-4, EventKind::kReengagement, 1}};
   const std::string path = (std::filesystem::temp_directory_path() / "gearsim_trace_test.h5").string();
   io::InputRows in{r.trace.t_s, {0, 3}, {{0, 0, 0, 0, 0}, {0.1, 0.2, 0.3, 0.2, 0.1}}};
+  Config cfg = testing::Nominal();
+  cfg.output.h5_deflate_level = 1;
   io::WriteTraceH5(path, {{"baseline", &r, "the baseline"}, {"trial_3", &r, "learning trial 3"}},
-                   {{"tradeoff", "trial_3"}}, &in, testing::Nominal());
+                   {{"tradeoff", "trial_3"}}, &in, cfg);
   H5::H5File f(path, H5F_ACC_RDONLY);
   H5::DataSet x = f.openDataSet("/baseline/x_rel");
   hsize_t dims[2] = {0, 0};

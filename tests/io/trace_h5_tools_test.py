@@ -30,7 +30,7 @@ def main():
     gearsim = sys.argv[1]
     with tempfile.TemporaryDirectory() as work:
         run = os.path.join(work, "run")
-        subprocess.run([gearsim, "run", "--trials", "3", "--out", run], check=True,
+        subprocess.run([gearsim, "run", "--trials", "3", "--set", "output.h5_deflate_level=1", "--out", run], check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         path = os.path.join(run, "trace.h5")
         with h5py.File(path, "r") as f:

@@ -105,6 +105,12 @@ target_link_libraries(gearilc
   PRIVATE ${GEARSIM_SUNDIALS_LIBS} yaml-cpp ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES} Threads::Threads)
 target_compile_options(gearilc PRIVATE ${GEARSIM_WARNINGS})
 configure_file(include/gearilc/version.hpp.in generated/gearilc/version.hpp @ONLY)
+# the checkout's commit, checked at every build (summaries carry it as git_commit)
+add_custom_target(gearsim_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/gearilc/git_commit.hpp -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/gearilc/git_commit.hpp VERBATIM)
+add_dependencies(gearilc gearsim_git_commit)
 # the published reference figures, one data file for the C++ code and scripts/plot.py
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/reference.json GEARSIM_REFERENCE_JSON)
 configure_file(include/gearilc/reference_data.hpp.in generated/gearilc/reference_data.hpp @ONLY)

@@ -79,6 +79,9 @@ if(GEARSIM_PYTHON)
   # behaviour unchanged: every number of the stored pre-redesign summaries, bit for bit
   add_test(NAME regression_summaries
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/regression/regression_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+  # every command's summary.json against docs/summary.schema.json
+  add_test(NAME summary_schema
+    COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/summary_schema_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
   # trace.h5 as h5py and xarray (h5netcdf) users open it
   add_test(NAME trace_h5_tools
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/trace_h5_tools_test.py $<TARGET_FILE:gearsim>)

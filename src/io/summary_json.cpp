@@ -7,6 +7,7 @@
 
 #include "gearilc/experiments/ablate.hpp"
 #include "gearilc/io/reference.hpp"
+#include "gearilc/git_commit.hpp"
 #include "gearilc/version.hpp"
 
 namespace gearilc::io {
@@ -68,12 +69,21 @@ Json DistributionJson(const Distribution& d) {
 
 }  // namespace
 
+namespace {
+// the command line, the time, and the commit gearsim was built from (a git checkout only)
+Json InvocationJson(const Invocation& inv) {
+  Json j{{"argv", inv.argv}, {"created_utc", UtcNow()}};
+  if (*kGitCommit) j["git_commit"] = kGitCommit;
+  return j;
+}
+}  // namespace
+
 Json SummaryHeader(const Invocation& inv, const std::string& config_source, const std::string& config_hash,
                    const std::vector<std::string>& overrides) {
   return Json{{"schema_version", kSummarySchemaVersion},
               {"gearsim_version", kVersion},
               {"command", inv.command},
-              {"invocation", Json{{"argv", inv.argv}, {"created_utc", UtcNow()}}},
+              {"invocation", InvocationJson(inv)},
               {"config_source", config_source},
               {"config_hash", config_hash},
               {"overrides", overrides}};

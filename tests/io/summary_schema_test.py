@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""Every command's summary.json against docs/summary.schema.json: run (with and without
+rollback), ablate, compare, perturb (two shards) and merge. And the schema is not vacuous:
+plausible wrong summaries (a metric that is null, a missing field, a count that is not an
+integer, an unknown command, a stale schema_version) are refused.
+
+usage: summary_schema_test.py GEARSIM SOURCE_DIR
+"""
+import copy
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import jsonschema
+
+failed = passed = 0
+
+
+def check(name, ok):
+    global failed, passed
+    if ok:
+        passed += 1
+    else:
+        failed += 1
+        print("FAIL:", name)
+
+
+def main():
+    gearsim, src = sys.argv[1], sys.argv[2]
+    with open(os.path.join(src, "docs", "summary.schema.json")) as f:
+        schema = json.load(f)
+    jsonschema.Draft7Validator.check_schema(schema)
+    validator = jsonschema.Draft7Validator(schema)
+    commands = {
+        "run": ["run", "--trials", "3"],
+        "norollback": ["run", "--trials", "3", "--no-rollback"],
+        "ablate": ["ablate"],
+        "compare": ["compare", "--set", "learning.trials=2"],
+        "shard1": ["perturb", "--cases", "2", "--trials", "1", "--shard", "1/2"],
+        "shard2": ["perturb", "--cases", "2", "--trials", "1", "--shard", "2/2"],
+    }
+    summaries = {}
+    with tempfile.TemporaryDirectory() as work:
+        for name, args in commands.items():
+            out = os.path.join(work, name)
+            subprocess.run([gearsim] + args + ["--out", out], check=True, stdout=subprocess.DEVNULL,
+                           stderr=subprocess.DEVNULL)
+            with open(os.path.join(out, "summary.json")) as f:
+                summaries[name] = json.load(f)
+        merged = os.path.join(work, "merged")
+        subprocess.run([gearsim, "merge", os.path.join(work, "shard1"), os.path.join(work, "shard2"), "--out", merged],
+                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        with open(os.path.join(merged, "summary.json")) as f:
+            summaries["merge"] = json.load(f)
+    for name, s in summaries.items():
+        errors = sorted(validator.iter_errors(s), key=lambda e: list(e.path))
+        check(f"{name} summary is valid", not errors)
+        for e in errors[:5]:
+            print(f"   {name}: {'/'.join(map(str, e.path))}: {e.message[:200]}")
+
+    # wrong summaries the schema must refuse
+    run = summaries["run"]
+    def refused(label, mutate, base=run):
+        bad = copy.deepcopy(base)
+        mutate(bad)
+        check(f"refused: {label}", not validator.is_valid(bad))
+    refused("a null metric", lambda s: s["trials"][1].__setitem__("dte_ac_rms_um", None))
+    refused("a missing field", lambda s: s["trials"][0].pop("mesh_force_ac_rms_kN"))
+    refused("a fractional count", lambda s: s["trials"][0].__setitem__("reengagements", 2.5))
+    refused("an unknown command", lambda s: s.__setitem__("command", "runn"))
+    refused("another schema_version", lambda s: s.__setitem__("schema_version", 2))
+    refused("no selection", lambda s: s.pop("selected"))
+    refused("a percentage past 100", lambda s: s["trials"][0].__setitem__("contact_loss_pct", 101.0))
+    refused("an ablation case missing", lambda s: s["cases"].pop("no_tvms"), summaries["ablate"])
+    refused("a null statistic of a complete batch",
+            lambda s: s["statistics"]["dte_suppression_pct"].__setitem__("mean", None), summaries["merge"])
+    print(f"summary schema: {passed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

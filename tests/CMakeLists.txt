@@ -68,6 +68,14 @@ if(GEARSIM_INSTALL)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install_find_package PROPERTIES TIMEOUT 900)
 endif()
+# the README's cluster examples as written: GNU parallel, and a job array on a real
+# one-node Slurm started by the test (skipped where slurmctld, slurmd, munge are missing;
+# .ci/run installs them); label "cluster" to select or exclude them
+add_test(NAME readme_parallel
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/parallel_readme_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+add_test(NAME readme_slurm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/slurm_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(readme_parallel readme_slurm PROPERTIES SKIP_RETURN_CODE 77 LABELS cluster TIMEOUT 600)
 # the batch end to end: GNU parallel shards + merge, kill and resume
 add_test(NAME perturb_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cmd_perturb_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# The README's Slurm job array on a real one-node Slurm: a munge key and a slurm.conf for
+# this host in a temporary folder, munged, slurmctld and slurmd started as children, the
+# README's array script (4 cases, 2 array tasks) and its merge job submitted with sbatch,
+# and the merged batch compared with a whole run: cases.csv byte for byte, summary.json in
+# everything but the invocation. Skipped (exit 77) where the Slurm and munge daemons are
+# not installed (.ci/run installs Debian's slurmctld, slurmd, slurm-client and munge).
+set -u
+gearsim="$1"; src="$2"
+for tool in munged slurmctld slurmd sbatch squeue sinfo python3; do
+  command -v "$tool" > /dev/null || { echo "slurm: $tool not installed: skipped"; exit 77; }
+done
+work="$(mktemp -d)"
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2> /dev/null; done
+  wait 2> /dev/null
+  rm -rf "$work"
+}
+trap cleanup EXIT
+fail=0; passed=0
+check() {  # name, condition
+  if eval "$2"; then passed=$((passed + 1)); else echo "FAIL: $1"; fail=$((fail + 1)); return 1; fi
+}
+die() { echo "FAIL: $1"; tail -20 "$work"/log/* 2> /dev/null; exit 1; }
+
+mkdir -p "$work/munge" "$work/state" "$work/spool" "$work/log" "$work/jobs"
+chmod 0700 "$work/munge"
+dd if=/dev/urandom of="$work/munge/munge.key" bs=1024 count=1 2> /dev/null
+chmod 0400 "$work/munge/munge.key"
+sock="$work/munge/munge.sock"
+munged -F -f --socket="$sock" --key-file="$work/munge/munge.key" --pid-file="$work/munge/munged.pid" \
+  --log-file="$work/log/munged.log" --seed-file="$work/munge/seed" > "$work/log/munged.out" 2>&1 &
+pids+=($!)
+for _ in $(seq 50); do [ -S "$sock" ] && break; sleep 0.1; done
+[ -S "$sock" ] || die "munged did not start"
+
+# ports of our own, away from a real Slurm's 6817/6818
+port=$((20000 + $$ % 20000))
+user="$(id -un)"
+host="$(hostname)"
+cat > "$work/slurm.conf" << CONF
+ClusterName=gearsimtest
+SlurmctldHost=$host(127.0.0.1)
+SlurmctldPort=$port
+SlurmdPort=$((port + 1))
+AuthType=auth/munge
+AuthInfo=socket=$sock
+CredType=cred/munge
+SlurmUser=$user
+SlurmdUser=$user
+StateSaveLocation=$work/state
+SlurmdSpoolDir=$work/spool
+SlurmctldPidFile=$work/slurmctld.pid
+SlurmdPidFile=$work/slurmd.pid
+SlurmctldLogFile=$work/log/slurmctld.log
+SlurmdLogFile=$work/log/slurmd.log
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+JobCompType=jobcomp/none
+SchedulerType=sched/builtin
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+MpiDefault=none
+ReturnToService=2
+NodeName=$host NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
+PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP
+CONF
+export SLURM_CONF="$work/slurm.conf"
+slurmctld -D -f "$SLURM_CONF" > "$work/log/slurmctld.out" 2>&1 &
+pids+=($!)
+sleep 1
+slurmd -D -f "$SLURM_CONF" > "$work/log/slurmd.out" 2>&1 &
+pids+=($!)
+for _ in $(seq 100); do sinfo -h -o %T 2> /dev/null | grep -q idle && break; sleep 0.2; done
+sinfo -h -o %T 2> /dev/null | grep -q idle || die "the Slurm node did not come up"
+
+# the README's array script and merge job, for 4 cases in 2 array tasks, gearsim on PATH
+mkdir -p "$work/bin" && ln -s "$(readlink -f "$gearsim")" "$work/bin/gearsim"
+export PATH="$work/bin:$PATH"
+cd "$work/jobs" || exit 1
+mkdir -p configs && cp "$src/configs/nominal.yaml" configs/
+awk '/^#!\/bin\/bash$/ {on = 1} on {print} on && /^  --shard/ {exit}' "$src/README.md" |
+  sed -e 's/--array=1-50/--array=1-2/' -e 's/--cases 10000/--cases 4/' -e 's|/50"|/2"|' > perturb.sh
+check "the README's array script was found" "grep -q 'SBATCH --array=1-2' perturb.sh && grep -q 'shard\$SLURM_ARRAY_TASK_ID' perturb.sh" ||
+  { cat perturb.sh; exit 1; }
+job="$(sbatch --parsable -o "$work/log/task_%a.out" perturb.sh)"
+check "array job submitted" "[ -n '$job' ]"
+merge_cmd="$(grep -o "sbatch --dependency=afterok:<jobid> --wrap '.*'" "$src/README.md" | head -1)"
+merge_cmd="${merge_cmd/<jobid>/$job}"
+merge_job="$(eval "${merge_cmd/sbatch /sbatch --parsable -o $work/log/merge.out }")"
+check "merge job submitted" "[ -n '$merge_job' ]"
+for _ in $(seq 600); do [ -z "$(squeue -h -j "$job,$merge_job" 2> /dev/null)" ] && break; sleep 0.5; done
+check "jobs finished" "[ -z \"\$(squeue -h -j '$job,$merge_job' 2> /dev/null)\" ]"
+check "merged summary written" "[ -s out/big/all/summary.json ]" || { tail -20 "$work"/log/*.out; }
+
+# the same batch in one process
+gearsim perturb configs/nominal.yaml --cases 4 --jobs 2 --out whole > /dev/null 2>&1
+check "cases.csv equals a whole run byte for byte" "cmp -s out/big/all/cases.csv whole/cases.csv"
+check "summary equals a whole run but for the invocation" "python3 - << 'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in ('out/big/all/summary.json', 'whole/summary.json'))
+for s in (a, b):
+    s.pop('invocation')
+sys.exit(0 if a == b else 1)
+PY"
+echo "slurm: $passed passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -37,7 +37,7 @@ _gearsim() {
     run) flags="--set --out --format --save-trials --trials --check --no-rollback" ;;
     ablate) flags="--set --out --check" ;;
     compare) flags="--set --out" ;;
-    perturb) flags="--set --cases --seed --jobs -j --shard --out --trials" ;;
+    perturb) flags="--set --cases --seed --jobs -j --shard --out --trials --save-traces" ;;
     merge) flags="--out --force" ;;
     keys) flags="--markdown --schema" ;;
     config) flags="--set --resolved" ;;

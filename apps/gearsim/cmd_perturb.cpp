@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <sched.h>
 #include <thread>
 
@@ -12,6 +13,7 @@
 #include "gearilc/io/batch_folder.hpp"
 #include "gearilc/io/output_stage.hpp"
 #include "gearilc/io/reference.hpp"
+#include "gearilc/io/trace_h5.hpp"
 
 namespace gearsim {
 
@@ -25,7 +27,43 @@ struct PerturbCmdOptions {
   std::string shard = "1/1";
   std::string out = "out/perturb";
   int trials = -1;
+  bool save_traces = false;
 };
+
+// DIR/traces/case_NNNNN.h5 for one case: its baseline and selected (trade-off) trial, the
+// selected input, and the case's own config; written whole under a temporary name, then
+// renamed, so a case's file is either complete or absent
+void WriteCaseTraces(const std::string& dir, const gearilc::CaseRecord& r, const gearilc::Config& cfg,
+                     const gearilc::LearningRun& run) {
+  using namespace gearilc;
+  namespace fs = std::filesystem;
+  const fs::path folder = fs::path(dir) / "traces";
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw std::runtime_error("cannot create " + folder.string() + ": " + ec.message());
+  char name[32];
+  std::snprintf(name, sizeof name, "case_%05ld.h5", r.index);
+  const fs::path final_path = folder / name, tmp = folder / (std::string(".") + name + ".tmp");
+  const int sel = r.selected_trial;
+  std::vector<io::NamedTrial> named = {{"baseline", &run.results[0], "the case's baseline (trial 0)"}};
+  std::vector<io::GroupLink> links;
+  if (sel > 0) {
+    named.push_back({"trial_" + std::to_string(sel), &run.results[static_cast<std::size_t>(sel)],
+                     "learning trial " + std::to_string(sel) + "; tradeoff"});
+    links.push_back({"tradeoff", "trial_" + std::to_string(sel)});
+  }
+  io::InputRows u;
+  u.t_s = run.results[0].trace.t_s;
+  u.trials = {0};
+  u.u_kN = {run.u_exec_kN[0]};
+  if (sel > 0) {
+    u.trials.push_back(sel);
+    u.u_kN.push_back(run.u_exec_kN[static_cast<std::size_t>(sel)]);
+  }
+  io::WriteTraceH5(tmp.string(), named, links, &u, cfg);
+  fs::rename(tmp, final_path, ec);
+  if (ec) throw std::runtime_error("cannot rename " + tmp.string() + " to " + final_path.string() + ": " + ec.message());
+}
 
 // progress on stderr: a bar on a terminal, a line every tenth (or 10 s) otherwise
 class Progress {
@@ -119,6 +157,10 @@ void Perturb(const PerturbCmdOptions& opt) {
   io::RemoveCompletionMark(opt.out);
   Progress progress;
   b.on_progress = [&](long d, long t, long r) { progress(d, t, r); };
+  if (opt.save_traces)
+    b.on_case = [&opt](const CaseRecord& r, const Config& c, const LearningRun& run) {
+      WriteCaseTraces(opt.out, r, c, run);
+    };
   BatchResult res;
   try {
     io::FolderJournal journal(opt.out, BatchKey(cfg, b.seed));
@@ -159,6 +201,8 @@ void SetupPerturb(CLI::App& app) {
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--shard", opt->shard, "run only shard i of n (cases with case % n == i - 1)")->capture_default_str();
   cmd->add_option("--out", opt->out, "output folder (re-running into it resumes)")->capture_default_str();
+  cmd->add_flag("--save-traces", opt->save_traces,
+                "write DIR/traces/case_NNNNN.h5 per case: its baseline and selected trial (off: the statistics only)");
   cmd->add_option("--trials", opt->trials, "learning trials per case (default: learning.trials)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([opt]() { Perturb(*opt); });

@@ -50,7 +50,7 @@ BatchResult RunBatch(const Config& config, const BatchOptions& o, CaseStore* sto
       const std::size_t slot = next.fetch_add(1);
       if (slot >= todo.size()) return;
       try {
-        const CaseRecord r = RunCase(config, o.seed, todo[slot]);
+        const CaseRecord r = RunCase(config, o.seed, todo[slot], o.on_case);
         store->Save(r);
         std::lock_guard<std::mutex> lock(mu);
         ++finished;

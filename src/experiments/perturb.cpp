@@ -59,7 +59,7 @@ Config ApplyDraw(const Config& base, const CaseDraw& d, std::uint64_t seed, long
   return c;
 }
 
-CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index) {
+CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index, const CaseObserver& observe) {
   const auto start = std::chrono::steady_clock::now();
   CaseRecord r;
   r.index = case_index;
@@ -88,6 +88,7 @@ CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index) {
     r.unsafe_retained = rb.unsafe_retained;
     r.nr_unsafe_executed = nr.unsafe_executed;
     r.nr_unsafe_retained = nr.unsafe_retained;
+    if (observe) observe(r, cfg, rb);
   } catch (const SolverFailure& e) {
     r.failed = true;
     r.failure = e.what();

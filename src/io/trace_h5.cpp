@@ -5,6 +5,7 @@
 #include "gearilc/version.hpp"
 
 #include <algorithm>
+#include <mutex>
 #include <stdexcept>
 
 namespace gearilc::io {
@@ -168,6 +169,9 @@ void WriteTraceH5Unchecked(const std::string& path, const std::vector<NamedTrial
 
 void WriteTraceH5(const std::string& path, const std::vector<NamedTrial>& trials,
                   const std::vector<GroupLink>& links, const InputRows* inputs, const Config& config) {
+  // Debian's HDF5 is not built thread-safe: one writer at a time (perturb's workers)
+  static std::mutex hdf5;
+  std::lock_guard<std::mutex> lock(hdf5);
   // H5::Exception is not a std::exception: say what failed, with the path, as every io error
   try {
     WriteTraceH5Unchecked(path, trials, links, inputs, config);

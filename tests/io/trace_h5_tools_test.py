@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """trace.h5 as its users open it: h5py sees CF units, long names, the enum event kinds and
 the role links; xarray (engine h5netcdf) gives `t` as the coordinate of every signal and
-u_exec over (trial, t); ablate writes a group per case, compare one per controller.
+u_exec over (trial, t); ablate writes a group per case; perturb --save-traces one file
+per case.
 
 usage: trace_h5_tools_test.py GEARSIM
 """
@@ -61,6 +62,20 @@ def main():
                        stderr=subprocess.DEVNULL)
         with h5py.File(os.path.join(abl, "trace.h5"), "r") as f:
             check("ablate: a group per case", {"full", "no_tvms", "combined_removal"} <= set(f.keys()))
+        # perturb --save-traces: one complete file per case, and the same statistics as without
+        pt, plain = os.path.join(work, "pt"), os.path.join(work, "plain")
+        for out, extra in ((pt, ["--save-traces"]), (plain, [])):
+            subprocess.run([gearsim, "perturb", "--cases", "3", "--trials", "2", "--jobs", "2", "--out", out] + extra,
+                           check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        files = sorted(os.listdir(os.path.join(pt, "traces")))
+        check("perturb --save-traces: a file per case, no temporary left",
+              files == ["case_00000.h5", "case_00001.h5", "case_00002.h5"])
+        with h5py.File(os.path.join(pt, "traces", "case_00001.h5"), "r") as f:
+            check("a case file has its baseline and trade-off trial", "baseline" in f and "tradeoff" in f
+                  and f["u_exec"].shape[0] == 2 and "config" in f.attrs)
+        check("perturb without --save-traces writes none", not os.path.exists(os.path.join(plain, "traces")))
+        with open(os.path.join(pt, "cases.csv")) as a, open(os.path.join(plain, "cases.csv")) as b:
+            check("the traces change no figure", a.read() == b.read())
     print(f"trace.h5 tools: {passed} passed, {failed} failed")
     return 1 if failed else 0
 

@@ -36,6 +36,9 @@ struct BatchOptions {
   int shard_count = 1;
   // called after each finished case with (done, total, resumed): the progress display
   std::function<void(long, long, long)> on_progress;
+  // called from the worker threads for each case run here (not for resumed ones), before the
+  // case is stored: what it writes exists for every stored case
+  CaseObserver on_case;
 };
 
 struct BatchResult {

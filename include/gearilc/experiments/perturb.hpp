@@ -7,11 +7,13 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "gearilc/config/config.hpp"
+#include "gearilc/experiments/learning.hpp"
 
 namespace gearilc {
 
@@ -61,8 +63,12 @@ struct CaseRecord {
   double wall_s = 0;  // not part of any statistic
 };
 
+// what a case's learning run leaves besides its record (e.g. its traces), given the case's
+// own config; called only for a case whose solver did not fail
+using CaseObserver = std::function<void(const CaseRecord&, const Config&, const LearningRun&)>;
+
 // run one case; a solver failure is recorded in the record, not thrown
-CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index);
+CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index, const CaseObserver& observe = {});
 
 // a distribution over the completed cases
 struct Distribution {

@@ -4,6 +4,8 @@
 # byte, summary.json in everything but the invocation).
 set -u
 gearsim="$1"; src="$2"
+# shellcheck source=same_as_whole.sh
+source "$(dirname "$0")/same_as_whole.sh"
 command -v parallel > /dev/null || { echo "parallel: GNU parallel not installed: skipped"; exit 77; }
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 fail=0; passed=0
@@ -24,13 +26,6 @@ check "the shards ran" "[ $? -eq 0 ] && [ -s out/big/shard1/summary.json ] && [ 
 bash -c "$merge_line" > "$work/merge.log" 2>&1
 check "the merge ran" "[ $? -eq 0 ] && [ -s out/big/all/summary.json ]" || tail -20 "$work/merge.log"
 gearsim perturb configs/nominal.yaml --cases 4 --jobs 2 --out whole > /dev/null 2>&1
-check "cases.csv equals a whole run byte for byte" "cmp -s out/big/all/cases.csv whole/cases.csv"
-check "summary equals a whole run but for the invocation" "python3 - << 'PY'
-import json, sys
-a, b = (json.load(open(p)) for p in ('out/big/all/summary.json', 'whole/summary.json'))
-for s in (a, b):
-    s.pop('invocation')
-sys.exit(0 if a == b else 1)
-PY"
+check_same_as_whole out/big/all whole
 echo "parallel (README): $passed passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -7,6 +7,8 @@
 # not installed (.ci/run installs Debian's slurmctld, slurmd, slurm-client and munge).
 set -u
 gearsim="$1"; src="$2"
+# shellcheck source=same_as_whole.sh
+source "$(dirname "$0")/same_as_whole.sh"
 for tool in munged slurmctld slurmd sbatch squeue sinfo python3; do
   command -v "$tool" > /dev/null || { echo "slurm: $tool not installed: skipped"; exit 77; }
 done
@@ -98,13 +100,6 @@ check "merged summary written" "[ -s out/big/all/summary.json ]" || { tail -20 "
 
 # the same batch in one process
 gearsim perturb configs/nominal.yaml --cases 4 --jobs 2 --out whole > /dev/null 2>&1
-check "cases.csv equals a whole run byte for byte" "cmp -s out/big/all/cases.csv whole/cases.csv"
-check "summary equals a whole run but for the invocation" "python3 - << 'PY'
-import json, sys
-a, b = (json.load(open(p)) for p in ('out/big/all/summary.json', 'whole/summary.json'))
-for s in (a, b):
-    s.pop('invocation')
-sys.exit(0 if a == b else 1)
-PY"
+check_same_as_whole out/big/all whole
 echo "slurm: $passed passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -299,7 +299,13 @@ class Driver {
     // one event per surface crossed; a dead-zone crossing takes the clip with it
     for (Surface s : kSurfaces) {
       if (!crossed[s] || (s == Surface::kTrialForce && gap)) continue;
-      result_.events.push_back({t_, Plant::KindOf(mode, next, last_flank_, s), static_cast<int>(next.flank)});
+      Event e{t_, Plant::KindOf(mode, next, last_flank_, s), static_cast<int>(next.flank)};
+      if (e.kind == EventKind::kReengagement || e.kind == EventKind::kFlankSwitch) {
+        e.approach_velocity_m_per_s = plant_.ApproachVelocity(x_, next.flank);
+        e.impact_energy_J = 0.5 * plant_.derived().equivalent_mass_kg * e.approach_velocity_m_per_s *
+                            e.approach_velocity_m_per_s;
+      }
+      result_.events.push_back(e);
       ++result_.stats.root_returns;
       ++n_events_;
       recent_.push_back(t_);

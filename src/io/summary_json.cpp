@@ -107,6 +107,10 @@ Json MetricsJson(const TrialMetrics& m) {
   }
   j["events"] = ev;
   j["events_in_window"] = evw;
+  j["impacts_in_window"] = m.impacts_in_window;
+  j["impact_velocity_max_m_per_s"] = m.impact_velocity_max_m_per_s;
+  j["impact_velocity_mean_m_per_s"] = m.impact_velocity_mean_m_per_s;
+  j["impact_energy_max_J"] = m.impact_energy_max_J;
   return j;
 }
 

@@ -36,9 +36,10 @@ void WriteTraceCsv(const std::string& path, const TrialResult& trial) {
 
 void WriteEventsCsv(const std::string& path, const TrialResult& trial) {
   File f = Open(path);
-  std::fputs("time_s,kind,flank\n", f.get());
+  std::fputs("time_s,kind,flank,approach_velocity_m_per_s,impact_energy_J\n", f.get());
   for (const auto& e : trial.events)
-    std::fprintf(f.get(), "%.17g,%s,%d\n", e.t_s, EventKindName(e.kind), e.flank);
+    std::fprintf(f.get(), "%.17g,%s,%d,%.17g,%.17g\n", e.t_s, EventKindName(e.kind), e.flank,
+                 e.approach_velocity_m_per_s, e.impact_energy_J);
   if (std::ferror(f.get())) throw std::runtime_error("error writing " + path);
 }
 

@@ -109,13 +109,18 @@ void WriteTrial(H5::H5File& file, const NamedTrial& nt) {
   // the located events: time, kind, flank after the event
   H5::Group ev = g.createGroup("events");
   StringAttribute(ev, "description", "switching events located by the integrator's root finding");
-  std::vector<double> time;
+  std::vector<double> time, approach, energy;
   std::vector<int> kind, flank;
   for (const auto& e : nt.trial->events) {
     time.push_back(e.t_s);
     kind.push_back(static_cast<int>(e.kind));
     flank.push_back(e.flank);
+    approach.push_back(e.approach_velocity_m_per_s);
+    energy.push_back(e.impact_energy_J);
   }
+  DoubleSet(ev, "approach_velocity", approach, "m s-1",
+            "impacts (re-engagement, flank switch): rate of delta at the root on the flank struck; 0 otherwise");
+  DoubleSet(ev, "impact_energy", energy, "J", "impacts: m_eq approach_velocity^2 / 2; 0 otherwise");
   H5::DataSet et = DoubleSet(ev, "time", time, "s", "time of the event");
   hsize_t dims[1] = {kind.size()};
   const H5::EnumType kinds = EventKindType();

@@ -72,7 +72,15 @@ TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows,
   for (const auto& e : trial.events) {
     ++m.events[static_cast<int>(e.kind)];
     if (e.t_s >= t_a && e.t_s <= t_b) ++m.events_in_window[static_cast<int>(e.kind)];
+    const bool impact = e.kind == EventKind::kReengagement || e.kind == EventKind::kFlankSwitch;
+    if (impact && e.t_s >= t_a && e.t_s <= t_b) {
+      ++m.impacts_in_window;
+      m.impact_velocity_max_m_per_s = std::max(m.impact_velocity_max_m_per_s, e.approach_velocity_m_per_s);
+      m.impact_velocity_mean_m_per_s += e.approach_velocity_m_per_s;
+      m.impact_energy_max_J = std::max(m.impact_energy_max_J, e.impact_energy_J);
+    }
   }
+  if (m.impacts_in_window > 0) m.impact_velocity_mean_m_per_s /= static_cast<double>(m.impacts_in_window);
   return m;
 }
 

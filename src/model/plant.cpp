@@ -112,6 +112,10 @@ void Plant::Rhs(const State& x, const Mode& mode, int stage, const HeldInput& he
   (*dxdt)[3] = stage_accel_[stage] + held.a_extra_rad_per_s2;
 }
 
+double Plant::ApproachVelocity(const State& x, Flank flank) const {
+  return static_cast<double>(flank) * (x[1] - mesh::TeRate(gear_, x[2], x[3]));
+}
+
 // witness values: active surfaces give their function, inactive ones a constant
 void Plant::Witnesses(const State& x, const Mode& mode, PerSurface<double>* g) const {
   double k_t, x_gap, x_gap_rate, trial;

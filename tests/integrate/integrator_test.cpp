@@ -104,6 +104,16 @@ TEST_CASE("free flight across the gap: located event time against the closed for
     CHECK(r.trace.x_rel_m[k_mid] == Approx(x0 + v0 * t + 0.5 * a * t * t).margin(1e-12));
     CHECK(r.trace.F_mesh_N[k_mid] == 0.0);
     CHECK(r.trace.I_c[k_mid] == 0);
+    // the impact: approach velocity x'(t*) = v0 + a t* on the positive flank, energy m v^2 / 2
+    const Event* hit = nullptr;
+    for (const auto& e : r.events)
+      if (e.kind == EventKind::kReengagement && !hit) hit = &e;
+    REQUIRE(hit != nullptr);
+    const double v_star = v0 + a * t_star;
+    CHECK(hit->approach_velocity_m_per_s == Approx(v_star).epsilon(1e-6));
+    CHECK(hit->impact_energy_J == Approx(0.5 * m * v_star * v_star).epsilon(2e-6));
+    for (const auto& e : r.events)
+      if (e.kind != EventKind::kReengagement && e.kind != EventKind::kFlankSwitch) REQUIRE(e.impact_energy_J == 0.0);
   }
 }
 

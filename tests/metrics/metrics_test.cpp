@@ -43,3 +43,33 @@ TEST_CASE("contact loss and re-engagements on the grid", "[metrics]") {
   CHECK(m.contact_loss_pct == Approx(100.0 * 11 / 2001));
   CHECK(m.reengagements == 3);  // k = 4000 counts: its predecessor lies before the window
 }
+
+TEST_CASE("impact severity over the mid window: max, mean and energy of the located impacts", "[metrics]") {
+  Config c = testing::Nominal();
+  TrialResult r;
+  Observation o{};
+  o.I_c = 1;
+  for (int k = 0; k <= 20000; ++k) r.trace.Append(k * 1e-4, {160e-6, 0.0, 0.0, 0.0}, o);
+  auto impact = [](double t, EventKind kind, double v) {
+    Event e{t, kind, 1};
+    e.approach_velocity_m_per_s = v;
+    e.impact_energy_J = 0.5 * 11.3 * v * v;
+    return e;
+  };
+  r.events = {impact(0.30, EventKind::kReengagement, 0.9),   // before the window: not counted
+              impact(0.45, EventKind::kReengagement, 0.2),
+              {0.47, EventKind::kContactLoss, 0},            // no impact
+              impact(0.50, EventKind::kFlankSwitch, 0.4),
+              impact(0.55, EventKind::kReengagement, 0.3)};
+  const TrialMetrics m = ComputeMetrics(r, c.windows, c.sampling);
+  CHECK(m.impacts_in_window == 3);
+  CHECK(m.impact_velocity_max_m_per_s == Approx(0.4));
+  CHECK(m.impact_velocity_mean_m_per_s == Approx(0.3));
+  CHECK(m.impact_energy_max_J == Approx(0.5 * 11.3 * 0.16));
+  // no impacts: zeros, with the count saying so
+  r.events.clear();
+  const TrialMetrics none = ComputeMetrics(r, c.windows, c.sampling);
+  CHECK(none.impacts_in_window == 0);
+  CHECK(none.impact_velocity_max_m_per_s == 0.0);
+  CHECK(none.impact_velocity_mean_m_per_s == 0.0);
+}

@@ -15,6 +15,10 @@ struct Event {
   double t_s = 0.0;
   EventKind kind = EventKind::kContactLoss;
   int flank = 0;  // flank after the event (+1, -1, 0 in the dead zone)
+  // an impact (re-engagement, flank switch): the approach velocity, the rate of delta at the
+  // root (Eq. 12) on the flank struck, and the impact energy m_eq delta_dot^2 / 2; 0 otherwise
+  double approach_velocity_m_per_s = 0.0;
+  double impact_energy_J = 0.0;
 };
 
 // what the integrator did, for the summary and the benchmarks

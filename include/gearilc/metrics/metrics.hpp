@@ -35,6 +35,11 @@ struct TrialMetrics {
   long reengagements = 0;         // window samples with I_c[k-1] = 0, I_c[k] = 1
   std::array<long, kNumEventKinds> events{};            // located events, whole trial
   std::array<long, kNumEventKinds> events_in_window{};  // located events in the mid window
+  // impact severity over the located re-engagements and flank switches in the mid window
+  // (0 when there are none; impacts_in_window says how many)
+  long impacts_in_window = 0;
+  double impact_velocity_max_m_per_s = 0, impact_velocity_mean_m_per_s = 0;
+  double impact_energy_max_J = 0;
 };
 
 TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows,

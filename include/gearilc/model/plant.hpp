@@ -114,6 +114,9 @@ class Plant {
   // event kind of a mode change; last_flank is the flank of the previous contact
   static EventKind KindOf(const Mode& from, const Mode& to, Flank last_flank, Surface surface);
 
+  // the rate of delta (Eq. 12) on a flank at state x: s (v_rel - e_dot), > 0 approaching
+  double ApproachVelocity(const State& x, Flank flank) const;
+
   // observables in mode (consistent with the mode's force law, not a re-test of signs)
   Observation Observe(const State& x, const Mode& mode, double F_c_N) const;
 

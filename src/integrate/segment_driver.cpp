@@ -64,44 +64,35 @@ class SegmentSystem : public OdeSystem {
     }
     // z'' = (F_load - F_mesh(x, v)) / m + (k x_c + c v_c) / m: the held force is in x_c;
     // theta_z' = omega_z and omega_z' = the stage's acceleration: the held one is in omega_c
-    double xc, vc;
-    split_->At(t, &xc, &vc);
-    State x{y[0] + xc, y[1] + vc, y[2], y[3]};
-    if (split_->has_speed()) {
-      double thc, wc;
-      split_->SpeedAt(t, &thc, &wc);
-      x[2] += thc;
-      x[3] += wc;
-    }
-    plant_.Rhs(x, mode, stage, HeldInput{}, dx);
+    const State r = Reference(t);
+    plant_.Rhs(Shifted(y, r, +1.0), mode, stage, HeldInput{}, dx);
     (*dx)[0] = y[1];
-    (*dx)[1] += (split_->k() * xc + split_->c() * vc) / split_->m();
+    (*dx)[1] += (split_->k() * r[0] + split_->c() * r[1]) / split_->m();
     (*dx)[2] = y[3];
   }
   void Witnesses(double t, const State& y, PerSurface<double>* g) const override {
     plant_.Witnesses(ToPlant(t, y), mode, g);
   }
-  State ToPlant(double t, const State& y) const {
-    if (!split_) return y;
-    double xc, vc, thc, wc;
-    split_->At(t, &xc, &vc);
-    if (!split_->has_speed()) return {y[0] + xc, y[1] + vc, y[2], y[3]};
-    split_->SpeedAt(t, &thc, &wc);
-    return {y[0] + xc, y[1] + vc, y[2] + thc, y[3] + wc};
-  }
-  State FromPlant(double t, const State& x) const {
-    if (!split_) return x;
-    double xc, vc, thc, wc;
-    split_->At(t, &xc, &vc);
-    if (!split_->has_speed()) return {x[0] - xc, x[1] - vc, x[2], x[3]};
-    split_->SpeedAt(t, &thc, &wc);
-    return {x[0] - xc, x[1] - vc, x[2] - thc, x[3] - wc};
-  }
+  State ToPlant(double t, const State& y) const { return split_ ? Shifted(y, Reference(t), +1.0) : y; }
+  State FromPlant(double t, const State& x) const { return split_ ? Shifted(x, Reference(t), -1.0) : x; }
   // the input held at t, in direct coordinates
   HeldInput HeldAt(double t) const { return split_ ? HeldInput{split_->ForceAt(t), split_->AccelAt(t)} : held; }
   bool split() const { return split_ != nullptr; }
 
  private:
+  // the reference at t: x_c, v_c, theta_c, omega_c (the last two 0 without a speed input)
+  State Reference(double t) const {
+    State r{};
+    split_->At(t, &r[0], &r[1]);
+    if (split_->has_speed()) split_->SpeedAt(t, &r[2], &r[3]);
+    return r;
+  }
+  // y + sign r; the angle and speed untouched without a speed input (same bits as before it)
+  State Shifted(const State& y, const State& r, double sign) const {
+    if (!split_->has_speed()) return {y[0] + sign * r[0], y[1] + sign * r[1], y[2], y[3]};
+    return {y[0] + sign * r[0], y[1] + sign * r[1], y[2] + sign * r[2], y[3] + sign * r[3]};
+  }
+
   const Plant& plant_;
   const InputResponse* split_;
 };
@@ -389,13 +380,11 @@ TrialResult DriveTrial(const Plant& plant, const Sampling& sampling, const Numer
   const auto& g = plant.gear();
   InputResponse response(sampling.rate_Hz, plant.derived().equivalent_mass_kg, g.mesh_stiffness_N_per_m,
                          g.contact_damping_N_s_per_m);
-  if (use_split && !online) {
-    std::vector<double> F(input.u_kN.size());
-    for (std::size_t k = 0; k < F.size(); ++k) F[k] = 1000.0 * input.u_kN[k];
-    response = InputResponse(F, sampling.rate_Hz, plant.derived().equivalent_mass_kg, g.mesh_stiffness_N_per_m,
-                             g.contact_damping_N_s_per_m);
-  } else if (use_split) {
+  if (use_split) {
     response.Reserve(static_cast<std::size_t>(std::lround(plant.task().horizon_s * sampling.rate_Hz)) + 1);
+    // an input given in advance is appended whole; an online controller's as it decides
+    if (!online)
+      for (double u : input.u_kN) response.Append(1000.0 * u, 0.0);
   }
   const auto segments = BuildSegments(plant.task(), sampling, use_split ? std::vector<double>{} : input.u_kN, online);
   Driver d(plant, sampling, numerics, input, stepper, use_split ? &response : nullptr,

@@ -18,50 +18,51 @@ void StringAttribute(H5::H5Object& obj, const std::string& name, const std::stri
   a.write(type, value);
 }
 
-// the deflate level of the file being written (output.h5_deflate_level); 0: contiguous
-thread_local int g_deflate_level = 0;
-
-// chunked (the whole row up to 64 Ki values), shuffled and deflated
-H5::DSetCreatPropList Compressed(int rank, const hsize_t* dims) {
-  H5::DSetCreatPropList p;
-  if (g_deflate_level <= 0) return p;
-  hsize_t chunk[2] = {1, 1};
-  bool empty = false;
-  for (int i = 0; i < rank; ++i) {
-    chunk[i] = std::min<hsize_t>(std::max<hsize_t>(dims[i], 1), i == rank - 1 ? 65536 : 1);
-    empty = empty || dims[i] == 0;
-  }
-  if (empty) return p;  // an empty dataset stays contiguous
-  p.setChunk(rank, chunk);
-  p.setShuffle();
-  p.setDeflate(static_cast<unsigned>(g_deflate_level));
-  return p;
-}
-
 void Describe(H5::DataSet& ds, const std::string& units, const std::string& long_name) {
   StringAttribute(ds, "units", units);
   StringAttribute(ds, "long_name", long_name);
 }
 
-H5::DataSet DoubleSet(H5::Group& g, const std::string& name, const std::vector<double>& v,
-                      const std::string& units, const std::string& long_name) {
-  hsize_t dims[1] = {v.size()};
-  H5::DataSpace space(1, dims);
-  H5::DataSet ds = g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, space, Compressed(1, dims));
-  if (!v.empty()) ds.write(v.data(), H5::PredType::NATIVE_DOUBLE);
-  Describe(ds, units, long_name);
-  return ds;
-}
+// the datasets of one file, each laid out with the file's deflate level
+// (output.h5_deflate_level): 0 contiguous, else chunked (the whole row up to 64 Ki values),
+// shuffled and deflated
+struct Sets {
+  int deflate_level = 0;
 
-H5::DataSet IntSet(H5::Group& g, const std::string& name, const std::vector<int>& v, const std::string& units,
-                   const std::string& long_name) {
-  hsize_t dims[1] = {v.size()};
-  H5::DataSpace space(1, dims);
-  H5::DataSet ds = g.createDataSet(name, H5::PredType::NATIVE_INT, space, Compressed(1, dims));
-  if (!v.empty()) ds.write(v.data(), H5::PredType::NATIVE_INT);
-  Describe(ds, units, long_name);
-  return ds;
-}
+  H5::DSetCreatPropList Layout(int rank, const hsize_t* dims) const {
+    H5::DSetCreatPropList p;
+    if (deflate_level <= 0) return p;
+    hsize_t chunk[2] = {1, 1};
+    bool empty = false;
+    for (int i = 0; i < rank; ++i) {
+      chunk[i] = std::min<hsize_t>(std::max<hsize_t>(dims[i], 1), i == rank - 1 ? 65536 : 1);
+      empty = empty || dims[i] == 0;
+    }
+    if (empty) return p;  // an empty dataset stays contiguous
+    p.setChunk(rank, chunk);
+    p.setShuffle();
+    p.setDeflate(static_cast<unsigned>(deflate_level));
+    return p;
+  }
+
+  template <class T>
+  H5::DataSet Vector(H5::Group& g, const std::string& name, const std::vector<T>& v, const H5::PredType& type,
+                     const std::string& units, const std::string& long_name) const {
+    hsize_t dims[1] = {v.size()};
+    H5::DataSet ds = g.createDataSet(name, type, H5::DataSpace(1, dims), Layout(1, dims));
+    if (!v.empty()) ds.write(v.data(), type);
+    Describe(ds, units, long_name);
+    return ds;
+  }
+  H5::DataSet Double(H5::Group& g, const std::string& name, const std::vector<double>& v, const std::string& units,
+                     const std::string& long_name) const {
+    return Vector(g, name, v, H5::PredType::NATIVE_DOUBLE, units, long_name);
+  }
+  H5::DataSet Int(H5::Group& g, const std::string& name, const std::vector<int>& v, const std::string& units,
+                  const std::string& long_name) const {
+    return Vector(g, name, v, H5::PredType::NATIVE_INT, units, long_name);
+  }
+};
 
 // the event kinds as an HDF5 enum: tools show names, not codes
 H5::EnumType EventKindType() {
@@ -78,31 +79,31 @@ void Attach(H5::DataSet& ds, H5::DataSet& scale, unsigned dim) {
     throw H5::DataSetIException("H5DSattach_scale", "cannot attach a scale");
 }
 
-void WriteTrial(H5::H5File& file, const NamedTrial& nt) {
+void WriteTrial(H5::H5File& file, const NamedTrial& nt, const Sets& sets) {
   H5::Group g = file.createGroup("/" + nt.group);
   if (!nt.description.empty()) StringAttribute(g, "description", nt.description);
   const Trace& tr = nt.trial->trace;
-  H5::DataSet t = DoubleSet(g, "t", tr.t_s, "s", "time");
+  H5::DataSet t = sets.Double(g, "t", tr.t_s, "s", "time");
   MakeScale(t, "t");
   std::vector<double> dte(tr.x_rel_m.size());
   for (std::size_t k = 0; k < dte.size(); ++k) dte[k] = tr.x_rel_m[k] * 1e6;
   std::vector<H5::DataSet> signals = {
-      DoubleSet(g, "x_rel", tr.x_rel_m, "m", "relative displacement along the line of action (the DTE coordinate)"),
-      DoubleSet(g, "dte_um", dte, "um", "dynamic transmission error: x_rel in micrometres"),
-      DoubleSet(g, "v_rel", tr.v_rel_m_per_s, "m s-1", "relative velocity along the line of action"),
-      DoubleSet(g, "theta_avg", tr.theta_avg_rad, "rad", "mean angle of the pinion"),
-      DoubleSet(g, "omega_avg", tr.omega_avg_rad_per_s, "rad s-1", "mean angular speed of the pinion"),
-      DoubleSet(g, "x_gap", tr.x_gap_m, "m", "clearance coordinate x_rel - e (Eq. 9)"),
-      DoubleSet(g, "e", tr.e_m, "m", "static transmission error e_a sin(Z_p theta_avg) (Eq. 8)"),
-      DoubleSet(g, "k_t", tr.k_t_N_per_m, "N m-1", "bounded mesh stiffness k_t (Eq. 6-7)"),
-      DoubleSet(g, "F_n", tr.F_n_N, "N", "normal contact force (Eq. 14)"),
-      DoubleSet(g, "F_mesh", tr.F_mesh_N, "N", "signed mesh force s_c F_n (Eq. 14)"),
-      DoubleSet(g, "F_load", tr.F_load_N, "N", "equivalent load F_static + C_v omega + C_a omega |omega| (Eq. 3)"),
-      DoubleSet(g, "F_c", tr.F_c_N, "N", "held line-of-action compensation force 1000 u (Eq. 18)"),
-      DoubleSet(g, "a_ctrl", tr.a_ctrl_rad_per_s2, "rad s-2",
+      sets.Double(g, "x_rel", tr.x_rel_m, "m", "relative displacement along the line of action (the DTE coordinate)"),
+      sets.Double(g, "dte_um", dte, "um", "dynamic transmission error: x_rel in micrometres"),
+      sets.Double(g, "v_rel", tr.v_rel_m_per_s, "m s-1", "relative velocity along the line of action"),
+      sets.Double(g, "theta_avg", tr.theta_avg_rad, "rad", "mean angle of the pinion"),
+      sets.Double(g, "omega_avg", tr.omega_avg_rad_per_s, "rad s-1", "mean angular speed of the pinion"),
+      sets.Double(g, "x_gap", tr.x_gap_m, "m", "clearance coordinate x_rel - e (Eq. 9)"),
+      sets.Double(g, "e", tr.e_m, "m", "static transmission error e_a sin(Z_p theta_avg) (Eq. 8)"),
+      sets.Double(g, "k_t", tr.k_t_N_per_m, "N m-1", "bounded mesh stiffness k_t (Eq. 6-7)"),
+      sets.Double(g, "F_n", tr.F_n_N, "N", "normal contact force (Eq. 14)"),
+      sets.Double(g, "F_mesh", tr.F_mesh_N, "N", "signed mesh force s_c F_n (Eq. 14)"),
+      sets.Double(g, "F_load", tr.F_load_N, "N", "equivalent load F_static + C_v omega + C_a omega |omega| (Eq. 3)"),
+      sets.Double(g, "F_c", tr.F_c_N, "N", "held line-of-action compensation force 1000 u (Eq. 18)"),
+      sets.Double(g, "a_ctrl", tr.a_ctrl_rad_per_s2, "rad s-2",
                 "speed-channel controller acceleration (compare's PIDs; 0 otherwise)"),
-      IntSet(g, "I_c", tr.I_c, "1", "contact flag: 1 when |x_gap| > b_half (Eq. 11)"),
-      IntSet(g, "s_c", tr.s_c, "1", "active flank sign(f_b): +1, -1, 0 inside the dead zone (Eq. 11)"),
+      sets.Int(g, "I_c", tr.I_c, "1", "contact flag: 1 when |x_gap| > b_half (Eq. 11)"),
+      sets.Int(g, "s_c", tr.s_c, "1", "active flank sign(f_b): +1, -1, 0 inside the dead zone (Eq. 11)"),
   };
   for (auto& s : signals) Attach(s, t, 0);
 
@@ -118,25 +119,23 @@ void WriteTrial(H5::H5File& file, const NamedTrial& nt) {
     approach.push_back(e.approach_velocity_m_per_s);
     energy.push_back(e.impact_energy_J);
   }
-  DoubleSet(ev, "approach_velocity", approach, "m s-1",
+  sets.Double(ev, "approach_velocity", approach, "m s-1",
             "impacts (re-engagement, flank switch): rate of delta at the root on the flank struck; 0 otherwise");
-  DoubleSet(ev, "impact_energy", energy, "J", "impacts: m_eq approach_velocity^2 / 2; 0 otherwise");
-  H5::DataSet et = DoubleSet(ev, "time", time, "s", "time of the event");
+  sets.Double(ev, "impact_energy", energy, "J", "impacts: m_eq approach_velocity^2 / 2; 0 otherwise");
+  sets.Double(ev, "time", time, "s", "time of the event");
   hsize_t dims[1] = {kind.size()};
   const H5::EnumType kinds = EventKindType();
-  H5::DataSet ek = ev.createDataSet("kind", kinds, H5::DataSpace(1, dims), Compressed(1, dims));
+  H5::DataSet ek = ev.createDataSet("kind", kinds, H5::DataSpace(1, dims), sets.Layout(1, dims));
   if (!kind.empty()) ek.write(kind.data(), kinds);
   Describe(ek, "1", "kind of the event");
-  H5::DataSet ef = IntSet(ev, "flank", flank, "1", "flank in contact after the event: +1, -1, 0 none");
-  (void)et;
-  (void)ef;
+  sets.Int(ev, "flank", flank, "1", "flank in contact after the event: +1, -1, 0 none");
 }
 
-void WriteInputs(H5::H5File& file, const InputRows& in) {
+void WriteInputs(H5::H5File& file, const InputRows& in, const Sets& sets) {
   H5::Group root = file.openGroup("/");
-  H5::DataSet t = DoubleSet(root, "t", in.t_s, "s", "time");
+  H5::DataSet t = sets.Double(root, "t", in.t_s, "s", "time");
   MakeScale(t, "t");
-  H5::DataSet trial = IntSet(root, "trial", in.trials, "1", "learning trial index (0: the baseline)");
+  H5::DataSet trial = sets.Int(root, "trial", in.trials, "1", "learning trial index (0: the baseline)");
   MakeScale(trial, "trial");
   hsize_t dims[2] = {in.u_kN.size(), in.t_s.size()};
   std::vector<double> data;
@@ -146,7 +145,7 @@ void WriteInputs(H5::H5File& file, const InputRows& in) {
     data.insert(data.end(), row.begin(), row.end());
   }
   H5::DataSet u = root.createDataSet("u_exec", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims),
-                                     Compressed(2, dims));
+                                     sets.Layout(2, dims));
   if (!data.empty()) u.write(data.data(), H5::PredType::NATIVE_DOUBLE);
   Describe(u, "kN", "executed learning input u_exec of each trial (Algorithm 1, line 4)");
   Attach(u, trial, 0);
@@ -156,7 +155,7 @@ void WriteInputs(H5::H5File& file, const InputRows& in) {
 void WriteTraceH5Unchecked(const std::string& path, const std::vector<NamedTrial>& trials,
                            const std::vector<GroupLink>& links, const InputRows* inputs, const Config& config) {
   H5::Exception::dontPrint();
-  g_deflate_level = config.output.h5_deflate_level;
+  const Sets sets{config.output.h5_deflate_level};
   H5::H5File file(path, H5F_ACC_TRUNC);
   H5::Group root = file.openGroup("/");
   StringAttribute(root, "config", ToYaml(config));
@@ -164,9 +163,9 @@ void WriteTraceH5Unchecked(const std::string& path, const std::vector<NamedTrial
   StringAttribute(root, "gearsim_version", kVersion);
   StringAttribute(root, "title", "gearsim trial traces");
   StringAttribute(root, "source", std::string("gearsim ") + kVersion);
-  for (const auto& nt : trials) WriteTrial(file, nt);
+  for (const auto& nt : trials) WriteTrial(file, nt, sets);
   for (const auto& l : links) file.link(H5L_TYPE_SOFT, "/" + l.target, "/" + l.name);
-  if (inputs) WriteInputs(file, *inputs);
+  if (inputs) WriteInputs(file, *inputs, sets);
   file.close();
 }
 

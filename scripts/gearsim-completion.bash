@@ -43,12 +43,12 @@ _gearsim() {
   esac
   local flags=""
   case "$sub" in
-    run) flags="--set --out --format --save-trials --trials --check --no-rollback" ;;
-    ablate) flags="--set --out --check" ;;
-    compare) flags="--set --out" ;;
-    perturb) flags="--set --cases --seed --jobs -j --shard --out --trials --save-traces" ;;
-    sweep) flags="--set --param --values --learning --continuation --jobs -j --shard --out" ;;
-    calibrate) flags="--set --targets --out --jobs -j --allow-unconverged" ;;
+    run) flags="--set --out --format --save-trials --trials --check --no-rollback --force" ;;
+    ablate) flags="--set --out --check --force" ;;
+    compare) flags="--set --out --force" ;;
+    perturb) flags="--set --cases --seed --jobs -j --shard --out --trials --save-traces --force" ;;
+    sweep) flags="--set --param --values --learning --continuation --jobs -j --shard --out --force" ;;
+    calibrate) flags="--set --targets --out --jobs -j --allow-unconverged --force" ;;
     merge) flags="--out --force" ;;
     keys) flags="--markdown --schema" ;;
     config) flags="--set --resolved" ;;

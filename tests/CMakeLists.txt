@@ -90,6 +90,9 @@ add_test(NAME readme_parallel
 add_test(NAME readme_slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/slurm_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(readme_parallel readme_slurm PROPERTIES SKIP_RETURN_CODE 77 LABELS cluster TIMEOUT 600)
+# --out never costs a user a file; stdout errors are exit 4
+add_test(NAME output_folders
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/output_folder_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
 # the batch end to end: GNU parallel shards + merge, kill and resume
 add_test(NAME perturb_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cmd_perturb_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})

@@ -13,13 +13,14 @@ namespace {
 struct AblateOptions {
   ConfigArgs config;
   std::string out = "out/ablate";
+  bool force = false;
   bool check = false;
 };
 
 void Ablate(const AblateOptions& opt) {
   using namespace gearilc;
   const Config cfg = LoadOrFail(opt.config);
-  io::OutputStage stage(opt.out);  // writable, checked before anything is simulated
+  io::OutputStage stage(opt.out, "ablate", io::OutputStage::Mode::kReplace, opt.force);  // checked before simulating
   const auto rows = RunAblation(cfg, opt.check);
   // one trace per case, named as in the summary
   std::vector<io::NamedTrial> traces;
@@ -46,6 +47,7 @@ void SetupAblate(CLI::App& app) {
   auto* cmd = app.add_subcommand("ablate", "Run the full model and the six uncontrolled ablations of Table 2");
   AddConfigOptions(cmd, &opt->config);
   cmd->add_option("--out", opt->out, "output folder")->capture_default_str();
+  AddForceFlag(cmd, &opt->force);
   cmd->add_flag("--check", opt->check, "repeat each case with tolerances tightened and flag unconverged metrics");
   cmd->callback([opt]() { Ablate(*opt); });
 }

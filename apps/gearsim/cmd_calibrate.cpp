@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "common.hpp"
@@ -29,6 +30,7 @@ struct CalibrateCmdOptions {
   std::string out = "out/calibrate";
   int jobs = 0;
   bool allow_unconverged = false;
+  bool force = false;
 };
 
 void Calibrate(const CalibrateCmdOptions& opt) {
@@ -72,6 +74,19 @@ void Calibrate(const CalibrateCmdOptions& opt) {
       }
     }
   }
+  // the folder before anything is simulated: ours alone, its journal this fit's (or refused untouched)
+  io::OutputStage stage(opt.out, "calibrate", io::OutputStage::Mode::kInPlace, opt.force);
+  const std::string journal_path = (fs::path(opt.out) / "evaluations.jsonl").string();
+  const std::string key = io::CalibrationKey(ConfigHash(base), spec, kVersion);
+  std::optional<io::EvaluationJournal> journal;
+  try {
+    journal.emplace(journal_path, key);
+  } catch (const BatchMismatch& e) {
+    if (!opt.force) throw CommandError{kExitBadInput, std::string(e.what()) + " (or --force to start it afresh)"};
+    std::fprintf(stderr, "gearsim: --force: %s held another calibration; starting afresh\n", opt.out.c_str());
+    stage.Clear();
+    journal.emplace(journal_path, key);
+  }
   // chaotic targets: a case whose metrics do not converge under tightened tolerances is refused
   {
     std::vector<std::string> cases;
@@ -95,18 +110,14 @@ void Calibrate(const CalibrateCmdOptions& opt) {
       }
     }
   }
-  io::OutputStage stage(opt.out, io::OutputStage::Mode::kInPlace);
-  const io::FolderLock lock(opt.out);
-  io::RemoveCompletionMark(opt.out);
+  io::RemoveCompletionMark(opt.out);  // only now: every refusal above left the folder as it was
   const int jobs = opt.jobs > 0 ? opt.jobs : UsableCores();
   const auto start = std::chrono::steady_clock::now();
   CalibrationResult r;
   try {
-    io::EvaluationJournal journal((fs::path(opt.out) / "evaluations.jsonl").string(),
-                                  io::CalibrationKey(ConfigHash(base), spec, kVersion));
-    if (journal.loaded() > 0) std::fprintf(stderr, "calibrate: %zu evaluations in the journal, replaying\n", journal.loaded());
+    if (journal->loaded() > 0) std::fprintf(stderr, "calibrate: %zu evaluations in the journal, replaying\n", journal->loaded());
     double last = -10.0;
-    r = gearilc::Calibrate(make, spec, x0, jobs, &journal, [&](const CalibrationProgress& p) {
+    r = gearilc::Calibrate(make, spec, x0, jobs, &*journal, [&](const CalibrationProgress& p) {
       const bool end = p.evaluations == p.budget;
       if (!end && p.elapsed_s - last < 2.0) return;
       last = p.elapsed_s;
@@ -159,6 +170,7 @@ void SetupCalibrate(CLI::App& app) {
   cmd->add_option("--out", opt->out, "output folder (re-running into it resumes from its journal)")->capture_default_str();
   cmd->add_option("--jobs,-j", opt->jobs, "threads for the cases of one evaluation (default: the usable cores)")
       ->check(CLI::Range(0, 1024));
+  AddForceFlag(cmd, &opt->force);
   cmd->add_flag("--allow-unconverged", opt->allow_unconverged, "fit targets on cases that --check marks unconverged");
   cmd->callback([opt]() { Calibrate(*opt); });
 }

@@ -14,12 +14,13 @@ namespace {
 struct CompareCmdOptions {
   ConfigArgs config;
   std::string out = "out/compare";
+  bool force = false;
 };
 
 void Compare(const CompareCmdOptions& opt) {
   using namespace gearilc;
   const Config cfg = LoadOrFail(opt.config);
-  io::OutputStage stage(opt.out);  // writable, checked before anything is simulated
+  io::OutputStage stage(opt.out, "compare", io::OutputStage::Mode::kReplace, opt.force);  // checked before simulating
   const CompareResult res = RunCompare(cfg);
 
   const io::Json summary = io::CompareSummary(Invoked("compare"), cfg, res);
@@ -63,6 +64,7 @@ void SetupCompare(CLI::App& app) {
   auto* cmd = app.add_subcommand("compare", "No control, speed-channel PIDs and CF-ILC on the same plant and task");
   AddConfigOptions(cmd, &opt->config);
   cmd->add_option("--out", opt->out, "output folder")->capture_default_str();
+  AddForceFlag(cmd, &opt->force);
   cmd->callback([opt]() { Compare(*opt); });
 }
 

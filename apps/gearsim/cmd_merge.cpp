@@ -20,12 +20,7 @@ struct MergeOptions {
 void Merge(const MergeOptions& opt) {
   using namespace gearilc;
   namespace fs = std::filesystem;
-  // a folder that holds something is not replaced silently
   std::error_code ec;
-  if (!opt.force && fs::exists(opt.out) && !fs::is_empty(opt.out, ec))
-    throw CommandError{kExitBadInput, "--out " + opt.out + " is not empty" +
-                                          (fs::exists(fs::path(opt.out) / "summary.json") ? " (it holds a summary.json)" : "") +
-                                          ": give another --out, or --force to replace it"};
   for (const auto& d : opt.dirs)
     if (fs::exists(opt.out) && fs::equivalent(d, opt.out, ec))
       throw CommandError{kExitBadInput, "--out " + opt.out + " is one of the folders being merged"};
@@ -37,7 +32,7 @@ void Merge(const MergeOptions& opt) {
       throw CommandError{kExitBadInput, e.what()};
     }
     // a complete sweep folder: journal, sweep.csv, summary.json
-    io::OutputStage stage(opt.out);
+    io::OutputStage stage(opt.out, "sweep", io::OutputStage::Mode::kReplace, opt.force);
     std::size_t points = 0;
     for (const auto& item : m.items) {
       char name[40];
@@ -58,7 +53,7 @@ void Merge(const MergeOptions& opt) {
     throw CommandError{kExitBadInput, e.what()};
   }
   // the merged folder is a complete batch folder: journal, cases.csv, summary.json
-  io::OutputStage stage(opt.out);
+  io::OutputStage stage(opt.out, "perturb", io::OutputStage::Mode::kReplace, opt.force);
   for (const auto& r : m.records) {
     char name[40];
     std::snprintf(name, sizeof name, "cases/case_%06ld.json", r.index);
@@ -77,8 +72,8 @@ void SetupMerge(CLI::App& app) {
   auto opt = std::make_shared<MergeOptions>();
   auto* cmd = app.add_subcommand("merge", "Combine perturb or sweep shard folders into the folder of the whole batch");
   cmd->add_option("dirs", opt->dirs, "shard output folders")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--out", opt->out, "output folder (must be empty or absent)")->capture_default_str();
-  cmd->add_flag("--force", opt->force, "replace a non-empty --out");
+  cmd->add_option("--out", opt->out, "output folder (absent, empty, or an earlier merge's)")->capture_default_str();
+  AddForceFlag(cmd, &opt->force);
   cmd->callback([opt]() { Merge(*opt); });
 }
 

@@ -28,6 +28,7 @@ struct PerturbCmdOptions {
   std::string out = "out/perturb";
   int trials = -1;
   bool save_traces = false;
+  bool force = false;
 };
 
 // DIR/traces/case_NNNNN.h5 for one case: its baseline and selected (trade-off) trial, the
@@ -43,7 +44,8 @@ void WriteCaseTraces(const std::string& dir, const gearilc::CaseRecord& r, const
   if (ec) throw std::runtime_error("cannot create " + folder.string() + ": " + ec.message());
   char name[32];
   std::snprintf(name, sizeof name, "case_%05ld.h5", r.index);
-  const fs::path final_path = folder / name, tmp = folder / (std::string(".") + name + ".tmp");
+  const fs::path final_path = folder / name,
+                 tmp = folder / (std::string(".") + name + ".tmp" + std::to_string(::getpid()));
   const int sel = r.selected_trial;
   std::vector<io::NamedTrial> named = {{"baseline", &run.results[0], "the case's baseline (trial 0)"}};
   std::vector<io::GroupLink> links;
@@ -121,9 +123,17 @@ void Perturb(const PerturbCmdOptions& opt) {
   b.jobs = opt.jobs > 0 ? opt.jobs : UsableCores();
   b.shard_index = si;
   b.shard_count = sn;
-  // the folder: writable, ours alone, and no completion mark of an earlier run left in it
-  io::OutputStage stage(opt.out, io::OutputStage::Mode::kInPlace);
-  const io::FolderLock lock(opt.out);
+  // the folder: writable, ours alone, its journal this batch's (or refused untouched), and
+  // no completion mark of an earlier run left in it
+  io::OutputStage stage(opt.out, "perturb", io::OutputStage::Mode::kInPlace, opt.force);
+  const std::string key = BatchKey(cfg, b.seed);
+  try {
+    (void)io::ReadJournal(opt.out, key);
+  } catch (const BatchMismatch& e) {
+    if (!opt.force) throw CommandError{kExitBadInput, std::string(e.what()) + " (or --force to start it afresh)"};
+    std::fprintf(stderr, "gearsim: --force: %s held another batch; starting afresh\n", opt.out.c_str());
+    stage.Clear();
+  }
   io::RemoveCompletionMark(opt.out);
   std::printf("gearsim perturb %s --cases %ld --seed %llu%s -> %s (%d jobs)\n", ConfigLabel(opt.config).c_str(), b.cases,
               static_cast<unsigned long long>(b.seed), sn > 1 ? (" --shard " + opt.shard).c_str() : "", opt.out.c_str(),
@@ -137,7 +147,7 @@ void Perturb(const PerturbCmdOptions& opt) {
     };
   BatchResult res;
   try {
-    io::FolderJournal journal(opt.out, BatchKey(cfg, b.seed));
+    io::FolderJournal journal(opt.out, key);
     res = RunBatch(cfg, b, &journal);
   } catch (const BatchMismatch& e) {
     throw CommandError{kExitBadInput, e.what()};
@@ -176,6 +186,7 @@ void SetupPerturb(CLI::App& app) {
                 "write DIR/traces/case_NNNNN.h5 per case: its baseline and selected trial (off: the statistics only)");
   cmd->add_option("--trials", opt->trials, "learning trials per case (default: learning.trials)")
       ->check(WholeNonNegative());
+  AddForceFlag(cmd, &opt->force);
   cmd->callback([opt]() { Perturb(*opt); });
 }
 

@@ -21,6 +21,7 @@ struct RunOptions {
   std::string save_trials;  // selected | tradeoff | all; empty: the config's output.save_trials
   bool check = false;
   bool no_rollback = false;
+  bool force = false;  // --out may hold other files, or another command's output
   int trials = -1;     // override of learning.trials (-1: the config's)
 };
 
@@ -130,7 +131,7 @@ void Run(const RunOptions& opt) {
   if (opt.trials >= 0) flags.push_back("learning.trials=" + std::to_string(opt.trials));
   const Config cfg = LoadOrFail(opt.config, flags);
   // simulate everything first: nothing is written unless every trial finished
-  io::OutputStage stage(opt.out);  // writable, checked before anything is simulated
+  io::OutputStage stage(opt.out, "run", io::OutputStage::Mode::kReplace, opt.force);  // checked before simulating
   const LearningRun run = RunLearning(cfg, opt.check);
 
   const io::Json summary = io::RunSummary(Invoked("run"), cfg, run);
@@ -188,6 +189,7 @@ void SetupRun(CLI::App& app) {
       ->check(WholeNonNegative());
   cmd->add_flag("--check", opt->check,
                 "repeat every trial (its executed input) with tolerances tightened and flag unconverged metrics");
+  AddForceFlag(cmd, &opt->force);
   cmd->add_flag("--no-rollback", opt->no_rollback,
                 "the matched comparator: input-constrained ILC that keeps every candidate");
   cmd->callback([opt]() { Run(*opt); });

@@ -28,6 +28,7 @@ struct SweepCmdOptions {
   int jobs = 0;
   std::string shard = "1/1";
   std::string out = "out/sweep";
+  bool force = false;
 };
 
 [[noreturn]] void Bad(const std::string& flag, const std::string& text, const std::string& msg) {
@@ -164,14 +165,21 @@ void Sweep(const SweepCmdOptions& opt) {
   e.jobs = opt.jobs > 0 ? opt.jobs : UsableCores();
   e.shard_index = si;
   e.shard_count = sn;
-  io::OutputStage stage(opt.out, io::OutputStage::Mode::kInPlace);
-  const io::FolderLock lock(opt.out);
+  io::OutputStage stage(opt.out, "sweep", io::OutputStage::Mode::kInPlace, opt.force);
+  const std::string key = io::SweepKey(ConfigHash(base), spec, kVersion);
+  try {
+    (void)io::SweepJournal(opt.out, key).Load();  // this sweep's journal, or refused untouched
+  } catch (const BatchMismatch& err) {
+    if (!opt.force) throw CommandError{kExitBadInput, std::string(err.what()) + " (or --force to start it afresh)"};
+    std::fprintf(stderr, "gearsim: --force: %s held another sweep; starting afresh\n", opt.out.c_str());
+    stage.Clear();
+  }
   io::RemoveCompletionMark(opt.out);
   Progress progress("sweep", spec.continuation == Continuation::kNone ? "points" : "branches");
   e.on_progress = [&](long d, long t, long r) { progress(d, t, r); };
   EngineRun<SweepItem> run;
   try {
-    io::SweepJournal journal(opt.out, io::SweepKey(ConfigHash(base), spec, kVersion));
+    io::SweepJournal journal(opt.out, key);
     run = RunItems<SweepItem>(e, &journal, [&](long i) { return RunSweepItem(make, spec, i); });
   } catch (const BatchMismatch& err) {
     throw CommandError{kExitBadInput, err.what()};
@@ -239,6 +247,7 @@ void SetupSweep(CLI::App& app) {
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--shard", opt->shard, "run only shard i of n (items with item % n == i - 1)")->capture_default_str();
   cmd->add_option("--out", opt->out, "output folder (re-running into it resumes)")->capture_default_str();
+  AddForceFlag(cmd, &opt->force);
   cmd->callback([opt]() { Sweep(*opt); });
 }
 

@@ -118,6 +118,13 @@ inline std::pair<int, int> ParseShard(const std::string& text) {
   return {i, n};
 }
 
+// --force: an --out that holds other files, or another command's output, is replaced
+inline void AddForceFlag(CLI::App* cmd, bool* force) {
+  cmd->add_flag("--force", *force,
+                "use an --out that holds files gearsim did not write, or another command's (or batch's) output: "
+                "its contents are replaced");
+}
+
 // subcommand registration, one per file
 void SetupRun(CLI::App& app);
 void SetupAblate(CLI::App& app);

@@ -2,12 +2,15 @@
 // by bounded line-of-action force learning (CF-ILC). One file per subcommand.
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <iostream>
 
 #include "common.hpp"
 
 #include "gearilc/config/nominal.hpp"
 #include "gearilc/integrate/integrator.hpp"
+#include "gearilc/io/output_stage.hpp"
 #include "gearilc/version.hpp"
 
 namespace gearsim {
@@ -67,17 +70,37 @@ void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials, 
               "re-engagements and flank switches (one inside a sample interval is not on the grid)\n");
 }
 
+// what was printed must have reached standard output: a full disk or /dev/full is exit 4
+int CheckStdout(int code) {
+  std::cout.flush();
+  const bool bad = !std::cout || std::fflush(stdout) != 0 || std::ferror(stdout);
+  if (!bad) return code;
+  const int err = errno;
+  std::fprintf(stderr, "gearsim: error: cannot write to standard output: %s\n",
+               err ? std::strerror(err) : "write error");
+  return code == 0 ? kExitRuntime : code;
+}
+
+int Main(int argc, char** argv);
+
 }  // namespace gearsim
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) { return gearsim::CheckStdout(gearsim::Main(argc, argv)); }
+
+int gearsim::Main(int argc, char** argv) {
+  // Ctrl-C or SIGTERM: the staged outputs go, then exit 128 + the signal
+  gearilc::io::InstallInterruptCleanup();
   gearsim::SetArgv(argc, argv);
   CLI::App app{"gearsim: nonsmooth spur-gear contact vibration and bounded line-of-action force learning"};
   app.set_version_flag("--version", std::string("gearsim ") + gearilc::kVersion);
   app.require_subcommand(1);
   app.footer(
-      "Exit codes: 0 done; 2 bad input (config, --set or flags), nothing written; 3 a solver failure, reported "
-      "with its time and state, nothing written (perturb: every case failed, the summary says which); 4 an IO or "
-      "other runtime error, naming the path; 130 interrupted (Ctrl-C: finished perturb cases stay journaled).");
+      "Exit codes: 0 done; 2 bad input (config, --set or flags, or an --out that may not be used: another "
+      "command's folder, files gearsim did not write, a folder in use), nothing written; 3 a solver failure, "
+      "reported with its time and state, or a metric that is not finite, nothing written (perturb: every case "
+      "failed, the summary says which); 4 an IO or other runtime error, naming the path (standard output "
+      "included); 130 interrupted (Ctrl-C; 143 SIGTERM): the staged outputs are removed, finished batch items "
+      "stay journaled.");
   gearsim::SetupRun(app);
   gearsim::SetupAblate(app);
   gearsim::SetupPerturb(app);
@@ -126,6 +149,9 @@ int main(int argc, char** argv) {
       return gearsim::kExitBadInput;
     }
     app.exit(e);
+    return gearsim::kExitBadInput;
+  } catch (const gearilc::io::OutputRefused& e) {
+    std::cerr << "gearsim: " << e.what() << "\n";
     return gearsim::kExitBadInput;
   } catch (const gearsim::CommandError& e) {
     std::cerr << "gearsim: " << e.message << "\n";

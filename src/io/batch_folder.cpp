@@ -206,29 +206,6 @@ std::vector<CaseRecord> ReadJournal(const std::string& dir, const std::string& e
   return out;
 }
 
-FolderLock::FolderLock(const std::string& dir) {
-  const std::string path = (fs::path(dir) / ".lock").string();
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT, 0644);
-  if (fd_ < 0) throw std::runtime_error("cannot open the lock file " + path + ": " + std::strerror(errno));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    char buf[32] = {0};
-    const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
-    ::close(fd_);
-    fd_ = -1;
-    const std::string holder = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string("?");
-    throw BatchMismatch(dir + " is in use by another gearsim (pid " + holder.substr(0, holder.find('\n')) +
-                        "); wait for it to finish, or use another --out");
-  }
-  const std::string pid = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
-    // the lock holds without the pid; only the message of a second process is poorer
-  }
-}
-
-FolderLock::~FolderLock() {
-  if (fd_ >= 0) ::close(fd_);  // closing releases the lock
-}
-
 void RemoveCompletionMark(const std::string& dir) {
   std::error_code ec;
   fs::remove(fs::path(dir) / "summary.json", ec);

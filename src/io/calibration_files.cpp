@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -48,11 +49,17 @@ std::string CalibrationKey(const std::string& config_hash, const CalibrationSpec
 }
 
 EvaluationJournal::EvaluationJournal(std::string path, std::string key) : path_(std::move(path)), key_(std::move(key)) {
-  std::ifstream in(path_);
+  std::ifstream in(path_, std::ios::binary);
   std::string line;
-  bool first = true, fresh = !in;
+  bool first = true;
+  std::streamoff good_end = 0;  // the end of the last whole, valid line
+  // a line is whole when its newline was read: a kill mid-write leaves a cut last line
   while (in && std::getline(in, line)) {
-    if (line.empty()) continue;
+    if (in.eof()) break;  // no newline: cut
+    if (line.empty()) {
+      good_end = in.tellg();
+      continue;
+    }
     Json j;
     try {
       j = Json::parse(line);
@@ -60,10 +67,12 @@ EvaluationJournal::EvaluationJournal(std::string path, std::string key) : path_(
       break;  // a line cut by an interruption: what follows it is not trusted
     }
     if (first) {
+      if (!j.is_object() || j.value("key", std::string()) != key_)
+        throw BatchMismatch(path_ + " belongs to another calibration (" +
+                            (j.is_object() ? j.value("key", std::string("?")) : std::string("?")) + ", expected " +
+                            key_ + "): use a fresh output folder");
       first = false;
-      if (j.value("key", std::string()) != key_)
-        throw BatchMismatch(path_ + " belongs to another calibration (" + j.value("key", std::string("?")) +
-                            ", expected " + key_ + "): use a fresh output folder");
+      good_end = in.tellg();
       continue;
     }
     try {
@@ -73,14 +82,27 @@ EvaluationJournal::EvaluationJournal(std::string path, std::string key) : path_(
     } catch (const std::exception&) {
       break;
     }
+    good_end = in.tellg();
   }
-  if (first) fresh = true;
-  out_ = std::fopen(path_.c_str(), fresh ? "w" : "a");
+  in.close();
+  fresh_ = first;
+  // what follows the last good line is dropped, so new records start on a line of their own
+  std::error_code ec;
+  if (!fresh_ && std::filesystem::exists(path_, ec) &&
+      static_cast<std::streamoff>(std::filesystem::file_size(path_, ec)) > good_end) {
+    std::fprintf(stderr, "gearsim: %s: dropping a cut or unreadable tail after %zu evaluations\n", path_.c_str(),
+                 loaded_);
+    std::filesystem::resize_file(path_, static_cast<std::uintmax_t>(good_end), ec);
+    if (ec) throw std::runtime_error("cannot truncate " + path_ + ": " + ec.message());
+  }
+}
+
+void EvaluationJournal::Open() {
+  // the file is made with the first record, so a refused or empty fit writes nothing
+  out_ = std::fopen(path_.c_str(), fresh_ ? "w" : "a");
   if (!out_) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
-  if (fresh) {
-    std::fprintf(out_, "%s\n", Json{{"key", key_}}.dump().c_str());
-    std::fflush(out_);
-  }
+  if (fresh_ && (std::fprintf(out_, "%s\n", Json{{"key", key_}}.dump().c_str()) < 0 || std::fflush(out_) != 0))
+    throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
 }
 
 EvaluationJournal::~EvaluationJournal() {
@@ -95,6 +117,7 @@ std::optional<Evaluation> EvaluationJournal::Find(const std::vector<double>& x) 
 
 void EvaluationJournal::Save(const Evaluation& e) {
   known_[Bits(e.x)] = e;
+  if (!out_) Open();
   // one line per evaluation, flushed and synced: a kill loses at most the one running
   const std::string line = EvaluationJson(e).dump() + "\n";
   if (std::fputs(line.c_str(), out_) < 0 || std::fflush(out_) != 0)
@@ -148,7 +171,6 @@ Json CalibrationSummary(const Json& header, const CalibrationSpec& spec, const C
                       {"cost", r.best.cost},
                       {"failed", r.best.failed},
                       {"evaluations", r.evaluations},
-                      {"replayed_from_journal", r.replayed},
                       {"stages",
                        {{"global", {{"algorithm", "NLopt GN_CRS2_LM"}, {"evaluations", r.global_evaluations},
                                     {"result", r.global_result}}},
@@ -159,8 +181,10 @@ Json CalibrationSummary(const Json& header, const CalibrationSpec& spec, const C
                       {"target_tolerance", spec.target_tolerance},
                       {"correlation", {{"keys", names}, {"matrix", corr}}},
                       {"warnings", r.warnings},
-                      {"best_cost_history", r.best_cost_history},
-                      {"wall_s", wall_s}};
+                      {"best_cost_history", r.best_cost_history}};
+  // how this process got there, not what it found: a resumed fit differs from an
+  // uninterrupted one only here and in the invocation
+  j["timing"] = {{"wall_s", wall_s}, {"replayed_from_journal", r.replayed}};
   return j;
 }
 

@@ -68,8 +68,42 @@ check("calibrated.yaml loads and carries the fitted damping",
 # a re-run replays every evaluation from the journal and reaches the same fit
 p = run(["calibrate", "--targets", f"{work}/targets.yaml", "--jobs", "1", "--out", f"{work}/fit"])
 s2 = json.load(open(f"{work}/fit/summary.json"))["calibration"]
-check("the resumed fit replays the journal", s2["replayed_from_journal"] >= cal["evaluations"] - 5, s2["replayed_from_journal"])
+t2 = json.load(open(f"{work}/fit/summary.json"))["timing"]
+check("the resumed fit replays the journal", t2["replayed_from_journal"] >= cal["evaluations"] - 5, t2["replayed_from_journal"])
 check("and gives the same parameters", all(s2["parameters"][k]["value"] == cal["parameters"][k]["value"] for k in truth))
+
+
+def results(path):
+    """a summary without what describes the process: the invocation and the timing"""
+    j = json.load(open(path))
+    return {k: v for k, v in j.items() if k not in ("invocation", "timing")}
+
+
+# a kill mid-write: the journal's last line cut in half, three records lost. The resume
+# truncates the cut line before appending, so a second resume replays everything, and the
+# resumed summary equals the uninterrupted one but for the invocation and the timing
+import shutil
+shutil.copytree(f"{work}/fit", f"{work}/cut")
+os.remove(f"{work}/cut/summary.json")
+jl = open(f"{work}/cut/evaluations.jsonl").read().splitlines(keepends=True)
+whole = len(jl)
+with open(f"{work}/cut/evaluations.jsonl", "w") as f:
+    f.write("".join(jl[:-4]) + jl[-4][: len(jl[-4]) // 2])
+run(["calibrate", "--targets", f"{work}/targets.yaml", "--jobs", "1", "--out", f"{work}/cut"])
+after = open(f"{work}/cut/evaluations.jsonl").read().splitlines()
+ok = True
+for line in after:
+    try:
+        json.loads(line)
+    except ValueError:
+        ok = False
+check("after a cut line, every journal line is one whole record", ok and len(after) == whole, (len(after), whole))
+run(["calibrate", "--targets", f"{work}/targets.yaml", "--jobs", "1", "--out", f"{work}/cut"])
+t3 = json.load(open(f"{work}/cut/summary.json"))["timing"]
+check("a second resume replays every evaluation", t3["replayed_from_journal"] == cal["evaluations"],
+      (t3, cal["evaluations"]))
+check("the resumed summary equals the uninterrupted one but for invocation and timing",
+      results(f"{work}/cut/summary.json") == results(f"{work}/fit/summary.json"))
 
 # a measured series: the baseline DTE of a gear with damping 6000 N s/m, fitted by its RMS difference
 run(["run", "--set", "contact.damping_N_s_per_m=6000", "--trials", "0", "--format", "csv", "--out", f"{work}/meas"])

@@ -13,7 +13,7 @@ check() {  # name, condition
 "$gearsim" run "$src/configs/nominal.yaml" --out "$work/ok" > "$work/ok.txt" 2>&1
 check "run exit 0" "[ $? -eq 0 ]"
 check "summary written" "[ -s '$work/ok/summary.json' ] && [ -s '$work/ok/trace.h5' ]"
-check "no temp files" "[ -z \"\$(ls -A '$work/ok' | grep '^\.')\" ]"
+check "no temp files" "[ -z \"\$(ls -A '$work/ok' | grep '^\.' | grep -vx '.gearsim')\" ]"
 
 # csv format: one file per trial
 "$gearsim" run "$src/configs/nominal.yaml" --out "$work/csv" --format csv > /dev/null 2>&1
@@ -83,7 +83,7 @@ check "unwritable output found before simulating" "[ \$(( \$(date +%s) - start )
 # a dangling symbolic link as --out
 ln -s "$work/nowhere" "$work/dangling"
 "$gearsim" run "$src/configs/nominal.yaml" --trials 0 --out "$work/dangling" > /dev/null 2> "$work/dl.err"
-check "dangling link exit 4" "[ $? -eq 4 ] && grep -q 'dangling symbolic link' '$work/dl.err'"
+check "dangling link exit 2" "[ $? -eq 2 ] && grep -q 'dangling symbolic link' '$work/dl.err'"
 # a new run replaces the folder: no file of an earlier run survives beside the new summary
 "$gearsim" run "$src/configs/nominal.yaml" --trials 0 --format csv --out "$work/csv" > /dev/null 2>&1
 check "stale tradeoff.csv removed" "[ ! -e '$work/csv/tradeoff.csv' ] && [ ! -e '$work/csv/u_exec.csv.tmp' ] && [ -s '$work/csv/summary.json' ]"
@@ -113,7 +113,7 @@ check "recomputed cases equal" "cmp -s '$work/p/cases.csv' '$work/p_cases.csv'"
 first=$!
 for _ in $(seq 1 100); do [ -e "$work/lock/.lock" ] && break; sleep 0.05; done
 "$gearsim" perturb "$src/configs/nominal.yaml" --cases 4 --trials 2 --jobs 1 --out "$work/lock" > /dev/null 2> "$work/lock.err"
-check "a second process is refused" "[ $? -eq 4 ] && grep -q 'in use by another gearsim (pid $first)' '$work/lock.err'"
+check "a second process is refused" "[ $? -eq 2 ] && grep -q 'in use by another gearsim (pid $first)' '$work/lock.err'"
 wait "$first"
 check "the first process finishes" "[ $? -eq 0 ] && [ -s '$work/lock/summary.json' ]"
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gearilc/experiments/batch.hpp"
+#include "gearilc/io/output_stage.hpp"  // FolderLock
 #include "gearilc/io/summary_json.hpp"
 
 namespace gearilc::io {
@@ -42,19 +43,6 @@ std::vector<Json> ReadJsonJournal(const std::string& dir, const std::string& sub
                                   Corrupt policy, const std::function<void(const Json&)>& check);
 void WriteJsonJournalEntry(const std::string& dir, const std::string& sub, long index, const std::string& key,
                            const Json& record);
-
-// one process per batch folder: an advisory lock (DIR/.lock, holding the holder's pid),
-// released when this object goes; a second process gets a clear error naming the holder
-class FolderLock {
- public:
-  explicit FolderLock(const std::string& dir);
-  ~FolderLock();
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
 
 // a perturb folder's completion mark is its summary.json: a run removes it first
 void RemoveCompletionMark(const std::string& dir);

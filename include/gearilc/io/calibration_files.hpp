@@ -28,7 +28,9 @@ class EvaluationJournal : public EvaluationStore {
   std::string path_, key_;
   std::map<std::string, Evaluation> known_;  // by the bits of x
   std::size_t loaded_ = 0;
+  bool fresh_ = true;
   std::FILE* out_ = nullptr;
+  void Open();
 };
 
 Json CalibrationSummary(const Json& header, const CalibrationSpec& spec, const CalibrationResult& r, double wall_s);

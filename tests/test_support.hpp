@@ -1,6 +1,8 @@
 #pragma once
 // Shared by the tests: the nominal config from the source tree, and small config edits.
 
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "gearilc/config/config.hpp"
@@ -12,6 +14,11 @@
 namespace gearilc::testing {
 
 inline std::string SourcePath(const std::string& rel) { return std::string(GEARSIM_SOURCE_DIR) + "/" + rel; }
+// a file of the source tree, whole
+inline std::string ReadSource(const std::string& rel) {
+  std::ifstream in(SourcePath(rel));
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 inline Config Nominal() { return LoadConfig(SourcePath("configs/nominal.yaml")); }
 
 // a plant reduced to a linear oscillator or a free particle: no TE, no TVMS, no speed terms

@@ -5,6 +5,7 @@
 // the file position (or the --set assignment), the key path and what is wrong.
 
 #include "gearilc/config/config.hpp"
+#include "gearilc/config/lexical.hpp"
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -22,7 +23,6 @@
 #include <limits>
 #include <map>
 #include <mutex>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -39,6 +39,12 @@ using config::Key;
 using config::Keys;
 using config::Kind;
 using config::Value;
+using config::IsDecimalNumber;
+using config::IsInteger;
+using config::IsKeyName;
+using config::IsKeyPath;
+using config::kMaxTokenChars;
+using config::Shorten;
 
 // edit distance, for "did you mean" on misspelled keys
 std::size_t Distance(const std::string& a, const std::string& b) {
@@ -124,7 +130,7 @@ class Context {
     if (!at.assignment.empty()) {
       // the key, when it is not the one assigned (a field inside an assigned list)
       const std::string assigned = at.assignment.substr(0, at.assignment.find('='));
-      os << "--set " << at.assignment << ": " << (key == assigned || key.empty() ? "" : key + ": ") << msg;
+      os << "--set " << config::Shorten(at.assignment, 80) << ": " << (key == assigned || key.empty() ? "" : key + ": ") << msg;
     } else {
       os << file_ << ":" << (at.mark.line >= 0 ? at.mark.line + 1 : 1) << ":"
          << (at.mark.column >= 0 ? at.mark.column + 1 : 1) << ": " << key << ": " << msg;
@@ -170,7 +176,7 @@ void WarnDeprecated(const std::string& where, const std::string& old_path, const
 }
 
 std::string Where(const std::string& file, const Origin& o) {
-  if (!o.assignment.empty()) return "--set " + o.assignment;
+  if (!o.assignment.empty()) return "--set " + config::Shorten(o.assignment, 80);
   return file + ":" + std::to_string(o.mark.line + 1) + ":" + std::to_string(o.mark.column + 1);
 }
 
@@ -231,8 +237,7 @@ void Scan(Context* ctx, const std::string& file, const YAML::Node& node, const s
       ctx->Fail(Origin{kv.first.Mark(), assignment}, path.empty() ? "(top level)" : path,
                 "a key must be a plain word, got " + Describe(kv.first));
     const std::string name = kv.first.Scalar();
-    static const std::regex key_name(R"(^[A-Za-z_][A-Za-z0-9_]*$)");
-    if (!std::regex_match(name, key_name))
+    if (!IsKeyName(name))
       ctx->Fail(Origin{kv.first.Mark(), assignment}, path.empty() ? "(top level)" : path,
                 Describe(kv.first) + " is not a key (a key is letters, digits and _)");
     const std::string child = Join(path, name), table_child = Join(section, name);
@@ -266,8 +271,10 @@ using Fail = std::function<void(const std::string&)>;
 double ReadNumber(const YAML::Node& n, bool plain, const Fail& fail) {
   if (!n.IsScalar()) fail("expected a number, got " + Describe(n));
   if (!plain) fail("expected a number, got the string " + Describe(n) + " (quoted or tagged)");
-  static const std::regex number(R"(^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$)");
-  if (!std::regex_match(n.Scalar(), number)) fail("expected a number, got " + Describe(n));
+  if (n.Scalar().size() > kMaxTokenChars)
+    fail("expected a number, got " + std::to_string(n.Scalar().size()) + " characters (" + Describe(n) +
+         "; a number has at most " + std::to_string(kMaxTokenChars) + ")");
+  if (!IsDecimalNumber(n.Scalar())) fail("expected a number, got " + Describe(n));
   double v = 0.0;
   try {
     v = n.as<double>();
@@ -282,8 +289,7 @@ std::int64_t ReadInteger(const YAML::Node& n, bool plain, const Fail& fail) {
   if (!n.IsScalar()) fail("expected an integer, got " + Describe(n));
   if (!plain) fail("expected an integer, got the string " + Describe(n) + " (quoted or tagged)");
   const std::string& s = n.Scalar();
-  static const std::regex integer(R"(^[-+]?[0-9]+$)");
-  if (!std::regex_match(s, integer)) fail("expected an integer, got " + Describe(n));
+  if (!IsInteger(s)) fail("expected an integer, got " + Describe(n));
   const std::size_t digits = s.find_first_not_of("+-");
   if (s.size() - digits > 1 && s[digits] == '0')
     fail("expected a decimal integer, got " + Describe(n) + " (a leading zero would read as octal)");
@@ -504,11 +510,13 @@ std::vector<YAML::Node> ParseYaml(const std::string& text, const std::string& so
 // --set key.path=value: the value (YAML) replaces or adds the node at the path
 void ApplyOverride(YAML::Node root, const std::string& text, std::map<std::string, std::string>* assigned) {
   const auto eq = text.find('=');
-  auto fail = [&](const std::string& msg) { throw ConfigError("--set " + text + ": " + msg); };
+  auto fail = [&](const std::string& msg) { throw ConfigError("--set " + Shorten(text, 80) + ": " + msg); };
   if (eq == std::string::npos || eq == 0) fail("expected key.path=value");
   const std::string path = text.substr(0, eq), value_text = text.substr(eq + 1);
-  static const std::regex shape(R"(^[A-Za-z_][A-Za-z0-9_]*(\[[0-9]+\])?(\.[A-Za-z_][A-Za-z0-9_]*(\[[0-9]+\])?)*$)");
-  if (!std::regex_match(path, shape)) fail("'" + path + "' is not a key path (like contact.half_backlash_um)");
+  if (path.size() > kMaxTokenChars)
+    fail("the key path is " + std::to_string(path.size()) + " characters long (at most " +
+         std::to_string(kMaxTokenChars) + ")");
+  if (!IsKeyPath(path)) fail("'" + path + "' is not a key path (like contact.half_backlash_um)");
   YAML::Node value;
   try {
     const std::vector<YAML::Node> docs = ParseYaml(value_text, "--set " + text);
@@ -518,7 +526,9 @@ void ApplyOverride(YAML::Node root, const std::string& text, std::map<std::strin
   }
   // walk to the parent, making sections on the way
   std::vector<std::string> parts;
-  std::stringstream ss(std::regex_replace(path, std::regex(R"(\[)"), ".["));
+  std::string dotted;  // "a[2].b" -> "a.[2].b"
+  for (char ch : path) dotted += ch == '[' ? std::string(".[") : std::string(1, ch);
+  std::stringstream ss(dotted);
   for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
   YAML::Node cur;
   cur.reset(root);

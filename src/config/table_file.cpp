@@ -1,12 +1,13 @@
 #include "gearilc/config/table_file.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "gearilc/config/config.hpp"
+#include "gearilc/config/lexical.hpp"
 
 namespace gearilc::config {
 
@@ -44,16 +45,43 @@ CsvTable ReadCsv(const std::string& path, const std::vector<std::string>& column
   CsvTable t;
   t.path = path;
   t.columns = columns;
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) Fail(path, 1, 1, key, "cannot open the table");
+  // the whole file, bounded: a table is rows of a few numbers, not a data dump
+  constexpr std::streamoff kMaxBytes = 64 << 20;
+  constexpr std::size_t kMaxLine = 64 << 10;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size > kMaxBytes)
+    Fail(path, 1, 1, key, "the table is " + std::to_string(size >> 20) + " MiB (at most 64 MiB: a table is a few "
+                          "thousand rows of numbers)");
+  in.seekg(0);
+  std::string content(static_cast<std::size_t>(std::max<std::streamoff>(size, 0)), '\0');
+  in.read(content.data(), static_cast<std::streamsize>(content.size()));
+  if (content.rfind("\xEF\xBB\xBF", 0) == 0) content.erase(0, 3);  // a UTF-8 byte-order mark (Excel's "CSV UTF-8")
+  if (content.rfind("\xFF\xFE", 0) == 0 || content.rfind("\xFE\xFF", 0) == 0)
+    Fail(path, 1, 1, key, "the table is UTF-16 (it starts with a UTF-16 byte-order mark): save it as UTF-8 or ASCII");
+  // line ends: \n, \r\n, and a lone \r (classic Mac OS, some instrument exports) alike
+  std::vector<std::string> lines;
+  for (std::size_t i = 0, start = 0; i <= content.size(); ++i) {
+    if (i < content.size() && content[i] != '\n' && content[i] != '\r') continue;
+    if (i - start > kMaxLine)
+      Fail(path, static_cast<int>(lines.size()) + 1, 1, key,
+           "this line is " + std::to_string(i - start) + " characters long (at most 65536: is it a table?)");
+    lines.push_back(content.substr(start, i - start));
+    if (i + 1 < content.size() && content[i] == '\r' && content[i + 1] == '\n') ++i;
+    start = i + 1;
+  }
+  if (!lines.empty() && lines.back().empty()) lines.pop_back();
+  std::size_t next_line = 0;
   std::string wanted;
   for (const auto& c : columns) wanted += (wanted.empty() ? "" : ",") + c;
   std::vector<int> index;  // the field of each column asked for
   std::size_t n_fields = 0;
   std::string line;
   int line_no = 0;
-  static const std::regex number(R"(^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$)");
-  while (std::getline(in, line)) {
+  while (next_line < lines.size()) {
+    line = lines[next_line++];
     ++line_no;
     const std::string trimmed = Trim(line);
     if (trimmed.empty() || trimmed[0] == '#') continue;
@@ -81,13 +109,13 @@ CsvTable ReadCsv(const std::string& path, const std::vector<std::string>& column
     std::vector<int> at;
     for (std::size_t c = 0; c < columns.size(); ++c) {
       const auto& [text, col] = fields[static_cast<std::size_t>(index[c])];
-      if (!std::regex_match(text, number))
-        Fail(path, line_no, col, key, columns[c] + ": expected a number, got '" + text.substr(0, 40) + "'");
+      if (!IsDecimalNumber(text))
+        Fail(path, line_no, col, key, columns[c] + ": expected a number, got '" + Shorten(text) + "'");
       double v = 0.0;
       const char* first = text.data() + (text[0] == '+' ? 1 : 0);
       const auto r = std::from_chars(first, text.data() + text.size(), v);
       if (r.ec != std::errc() || !std::isfinite(v))
-        Fail(path, line_no, col, key, columns[c] + ": '" + text + "' is not a finite number");
+        Fail(path, line_no, col, key, columns[c] + ": '" + Shorten(text) + "' is not a finite number");
       row.push_back(v);
       at.push_back(col);
     }

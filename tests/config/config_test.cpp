@@ -5,10 +5,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <sstream>
 
 #include "gearilc/config/config.hpp"
+#include "gearilc/config/nominal.hpp"
 #include "test_support.hpp"
 
 using namespace gearilc;
@@ -382,4 +384,37 @@ TEST_CASE("keys required by the chosen model, and the model-specific checks", "[
   CHECK(error({"load.disturbance=[{kind: impulse_train, amplitude_N: 10, period_s: 0.01}]"})
             .find("load.disturbance[0].width_s: missing required key") != std::string::npos);
   CHECK(error({"load.disturbance=[{kind: step, amplitude_N: 10, time_s: 0.5}]"}).empty());
+}
+
+TEST_CASE("long tokens are refused by their length with the location, never a crash", "[config][fuzz]") {
+  auto error_of = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // a 30,000-digit number in --set and in a file (std::regex recursed per character: SIGSEGV)
+  const std::string digits = "0." + std::string(30000, '0') + "3";
+  const std::string e1 = error_of([&] { (void)LoadNominalConfig({"gear.module_mm=" + digits}); });
+  CHECK_THAT(e1, Catch::Contains("gear.module_mm") && Catch::Contains("got 30003 characters"));
+  CHECK(e1.size() < 400);
+  std::string text = gearilc::testing::ReadSource("configs/nominal.yaml");
+  const auto at = text.find("module_mm: ");
+  REQUIRE(at != std::string::npos);
+  text.replace(at, text.find('\n', at) - at, "module_mm: " + digits);
+  const std::string e2 = error_of([&] { (void)LoadConfigFromString(text, "big.yaml", {}); });
+  CHECK_THAT(e2, Catch::StartsWith("big.yaml:") && Catch::Contains("gear.module_mm: expected a number"));
+  // a 40,000-character key, in --set and in a file
+  const std::string key(40000, 'k');
+  const std::string e3 = error_of([&] { (void)LoadNominalConfig({"gear." + key + "=1"}); });
+  CHECK_THAT(e3, Catch::Contains("40005 characters long"));
+  CHECK(e3.size() < 400);
+  const std::string e4 = error_of([&] { (void)LoadConfigFromString(text.substr(0, at) + key + ": 1\n", "key.yaml", {}); });
+  CHECK_THAT(e4, Catch::StartsWith("key.yaml:"));
+  CHECK(e4.size() < 600);
+  // a long integer
+  const std::string e5 = error_of([&] { (void)LoadNominalConfig({"gear.teeth_pinion=" + std::string(20000, '9')}); });
+  CHECK_THAT(e5, Catch::Contains("gear.teeth_pinion"));
 }

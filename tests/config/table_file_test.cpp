@@ -57,3 +57,26 @@ TEST_CASE("bad tables name the file, the line, the column and the key", "[table_
     CHECK(std::string(e.what()) == p + ":4:1: task.table_file: t_s: t_s must increase strictly from row to row");
   }
 }
+
+TEST_CASE("long lines, byte-order marks and CR line ends: read or named, never a crash", "[table_file]") {
+  // a 10 MB line (std::regex recursed per character here, and overflowed the stack)
+  const auto huge = Write("huge", "t_s,speed_rpm\n0," + std::string(10 << 20, '7') + "\n");
+  const std::string e1 = ErrorOf(huge, {"t_s", "speed_rpm"});
+  CHECK_THAT(e1, Catch::Contains("gearsim_table_huge.csv:2:1: task.table_file: this line is 10485762 characters"));
+  // a long number that fits a line: refused by its length, shortened in the message
+  const auto long_number = Write("longnum", "t_s,speed_rpm\n0,0." + std::string(30000, '0') + "3\n");
+  const std::string e2 = ErrorOf(long_number, {"t_s", "speed_rpm"});
+  CHECK_THAT(e2, Catch::Contains(":2:3: task.table_file: speed_rpm: expected a number") &&
+                     Catch::Contains("(30003 characters)"));
+  CHECK(e2.size() < 300);
+  // Excel's "CSV UTF-8" starts with a byte-order mark: skipped, the header still found
+  const auto bom = Write("bom", "\xEF\xBB\xBFt_s,speed_rpm\n0,0\n1,1000\n");
+  CHECK(config::ReadCsv(bom, {"t_s", "speed_rpm"}, "k").rows.size() == 2);
+  const auto utf16 = Write("utf16", std::string("\xFF\xFEt\0_\0", 6));
+  CHECK_THAT(ErrorOf(utf16, {"t_s"}), Catch::Contains("UTF-16"));
+  // CR-only (classic Mac) and CRLF line ends read like LF, the line numbers too
+  for (const std::string eol : {"\r", "\r\n"}) {
+    const auto p = Write("eol", "t_s,speed_rpm" + eol + "0,0" + eol + "1,x" + eol);
+    CHECK_THAT(ErrorOf(p, {"t_s", "speed_rpm"}), Catch::Contains(":3:3: task.table_file: speed_rpm: expected a number"));
+  }
+}

@@ -16,6 +16,8 @@ import json
 import os
 import re
 
+import numpy as np
+
 from . import _core
 from ._core import learner  # noqa: F401  the plant-independent CF-ILC: learner.Supervisor, lowpass, window, ...
 
@@ -100,19 +102,34 @@ class _Section:
         return f"gearsim config section {self._path!r}"
 
 
+def _plain(v):
+    # NumPy scalars and arrays as the Python numbers, bools and lists they hold
+    if isinstance(v, (np.generic, np.ndarray)):
+        return v.item() if v.ndim == 0 else v.tolist()
+    return v
+
+
+def _json_default(v):
+    if isinstance(v, (np.generic, np.ndarray)):
+        return _plain(v)
+    raise TypeError(f"{v!r} ({type(v).__name__}) is not a config value")
+
+
 def _yaml_value(v):
+    v = _plain(v)
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, float):
         return repr(v)
     if isinstance(v, (int, str)):
         return str(v)
-    return json.dumps(v)  # lists and dicts: JSON is YAML
+    return json.dumps(v, default=_json_default)  # lists and dicts: JSON is YAML
 
 
 def load_config(source=None, **overrides):
     """A config from a path, a dict, YAML text, or (None) the built-in nominal case.
-    Keyword overrides use the key table's paths: load_config(p, **{"task.horizon_s": 3})."""
+    Keyword overrides use the key table's paths: load_config(p, **{"task.horizon_s": 3});
+    values are Python or NumPy numbers, bools, strings, lists and dicts."""
     sets = [f"{k}={_yaml_value(v)}" for k, v in overrides.items()]
     if source is None:
         loader = lambda s: _core.load_nominal(s)
@@ -154,12 +171,15 @@ class Result:
 def simulate(cfg, u_kN=None, integrator="cvode", controller=None):
     """One trial of cfg with the held line-of-action input u_kN (kN, one value per grid
     sample; None: uncontrolled), integrated by "cvode" or "rk4". The GIL is released while
-    it runs.
+    it runs. u_kN of another length than the grid (task.horizon_s x sampling.rate_Hz + 1),
+    or with a NaN or inf, raises ValueError before the trial, with or without a controller.
 
     controller: an online feedback law in the force channel, called at every grid sample as
     controller(k, t_s, x_rel_m, v_rel_m_per_s, theta_avg_rad, omega_avg_rad_per_s) and
     returning a force in N, added to u_kN (held over the sample). It runs in Python at the
-    sampling rate (20001 calls for the nominal trial): expect seconds, not milliseconds."""
+    sampling rate (20001 calls for the nominal trial): expect seconds, not milliseconds. A
+    return that is not a number (float, int, NumPy scalar) raises TypeError naming it; NaN or
+    inf raises ValueError."""
     return Result(_core.simulate(cfg._core, u_kN, integrator, controller))
 
 

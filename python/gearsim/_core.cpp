@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,15 +40,45 @@ py::array_t<T> Owned(std::vector<T>&& v) {
 
 io::Invocation Python(const std::string& command) { return io::Invocation{command, {"python", "gearsim." + command}}; }
 
+// a value for a message: its repr, cut short
+std::string Shown(const py::handle& v) {
+  std::string r;
+  try {
+    r = py::repr(v).cast<std::string>();
+  } catch (const py::error_already_set&) {
+    r = "<unprintable>";
+  }
+  if (r.size() > 80) r = r.substr(0, 77) + "...";
+  return r + " (" + std::string(py::str(py::type::handle_of(v).attr("__name__"))) + ")";
+}
+
+// a non-finite float as Python prints it
+std::string PyName(double v) { return std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf"; }
+
 // a Python callable as the online controller: f(k, t_s, x_rel_m, v_rel_m_per_s, theta_avg_rad,
-// omega_avg_rad_per_s) -> the force added at sample k, N; called with the GIL held
+// omega_avg_rad_per_s) -> the force added at sample k, N; called with the GIL held. A return
+// that is not a number raises TypeError, a non-finite one ValueError, both naming it
 class PythonController : public OnlineController {
  public:
   PythonController(py::function f, std::vector<double> u_kN) : f_(std::move(f)), u_(std::move(u_kN)) {}
   void Reset() override {}
   void Act(long k, double t, const State& x, HeldInput* held) override {
     py::gil_scoped_acquire hold;
-    const double fb = f_(k, t, x[0], x[1], x[2], x[3]).cast<double>();
+    const py::object r = f_(k, t, x[0], x[1], x[2], x[3]);
+    // float, int, bool, NumPy scalars: what float() takes by __float__ or __index__, not a str
+    const double fb = PyFloat_AsDouble(r.ptr());
+    if (fb == -1.0 && PyErr_Occurred()) {
+      const bool too_big = PyErr_ExceptionMatches(PyExc_OverflowError);
+      PyErr_Clear();
+      if (too_big)
+        throw py::value_error("controller returned " + Shown(r) + " at sample k=" + std::to_string(k) +
+                              ": too large for a float");
+      throw py::type_error("controller returned " + Shown(r) + " at sample k=" + std::to_string(k) +
+                           ": expected a float, the force in N");
+    }
+    if (!std::isfinite(fb))
+      throw py::value_error("controller returned " + PyName(fb) + " at sample k=" + std::to_string(k) +
+                            ": expected a finite force in N");
     const double learned = u_.empty() ? 0.0 : 1000.0 * u_[static_cast<std::size_t>(k)];
     held->F_c_N = learned + fb;
     held->a_extra_rad_per_s2 = 0.0;
@@ -64,7 +95,18 @@ py::dict Simulate(const Config& c, const std::optional<py::array_t<double, py::a
   if (integrator == "rk4") cfg.numerics.integrator = IntegratorKind::kRk4;
   else if (integrator != "cvode") throw std::invalid_argument("integrator: expected 'cvode' or 'rk4', got '" + integrator + "'");
   TrialInput in;
-  if (u) in.u_kN.assign(u->data(), u->data() + u->size());
+  if (u) {
+    // one finite value per grid sample, checked here: with a controller the driver never sees u_kN
+    if (u->ndim() != 1) throw py::value_error("u_kN: expected a 1-D array, got " + std::to_string(u->ndim()) + " dimensions");
+    const auto n = static_cast<py::ssize_t>(std::lround(cfg.task.horizon_s * cfg.sampling.rate_Hz)) + 1;
+    if (u->size() != n)
+      throw py::value_error("u_kN has " + std::to_string(u->size()) + " samples, the trial's grid has " +
+                            std::to_string(n) + " (task.horizon_s x sampling.rate_Hz + 1)");
+    const double* p = u->data();
+    for (py::ssize_t k = 0; k < n; ++k)
+      if (!std::isfinite(p[k])) throw py::value_error("u_kN[" + std::to_string(k) + "] is " + PyName(p[k]));
+    in.u_kN.assign(p, p + n);
+  }
   std::unique_ptr<PythonController> ctrl;
   if (controller) {
     ctrl = std::make_unique<PythonController>(*controller, in.u_kN);
@@ -114,6 +156,8 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "gearsim's C++ core; use the gearsim package";
   m.attr("version") = kVersion;
   static py::exception<ConfigError> config_error(m, "ConfigErrorBase", PyExc_ValueError);
+  // the rest is pybind11's: std::invalid_argument (a bad value: the learner's feedback,
+  // measures, operators) is ValueError, std::logic_error (a call out of order) RuntimeError
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

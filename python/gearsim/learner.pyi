@@ -33,10 +33,15 @@ class Decision:
     failed: List[str]
     gamma_next: float
 
+# start, then propose and report in turn: out of order raises RuntimeError; y_um of another
+# length than n, NaN or inf in it, or a NaN, inf or negative measure raises ValueError naming
+# it, and changes nothing
 class Supervisor:
+    # ValueError: bad options, n == 0, fs not positive and finite, G_yu_kN_per_um not finite
     def __init__(self, options: Options, n: int, fs: float, G_yu_kN_per_um: float) -> None: ...
     def start(self, y_um: Sequence[float], contact_loss_pct: float, reengagements: int, peak_force_kN: float) -> None: ...
-    def propose(self) -> npt.NDArray[np.float64]: ...
+    def propose(self) -> npt.NDArray[np.float64]: ...  # RuntimeError before start
+    # RuntimeError before start, or without a propose since the last report
     def report(self, y_um: Sequence[float], contact_loss_pct: float, reengagements: int,
                peak_force_kN: float) -> Decision: ...
     @property

@@ -1,10 +1,13 @@
 // The supervisor never retains a candidate that fails any limit, rolls back to the last
-// accepted state, and moves the gain by the two rules. Driven by a synthetic plant: the
-// learner's API takes y and the measures, nothing else, so any simulator or rig can drive it.
+// accepted state, and moves the gain by the two rules; it refuses calls out of order and
+// feedback or measures it cannot judge. Driven by a synthetic plant: the learner's API takes
+// y and the measures, nothing else, so any simulator or rig can drive it.
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "gearilc/learner/supervisor.hpp"
 
@@ -194,4 +197,140 @@ TEST_CASE("the gain schedule over a full sequence: x1.25 up to the cap, x0.5 on 
   s2.Start(rig.Respond(std::vector<double>(kN, 0.0)), ok);
   s2.Propose();
   CHECK(s2.Report(rig.Respond(s2.executed_input()), ok).gamma_next == 0.2);
+}
+
+namespace {
+
+// what a call throws, as "kind: message": kind is logic (a std::logic_error that is not an
+// invalid_argument), invalid (std::invalid_argument) or other; "none" when it returns
+template <class F>
+std::string Thrown(F&& call) {
+  try {
+    call();
+  } catch (const std::invalid_argument& e) {
+    return std::string("invalid: ") + e.what();
+  } catch (const std::logic_error& e) {
+    return std::string("logic: ") + e.what();
+  } catch (const std::exception& e) {
+    return std::string("other: ") + e.what();
+  }
+  return "none";
+}
+
+// two supervisors give the same decision and the same state
+void CheckSame(const Decision& a, const Decision& b) {
+  CHECK(a.trial == b.trial);
+  CHECK(a.gamma_used == b.gamma_used);
+  CHECK(a.safe == b.safe);
+  CHECK(a.retained == b.retained);
+  CHECK(a.failed == b.failed);
+  CHECK(a.gamma_next == b.gamma_next);
+}
+
+}  // namespace
+
+TEST_CASE("calls out of order throw std::logic_error and change nothing", "[learner][supervisor]") {
+  const SyntheticRig rig;
+  const std::vector<double> y0 = rig.Respond(std::vector<double>(kN, 0.0));
+  const TrialMeasures m0{1.0, 10, 5.0};
+  Supervisor sup(Ops());
+  CHECK(Thrown([&] { sup.Propose(); }) == "logic: Supervisor::Propose: called before Start");
+  CHECK(Thrown([&] { sup.Report(y0, m0); }) == "logic: Supervisor::Report: called before Start");
+  sup.Start(y0, m0);
+  const std::string no_proposal = "logic: Supervisor::Report: called before Propose (each Report judges the input of one Propose)";
+  CHECK(Thrown([&] { sup.Report(y0, m0); }) == no_proposal);
+  CHECK(sup.next_trial() == 1);
+  // the refused calls left it as a fresh one: the same proposal and verdict, bit for bit
+  Supervisor fresh(Ops());
+  fresh.Start(y0, m0);
+  const std::vector<double> exec = sup.Propose();
+  CHECK(exec == fresh.Propose());
+  const auto y1 = rig.Respond(exec);
+  CheckSame(sup.Report(y1, m0), fresh.Report(y1, m0));
+  CHECK(sup.retained_input() == fresh.retained_input());
+  // one Report per Propose: a second one has no proposal to judge
+  CHECK(Thrown([&] { sup.Report(y1, m0); }) == no_proposal);
+  CHECK(sup.next_trial() == 2);
+  // proposing twice proposes the same input; Start again starts over
+  const std::vector<double> again = sup.Propose();
+  CHECK(sup.Propose() == again);
+  sup.Start(y0, m0);
+  CHECK(Thrown([&] { sup.Report(y0, m0); }) == no_proposal);
+  CHECK(sup.next_trial() == 1);
+}
+
+TEST_CASE("feedback of another length than the operators' n throws std::invalid_argument", "[learner][supervisor]") {
+  // the faults before: Start with 10 samples proposed 20001 NaNs, Start with none read past
+  // the end, a short Report read past the feedback
+  const SyntheticRig rig;
+  const TrialMeasures m{1.0, 10, 5.0};
+  Supervisor sup(Ops());
+  CHECK(Thrown([&] { sup.Start(std::vector<double>(10, 0.0), m); }) ==
+        "invalid: Supervisor::Start: y_um has 10 samples, expected 20001");
+  CHECK(Thrown([&] { sup.Start({}, m); }) == "invalid: Supervisor::Start: y_um has 0 samples, expected 20001");
+  CHECK(Thrown([&] { sup.Propose(); }).rfind("logic: ", 0) == 0);  // still not started
+  const std::vector<double> y0 = rig.Respond(std::vector<double>(kN, 0.0));
+  sup.Start(y0, m);
+  const std::vector<double> exec = sup.Propose();
+  CHECK(Thrown([&] { sup.Report(std::vector<double>(10, 0.0), m); }) ==
+        "invalid: Supervisor::Report: y_um has 10 samples, expected 20001");
+  CHECK(Thrown([&] { sup.Report(std::vector<double>(kN + 1, 0.0), m); }) ==
+        "invalid: Supervisor::Report: y_um has 20002 samples, expected 20001");
+  // the proposal is still pending and judged as if nothing had happened
+  Supervisor fresh(Ops());
+  fresh.Start(y0, m);
+  REQUIRE(fresh.Propose() == exec);
+  const auto y1 = rig.Respond(exec);
+  CheckSame(sup.Report(y1, m), fresh.Report(y1, m));
+}
+
+TEST_CASE("non-finite feedback and non-finite or negative measures throw std::invalid_argument", "[learner][supervisor]") {
+  // the fault before: a NaN measure failed no comparison, so the trial came back safe and retained
+  const SyntheticRig rig;
+  const std::vector<double> y0 = rig.Respond(std::vector<double>(kN, 0.0));
+  const TrialMeasures m{1.0, 10, 5.0};
+  const double nan = std::nan(""), inf = HUGE_VAL;
+  Supervisor sup(Ops());
+  std::vector<double> bad = y0;
+  bad[17] = nan;
+  CHECK(Thrown([&] { sup.Start(bad, m); }) == "invalid: Supervisor::Start: y_um[17] is NaN");
+  CHECK(Thrown([&] { sup.Start(y0, {nan, 10, 5.0}); }) ==
+        "invalid: Supervisor::Start: measures.contact_loss_pct is NaN");
+  CHECK(Thrown([&] { sup.Start(y0, {1.0, 10, -inf}); }) ==
+        "invalid: Supervisor::Start: measures.peak_force_kN is -inf");
+  sup.Start(y0, m);
+  const std::vector<double> exec = sup.Propose();
+  std::vector<double> y1 = rig.Respond(exec);
+  bad = y1;
+  bad[kN - 1] = inf;
+  CHECK(Thrown([&] { sup.Report(bad, m); }) == "invalid: Supervisor::Report: y_um[20000] is inf");
+  CHECK(Thrown([&] { sup.Report(y1, {1.0, 10, nan}); }) ==
+        "invalid: Supervisor::Report: measures.peak_force_kN is NaN");
+  CHECK(Thrown([&] { sup.Report(y1, {inf, 10, 5.0}); }) ==
+        "invalid: Supervisor::Report: measures.contact_loss_pct is inf");
+  CHECK(Thrown([&] { sup.Report(y1, {-0.5, 10, 5.0}); }) ==
+        "invalid: Supervisor::Report: measures.contact_loss_pct is -0.5, must be >= 0");
+  CHECK(Thrown([&] { sup.Report(y1, {1.0, -1, 5.0}); }) ==
+        "invalid: Supervisor::Report: measures.reengagements is -1, must be >= 0");
+  CHECK(Thrown([&] { sup.Report(y1, {1.0, 10, -2.0}); }) ==
+        "invalid: Supervisor::Report: measures.peak_force_kN is -2, must be >= 0");
+  // nothing was judged: the trial is still 1, and the valid report is a fresh supervisor's
+  CHECK(sup.next_trial() == 1);
+  Supervisor fresh(Ops());
+  fresh.Start(y0, m);
+  REQUIRE(fresh.Propose() == exec);
+  CheckSame(sup.Report(y1, m), fresh.Report(y1, m));
+  CHECK(sup.retained_input() == fresh.retained_input());
+}
+
+TEST_CASE("the operators refuse a grid of no samples, a rate that is not positive and a non-finite gain", "[learner][supervisor]") {
+  const learner::Options o;
+  CHECK(Thrown([&] { UpdateOperators(o, 0, kFs, 0.25); }) ==
+        "invalid: UpdateOperators: n is 0, must be >= 1 (samples per trial)");
+  CHECK(Thrown([&] { UpdateOperators(o, kN, 0.0, 0.25); }) ==
+        "invalid: UpdateOperators: fs is 0, must be a positive, finite rate in Hz");
+  CHECK(Thrown([&] { UpdateOperators(o, kN, std::nan(""), 0.25); }).rfind("invalid: ", 0) == 0);
+  CHECK(Thrown([&] { UpdateOperators(o, kN, kFs, HUGE_VAL); }) ==
+        "invalid: UpdateOperators: G_yu_kN_per_um is inf, must be finite");
+  CHECK(Thrown([&] { UpdateOperators(o, 1, kFs, -0.25); }) == "none");
 }

@@ -168,6 +168,170 @@ def test_an_online_controller_from_python_is_the_configs_p_feedback():
     assert abs(py.trace["F_c_N"][5000] / c.trace["F_c_N"][5000] - 1) < 1e-9
 
 
+def raises(exc, call, *args, **kwargs):
+    """The exception call(*args, **kwargs) raises, which must be an exc."""
+    try:
+        call(*args, **kwargs)
+    except exc as e:
+        return e
+    raise AssertionError(f"{call.__name__} raised no {exc.__name__}")
+
+
+def in_child(code, timeout=300):
+    """Run code in a fresh interpreter, so a crash fails the test instead of killing pytest.
+    The code sees gearsim, np and err(f, *args): the type and message of what f(*args) raises
+    (None when it returns); returns the list of the err results, in order."""
+    prelude = ("import json, sys\nimport numpy as np\nimport gearsim\nout = []\n"
+               "def err(f, *a, **kw):\n"
+               "    try:\n        f(*a, **kw)\n        out.append(None)\n"
+               "    except Exception as e:\n        out.append([type(e).__name__, str(e)])\n")
+    env = dict(os.environ)
+    here = os.path.dirname(os.path.dirname(os.path.abspath(gearsim.__file__)))
+    env["PYTHONPATH"] = here + os.pathsep + env.get("PYTHONPATH", "")
+    p = subprocess.run([sys.executable, "-c", prelude + code + "\nprint(json.dumps(out))\n"], env=env,
+                       capture_output=True, text=True, timeout=timeout)
+    assert p.returncode == 0, f"the child exited with {p.returncode} (a negative code is a signal): {p.stderr[-2000:]}"
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def test_the_supervisor_refuses_calls_out_of_order_and_bad_feedback():
+    # before: propose() before start(), or after start([]), crashed; start() with 10 samples
+    # proposed 20001 NaNs; report() took any length, and NaN y or measures (NaN came back safe)
+    got = in_child("""
+fs, n = 10000.0, 20001
+o = gearsim.learner.Options()
+sup = gearsim.learner.Supervisor(o, n, fs, 0.25)
+err(sup.propose)
+err(sup.report, [0.0] * n, 0.0, 0, 1.0)
+err(sup.start, [], 0.0, 0, 1.0)
+err(sup.propose)
+err(sup.start, [0.0] * 10, 0.0, 0, 1.0)
+y = [0.1] * n
+err(sup.start, y, 0.0, 0, 1.0)
+err(sup.report, y, 0.0, 0, 1.0)
+err(sup.propose)
+err(sup.report, [0.0] * 10, 0.0, 0, 1.0)
+err(sup.report, np.where(np.arange(n) == 3, np.nan, 0.1), 0.0, 0, 1.0)
+err(sup.report, y, 0.0, 0, float("nan"))
+err(sup.report, y, float("inf"), 0, 1.0)
+err(sup.report, y, 0.0, -1, 1.0)
+err(gearsim.learner.Supervisor, o, 0, fs, 0.25)
+err(gearsim.learner.Supervisor, o, n, float("nan"), 0.25)
+out.append(sup.next_trial)
+d = sup.report(y, 0.0, 0, 1.0)
+out.append([d.trial, d.safe, d.retained])
+err(sup.report, y, 0.0, 0, 1.0)
+""")
+    no_proposal = "Supervisor::Report: called before Propose (each Report judges the input of one Propose)"
+    assert got == [
+        ["RuntimeError", "Supervisor::Propose: called before Start"],
+        ["RuntimeError", "Supervisor::Report: called before Start"],
+        ["ValueError", "Supervisor::Start: y_um has 0 samples, expected 20001"],
+        ["RuntimeError", "Supervisor::Propose: called before Start"],
+        ["ValueError", "Supervisor::Start: y_um has 10 samples, expected 20001"],
+        None,
+        ["RuntimeError", no_proposal],
+        None,
+        ["ValueError", "Supervisor::Report: y_um has 10 samples, expected 20001"],
+        ["ValueError", "Supervisor::Report: y_um[3] is NaN"],
+        ["ValueError", "Supervisor::Report: measures.peak_force_kN is NaN"],
+        ["ValueError", "Supervisor::Report: measures.contact_loss_pct is inf"],
+        ["ValueError", "Supervisor::Report: measures.reengagements is -1, must be >= 0"],
+        ["ValueError", "UpdateOperators: n is 0, must be >= 1 (samples per trial)"],
+        ["ValueError", "UpdateOperators: fs is nan, must be a positive, finite rate in Hz"],
+        1,                  # the refused reports judged nothing
+        [1, True, True],    # and the proposal still stands
+        ["RuntimeError", no_proposal],
+    ], got
+
+
+def test_simulate_checks_u_kN_against_the_grid_with_or_without_a_controller():
+    # before: with a controller u_kN was never checked, and 19990 samples read past the array,
+    # 10 blew the run up; NaN and inf went into the trial
+    got = in_child("""
+cfg = gearsim.load_config(None)
+law = lambda k, t, x, v, th, w: 0.0
+err(gearsim.simulate, cfg, u_kN=np.zeros(19990), controller=law)
+err(gearsim.simulate, cfg, u_kN=np.zeros(10), controller=law)
+err(gearsim.simulate, cfg, u_kN=np.zeros(19990))
+err(gearsim.simulate, cfg, u_kN=np.zeros(0))
+err(gearsim.simulate, cfg, u_kN=np.zeros((2, 20001)))
+u = np.zeros(20001)
+u[17] = np.nan
+err(gearsim.simulate, cfg, u_kN=u)
+u[17] = 0.0
+u[20000] = -np.inf
+err(gearsim.simulate, cfg, u_kN=u, controller=law)
+""")
+    grid = " samples, the trial's grid has 20001 (task.horizon_s x sampling.rate_Hz + 1)"
+    assert got == [
+        ["ValueError", "u_kN has 19990" + grid],
+        ["ValueError", "u_kN has 10" + grid],
+        ["ValueError", "u_kN has 19990" + grid],
+        ["ValueError", "u_kN has 0" + grid],
+        ["ValueError", "u_kN: expected a 1-D array, got 2 dimensions"],
+        ["ValueError", "u_kN[17] is nan"],
+        ["ValueError", "u_kN[20000] is -inf"],
+    ], got
+    # a short horizon: the grid follows the config
+    short = gearsim.load_config(None, **{"task.horizon_s": 1.5, "learning.window_end_s": 1.4})
+    e = raises(ValueError, gearsim.simulate, short, u_kN=np.zeros(20001), controller=lambda *a: 0.0)
+    assert str(e).startswith("u_kN has 20001 samples, the trial's grid has 15001"), e
+    assert len(gearsim.simulate(short, u_kN=np.zeros(15001), controller=lambda *a: 0.0).trace["t_s"]) == 15001
+
+
+def test_a_controller_must_return_a_finite_number():
+    # before: a string came back as pybind11's cast error, NaN went into the trial
+    cfg = gearsim.load_config(None)
+    e = raises(TypeError, gearsim.simulate, cfg, controller=lambda k, *a: "12.5")
+    assert str(e) == "controller returned '12.5' (str) at sample k=0: expected a float, the force in N", e
+    e = raises(TypeError, gearsim.simulate, cfg, controller=lambda k, *a: None if k == 3 else 0.0)
+    assert str(e).startswith("controller returned None (NoneType) at sample k=3"), e
+    e = raises(ValueError, gearsim.simulate, cfg, controller=lambda k, *a: float("nan") if k == 5 else 0.0)
+    assert str(e) == "controller returned nan at sample k=5: expected a finite force in N", e
+    e = raises(ValueError, gearsim.simulate, cfg, controller=lambda k, *a: -np.inf)
+    assert str(e).startswith("controller returned -inf at sample k=0"), e
+    # an exception of its own comes through as itself
+    def boom(k, *a):
+        raise KeyError("mine")
+    raises(KeyError, gearsim.simulate, cfg, controller=boom)
+    # ints and NumPy scalars are numbers, the same as the float
+    ref = gearsim.simulate(cfg, controller=lambda k, *a: 100.0 if k > 5000 else 0.0).metrics
+    assert gearsim.simulate(cfg, controller=lambda k, *a: 100 if k > 5000 else 0).metrics == ref
+    assert gearsim.simulate(cfg, controller=lambda k, *a: np.float64(100.0 if k > 5000 else 0.0)).metrics == ref
+
+
+def test_overrides_take_numpy_scalars_as_python_numbers():
+    # before: np.float64 went in as "np.float64(3.0)", np.int64 and np.bool_ failed in json.dumps
+    cfg = gearsim.load_config(NOMINAL)
+    for key, py, npv in [("contact.damping_N_s_per_m", 5000.0, np.float64(5000.0)),
+                         ("gear.module_mm", 3.5, np.float32(3.5)),
+                         ("learning.trials", 2, np.int64(2)),
+                         ("learning.rollback", False, np.bool_(False)),
+                         ("contact.damping_N_s_per_m", 4000, np.array(4000))]:
+        want = cfg.with_(**{key: py})
+        got = cfg.with_(**{key: npv})
+        assert got.hash == want.hash != cfg.hash, (key, npv, got.overrides)
+        assert gearsim.load_config(NOMINAL, **{key: npv}).hash == want.hash, (key, npv)
+    assert gearsim.learner_options(cfg.with_(**{"learning.rollback": np.bool_(False)})).rollback is False
+    assert cfg.with_(**{"learning.trials": np.int64(2)})["learning.trials"] == 2
+    # NumPy values inside a list of sections
+    h = [{"order": 1, "amplitude_ratio": 0.05, "phase_rad": 0.25}, {"order": 2, "amplitude_ratio": 0.06, "phase_rad": -0.5}]
+    hn = [{"order": np.int64(1), "amplitude_ratio": np.float64(0.05), "phase_rad": np.float32(0.25)},
+          {"order": np.int32(2), "amplitude_ratio": 0.06, "phase_rad": np.float64(-0.5)}]
+    assert cfg.with_(**{"stiffness.harmonics": hn}).hash == cfg.with_(**{"stiffness.harmonics": h}).hash != cfg.hash
+
+
+def test_a_runaway_number_in_an_override_is_a_config_error_not_a_crash():
+    # before: a 50000-digit number sent the C++ reader's std::regex into a recursion that
+    # killed the interpreter; in a child, so a crash fails this test instead of pytest
+    got = in_child("""
+err(gearsim.load_config, None, **{"gear.module_mm": "0." + "0" * 50000 + "3"})
+""")
+    assert got[0] is not None and got[0][0] == "ConfigError", got
+    assert "gear.module_mm" in got[0][1], got
+
+
 if __name__ == "__main__":
     failed = 0
     for name, f in sorted(globals().items()):

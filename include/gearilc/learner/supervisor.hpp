@@ -4,8 +4,15 @@
 // retains the candidate (gain up) or rolls back to the last accepted state (gain down).
 // It never sees the plant: it takes the trial's DTE feedback y (um) and its measures, so it
 // can drive any simulator or a test rig.
+// The calls go Start, then Propose and Report in turn. A call out of that order throws
+// std::logic_error; a feedback of the wrong length (not the operators' n), a non-finite
+// sample or a non-finite or negative measure throws std::invalid_argument, naming it. Either
+// way the supervisor is left as it was.
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,25 +43,37 @@ class Supervisor {
  public:
   explicit Supervisor(UpdateOperators ops) : op_(std::move(ops)), gamma_(op_.options.gamma0) {}
 
-  // the baseline trial 0: u_0 = 0 with its feedback and measures
-  void Start(std::vector<double> y0_um, const TrialMeasures& m0) {
-    y_ = std::move(y0_um);
+  // the baseline trial 0: u_0 = 0 with its feedback and measures (again: a new run)
+  void Start(std::vector<double> y_um, const TrialMeasures& m0) {
+    CheckFeedback("Start", y_um);
+    CheckMeasures("Start", m0);
+    y_ = std::move(y_um);
     u_.assign(y_.size(), 0.0);
     last_ = m0;
     last_safe_ = m0;
     next_trial_ = 1;
     gamma_ = op_.options.gamma0;
+    started_ = true;
+    pending_ = false;
   }
 
   // lines 1-4: the stored candidate (kept pending) and the input to execute
   const std::vector<double>& Propose() {
+    if (!started_) throw std::logic_error("Supervisor::Propose: called before Start");
     cand_ = StoredCandidate(op_, RawCandidate(op_, u_, y_, gamma_));
     exec_ = ExecutedInput(op_, cand_);
+    pending_ = true;
     return exec_;
   }
 
   // lines 5-10: judge the executed trial; retain or roll back; update the gain
   Decision Report(std::vector<double> y_um, const TrialMeasures& m) {
+    if (!started_) throw std::logic_error("Supervisor::Report: called before Start");
+    if (!pending_)
+      throw std::logic_error("Supervisor::Report: called before Propose (each Report judges the input of one Propose)");
+    CheckFeedback("Report", y_um);
+    CheckMeasures("Report", m);
+    pending_ = false;
     const auto& o = op_.options;
     Decision d;
     d.trial = next_trial_++;
@@ -95,13 +114,44 @@ class Supervisor {
   const std::vector<double>& retained_input() const { return u_; }
   const std::vector<double>& executed_input() const { return exec_; }
   const UpdateOperators& operators() const { return op_; }
+  std::size_t size() const { return op_.window.w.size(); }  // n: samples of y and u
 
  private:
+  // a non-finite value as the messages name it
+  static std::string NonFinite(double v) { return std::isnan(v) ? "NaN" : v > 0 ? "inf" : "-inf"; }
+
+  void CheckFeedback(const char* call, const std::vector<double>& y) const {
+    const std::string at = std::string("Supervisor::") + call + ": ";
+    if (y.size() != size())
+      throw std::invalid_argument(at + "y_um has " + std::to_string(y.size()) + " samples, expected " +
+                                  std::to_string(size()));
+    for (std::size_t k = 0; k < y.size(); ++k)
+      if (!std::isfinite(y[k])) throw std::invalid_argument(at + "y_um[" + std::to_string(k) + "] is " + NonFinite(y[k]));
+  }
+
+  static void CheckMeasures(const char* call, const TrialMeasures& m) {
+    const std::string at = std::string("Supervisor::") + call + ": measures.";
+    auto amount = [&](const char* name, double v) {
+      if (!std::isfinite(v)) throw std::invalid_argument(at + name + " is " + NonFinite(v));
+      if (v < 0.0) {
+        std::ostringstream os;
+        os << at << name << " is " << v << ", must be >= 0";
+        throw std::invalid_argument(os.str());
+      }
+    };
+    amount("contact_loss_pct", m.contact_loss_pct);
+    if (m.reengagements < 0)
+      throw std::invalid_argument(at + "reengagements is " + std::to_string(m.reengagements) + ", must be >= 0");
+    amount("peak_force_kN", m.peak_force_kN);
+  }
+
   UpdateOperators op_;
   std::vector<double> u_, y_, cand_, exec_;
   TrialMeasures last_, last_safe_;
   double gamma_;
   int next_trial_ = 1;
+  bool started_ = false;  // Start has been called
+  bool pending_ = false;  // a proposal awaits its Report
 };
 
 }  // namespace gearilc::learner

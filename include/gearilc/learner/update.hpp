@@ -2,6 +2,9 @@
 // The CF-ILC update: Eq. 19 (raw candidate), Eq. 20 (filter, window, plateau DC removal,
 // projections: the stored candidate), and lines 3-4 of Algorithm 1 (the executed input).
 
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "gearilc/learner/dc_removal.hpp"
@@ -12,15 +15,31 @@
 
 namespace gearilc::learner {
 
-// everything the update needs that does not change from trial to trial
+// everything the update needs that does not change from trial to trial; a grid of no
+// samples, a rate that is not positive and finite or a non-finite G_yu throw
+// std::invalid_argument
 struct UpdateOperators {
   UpdateOperators(const Options& o, std::size_t n, double fs, double G_yu_kN_per_um)
-      : options(o), window(MakeWindow(n, fs, o.window_start_s, o.window_end_s, o.window_ramp_s)),
-        lowpass(n, fs, o.cutoff_Hz), G_yu(G_yu_kN_per_um) {}
+      : options(Checked(o, n, fs, G_yu_kN_per_um)),
+        window(MakeWindow(n, fs, o.window_start_s, o.window_end_s, o.window_ramp_s)), lowpass(n, fs, o.cutoff_Hz),
+        G_yu(G_yu_kN_per_um) {}
   Options options;
   Window window;
   LowPass lowpass;
   double G_yu;
+
+ private:
+  static const Options& Checked(const Options& o, std::size_t n, double fs, double G_yu) {
+    auto bad = [](const char* name, double v, const char* need) {
+      std::ostringstream os;
+      os << "UpdateOperators: " << name << " is " << v << ", " << need;
+      throw std::invalid_argument(os.str());
+    };
+    if (n == 0) bad("n", 0, "must be >= 1 (samples per trial)");
+    if (!(std::isfinite(fs) && fs > 0.0)) bad("fs", fs, "must be a positive, finite rate in Hz");
+    if (!std::isfinite(G_yu)) bad("G_yu_kN_per_um", G_yu, "must be finite");
+    return o;
+  }
 };
 
 // Eq. 19: u~ = q_f u_j - gamma_j w . (G_yu y_j)

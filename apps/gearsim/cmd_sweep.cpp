@@ -7,6 +7,8 @@
 #include <iostream>
 #include <sstream>
 
+#include <limits>
+
 #include "common.hpp"
 #include "gearilc/config/key_table.hpp"
 #include "gearilc/config/nominal.hpp"
@@ -110,6 +112,39 @@ gearilc::SweepAxis List(const std::string& text) {
   return a;
 }
 
+constexpr long kMaxSweepPoints = 1000000;
+// every point of a grid up to this size is loaded and checked before the sweep starts (a
+// config load is about 4 ms: 2000 points are 8 s); a larger grid checks every value of each
+// axis (the others at their first value) and every corner of the grid, which catches a bad
+// value and the cross-key limits (windows inside the horizon, ...) that are monotone in each
+// key; a point that still fails to load is a failed point with its message, not a crash
+constexpr long kCheckEveryPointUpTo = 2000;
+
+std::vector<long> PointsToCheck(const gearilc::SweepSpec& spec) {
+  const long n = spec.Points();
+  std::vector<long> out;
+  if (n <= kCheckEveryPointUpTo) {
+    for (long p = 0; p < n; ++p) out.push_back(p);
+    return out;
+  }
+  // the stride of each axis: the last varies fastest
+  const std::size_t d = spec.axes.size();
+  std::vector<long> stride(d, 1);
+  for (std::size_t i = d - 1; i-- > 0;) stride[i] = stride[i + 1] * static_cast<long>(spec.axes[i + 1].values.size());
+  for (std::size_t i = 0; i < d; ++i)
+    for (long v = 0; v < static_cast<long>(spec.axes[i].values.size()); ++v) out.push_back(v * stride[i]);
+  if (d < 16)
+    for (unsigned mask = 0; mask < (1u << d); ++mask) {
+      long p = 0;
+      for (std::size_t i = 0; i < d; ++i)
+        if (mask & (1u << i)) p += (static_cast<long>(spec.axes[i].values.size()) - 1) * stride[i];
+      out.push_back(p);
+    }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 void Sweep(const SweepCmdOptions& opt) {
   using namespace gearilc;
   SweepSpec spec;
@@ -130,7 +165,15 @@ void Sweep(const SweepCmdOptions& opt) {
       throw CommandError{kExitBadInput, "--continuation and --learning: a learning run starts every trial from the "
                                         "same initial state, so it cannot continue from the last point's"};
   }
-  if (spec.Points() > 1000000) throw CommandError{kExitBadInput, "sweep: the grid has more than 10^6 points"};
+  if (spec.Points() > kMaxSweepPoints) {
+    std::string sizes;
+    for (const auto& a : spec.axes) sizes += (sizes.empty() ? "" : " x ") + std::to_string(a.values.size());
+    throw CommandError{kExitBadInput, "sweep: the grid has " + sizes + " points, more than 10^6 (" +
+                                          (spec.Points() == std::numeric_limits<long>::max()
+                                               ? std::string("beyond a 64-bit count")
+                                               : std::to_string(spec.Points())) +
+                                          "): sweep fewer keys or fewer values, or shard it as several sweeps"};
+  }
   const auto [si, sn] = ParseShard(opt.shard);
 
   // the config: read once; a point is the same text with its --set assignments on top,
@@ -151,8 +194,8 @@ void Sweep(const SweepCmdOptions& opt) {
     all.insert(all.end(), point.begin(), point.end());
     return opt.config.path.empty() ? LoadNominalConfig(all) : LoadConfigFromString(text, opt.config.path, all);
   };
-  // every point's config is checked before anything runs: a bad value is exit 2 at once
-  for (long p = 0; p < spec.Points(); ++p) {
+  // the points' configs are checked before anything runs: a bad value is exit 2 at once
+  for (long p : PointsToCheck(spec)) {
     try {
       (void)make(spec.OverridesAt(p));
     } catch (const ConfigError& e) {

@@ -71,7 +71,8 @@ class Progress {
       std::fprintf(stderr, "\r[%.*s%*s] %ld/%ld %s  %.2f %s/s  %s ", fill, "==============================",
                    width - fill, "", done, total, unit_.c_str(), rate, unit_.c_str(), left);
       if (done == total) std::fputc('\n', stderr);
-    } else if (done == total || done - last_ >= std::max(1L, total / 10) || el - last_t_ >= 10.0) {
+    } else if (first_ || done == total || done - last_ >= std::max(1L, total / 10) || el - last_t_ >= 10.0) {
+      first_ = false;  // the first at once: a long batch is not silent until its first tenth
       std::fprintf(stderr, "%s: %ld/%ld %s (%ld resumed), %.2f %s/s, %s\n", command_.c_str(), done, total,
                    unit_.c_str(), resumed, rate, unit_.c_str(), left);
       last_ = done;
@@ -86,6 +87,7 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
   long last_ = 0;
   double last_t_ = 0;
+  bool first_ = true;
 };
 
 // the cores this process may run on (its affinity mask: a Slurm task or taskset limit)

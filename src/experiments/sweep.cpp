@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "gearilc/experiments/learning.hpp"
 #include "gearilc/experiments/trial.hpp"
@@ -15,8 +16,10 @@
 namespace gearilc {
 
 long SweepSpec::Points() const {
+  // checked: four axes of 65536 values are 2^64 points, which a long would wrap to 0
   long n = 1;
-  for (const auto& a : axes) n *= static_cast<long>(a.values.size());
+  for (const auto& a : axes)
+    if (__builtin_mul_overflow(n, static_cast<long>(a.values.size()), &n)) return std::numeric_limits<long>::max();
   return axes.empty() ? 0 : n;
 }
 
@@ -98,6 +101,10 @@ std::optional<State> RunPoint(const ConfigMaker& make, const SweepSpec& spec, lo
   } catch (const SolverFailure& e) {
     pt->failed = true;
     pt->failure = e.what();
+  } catch (const ConfigError& e) {
+    // a point of a large grid that the up-front check did not load (cmd_sweep's PointsToCheck)
+    pt->failed = true;
+    pt->failure = std::string("bad config: ") + e.what();
   }
   pt->wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return end;

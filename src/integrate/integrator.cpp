@@ -11,8 +11,8 @@ namespace {
 std::string DescribeFailure(const std::string& what, double t, const State& x, const Mode& m) {
   char buf[512];
   std::snprintf(buf, sizeof buf,
-                "%s at t = %.9f s; state x_rel = %.6f um, v_rel = %.6g m/s, theta_avg = %.6f rad, "
-                "omega_avg = %.6f rad/s; mode flank %+d%s%s",
+                "%s at t = %.9f s; state x_rel = %.9g um, v_rel = %.6g m/s, theta_avg = %.9g rad, "
+                "omega_avg = %.9g rad/s; mode flank %+d%s%s",
                 what.c_str(), t, x[0] * 1e6, x[1], x[2], x[3], static_cast<int>(m.flank),
                 m.clipped ? " clipped" : "", m.floored ? " floored" : "");
   return buf;

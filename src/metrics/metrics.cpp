@@ -1,11 +1,44 @@
 #include "gearilc/metrics/metrics.hpp"
 
 #include "gearilc/metrics/orders.hpp"
+#include "gearilc/integrate/integrator.hpp"  // SolverFailure
 
 #include <algorithm>
 #include <cmath>
 
 namespace gearilc {
+
+void RequireFiniteMetrics(const TrialMetrics& m, const TrialResult& trial) {
+  auto all = MetricValues(m);
+  all.push_back({"impact_velocity_max_m_per_s", m.impact_velocity_max_m_per_s});
+  all.push_back({"impact_velocity_mean_m_per_s", m.impact_velocity_mean_m_per_s});
+  all.push_back({"impact_energy_max_J", m.impact_energy_max_J});
+  const char* order_names[] = {"dte_order1_um", "dte_order2_um", "dte_order3_um"};
+  const char* force_names[] = {"force_order1_kN", "force_order2_kN", "force_order3_kN"};
+  for (std::size_t i = 0; i < 3; ++i) {
+    all.push_back({order_names[i], m.dte_order_um[i]});
+    all.push_back({force_names[i], m.force_order_kN[i]});
+  }
+  for (const auto& [name, v] : all) {
+    if (std::isfinite(v)) continue;
+    // the report: the first sample whose state is not finite (else the last one)
+    const Trace& tr = trial.trace;
+    std::size_t k = 0;
+    while (k + 1 < tr.size() && std::isfinite(tr.x_rel_m[k]) && std::isfinite(tr.v_rel_m_per_s[k]) &&
+           std::isfinite(tr.theta_avg_rad[k]) && std::isfinite(tr.omega_avg_rad_per_s[k]))
+      ++k;
+    State x{};
+    double t = 0.0;
+    if (tr.size() > 0) {
+      x = {tr.x_rel_m[k], tr.v_rel_m_per_s[k], tr.theta_avg_rad[k], tr.omega_avg_rad_per_s[k]};
+      t = tr.t_s[k];
+    }
+    throw SolverFailure(std::string("the metric ") + name + " is " + (std::isnan(v) ? "nan" : "inf") +
+                            ": the trial's signals are not finite (a parameter far outside a gear's range? "
+                            "see the derived quantities printed at the start)",
+                        t, x, Mode{});
+  }
+}
 
 SampleRange SamplesBetween(double t_a, double t_b, const Sampling& sampling, long n_samples) {
   const double fs = sampling.rate_Hz;
@@ -93,6 +126,7 @@ TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows,
       m.force_order_kN[i] = f[i];
     }
   }
+  RequireFiniteMetrics(m, trial);
   return m;
 }
 

@@ -134,5 +134,29 @@ check("and agree far from it (below 700 and above 2150 rpm)", max(far) < 0.01, f
 loss_up = {r["task.speed_rpm"]: float(r["contact_loss_pct"]) for r in h if r["branch"] == "up"}
 check("the up branch stays in contact below resonance (no loss at 1000 rpm)", loss_up["1000"] == 0.0)
 
+# the point count is checked arithmetic: 4 axes of 65536 values (2^64) wrapped to 0 and exited 0
+p = run(["sweep", nominal] + sum((["--param", f"{k}=1:2:65536"] for k in
+         ("contact.damping_N_s_per_m", "load.static_N", "contact.half_backlash_um",
+          "transmission_error.amplitude_um")), []) + ["--out", f"{work}/wrap"], code=2)
+check("a 2^64-point grid is refused, not wrapped to 0 points", "more than 10^6" in p.stderr
+      and not os.path.exists(f"{work}/wrap"), p.stderr)
+
+# a 100,000-point request checks its points in seconds and shows progress at once (it spent
+# ~4 ms a point in silence before); stopped after the first progress line
+import time
+t0 = time.monotonic()
+proc = subprocess.Popen([gearsim, "sweep", nominal, "--param", "contact.damping_N_s_per_m=2000:9000:1000",
+                         "--param", "load.static_N=1000:3000:100", "--jobs", "1", "--out", f"{work}/big"],
+                        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+first = proc.stderr.readline()
+while first and "points" not in first:
+    first = proc.stderr.readline()
+waited = time.monotonic() - t0
+proc.kill()
+proc.wait()
+check("a 100,000-point sweep shows progress within 5 s", "/100000 points" in first and waited < 5,
+      f"{first!r} after {waited:.1f} s")
+check("and has made its folder", os.path.isdir(f"{work}/big"))
+
 print(f"sweep: {len(failures)} failed")
 sys.exit(1 if failures else 0)

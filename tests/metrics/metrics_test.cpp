@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "gearilc/integrate/integrator.hpp"
 #include "gearilc/metrics/metrics.hpp"
 #include "test_support.hpp"
 
@@ -72,4 +73,25 @@ TEST_CASE("impact severity over the mid window: max, mean and energy of the loca
   CHECK(none.impacts_in_window == 0);
   CHECK(none.impact_velocity_max_m_per_s == 0.0);
   CHECK(none.impact_velocity_mean_m_per_s == 0.0);
+}
+
+TEST_CASE("a metric that is not finite is a solver failure naming it, never a result", "[metrics]") {
+  const Config c = testing::Nominal();
+  for (const double bad : {std::nan(""), HUGE_VAL}) {
+    TrialResult r;
+    for (long k = 0; k <= 20000; ++k) {
+      Observation o{};
+      o.I_c = 1;
+      // the state runs away from sample 4500 on (inside the mid window)
+      const double x = k < 4500 ? 160e-6 : bad;
+      r.trace.Append(k / 1e4, State{x, 0, 0, 0}, o);
+    }
+    try {
+      (void)ComputeMetrics(r, c.windows.Effective(c.task), c.sampling, c.gear.teeth_pinion);
+      FAIL("no SolverFailure for a non-finite trace");
+    } catch (const SolverFailure& e) {
+      CHECK_THAT(e.what(), Catch::Contains("the metric dte_ac_rms_um is"));
+      CHECK(e.t_s() == Approx(0.45));  // the first sample whose state is not finite
+    }
+  }
 }

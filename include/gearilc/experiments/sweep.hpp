@@ -29,7 +29,7 @@ struct SweepSpec {
   bool learning = false;        // per point the CF-ILC learning, not one uncontrolled trial
   Continuation continuation = Continuation::kNone;
 
-  long Points() const;  // the grid's size
+  long Points() const;  // the grid's size (LONG_MAX when it would overflow a long)
   long Items() const;   // engine items: points, or branches with continuation
   // the values of grid point p, one per axis
   std::vector<double> ValuesAt(long point) const;

@@ -45,11 +45,16 @@ struct TrialMetrics {
   std::array<double, 3> dte_order_um{}, force_order_kN{};
 };
 
-// teeth_pinion: Z_p for the mesh-order amplitudes (0: none)
+// teeth_pinion: Z_p for the mesh-order amplitudes (0: none). A metric that is not finite
+// throws SolverFailure naming it (with the first sample whose state is not finite): a NaN is
+// never a result
 TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows,
                             const Sampling& sampling, int teeth_pinion = 0);
 
 // the metrics as (name, value) pairs in report order: what --check compares
 std::vector<std::pair<const char*, double>> MetricValues(const TrialMetrics& m);
+
+// throws SolverFailure when any figure of m is NaN or infinite (ComputeMetrics calls it)
+void RequireFiniteMetrics(const TrialMetrics& m, const TrialResult& trial);
 
 }  // namespace gearilc

@@ -93,6 +93,10 @@ set_tests_properties(readme_parallel readme_slurm PROPERTIES SKIP_RETURN_CODE 77
 # --out never costs a user a file; stdout errors are exit 4
 add_test(NAME output_folders
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/output_folder_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+# a full disk (a 2 MiB tmpfs, where mounting one is allowed): exit 4, nothing left, no crash
+add_test(NAME full_disk
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/full_disk_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(full_disk PROPERTIES SKIP_RETURN_CODE 77)
 # the batch end to end: GNU parallel shards + merge, kill and resume
 add_test(NAME perturb_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cmd_perturb_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})

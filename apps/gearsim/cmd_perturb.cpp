@@ -62,7 +62,12 @@ void WriteCaseTraces(const std::string& dir, const gearilc::CaseRecord& r, const
     u.trials.push_back(sel);
     u.u_kN.push_back(run.u_exec_kN[static_cast<std::size_t>(sel)]);
   }
-  io::WriteTraceH5(tmp.string(), named, links, &u, cfg);
+  try {
+    io::WriteTraceH5(tmp.string(), named, links, &u, cfg);
+  } catch (...) {
+    fs::remove(tmp, ec);  // no partial file left behind (a full disk)
+    throw;
+  }
   fs::rename(tmp, final_path, ec);
   if (ec) throw std::runtime_error("cannot rename " + tmp.string() + " to " + final_path.string() + ": " + ec.message());
 }

@@ -11,6 +11,7 @@
 #include "gearilc/config/nominal.hpp"
 #include "gearilc/integrate/integrator.hpp"
 #include "gearilc/io/output_stage.hpp"
+#include "gearilc/io/trace_h5.hpp"
 #include "gearilc/version.hpp"
 
 namespace gearsim {
@@ -85,7 +86,16 @@ int Main(int argc, char** argv);
 
 }  // namespace gearsim
 
-int main(int argc, char** argv) { return gearsim::CheckStdout(gearsim::Main(argc, argv)); }
+int main(int argc, char** argv) {
+  const int code = gearsim::CheckStdout(gearsim::Main(argc, argv));
+  // every output stage has cleaned up by now; HDF5's own library end would crash on a file
+  // whose write failed (a full disk), so skip it then
+  if (gearilc::io::HDF5FileLeftOpen()) {
+    std::fflush(nullptr);
+    std::_Exit(code);
+  }
+  return code;
+}
 
 int gearsim::Main(int argc, char** argv) {
   // Ctrl-C or SIGTERM: the staged outputs go, then exit 128 + the signal

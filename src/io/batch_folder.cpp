@@ -146,9 +146,20 @@ void WriteAtomic(const std::string& path, const std::string& text) {
     std::ofstream out(tmp, std::ios::binary);
     out << text;
     out.close();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+    if (!out) {
+      const int err = errno;
+      std::error_code ec;
+      fs::remove(tmp, ec);  // no empty or cut entry left behind
+      throw std::runtime_error("cannot write " + path + ": " + std::strerror(err ? err : EIO));
+    }
   }
-  fs::rename(tmp, path);
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
+  }
 }
 
 Json ReadJson(const std::string& path) {

@@ -8,12 +8,17 @@
 #include "gearilc/version.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 
 namespace gearilc::io {
 
 namespace {
+
+std::atomic<bool> g_file_left_open{false};
 
 void StringAttribute(H5::H5Object& obj, const std::string& name, const std::string& value) {
   H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
@@ -207,6 +212,8 @@ void WriteTraceH5Unchecked(const std::string& path, const std::vector<NamedTrial
   StringAttribute(root, "gearsim_version", kVersion);
   StringAttribute(root, "title", "gearsim trial traces");
   StringAttribute(root, "source", std::string("gearsim ") + kVersion);
+  // a failed write throws out of here; the file's destructor then says "H5Fclose failed"
+  // (it cannot flush), and closing it by hand would crash HDF5 1.10.8: see HDF5FileLeftOpen
   for (const auto& nt : trials) WriteTrial(file, nt, sets, config);
   for (const auto& l : links) file.link(H5L_TYPE_SOFT, "/" + l.target, "/" + l.name);
   if (inputs) WriteInputs(file, *inputs, sets);
@@ -224,8 +231,16 @@ void WriteTraceH5(const std::string& path, const std::vector<NamedTrial>& trials
   try {
     WriteTraceH5Unchecked(path, trials, links, inputs, config);
   } catch (const H5::Exception& e) {
-    throw std::runtime_error("cannot write " + path + ": HDF5 " + e.getFuncName() + ": " + e.getDetailMsg());
+    // a write that failed (a full disk) leaves HDF5 a file it cannot close: its library end
+    // at exit would crash on it, so the process must end without it (HDF5FileLeftOpen)
+    g_file_left_open = true;
+    const int err = errno;
+    std::string why = e.getFuncName() + ": " + e.getDetailMsg();
+    if (err == ENOSPC || err == EDQUOT) why += " (" + std::string(std::strerror(err)) + ")";
+    throw std::runtime_error("cannot write " + path + ": HDF5 " + why);
   }
 }
+
+bool HDF5FileLeftOpen() { return g_file_left_open; }
 
 }  // namespace gearilc::io

@@ -39,4 +39,9 @@ struct InputRows {
 void WriteTraceH5(const std::string& path, const std::vector<NamedTrial>& trials,
                   const std::vector<GroupLink>& links, const InputRows* inputs, const Config& config);
 
+// true after a write failed (a full disk): HDF5 then holds a file it can neither flush nor
+// close, and its library end at process exit crashes on it (Debian 12's 1.10.8). A program
+// that saw the failure ends with std::_Exit after its own cleanup (gearsim's main does)
+bool HDF5FileLeftOpen();
+
 }  // namespace gearilc::io

@@ -76,6 +76,7 @@ add_library(gearilc
   src/model/plant.cpp
   src/model/periodic_curve.cpp
   src/model/mesh_stiffness.cpp
+  src/model/plausibility.cpp
   src/model/iso6336.cpp
   src/model/transmission_error.cpp
   src/model/disturbance.cpp

@@ -43,15 +43,15 @@ _gearsim() {
   esac
   local flags=""
   case "$sub" in
-    run) flags="--set --out --format --save-trials --trials --check --no-rollback --force" ;;
-    ablate) flags="--set --out --check --force" ;;
-    compare) flags="--set --out --force" ;;
-    perturb) flags="--set --cases --seed --jobs -j --shard --out --trials --save-traces --force" ;;
-    sweep) flags="--set --param --values --learning --continuation --jobs -j --shard --out --force" ;;
-    calibrate) flags="--set --targets --out --jobs -j --allow-unconverged --force" ;;
+    run) flags="--set --strict --out --format --save-trials --trials --check --no-rollback --force" ;;
+    ablate) flags="--set --strict --out --check --force" ;;
+    compare) flags="--set --strict --out --force" ;;
+    perturb) flags="--set --strict --cases --seed --jobs -j --shard --out --trials --save-traces --force" ;;
+    sweep) flags="--set --strict --param --values --learning --continuation --jobs -j --shard --out --force" ;;
+    calibrate) flags="--set --strict --targets --out --jobs -j --allow-unconverged --force" ;;
     merge) flags="--out --force" ;;
     keys) flags="--markdown --schema" ;;
-    config) flags="--set --resolved" ;;
+    config) flags="--set --strict --resolved" ;;
   esac
   if [[ "$cur" == -* ]]; then
     COMPREPLY=($(compgen -W "$flags --help -h" -- "$cur"))

@@ -13,6 +13,7 @@ add_executable(gearsim_tests
   config/targets_test.cpp
   model/mesh_test.cpp
   model/params_test.cpp
+  model/plausibility_test.cpp
   model/contact_law_test.cpp
   model/plant_test.cpp
   model/periodic_curve_test.cpp

@@ -58,21 +58,12 @@ void Calibrate(const CalibrateCmdOptions& opt) {
     return opt.config.path.empty() ? LoadNominalConfig(all) : LoadConfigFromString(text, opt.config.path, all);
   };
   // the start: the config's own values, inside the bounds; the bounds inside the keys' ranges
+  // (each refusal at the targets file's line and column)
   std::vector<double> x0;
-  for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
-    const auto& p = spec.parameters[i];
-    const auto v = config::FileValue(base, p.key);
-    if (!v) throw CommandError{kExitBadInput, opt.targets + ": parameters[" + std::to_string(i) + "].key: " + p.key +
-                                                  " is not in the config (a list element that is not there?)"};
-    x0.push_back(std::clamp(*v, p.min, p.max));
-    for (double bound : {p.min, p.max}) {
-      try {
-        (void)make({CalibrationOverrides(CalibrationSpec{{p}, {}}, {bound})});
-      } catch (const ConfigError& e) {
-        throw CommandError{kExitBadInput, opt.targets + ": parameters[" + std::to_string(i) + "]: the bound " +
-                                              std::to_string(bound) + " is outside the key's range (" + e.what() + ")"};
-      }
-    }
+  try {
+    x0 = CalibrationStart(spec, base, make, opt.targets);
+  } catch (const ConfigError& e) {
+    throw CommandError{kExitBadInput, e.what()};
   }
   // the folder before anything is simulated: ours alone, its journal this fit's (or refused untouched)
   io::OutputStage stage(opt.out, "calibrate", io::OutputStage::Mode::kInPlace, opt.force);
@@ -157,6 +148,9 @@ void Calibrate(const CalibrateCmdOptions& opt) {
               "of a series\n");
   for (const auto& w : r.warnings) std::printf("warning: %s\n", w.c_str());
   if (r.best.failed) throw CommandError{kExitSolver, "every evaluation failed: " + r.best.failure};
+  if (!std::isfinite(r.best.cost))
+    throw CommandError{kExitSolver, "the fitted cost is not finite (" + std::to_string(r.best.cost) +
+                                        "): a target's scale or a simulated metric overflowed; see summary.json"};
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ void SetupConfig(CLI::App& app) {
       return;
     }
     // a CONFIG or --set asks for the resolved form: there are no comments to keep
-    const gearilc::Config c = LoadOrFail(opt->config);
+    const gearilc::Config c = LoadOrFail(opt->config, {}, /*print_derived=*/false);
     std::fputs(gearilc::ToYaml(c).c_str(), stdout);
     std::fputc('\n', stdout);
   });

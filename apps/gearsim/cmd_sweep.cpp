@@ -90,6 +90,8 @@ gearilc::SweepAxis Range(const std::string& text) {
     if (i == n - 1 && n > 1) v = hi;  // the end exactly as given
     if (i == 0) v = lo;
     if (a.integer) {
+      if (std::fabs(v) >= 9.2e18)
+        Bad(flag, text, "an integer key needs values within +-9.2e18 (a 64-bit integer)");
       if (std::fabs(v - std::round(v)) > 1e-9 * std::max(1.0, std::fabs(v)))
         Bad(flag, text, "an integer key needs whole values (" + std::to_string(v) + " is not)");
       v = std::round(v);
@@ -106,6 +108,8 @@ gearilc::SweepAxis List(const std::string& text) {
   for (std::string p; std::getline(ss, p, ',');) {
     const double v = Number(flag, text, p);
     if (a.integer && v != std::round(v)) Bad(flag, text, "an integer key needs whole values");
+    if (a.integer && std::fabs(v) >= 9.2e18)
+      Bad(flag, text, "an integer key needs values within +-9.2e18 (a 64-bit integer), got " + p);
     a.values.push_back(v);
   }
   if (a.values.empty()) Bad(flag, text, "no values");

@@ -35,6 +35,7 @@ struct CommandError {
 struct ConfigArgs {
   std::string path;
   std::vector<std::string> sets;  // key.path=value, applied in order
+  bool strict = false;            // --strict: a plausibility warning is an error (exit 2)
 };
 // how a command's header names its config
 inline std::string ConfigLabel(const ConfigArgs& args) { return args.path.empty() ? "(built-in nominal)" : args.path; }
@@ -42,8 +43,11 @@ inline std::string ConfigLabel(const ConfigArgs& args) { return args.path.empty(
 void AddConfigOptions(CLI::App* cmd, ConfigArgs* args);
 
 // load a config with its overrides (extra: the subcommand's own flags, as key=value, after
-// the --set ones); a bad one becomes a CommandError with exit code 2 before anything runs
-gearilc::Config LoadOrFail(const ConfigArgs& args, const std::vector<std::string>& extra = {});
+// the --set ones); a bad one becomes a CommandError with exit code 2 before anything runs.
+// Then the derived quantities on stdout (print_derived: not where stdout is the config
+// itself) and the plausibility warnings on stderr, errors under --strict
+gearilc::Config LoadOrFail(const ConfigArgs& args, const std::vector<std::string>& extra = {},
+                           bool print_derived = true);
 
 // the command line, for the summary header
 void SetArgv(int argc, char** argv);

@@ -11,6 +11,7 @@
 #include "gearilc/config/nominal.hpp"
 #include "gearilc/integrate/integrator.hpp"
 #include "gearilc/io/output_stage.hpp"
+#include "gearilc/model/plausibility.hpp"
 #include "gearilc/io/trace_h5.hpp"
 #include "gearilc/version.hpp"
 
@@ -32,21 +33,36 @@ void AddConfigOptions(CLI::App* cmd, ConfigArgs* args) {
   cmd->add_option("--set", args->sets,
                   "override a config key, key.path=value (YAML value, repeatable; see gearsim keys)")
       ->allow_extra_args(false);
+  cmd->add_flag("--strict", args->strict,
+                "a plausibility warning (a mesh frequency, damping ratio or deflection no gear has: docs/config.md) "
+                "is an error, exit 2");
 }
 
-gearilc::Config LoadOrFail(const ConfigArgs& args, const std::vector<std::string>& extra) {
+gearilc::Config LoadOrFail(const ConfigArgs& args, const std::vector<std::string>& extra, bool print_derived) {
   std::vector<std::string> all = args.sets;
   all.insert(all.end(), extra.begin(), extra.end());
+  gearilc::Config cfg;
   try {
     if (args.path.empty()) {
       std::fprintf(stderr, "gearsim: no config given: running the built-in nominal case "
                            "(configs/nominal.yaml; `gearsim config` prints it)\n");
-      return gearilc::LoadNominalConfig(all);
+      cfg = gearilc::LoadNominalConfig(all);
+    } else {
+      cfg = gearilc::LoadConfig(args.path, all);
     }
-    return gearilc::LoadConfig(args.path, all);
   } catch (const gearilc::ConfigError& e) {
     throw CommandError{kExitBadInput, e.what()};
   }
+  // what a gear dynamicist checks first, and a word where it is no gear's
+  const auto p = gearilc::CheckPlausibility(gearilc::ApplyTerms(cfg.gear, cfg.terms), cfg.task);
+  if (print_derived) std::printf("derived: %s\n", p.Brief().c_str());
+  for (const auto& w : p.warnings)
+    std::fprintf(stderr, "gearsim: %s: %s: %s\n", args.strict ? "error" : "warning", w.key.c_str(), w.message.c_str());
+  std::fflush(stdout);
+  if (args.strict && !p.warnings.empty())
+    throw CommandError{kExitBadInput, "--strict: " + std::to_string(p.warnings.size()) +
+                                          " plausibility warning(s) above; fix the config, or drop --strict"};
+  return cfg;
 }
 
 void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials, const char* first) {

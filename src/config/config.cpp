@@ -28,8 +28,10 @@
 
 #include "gearilc/config/key_table.hpp"
 #include "gearilc/config/table_file.hpp"
+#include "gearilc/learner/window.hpp"
 #include "gearilc/model/mesh_stiffness.hpp"
 #include "gearilc/model/transmission_error.hpp"
+#include "gearilc/config/yaml_scalars.hpp"
 
 namespace gearilc {
 
@@ -338,13 +340,21 @@ Value ReadValue(const Context& ctx, const Key& key, const std::string& path, con
 std::string RangeMessage(const Key& key, double v) {
   config::Range r = key.range;
   std::string note = key.range_note;
-  if (!key.sanity_note.empty()) {
+  if (!key.sanity_note.empty() || !key.sanity_note_low.empty()) {
+    // name the side that failed, with its reason
     const bool above = r.max_open ? v >= r.max : v > r.max;
     if (above) {
       r.min = -std::numeric_limits<double>::infinity();
-      note = key.sanity_note;
+      if (!key.sanity_note.empty()) note = key.sanity_note;
     } else {
       r.max = std::numeric_limits<double>::infinity();
+      // zero or negative for a positive quantity: say so; a small positive value: the sanity bound
+      if (!key.sanity_note_low.empty() && r.min > 0.0 && v <= 0.0) {
+        r.min = 0.0;
+        r.min_open = true;
+      } else if (!key.sanity_note_low.empty()) {
+        note = key.sanity_note_low;
+      }
     }
   }
   std::string m = r.Describe();
@@ -424,9 +434,13 @@ void LoadTable(Context* ctx, const std::string& source, const Key& key, const st
                Config* c) {
   const Value v = key.get(*c, element);
   const std::string name = std::get<std::string>(v);
-  if (name.empty()) return;
-  namespace fs = std::filesystem;
   const Origin& at = ctx->OriginOf(path);
+  if (name.empty()) {
+    // a table the model needs, given as "": say so (not "no table was read" later)
+    if (key.required && ctx->values.count(path)) ctx->Fail(at, path, "the path is empty: give the CSV file's name");
+    return;
+  }
+  namespace fs = std::filesystem;
   fs::path file(name);
   const bool from_file = at.assignment.empty() && source != "-" && fs::exists(source);
   if (file.is_relative() && from_file) file = fs::path(source).parent_path() / file;
@@ -439,6 +453,22 @@ void LoadTable(Context* ctx, const std::string& source, const Key& key, const st
                             (from_file && fs::path(name).is_relative() ? " (a relative path is relative to the config file's folder)" : ""));
   key.set(*c, element, Value(shown));
   const config::CsvTable table = config::ReadCsv(shown, key.csv_columns, path);
+  // each column within the range of the key it stands for (a TE of 1e300 um ran 40 s, then
+  // failed with a 300-digit number)
+  for (std::size_t col = 0; col < key.csv_bounds.size() && col < key.csv_columns.size(); ++col) {
+    const Key* bound = key.csv_bounds[col].empty() ? nullptr : config::FindKey(key.csv_bounds[col]);
+    if (!bound) continue;
+    for (std::size_t row = 0; row < table.rows.size(); ++row) {
+      const double x = table.rows[row][col];
+      if (bound->range.Contains(x)) continue;
+      char got[32];
+      std::snprintf(got, sizeof got, "%.6g", x);
+      config::FailRow(table,
+                      TableProblem{row, static_cast<int>(col),
+                                           "like " + bound->path + ", " + RangeMessage(*bound, x) + " (got " + got + ")"},
+                      path);
+    }
+  }
   key.fill(*c, element, table.rows);
   if (key.check_rows)
     if (auto bad = key.check_rows(*c, element)) config::FailRow(table, *bad, path);
@@ -722,6 +752,23 @@ std::optional<Invalid> Config::Check() const {
     return Invalid{"learning.window_start_s", "the learning window lies outside the horizon"};
   if (!(learning.window_end_s <= task.horizon_s))
     return Invalid{"learning.window_end_s", "must exceed learning.window_start_s and lie in the horizon"};
+  // the window must weigh at least one grid sample, or learning silently does nothing
+  {
+    const double fs = sampling.rate_Hz;
+    const long k0 = std::max(0L, static_cast<long>(std::floor(learning.window_start_s * fs)));
+    const long k1 = static_cast<long>(std::ceil(learning.window_end_s * fs));
+    long held = 0;
+    for (long k = k0; k <= k1 && held == 0; ++k)
+      if (learner::RaisedCosine(static_cast<double>(k) / fs, learning.window_start_s, learning.window_end_s,
+                                learning.window_ramp_s) > 0.0)
+        ++held;
+    if (held == 0) {
+      char msg[160];
+      std::snprintf(msg, sizeof msg, "the learning window (%.9g, %.9g) s holds no sample of the %g Hz grid with a "
+                    "nonzero weight: widen it", learning.window_start_s, learning.window_end_s, fs);
+      return Invalid{"learning.window_end_s", msg};
+    }
+  }
   // a learning run keeps the record of every trial
   const double samples = sampling.SamplesOf(task);
   if (samples * (learning.trials + 1) > 11.0 * Sampling::kMaxSamples)
@@ -835,5 +882,59 @@ std::string ToYaml(const Config& c) { return Emit(c, false); }
 
 // the resolved YAML with every table replaced by its content's hash
 std::string ConfigHash(const Config& c) { return Fnv1a(Emit(c, true)); }
+
+// the reader's rules for the other YAML files (yaml_scalars.hpp): the functions above, as they are
+namespace config {
+
+namespace {
+// a fail that returns is followed by the bare sentence
+gearilc::Fail Throwing(const ScalarFail& fail) {
+  return [fail](const std::string& m) {
+    fail(m);
+    throw ConfigError(m);
+  };
+}
+bool Plain(const YAML::Node& n) { return n.IsScalar() && n.Tag() == "?"; }
+}  // namespace
+
+double ReadYamlNumber(const YAML::Node& n, const ScalarFail& fail) { return ReadNumber(n, Plain(n), Throwing(fail)); }
+
+std::int64_t ReadYamlInteger(const YAML::Node& n, const ScalarFail& fail) {
+  return ReadInteger(n, Plain(n), Throwing(fail));
+}
+
+// as ReadValue reads a kBoolean key
+bool ReadYamlBoolean(const YAML::Node& n, const ScalarFail& fail) {
+  try {
+    if (Plain(n)) return n.as<bool>();
+  } catch (const YAML::BadConversion&) {
+  }
+  Throwing(fail)("expected true or false, got " + Describe(n));
+  return false;
+}
+
+std::string DescribeYamlNode(const YAML::Node& n) { return Describe(n); }
+
+std::vector<YAML::Node> ParseYamlDocuments(const std::string& text, const std::string& source) {
+  return ParseYaml(text, source);
+}
+
+// NearestName's rule, over a list of names instead of a section of the key table
+std::string NearestWord(const std::string& name, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, name.size() / 4) + 1;
+  for (const auto& n : known) {
+    const auto d = Distance(name, n);
+    if (d < best_d) best_d = d, best = n;
+  }
+  return best;
+}
+
+std::optional<std::string> RangeProblem(const Key& key, double file_value) {
+  if (!Ranged(key) || key.range.Contains(file_value)) return std::nullopt;
+  return RangeMessage(key, file_value);
+}
+
+}  // namespace config
 
 }  // namespace gearilc

@@ -11,6 +11,7 @@
 
 #include "gearilc/config/config.hpp"
 #include "gearilc/config/key_table.hpp"
+#include "gearilc/model/plausibility.hpp"
 
 namespace gearilc::config {
 
@@ -95,6 +96,7 @@ std::string RangeText(const Key& k) {
   else if (hi) s = std::string(r.max_open ? "< " : "<= ") + Num(r.max);
   if (k.kind == Kind::kInteger) s = "integer " + s;
   if (!k.range_note.empty()) s += " (" + k.range_note + ")";
+  if (!k.sanity_note_low.empty()) s += " (lower: " + k.sanity_note_low + ")";
   if (!k.sanity_note.empty()) s += " (upper: " + k.sanity_note + ")";
   return s;
 }
@@ -206,6 +208,17 @@ std::string KeysMarkdown() {
       for (const auto& f : k.fields) Row(md, f, elements, k.Name() + "[]." + f.Name());
     }
   }
+  // the plausibility checks every command runs after loading (model/plausibility.hpp)
+  md << "\n## Plausibility checks\n\n"
+     << "After a config loads, every command prints the derived quantities (`derived: f_n ..., damping ratio ..., "
+        "static deflection ... against the half backlash, mesh frequency ... Hz`; not `gearsim config`, whose "
+        "output is the config) "
+        "and warns on stderr where they are implausible for a gear pair, naming the key and the likely cause. "
+        "The values still run (the ranges above are what is refused); `--strict` makes each warning an error "
+        "(exit 2).\n\n"
+     << "| check | key named | warns when | why |\n|---|---|---|---|\n";
+  for (const auto& r : PlausibilityRules())
+    md << "| " << r.name << " | `" << r.key << "` | " << r.threshold << " | " << r.reason << " |\n";
   return md.str();
 }
 

@@ -94,6 +94,14 @@ struct Entry {
     k.sanity_note = "a sanity bound: " + why;
     return *this;
   }
+  // a sanity lower bound: no gear is below it (the likely cause is a unit slip); the reason
+  // goes into the message
+  Entry& AtLeastSane(double lo, std::string why) {
+    k.range.min = lo;
+    k.range.min_open = false;
+    k.sanity_note_low = "a sanity bound: " + why;
+    return *this;
+  }
   Entry& Required() { k.required = true; return *this; }
   Entry& Choices(std::vector<std::string> c) { k.choices = std::move(c); return *this; }
   Entry& Doc(std::string d) { k.doc = std::move(d); return *this; }
@@ -114,6 +122,10 @@ struct Entry {
     k.fill = fill;
     k.check_rows = check;
     k.digest = digest;
+    return *this;
+  }
+  Entry& Bounds(std::vector<std::string> keys) {
+    k.csv_bounds = std::move(keys);
     return *this;
   }
   operator Key() const { return k; }
@@ -192,7 +204,7 @@ Key HarmonicList() {
 // gear pair (Eq. 2)
 std::vector<Key> GearKeys() {
   return {
-      Bind("gear.module_mm", M(gear.module_m)).Unit("mm", C::kMilli).Symbol("m").Positive().AtMost(100, "100 mm is past the largest industrial gears").Required()
+      Bind("gear.module_mm", M(gear.module_m)).Unit("mm", C::kMilli).Symbol("m").Positive().AtLeastSane(0.01, "micro-gears reach module 0.02 mm; 0.01 mm is below any gear").AtMost(100, "100 mm is past the largest industrial gears").Required()
           .Doc("module m, for the base radii r_p, r_g (Eq. 2)").From("C"),
       Bind("gear.teeth_pinion", M(gear.teeth_pinion)).Symbol("Z_p").In(1, 10000).Required()
           .Doc("pinion tooth count Z_p (Eq. 2); also sets the mesh phases phi_k, phi_e (Eq. 5, 8)").From("C"),
@@ -201,10 +213,10 @@ std::vector<Key> GearKeys() {
       Bind("gear.pressure_angle_deg", M(gear.pressure_angle_rad)).Unit("deg", C::kDegree).Symbol("alpha_0")
           .In(0, 90, true, true).Note("degrees").Required()
           .Doc("pressure angle alpha_0 (Eq. 2)").From("A: the standard involute pressure angle"),
-      Bind("gear.inertia_pinion_kg_m2", M(gear.inertia_pinion_kg_m2)).Unit("kg m2").Symbol("J_p").Positive().AtMost(1e6, "1e6 kg m2 is a ship's main gear")
+      Bind("gear.inertia_pinion_kg_m2", M(gear.inertia_pinion_kg_m2)).Unit("kg m2").Symbol("J_p").Positive().AtLeastSane(1e-13, "a watch's escape wheel has about 5e-12 kg m2").AtMost(1e6, "1e6 kg m2 is a ship's main gear")
           .Required().Doc("pinion inertia J_p, for m_eq (Eq. 2)")
           .From("C (gives r_p 35.24 mm, m_eq 11.30 kg, f_n 748.6 Hz)"),
-      Bind("gear.inertia_gear_kg_m2", M(gear.inertia_gear_kg_m2)).Unit("kg m2").Symbol("J_g").Positive().AtMost(1e6, "1e6 kg m2 is a ship's main gear")
+      Bind("gear.inertia_gear_kg_m2", M(gear.inertia_gear_kg_m2)).Unit("kg m2").Symbol("J_g").Positive().AtLeastSane(1e-13, "a watch's escape wheel has about 5e-12 kg m2").AtMost(1e6, "1e6 kg m2 is a ship's main gear")
           .Required().Doc("gear inertia J_g, for m_eq (Eq. 2)").From("C"),
   };
 }
@@ -223,7 +235,7 @@ std::vector<Key> StiffnessKeys() {
                "(stiffness.table_file); iso6336: ISO 6336-1 method B from the geometry (stiffness.iso6336); "
                "for table and iso6336, k_m is the period mean of the model")
           .From("P: Eq. 6"),
-      Bind("stiffness.mean_N_per_m", M(gear.mesh_stiffness_N_per_m)).Unit("N/m").Symbol("k_m").Positive().AtMost(1e12, "ISO 6336 gives about 2e10 N/m per metre of face width")
+      Bind("stiffness.mean_N_per_m", M(gear.mesh_stiffness_N_per_m)).Unit("N/m").Symbol("k_m").Positive().AtLeastSane(1e4, "polymer micro-gears mesh at about 1e5 N/m; below 1e4 N/m is a soft spring, not a mesh (N/um typed as N/m?)").AtMost(1e12, "ISO 6336 gives about 2e10 N/m per metre of face width")
           .Required().When(harmonics, "stiffness.model is harmonics")
           .Doc("mean mesh stiffness k_m (Eq. 6); also in Eq. 16-17 (x_bias, G_yu)")
           .From("D: F_static / k_m = 10 um (Sec. 2.1.5)"),
@@ -232,6 +244,7 @@ std::vector<Key> StiffnessKeys() {
           .From("P: k_min = 0.5 k_m (Eq. 7)"),
       list,
       Bind("stiffness.table_file", M(gear.stiffness_table_file))
+          .Bounds({"", "stiffness.mean_N_per_m"})
           .Table({"mesh_phase_rad", "k_N_per_m"},
                  [](Config& c, std::size_t, const std::vector<std::vector<double>>& rows) {
                    c.gear.stiffness_table = Points(rows, 1.0);
@@ -246,7 +259,7 @@ std::vector<Key> StiffnessKeys() {
           .When(table, "stiffness.model is table")
           .Doc("between the table's rows: linear, or cubic (the periodic cubic spline, C2)").From("A: cubic"),
       Bind("stiffness.iso6336.face_width_mm", M(gear.iso.face_width_m)).Unit("mm", C::kMilli).Symbol("b")
-          .Positive().AtMost(5000, "5 m is past any gear's face").Required().When(iso, "stiffness.model is iso6336")
+          .Positive().AtLeastSane(0.1, "0.1 mm is below the thinnest micro-gear face").AtMost(5000, "5 m is past any gear's face").Required().When(iso, "stiffness.model is iso6336")
           .Doc("face width b; c' and c_gamma_alpha are per unit face width").From("user data"),
       Bind("stiffness.iso6336.addendum_coeff_pinion", M(gear.iso.addendum_coeff_pinion)).Symbol("h_a*")
           .In(0.5, 1.5).When(iso, "stiffness.model is iso6336")
@@ -264,10 +277,10 @@ std::vector<Key> StiffnessKeys() {
           .In(-0.5, 2.0).When(iso, "stiffness.model is iso6336")
           .Doc("gear profile-shift coefficient").From("A: 0"),
       Bind("stiffness.iso6336.youngs_modulus_pinion_GPa", M(gear.iso.youngs_modulus_pinion_Pa)).Unit("GPa", C::kGiga)
-          .Symbol("E_1").Positive().AtMost(1000, "past any gear material").When(iso, "stiffness.model is iso6336")
+          .Symbol("E_1").Positive().AtLeastSane(0.01, "rubber is about 0.01 GPa, gear polymers 1-3 GPa (MPa typed as GPa?)").AtMost(1000, "past any gear material").When(iso, "stiffness.model is iso6336")
           .Doc("pinion Young's modulus").From("A: steel, 206 GPa (ISO 6336-1)"),
       Bind("stiffness.iso6336.youngs_modulus_gear_GPa", M(gear.iso.youngs_modulus_gear_Pa)).Unit("GPa", C::kGiga)
-          .Symbol("E_2").Positive().AtMost(1000, "past any gear material").When(iso, "stiffness.model is iso6336")
+          .Symbol("E_2").Positive().AtLeastSane(0.01, "rubber is about 0.01 GPa, gear polymers 1-3 GPa (MPa typed as GPa?)").AtMost(1000, "past any gear material").When(iso, "stiffness.model is iso6336")
           .Doc("gear Young's modulus").From("A: steel, 206 GPa (ISO 6336-1)"),
       Bind("stiffness.iso6336.poisson_ratio_pinion", M(gear.iso.poisson_ratio_pinion)).Symbol("nu_1")
           .In(0, 0.5, false, true).When(iso, "stiffness.model is iso6336")
@@ -342,6 +355,7 @@ std::vector<Key> TransmissionErrorKeys() {
       TeHarmonicList(),
       TeLongPeriodList(),
       Bind("transmission_error.table_file", M(gear.te_table_file))
+          .Bounds({"", "transmission_error.harmonics[].amplitude_um"})
           .Table({"pinion_angle_rad", "te_um"},
                  [](Config& c, std::size_t, const std::vector<std::vector<double>>& rows) {
                    c.gear.te_table = Points(rows, 1e-6);
@@ -428,6 +442,7 @@ Key DisturbanceList() {
       Bind("load.disturbance[].count", M(gear.disturbance[i].count)).In(0, 1e9).When(pulses, "kind is impulse_train")
           .Doc("impulse_train: how many pulses (0: until the horizon)").From("A: 0"),
       Bind("load.disturbance[].file", M(gear.disturbance[i].file))
+          .Bounds({"load.disturbance[].time_s", "load.disturbance[].amplitude_N"})
           .Table({"t_s", "F_N"},
                  [](Config& c, std::size_t i, const std::vector<std::vector<double>>& rows) {
                    auto& t = c.gear.disturbance[i].table;
@@ -482,6 +497,7 @@ std::vector<Key> TaskKeys() {
           .Doc("the constant pinion speed; the trial starts at it, in preload equilibrium with its load")
           .From("user data"),
       Bind("task.table_file", M(task.table_file))
+          .Bounds({"task.settle_s", "task.speed_rpm"})
           .Table({"t_s", "speed_rpm"},
                  [](Config& c, std::size_t, const std::vector<std::vector<double>>& rows) {
                    c.task.table.clear();
@@ -496,7 +512,7 @@ std::vector<Key> TaskKeys() {
           .Doc("constant task: every window (mid, steady) starts this much later, so the metrics see the "
                "steady state; the horizon must cover the shifted windows")
           .From("A: 0"),
-      Bind("task.horizon_s", M(task.horizon_s)).Unit("s").Symbol("T").Positive().AtMost(3600, "an hour of trial at the grid rate is already gigabytes of trace").Required()
+      Bind("task.horizon_s", M(task.horizon_s)).Unit("s").Symbol("T").Positive().AtLeastSane(1e-3, "a millisecond holds less than one mesh period at any speed modelled").AtMost(3600, "an hour of trial at the grid rate is already gigabytes of trace").Required()
           .Doc("trial length T; the trial covers [0, T], a whole number of samples (Sec. 2.1.5)")
           .From("P: 2.0 s"),
   };
@@ -551,15 +567,15 @@ std::vector<Key> NumericsKeys() {
           .Doc("CVODE linear multistep method (CVODE only)").From("A: non-stiff plant (f_n 749 Hz); see bench/"),
       Bind("numerics.rtol", M(numerics.rtol)).In(0, 1, true, true).Doc("CVODE relative tolerance")
           .From("A: a 10x tighter rtol changes the window metrics by < 4e-6"),
-      Bind("numerics.atol_x_um", M(numerics.atol_x_m)).Unit("um", C::kMicro).Positive()
+      Bind("numerics.atol_x_um", M(numerics.atol_x_m)).Unit("um", C::kMicro).Positive().AtLeastSane(1e-12, "a million times tighter than the default: past it CVODE works at round-off")
           .Doc("absolute tolerance on x_rel").From("default"),
-      Bind("numerics.atol_v_m_per_s", M(numerics.atol_v_m_per_s)).Unit("m/s").Positive()
+      Bind("numerics.atol_v_m_per_s", M(numerics.atol_v_m_per_s)).Unit("m/s").Positive().AtLeastSane(1e-14, "a million times tighter than the default: past it CVODE works at round-off")
           .Doc("absolute tolerance on v_rel").From("default"),
-      Bind("numerics.atol_theta_rad", M(numerics.atol_theta_rad)).Unit("rad").Positive()
+      Bind("numerics.atol_theta_rad", M(numerics.atol_theta_rad)).Unit("rad").Positive().AtLeastSane(1e-16, "a million times tighter than the default: past it CVODE works at round-off")
           .Doc("absolute tolerance on theta_avg").From("default"),
-      Bind("numerics.atol_omega_rad_per_s", M(numerics.atol_omega_rad_per_s)).Unit("rad/s").Positive()
+      Bind("numerics.atol_omega_rad_per_s", M(numerics.atol_omega_rad_per_s)).Unit("rad/s").Positive().AtLeastSane(1e-16, "a million times tighter than the default: past it CVODE works at round-off")
           .Doc("absolute tolerance on omega_avg").From("default"),
-      Bind("numerics.max_step_s", M(numerics.max_step_s)).Unit("s").Positive().Doc("CVODE maximum step")
+      Bind("numerics.max_step_s", M(numerics.max_step_s)).Unit("s").Positive().AtLeastSane(1e-9, "a billion steps per second: the step budget runs out first").Doc("CVODE maximum step")
           .From("A: one sample period, so a step never spans two unseen switches"),
       Bind("numerics.max_steps", M(numerics.max_steps)).In(1, 1e12)
           .Doc("step budget of one trial (CVODE and RK4); going over it is a solver failure").From("default"),
@@ -569,12 +585,12 @@ std::vector<Key> NumericsKeys() {
                "speed-channel acceleration integrated), so a held input needs no restart per sample; "
                "false: stop and restart at every input change")
           .From("default"),
-      Bind("numerics.rk4_step_s", M(numerics.rk4_step_s)).Unit("s").Positive()
+      Bind("numerics.rk4_step_s", M(numerics.rk4_step_s)).Unit("s").Positive().AtLeastSane(1e-10, "ten billion steps per second: the step budget runs out first")
           .Doc("fixed step of the RK4 cross-check; must divide the sampling period")
           .From("conventions: the independent implementation's 1 us step"),
-      Bind("numerics.event_time_tol_s", M(numerics.event_time_tol_s)).Unit("s").Positive()
+      Bind("numerics.event_time_tol_s", M(numerics.event_time_tol_s)).Unit("s").Positive().AtLeastSane(1e-18, "below a double's resolution of t (2e-16 s near 1 s) it has no effect")
           .Doc("bisection tolerance of the RK4 event location").From("default"),
-      Bind("numerics.chatter_window_s", M(numerics.chatter_window_s)).Unit("s").Positive()
+      Bind("numerics.chatter_window_s", M(numerics.chatter_window_s)).Unit("s").Positive().AtLeastSane(1e-15, "below a double's resolution of t near 1 s")
           .Doc("chattering guard: chatter_max_events events inside this window end the trial with a report")
           .From("default"),
       Bind("numerics.chatter_max_events", M(numerics.chatter_max_events)).In(2, 1e9)
@@ -590,7 +606,7 @@ std::vector<Key> CheckKeys() {
       Bind("check.tighten_factor", M(check.tighten_factor)).In(1, kInf, true)
           .Doc("--check repeats every trial with the tolerances divided by this")
           .From("A: --check repeats with tolerances / 10"),
-      Bind("check.rel_threshold", M(check.rel_threshold)).Positive()
+      Bind("check.rel_threshold", M(check.rel_threshold)).Positive().AtLeastSane(1e-12, "below the reproducibility of any two integrations")
           .Doc("a metric whose relative change between the two runs is at most this counts as converged")
           .From("A: a 0.2 % relative change marks a metric unconverged"),
   };
@@ -621,7 +637,7 @@ std::vector<Key> LearningKeys() {
           .Doc("learning trials after the baseline trial 0").From("conventions"),
       Bind("learning.q_f", M(learning.q_f)).Symbol("q_f").In(0, 1)
           .Doc("retention (forgetting) factor q_f (Eq. 19)").From("conventions"),
-      Bind("learning.gamma0", M(learning.gamma0)).Symbol("gamma_0").Positive()
+      Bind("learning.gamma0", M(learning.gamma0)).Symbol("gamma_0").Positive().AtLeastSane(1e-9, "a gain below 1e-9 learns nothing in 1000 trials")
           .Doc("initial learning gain gamma_0 (Eq. 19)").From("conventions"),
       Bind("learning.gamma_up", M(learning.gamma_up)).AtLeast(1)
           .Doc("gain factor after an accepted trial (Algorithm 1, line 7)").From("conventions"),
@@ -637,7 +653,7 @@ std::vector<Key> LearningKeys() {
       Bind("learning.window_ramp_s", M(learning.window_ramp_s)).Unit("s").NonNegative()
           .Doc("raised-cosine ramp at each end of w; the plateau P between them is where D_P removes the mean")
           .From("conventions: plateau P = 0.35-1.90 s"),
-      Bind("learning.cutoff_Hz", M(learning.cutoff_Hz)).Unit("Hz").Symbol("f_c").Positive()
+      Bind("learning.cutoff_Hz", M(learning.cutoff_Hz)).Unit("Hz").Symbol("f_c").Positive().AtLeastSane(1e-3, "below one cycle in 1000 s the filter passes nothing of a trial")
           .Doc("cutoff of the zero-phase FFT brick-wall low-pass Q_lp (Eq. 20)").From("P: Q_lp cutoff"),
       Bind("learning.u_min_kN", M(learning.u_min_kN)).Unit("kN").In(-kInf, 0)
           .Note("the amplitude box must contain 0").Doc("lower bound of the amplitude projection Pi_U (Eq. 20)")
@@ -645,7 +661,7 @@ std::vector<Key> LearningKeys() {
       Bind("learning.u_max_kN", M(learning.u_max_kN)).Unit("kN").NonNegative()
           .Note("the amplitude box must contain 0").Doc("upper bound of Pi_U (Eq. 20); > u_min_kN")
           .From("conventions"),
-      Bind("learning.du_max_kN", M(learning.du_max_kN)).Unit("kN").Positive()
+      Bind("learning.du_max_kN", M(learning.du_max_kN)).Unit("kN").Positive().AtLeastSane(1e-9, "a micronewton per sample is below any actuator's resolution")
           .Doc("adjacent-sample increment bound of Pi_V, |u[k] - u[k-1]| <= this (Eq. 20)").From("conventions"),
       Bind("learning.accept_loss_pp", M(learning.accept_loss_pp)).Unit("percent").NonNegative()
           .Doc("acceptance: contact loss may grow by at most this many percentage points over the last "
@@ -723,7 +739,7 @@ std::vector<Key> PerturbKeys() {
 // the speed-channel comparators of Sec. 3.5
 std::vector<Key> CompareKeys() {
   return {
-      Bind("compare.accel_bound_rad_per_s2", M(compare.accel_bound_rad_per_s2)).Unit("rad/s2").Positive()
+      Bind("compare.accel_bound_rad_per_s2", M(compare.accel_bound_rad_per_s2)).Unit("rad/s2").Positive().AtLeastSane(1e-6, "below any drive's speed resolution")
           .Doc("bound of the PIDs' acceleration |a|, added to a_cmd")
           .From("A: about 10 % of the run-up acceleration (209 rad/s2)"),
       Bind("compare.pid_kp", M(compare.pid_kp)).Unit("rad/s2/um").NonNegative()
@@ -759,7 +775,7 @@ std::vector<Key> ControlKeys() {
           .When(pid, "control.feedback is pid").Doc("integral gain").From("user choice"),
       Bind("control.kd_kN_s_per_um", M(control.feedback.kd_kN_s_per_um)).Unit("kN s/um").NonNegative()
           .When(on, "control.feedback is pd or pid").Doc("derivative gain on the sampled DTE").From("user choice"),
-      Bind("control.feedback_bound_kN", M(control.feedback.bound_kN)).Unit("kN").Positive()
+      Bind("control.feedback_bound_kN", M(control.feedback.bound_kN)).Unit("kN").Positive().AtLeastSane(1e-9, "a micronewton is below any actuator's resolution")
           .When(on, "control.feedback is pd or pid")
           .Doc("|u_fb| <= this; the integral stops growing at the bound (anti-windup)")
           .From("A: the learner's own amplitude box, 1 kN"),

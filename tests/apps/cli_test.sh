@@ -28,6 +28,21 @@ check "one error line" "[ \$(wc -l < '$work/bad.err') -eq 1 ]"
 check "error form" "grep -qE '^gearsim: .*bad.yaml:[0-9]+:[0-9]+: contact.half_backlash_um: ' '$work/bad.err'"
 check "nothing written on bad input" "[ ! -e '$work/bad' ]"
 
+# an absurd value is refused by its sanity bound (it ran and printed DTE -nan, exit 0)
+for k in 1e-300 1e-200 300; do
+  "$gearsim" run --trials 0 --set stiffness.mean_N_per_m=$k --out "$work/absurd" > /dev/null 2> "$work/absurd.err"
+  check "stiffness $k N/m refused (exit 2, the sanity bound named)" "[ \$? -eq 2 ] && grep -q 'sanity bound' '$work/absurd.err' && [ ! -e '$work/absurd' ]"
+done
+
+# plausibility: the derived quantities on stdout; a unit slip warned (stderr), an error with --strict
+"$gearsim" run --trials 0 --set contact.half_backlash_um=0.00015 --out "$work/slip" > "$work/slip.out" 2> "$work/slip.err"
+check "a backlash in metres runs, with a warning naming the key" "[ \$? -eq 0 ] && grep -q 'warning: contact.half_backlash_um: .*metres typed as um' '$work/slip.err'"
+check "the derived quantities on stdout" "grep -q '^derived: f_n .* Hz, damping ratio' '$work/slip.out'"
+"$gearsim" run --trials 0 --strict --set contact.half_backlash_um=0.00015 --out "$work/strict" > /dev/null 2> "$work/strict.err"
+check "--strict: exit 2, nothing written" "[ \$? -eq 2 ] && grep -q -- '--strict' '$work/strict.err' && [ ! -e '$work/strict' ]"
+"$gearsim" run --trials 0 --strict --out "$work/nominal_strict" > /dev/null 2>&1
+check "the nominal case passes --strict" "[ \$? -eq 0 ]"
+
 # a misspelled key
 sed 's/teeth_gear:/teeth_gaer:/' "$src/configs/nominal.yaml" > "$work/typo.yaml"
 "$gearsim" ablate "$work/typo.yaml" --out "$work/typo" > /dev/null 2> "$work/typo.err"

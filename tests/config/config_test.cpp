@@ -340,7 +340,8 @@ TEST_CASE("a table named by a config: relative to the config's folder, bad rows 
   } catch (const ConfigError& e) {
     neg = e.what();
   }
-  CHECK(neg == k + ":4:3: stiffness.table_file: k_N_per_m: the stiffness must be positive");
+  // the column obeys the range of the key it replaces (stiffness.mean_N_per_m)
+  CHECK(neg == k + ":4:3: stiffness.table_file: k_N_per_m: like stiffness.mean_N_per_m, k_m must be positive (got -2.4e+08)");
   f.Put("k.csv", "mesh_phase_rad,k_N_per_m\n0,2.5e8\n0.5,2.6e8\n1.0,2.4e8\n");
   try {
     LoadConfig(cfg);
@@ -417,4 +418,17 @@ TEST_CASE("long tokens are refused by their length with the location, never a cr
   // a long integer
   const std::string e5 = error_of([&] { (void)LoadNominalConfig({"gear.teeth_pinion=" + std::string(20000, '9')}); });
   CHECK_THAT(e5, Catch::Contains("gear.teeth_pinion"));
+}
+
+TEST_CASE("a learning window that weighs no grid sample is refused like the metric windows", "[config]") {
+  try {
+    (void)LoadNominalConfig({"learning.window_start_s=0.30001", "learning.window_end_s=0.30005",
+                             "learning.window_ramp_s=0"});
+    FAIL("accepted a learning window between two samples");
+  } catch (const ConfigError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("learning.window_end_s") && Catch::Contains("holds no sample"));
+  }
+  // one sample inside is enough
+  CHECK_NOTHROW(LoadNominalConfig({"learning.window_start_s=0.29995", "learning.window_end_s=0.30005",
+                                   "learning.window_ramp_s=0"}));
 }

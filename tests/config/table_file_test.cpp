@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "gearilc/config/config.hpp"
+#include "gearilc/config/nominal.hpp"
 #include "gearilc/config/table_file.hpp"
 
 using namespace gearilc;
@@ -79,4 +80,30 @@ TEST_CASE("long lines, byte-order marks and CR line ends: read or named, never a
     const auto p = Write("eol", "t_s,speed_rpm" + eol + "0,0" + eol + "1,x" + eol);
     CHECK_THAT(ErrorOf(p, {"t_s", "speed_rpm"}), Catch::Contains(":3:3: task.table_file: speed_rpm: expected a number"));
   }
+}
+
+TEST_CASE("table values obey the range of the keys they replace; an empty table path is named", "[table_file]") {
+  auto error_of = [](const std::vector<std::string>& sets) {
+    try {
+      (void)LoadNominalConfig(sets);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // a TE of 1e300 um ran 40 s and failed with a 300-digit number; refused at load, at its cell
+  const auto te = Write("te_huge", "pinion_angle_rad,te_um\n0,1\n2,1e300\n4,2\n");
+  CHECK_THAT(error_of({"transmission_error.table_file=" + te}),
+             Catch::Contains("gearsim_table_te_huge.csv:3:3: transmission_error.table_file: te_um: like "
+                             "transmission_error.harmonics[].amplitude_um, must lie in [-1000, 1000] (got 1e+300)"));
+  // a stiffness table typed in N/um (values ~300): below the key's sanity bound
+  const auto k = Write("k_nperum", "mesh_phase_rad,k_N_per_m\n0,250\n2,300\n4,280\n");
+  CHECK_THAT(error_of({"stiffness.model=table", "stiffness.table_file=" + k}),
+             Catch::Contains(":2:3: stiffness.table_file: k_N_per_m: like stiffness.mean_N_per_m") &&
+                 Catch::Contains("sanity bound"));
+  const auto speed = Write("speed_huge", "t_s,speed_rpm\n0,0\n1,1e300\n3,100\n");
+  CHECK_THAT(error_of({"task.profile=table", "task.table_file=" + speed}),
+             Catch::Contains(":3:3: task.table_file: speed_rpm: like task.speed_rpm"));
+  CHECK_THAT(error_of({"task.profile=table", "task.table_file=\"\""}),
+             Catch::Contains("task.table_file=\"\": the path is empty"));
 }

@@ -54,6 +54,7 @@ struct Key {
   Range range;
   std::string range_note;    // appended to a range message
   std::string sanity_note;   // the reason of an upper bound no real gear reaches (named when it is passed)
+  std::string sanity_note_low;  // the reason of a lower bound no real gear goes below
   bool required = false;
   std::vector<std::string> choices;  // kChoice: the words, in the enum's order
   std::string doc;           // one line
@@ -67,6 +68,9 @@ struct Key {
   // kPath: the CSV's columns, how its rows enter the config (fill converts to the member's
   // units), the model's check of the rows, and the rows' bytes for the config hash
   std::vector<std::string> csv_columns;
+  // per column, the key whose range (and sanity bounds) its values obey ("" none): a table
+  // replaces those keys, so it is no looser than they are
+  std::vector<std::string> csv_bounds;
   void (*fill)(Config&, std::size_t element, const std::vector<std::vector<double>>& rows) = nullptr;
   std::optional<TableProblem> (*check_rows)(const Config&, std::size_t element) = nullptr;
   std::string (*digest)(const Config&, std::size_t element) = nullptr;

@@ -10,15 +10,34 @@
 //     - {trace: measured.csv, column: dte_um, loss: rms}
 //   options: {seed: 1, global_evaluations: 0, local_evaluations: 0, target_tolerance: 0.01}
 //
-// Every problem is a ConfigError `file:line:col: path: message`, as for a config.
+// Every problem is a ConfigError `file:line:col: path: message`, as for a config, and the
+// values follow the config reader's rules (yaml_scalars.hpp): plain decimal numbers and
+// integers (a quoted '3000' is refused), each key once, unknown keys with "did you mean".
+// Each value has its range: bounds inside the key's own range, weight and target_tolerance
+// > 0, seed >= 0, global_evaluations and local_evaluations in [0, 1e6] (0: the default), a
+// metric's value by the metric's nature (an RMS, a peak-to-peak, a count ... is >= 0, a
+// percentage in [0, 100]). A relative residual divides by |value| (or the measured series'
+// RMS): a value of 0, or a series that is zero throughout, has no scale and is refused
+// unless relative: false.
 
 #include <string>
+#include <vector>
 
+#include "gearilc/config/config.hpp"
 #include "gearilc/experiments/calibrate.hpp"
 
 namespace gearilc {
 
 CalibrationSpec LoadCalibrationSpec(const std::string& path);
 CalibrationSpec LoadCalibrationSpecFromString(const std::string& text, const std::string& source);
+
+// the start of a fit: each parameter's value in the base config, clamped into its bounds.
+// A key the config does not have (a list element that is not there) or a bound the config
+// refuses (make({key=bound}) throws: a relation between keys) is a ConfigError at the
+// parameter's key or bound in the targets file (path, or text named source, as loaded)
+std::vector<double> CalibrationStart(const CalibrationSpec& spec, const Config& base, const ConfigMaker& make,
+                                     const std::string& path);
+std::vector<double> CalibrationStartFromString(const CalibrationSpec& spec, const Config& base, const ConfigMaker& make,
+                                               const std::string& text, const std::string& source);
 
 }  // namespace gearilc

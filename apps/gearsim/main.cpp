@@ -100,6 +100,28 @@ int CheckStdout(int code) {
 
 int Main(int argc, char** argv);
 
+// edit distance, for "did you mean" on a misspelt subcommand or flag
+std::size_t Distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// the nearest of names to typed, within two edits (or none)
+std::string Nearest(const std::string& typed, const std::vector<std::string>& names) {
+  std::string best;
+  std::size_t best_d = 3;
+  for (const auto& n : names)
+    if (const std::size_t d = Distance(typed, n); d < best_d) best_d = d, best = n;
+  return best;
+}
+
 }  // namespace gearsim
 
 int main(int argc, char** argv) {
@@ -155,24 +177,29 @@ int gearsim::Main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // a misspelt subcommand: CLI11 says only that one is required
     if (argc > 1 && argv[1][0] != '-' && std::string(e.what()).find("subcommand is required") != std::string::npos) {
-      std::string best;
-      std::size_t best_d = 3;
-      for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; })) {
-        const std::string name = sub->get_name(), typed = argv[1];
-        std::vector<std::size_t> prev(name.size() + 1), cur(name.size() + 1);
-        for (std::size_t j = 0; j <= name.size(); ++j) prev[j] = j;
-        for (std::size_t i = 1; i <= typed.size(); ++i) {
-          cur[0] = i;
-          for (std::size_t j = 1; j <= name.size(); ++j)
-            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (typed[i - 1] == name[j - 1] ? 0 : 1)});
-          std::swap(prev, cur);
-        }
-        if (prev[name.size()] < best_d) best_d = prev[name.size()], best = name;
-      }
+      std::vector<std::string> names;
+      for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; })) names.push_back(sub->get_name());
+      const std::string best = gearsim::Nearest(argv[1], names);
       std::cerr << "gearsim: unknown subcommand '" << argv[1] << "'"
                 << (best.empty() ? std::string() : " (did you mean '" + best + "'?)")
                 << "\nRun with --help for the subcommands.\n";
       return gearsim::kExitBadInput;
+    }
+    // a misspelt flag of a subcommand: CLI11 says only that it was not expected
+    const std::string what = e.what();
+    if (const auto at = what.find("not expected: --"); argc > 1 && at != std::string::npos) {
+      const std::string typed = what.substr(at + 14, what.find_first_of(" =\n", at + 14) - (at + 14));
+      std::vector<std::string> names;
+      for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; }))
+        if (sub->get_name() == argv[1])
+          for (const auto* o : sub->get_options())
+            for (const auto& l : o->get_lnames()) names.push_back("--" + l);
+      const std::string best = gearsim::Nearest(typed, names);
+      if (!best.empty()) {
+        std::cerr << "gearsim " << argv[1] << ": unknown flag '" << typed << "' (did you mean '" << best
+                  << "'?)\nRun with --help for more information.\n";
+        return gearsim::kExitBadInput;
+      }
     }
     app.exit(e);
     return gearsim::kExitBadInput;

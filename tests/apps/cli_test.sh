@@ -49,6 +49,10 @@ sed 's/teeth_gear:/teeth_gaer:/' "$src/configs/nominal.yaml" > "$work/typo.yaml"
 check "typo exit 2" "[ $? -eq 2 ]"
 check "typo suggestion" "grep -q \"did you mean 'teeth_gear'\" '$work/typo.err'"
 
+# a misspelt flag gets "did you mean", like a subcommand or a key
+"$gearsim" run --trails 3 > /dev/null 2> "$work/flag.err"
+check "a flag typo: exit 2, did you mean --trials" "[ \$? -eq 2 ] && grep -q \"did you mean '--trials'\" '$work/flag.err'"
+
 # an unknown option is bad input too
 "$gearsim" run "$src/configs/nominal.yaml" --no-such-flag > /dev/null 2>&1
 check "bad flag exit 2" "[ $? -eq 2 ]"

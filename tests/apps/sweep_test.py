@@ -141,6 +141,11 @@ p = run(["sweep", nominal] + sum((["--param", f"{k}=1:2:65536"] for k in
 check("a 2^64-point grid is refused, not wrapped to 0 points", "more than 10^6" in p.stderr
       and not os.path.exists(f"{work}/wrap"), p.stderr)
 
+# an integer key past a 64-bit integer says what was given (it said -9223372036854775808)
+p = run(["sweep", nominal, "--values", "gear.teeth_pinion=1e300", "--out", f"{work}/int"], code=2)
+check("--values gear.teeth_pinion=1e300 names the value given", "got 1e300" in p.stderr
+      and "-9223372036854775808" not in p.stderr, p.stderr)
+
 # a 100,000-point request checks its points in seconds and shows progress at once (it spent
 # ~4 ms a point in silence before); stopped after the first progress line
 import time

@@ -77,10 +77,25 @@ add_test(NAME cli_errors
 # the bash completion knows every flag of every --help
 add_test(NAME completion
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/completion_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+# a sanitized build (the debug preset): its static library needs the sanitizers in what
+# links it, and the Python module needs their runtimes preloaded into the interpreter
+string(REGEX MATCHALL "-fsanitize=[^ ]+" _gearsim_sanitizers "${CMAKE_CXX_FLAGS}")
+string(JOIN " " _gearsim_sanitizers ${_gearsim_sanitizers})
+set(_gearsim_preload "")
+if(_gearsim_sanitizers)
+  foreach(_rt libasan.so libubsan.so)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${_rt} OUTPUT_VARIABLE _p OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(EXISTS "${_p}")
+      list(APPEND _gearsim_preload "${_p}")
+    endif()
+  endforeach()
+  string(JOIN ":" _gearsim_preload ${_gearsim_preload})
+endif()
 # cmake --install into a temporary prefix, and projects that use it
 if(GEARSIM_INSTALL)
   add_test(NAME install_find_package
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            "${_gearsim_sanitizers}")
   set_tests_properties(install_find_package PROPERTIES TIMEOUT 900)
 endif()
 # the README's cluster examples as written: GNU parallel, and a job array on a real
@@ -116,8 +131,12 @@ if(GEARSIM_PYTHON)
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/calibrate_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
   if(TARGET gearsim_python_core)
     add_test(NAME python_api COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_api.py)
-    set_tests_properties(python_api PROPERTIES ENVIRONMENT
-      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GEARSIM_EXE=$<TARGET_FILE:gearsim>;GEARSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    set(_gearsim_py_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GEARSIM_EXE=$<TARGET_FILE:gearsim>;GEARSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    if(_gearsim_preload)
+      # the interpreter is not sanitized: its leaks are not ours to report
+      list(APPEND _gearsim_py_env "LD_PRELOAD=${_gearsim_preload}" "ASAN_OPTIONS=detect_leaks=0")
+    endif()
+    set_tests_properties(python_api PROPERTIES ENVIRONMENT "${_gearsim_py_env}")
   endif()
   add_test(NAME summary_schema
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/summary_schema_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})

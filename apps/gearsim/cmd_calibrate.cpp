@@ -162,7 +162,7 @@ void SetupCalibrate(CLI::App& app) {
   cmd->add_option("--targets", opt->targets, "the targets file: parameters (key, min, max, scale) and targets")
       ->required();
   cmd->add_option("--out", opt->out, "output folder (re-running into it resumes from its journal)")->capture_default_str();
-  cmd->add_option("--jobs,-j", opt->jobs, "threads for the cases of one evaluation (default: the usable cores)")
+  cmd->add_option("--jobs,-j", opt->jobs, "threads for the cases of one evaluation, at most 1024 (0 or omitted: the usable cores)")
       ->check(CLI::Range(0, 1024));
   AddForceFlag(cmd, &opt->force);
   cmd->add_flag("--allow-unconverged", opt->allow_unconverged, "fit targets on cases that --check marks unconverged");

@@ -290,7 +290,7 @@ void SetupSweep(CLI::App& app) {
                   "up | down | both: one key, each point from the previous point's final state")
       ->check(CLI::IsMember({"none", "up", "down", "both"}))
       ->capture_default_str();
-  cmd->add_option("--jobs,-j", opt->jobs, "worker threads, 1-1024 (default: the cores this process may use)")
+  cmd->add_option("--jobs,-j", opt->jobs, "worker threads, at most 1024 (0 or omitted: the cores this process may use)")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--shard", opt->shard, "run only shard i of n (items with item % n == i - 1)")->capture_default_str();
   cmd->add_option("--out", opt->out, "output folder (re-running into it resumes)")->capture_default_str();

@@ -14,6 +14,9 @@ check() {  # name, condition
 # a folder's content, names and bytes, as one checksum
 digest() { (cd "$1" && find . -type f ! -name .lock -print0 | sort -z | xargs -0 sha256sum | sha256sum); }
 nominal="$src/configs/nominal.yaml"
+# a config whose every trial fails at its first step (exit 3 when simulated): a refusal with
+# exit 2 under it shows the folder was checked before anything was simulated, with no clock
+unrunnable=(--set numerics.max_steps=1)
 
 
 # A1: a folder of files no gearsim wrote: refused (exit 2), untouched, by every command
@@ -25,13 +28,13 @@ for cmd in "run $nominal --trials 0" "ablate $nominal" "compare $nominal" "pertu
            "sweep $nominal --values contact.damping_N_s_per_m=4000" "calibrate $nominal --targets $work/t.yaml" \
            "merge $work/thesis"; do
   name=${cmd%% *}
-  start=$(date +%s)
+  extra=("${unrunnable[@]}")
+  [ "$name" = merge ] && extra=()
   # shellcheck disable=SC2086
-  "$gearsim" $cmd --out "$work/thesis" > /dev/null 2> "$work/a1.err"
+  "$gearsim" $cmd "${extra[@]}" --out "$work/thesis" > /dev/null 2> "$work/a1.err"
   code=$?
-  check "$name refuses a folder of other files (exit 2)" "[ $code -eq 2 ]"
+  check "$name refuses a folder of other files before simulating (exit 2, not 3; got $code)" "[ $code -eq 2 ]"
   check "$name leaves it untouched" "[ \"\$(digest '$work/thesis')\" = '$before' ] && [ ! -e '$work/thesis/.lock' ]"
-  check "$name refuses it before simulating" "[ \$(( \$(date +%s) - start )) -lt 5 ]"
 done
 "$gearsim" run "$nominal" --trials 0 --out "$work/thesis" > /dev/null 2> "$work/a1.err"
 check "the refusal names a file and --force" "grep -q 'thesis.tex' '$work/a1.err' && grep -q -- '--force' '$work/a1.err'"
@@ -92,11 +95,10 @@ check "Ctrl-C removes its staging and the folder it made" "[ -z \"\$(ls -A '$wor
 # A5: folders that cannot be swapped, refused before simulating
 mkdir -p "$work/here/deeper"
 for out in . ./ .. "$work/here"; do
-  start=$(date +%s)
-  (cd "$work/here/deeper" && "$gearsim" run "$nominal" --out "$out" > /dev/null 2> "$work/a5.err")
+  (cd "$work/here/deeper" && "$gearsim" run "$nominal" "${unrunnable[@]}" --out "$out" > /dev/null 2> "$work/a5.err")
   code=$?
-  check "--out $out (the current folder or one that holds it): exit 2" "[ $code -eq 2 ] && grep -q 'current folder' '$work/a5.err'"
-  check "--out $out refused before simulating" "[ \$(( \$(date +%s) - start )) -lt 5 ]"
+  check "--out $out (the current folder or one that holds it): exit 2 before simulating (got $code)" \
+    "[ $code -eq 2 ] && grep -q 'current folder' '$work/a5.err'"
 done
 "$gearsim" run "$nominal" --out /proc --force > /dev/null 2> "$work/a5.err"
 check "--out a mount point: exit 2" "[ \$? -eq 2 ] && grep -q 'mount point' '$work/a5.err'"

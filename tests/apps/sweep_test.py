@@ -146,21 +146,19 @@ p = run(["sweep", nominal, "--values", "gear.teeth_pinion=1e300", "--out", f"{wo
 check("--values gear.teeth_pinion=1e300 names the value given", "got 1e300" in p.stderr
       and "-9223372036854775808" not in p.stderr, p.stderr)
 
-# a 100,000-point request checks its points in seconds and shows progress at once (it spent
-# ~4 ms a point in silence before); stopped after the first progress line
-import time
-t0 = time.monotonic()
+# a 100,000-point request checks its axes and corners, not every point (it spent ~4 ms a
+# point in silence before), and shows progress at once: the first progress line comes before
+# a tenth of the points (no clock: the machines are shared); stopped after that line
 proc = subprocess.Popen([gearsim, "sweep", nominal, "--param", "contact.damping_N_s_per_m=2000:9000:1000",
                          "--param", "load.static_N=1000:3000:100", "--jobs", "1", "--out", f"{work}/big"],
                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 first = proc.stderr.readline()
 while first and "points" not in first:
     first = proc.stderr.readline()
-waited = time.monotonic() - t0
 proc.kill()
 proc.wait()
-check("a 100,000-point sweep shows progress within 5 s", "/100000 points" in first and waited < 5,
-      f"{first!r} after {waited:.1f} s")
+done = int(first.split(":")[1].split("/")[0]) if "/100000 points" in first else -1
+check("a 100,000-point sweep shows progress at once, not after a tenth", 0 <= done < 1000, repr(first))
 check("and has made its folder", os.path.isdir(f"{work}/big"))
 
 print(f"sweep: {len(failures)} failed")

@@ -4,6 +4,8 @@
 # (and one that compiles with pkg-config) and runs a trial and the learner.
 set -u
 build="$1"; src="$2"
+# the sanitizers of a sanitized build (the debug preset), for what links its static library
+sanitizers="${3:-}"
 prefix="$(mktemp -d)"; trap 'rm -rf "$prefix"' EXIT
 fail=0; passed=0
 check() {  # name, condition
@@ -23,7 +25,8 @@ if command -v help2man > /dev/null; then
 fi
 # a consumer project with find_package
 cmake -S "$src/tests/install/consumer" -B "$prefix/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_PREFIX_PATH="$prefix/usr" > "$prefix/consumer.log" 2>&1 &&
+  -DCMAKE_PREFIX_PATH="$prefix/usr" -DCMAKE_CXX_FLAGS="$sanitizers" -DCMAKE_EXE_LINKER_FLAGS="$sanitizers" \
+  > "$prefix/consumer.log" 2>&1 &&
   cmake --build "$prefix/consumer" >> "$prefix/consumer.log" 2>&1
 check "consumer builds with find_package" "[ $? -eq 0 ]" || tail -30 "$prefix/consumer.log"
 check "consumer runs a trial and the learner" "'$prefix/consumer/consumer'"
@@ -32,7 +35,7 @@ pc="$(ls -d "$prefix"/usr/lib*/pkgconfig "$prefix"/usr/lib/*/pkgconfig 2> /dev/n
 if command -v pkg-config > /dev/null && [ -n "$pc" ]; then
   flags="$(PKG_CONFIG_PATH="$pc" pkg-config --cflags --libs gearilc)"
   # shellcheck disable=SC2086
-  g++ -std=c++20 -O1 "$src/tests/install/consumer/main.cpp" -o "$prefix/pc_consumer" $flags \
+  g++ -std=c++20 -O1 $sanitizers "$src/tests/install/consumer/main.cpp" -o "$prefix/pc_consumer" $flags \
     > "$prefix/pc.log" 2>&1
   check "consumer builds with pkg-config" "[ $? -eq 0 ]" || tail -20 "$prefix/pc.log"
   check "pkg-config consumer runs" "'$prefix/pc_consumer'"

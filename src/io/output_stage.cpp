@@ -434,9 +434,13 @@ void OutputStage::Commit() {
 void InstallInterruptCleanup() {
   sigset_t set;
   sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGHUP);
+  // a signal the caller ignores stays ignored (nohup's SIGHUP, a background job's SIGINT):
+  // blocked, Linux would hold it for the waiter instead of dropping it
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    sigaddset(&set, sig);
+  }
   // every thread started after this inherits the mask: the signals reach only the waiter
   if (::pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;
   std::thread([set]() {

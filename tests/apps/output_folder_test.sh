@@ -84,13 +84,26 @@ mkdir -p "$work/runs/.r.tmp$deadpid" "$work/runs/.r.old$deadpid"
 echo '{"written_by": "gearsim", "command": "run", "files": []}' > "$work/runs/.r.tmp$deadpid/.gearsim"
 "$gearsim" run "$nominal" --trials 0 --out "$work/runs/r" > /dev/null 2>&1
 check "a dead pid's staging is removed" "[ ! -e '$work/runs/.r.tmp$deadpid' ] && [ ! -e '$work/runs/.r.old$deadpid' ]"
+set -m  # job control: a background job keeps SIGINT (a script's would ignore it, and gearsim honours that)
 "$gearsim" run "$nominal" --set task.horizon_s=60 --trials 0 --out "$work/runs/int" > /dev/null 2>&1 &
 pid=$!
+set +m
 for _ in $(seq 1 200); do [ -e "$work/runs/.int.tmp$pid" ] && break; sleep 0.02; done
 sleep 0.3
 kill -INT "$pid"; wait "$pid"; code=$?
 check "Ctrl-C: exit 130" "[ $code -eq 130 ]"
 check "Ctrl-C removes its staging and the folder it made" "[ -z \"\$(ls -A '$work/runs' | grep int)\" ]"
+"$gearsim" run "$nominal" --set task.horizon_s=60 --trials 0 --out "$work/runs/term" > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do [ -e "$work/runs/.term.tmp$pid" ] && break; sleep 0.02; done
+kill -TERM "$pid"; wait "$pid"; code=$?
+check "SIGTERM: exit 143, its staging removed" "[ $code -eq 143 ] && [ -z \"\$(ls -A '$work/runs' | grep term)\" ]"
+# nohup's ignored SIGHUP stays ignored
+nohup "$gearsim" run "$nominal" --trials 0 --out "$work/runs/hup" > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do [ -e "$work/runs/.hup.tmp$pid" ] && break; sleep 0.02; done
+kill -HUP "$pid" 2> /dev/null; wait "$pid"; code=$?
+check "under nohup, SIGHUP is ignored: the run finishes (exit 0)" "[ $code -eq 0 ] && [ -s '$work/runs/hup/summary.json' ]"
 
 # A5: folders that cannot be swapped, refused before simulating
 mkdir -p "$work/here/deeper"

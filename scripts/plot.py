@@ -545,7 +545,6 @@ def fig11_paired(per, rows, out, written):
 
 
 def fig12_histogram(per, out, written):
-    from matplotlib.ticker import MaxNLocator
     h = per["statistics"]["selected_trial_histogram"]
     keys = sorted(h, key=int)
     n = per["statistics"]["completed"]
@@ -557,7 +556,8 @@ def fig12_histogram(per, out, written):
         ph = json.load(f)["paper"]["section_3_6"]["selected_trial_histogram"]
     ax.bar([int(k) + 0.2 for k in ph], [float(v) for v in ph.values()], 0.4, color="0.75",
            label="paper (100 cases; trials 4-7 reported)")
-    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    # every trial ticked: the mode must carry its number (a locator ticked only even ones)
+    ax.set_xticks(range(0, max(int(k) for k in list(keys) + list(ph)) + 1))
     ax.set_xlabel("selected trade-off trial (0: fell back to the baseline)")
     ax.set_ylabel("share of the cases [%]")
     ax.legend(fontsize=8)

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -104,7 +105,14 @@ void PrintStatistics(const gearilc::BatchStatistics& st, bool paper_counts) {
   std::printf("selected-trial histogram:");
   for (std::size_t j = 0; j < st.selected_trial_histogram.size(); ++j)
     std::printf(" %zu:%ld", j, st.selected_trial_histogram[j]);
-  std::printf("\n(paper over 100 cases: trial 4: 30, 5: 21, 6: 15, 7: 13)\n");
+  // the paper's Figure 12 (Sec. 3.6), most selected first, from data/reference.json
+  std::vector<std::pair<long, std::string>> paper;
+  for (const auto& [trial, count] : p["selected_trial_histogram"].items()) paper.push_back({count.get<long>(), trial});
+  std::sort(paper.begin(), paper.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::printf("\n(paper over 100 cases:");
+  for (std::size_t i = 0; i < paper.size(); ++i)
+    std::printf("%s trial %s: %ld", i ? "," : "", paper[i].second.c_str(), paper[i].first);
+  std::printf("; the rest less often)\n");
   std::printf("audit: unsafe executed %s, retained %ld (paper %.0f); without rollback executed %s, retained %ld; "
               "fell back to baseline %s\n",
               count(st.unsafe_executed, "unsafe_executed").c_str(), st.unsafe_retained, n("unsafe_retained"),

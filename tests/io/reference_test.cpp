@@ -30,3 +30,14 @@ TEST_CASE("every ablation case has its paper row and its conventions figures", "
   CHECK(io::PaperTable2("pid")["reengagements"] == 28);
   CHECK(io::PaperTable2("nonsense").is_null());
 }
+
+TEST_CASE("the paper's Figure 12 histogram as its text gives it", "[io][reference]") {
+  // Sec. 3.6: "Iteration 5 is selected 30 times, iteration 7 is selected 21 times, iteration 6
+  // is selected 15 times, and iteration 4 is selected 13 times" (it was read as 4, 5, 6, 7)
+  const auto& h = io::Reference()["paper"]["section_3_6"]["selected_trial_histogram"];
+  CHECK(h.size() == 4);
+  CHECK(h["5"] == 30);
+  CHECK(h["7"] == 21);
+  CHECK(h["6"] == 15);
+  CHECK(h["4"] == 13);
+}

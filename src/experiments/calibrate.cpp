@@ -209,14 +209,17 @@ struct Search {
   std::vector<double> history{};
   const char* stage = "";
 
+  std::set<std::vector<double>> computed_here{};  // a point asked twice in one run is no replay
+
   Evaluation At(const std::vector<double>& x) {
     ++evaluations;
     if (auto e = store->Find(x)) {
-      ++replayed;
+      if (!computed_here.count(x)) ++replayed;  // from an earlier run's journal
       return *e;
     }
     Evaluation e = Evaluate(make, spec, x, jobs);
     store->Save(e);
+    computed_here.insert(x);
     return e;
   }
   double Objective(const std::vector<double>& u) {

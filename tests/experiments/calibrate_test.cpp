@@ -89,6 +89,9 @@ TEST_CASE("a one-parameter fit finds the damping behind a target and flags a par
   for (const auto& w : r.warnings) flagged = flagged || w.find("separated_damping_N_s_per_m is not identifiable") != std::string::npos;
   CHECK(flagged);
   CHECK(r.evaluations == 1 + r.global_evaluations + r.local_evaluations + r.jacobian_evaluations);
+  // a fresh store replays nothing, even where the optimiser asks for a point twice (a fresh
+  // folder said "(2 from the journal)")
+  CHECK(r.replayed == 0);
   // the same fit again from the store: every evaluation replayed, the same answer
   const auto again = Calibrate(Maker(), s, {4783, 0}, 1, &store);
   CHECK(again.replayed == again.evaluations);

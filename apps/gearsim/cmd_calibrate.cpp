@@ -138,10 +138,13 @@ void Calibrate(const CalibrateCmdOptions& opt) {
     std::printf("%-40s %14.6g %14.6g %12s %s\n", spec.parameters[i].key.c_str(), r.initial.x[i], r.best.x[i], sd,
                 r.at_bound[i] ? "at a bound" : "");
   }
-  std::printf("%-40s %12s %12s %12s\n", "target", "start", "fitted", "residual");
+  // the target column as wide as its longest entry: a value is never cut ("19.3" for 19.39)
+  int tw = 6;
+  for (const auto& t : spec.targets) tw = std::max<int>(tw, static_cast<int>(t.Describe().size()));
+  std::printf("%-*s %12s %12s %12s\n", tw, "target", "start", "fitted", "residual");
   for (std::size_t i = 0; i < spec.targets.size(); ++i) {
     if (r.best.failed) break;
-    std::printf("%-40.40s %12.6g %12.6g %+12.4g\n", spec.targets[i].Describe().c_str(),
+    std::printf("%-*s %12.6g %12.6g %+12.4g\n", tw, spec.targets[i].Describe().c_str(),
                 r.initial.failed ? NAN : r.initial.simulated[i], r.best.simulated[i], r.best.residuals[i]);
   }
   std::printf("residual: sqrt(weight) (simulated - target) / |target| (relative), or the relative RMS difference "

@@ -106,6 +106,20 @@ add_test(NAME readme_parallel
 add_test(NAME readme_slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/slurm_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(readme_parallel readme_slurm PROPERTIES SKIP_RETURN_CODE 77 LABELS cluster TIMEOUT 600)
+# ctest shows no output of a skipped test: say here, once, why readme_slurm will skip
+set(_gearsim_slurm_missing "")
+foreach(_tool slurmctld slurmd munged sbatch)
+  find_program(_gearsim_${_tool}_path ${_tool} PATHS /usr/sbin /sbin)
+  if(NOT _gearsim_${_tool}_path)
+    list(APPEND _gearsim_slurm_missing ${_tool})
+  endif()
+endforeach()
+if(_gearsim_slurm_missing)
+  string(JOIN ", " _gearsim_slurm_missing ${_gearsim_slurm_missing})
+  message(STATUS "readme_slurm will be skipped: no ${_gearsim_slurm_missing} (it starts a one-node Slurm of "
+                 "Debian's daemons; apt-get install slurmctld slurmd slurm-client munge, as .ci/run does, then "
+                 "ctest --preset release -R readme_slurm)")
+endif()
 # --out never costs a user a file; stdout errors are exit 4
 add_test(NAME output_folders
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/output_folder_test.sh $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})

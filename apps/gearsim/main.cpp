@@ -85,6 +85,14 @@ void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials, 
   }
   std::printf("mid window; reeng: samples where contact resumes on the grid (the paper's count); impacts: located "
               "re-engagements and flank switches (one inside a sample interval is not on the grid)\n");
+  // a row of impacts without re-engagements (no backlash): the flanks switch with no dead zone
+  std::string flank_only;
+  for (const auto* t : trials)
+    if (t->metrics.reengagements == 0 && t->metrics.impacts_in_window > 0)
+      flank_only += (flank_only.empty() ? "" : ", ") + t->name;
+  if (!flank_only.empty())
+    std::printf("%s: impacts but 0 re-engagements: without a dead zone contact is never lost, and every impact is a "
+                "flank switch\n", flank_only.c_str());
 }
 
 // what was printed must have reached standard output: a full disk or /dev/full is exit 4

@@ -168,6 +168,11 @@ class Result:
                 f"dte_ac_rms_um={self.metrics['dte_ac_rms_um']:.4f})")
 
 
+def _as_config(cfg):
+    """A Config as given, or what load_config makes of a path, dict or YAML text (None: the nominal)."""
+    return cfg if isinstance(cfg, Config) else load_config(cfg)
+
+
 def simulate(cfg, u_kN=None, integrator="cvode", controller=None):
     """One trial of cfg with the held line-of-action input u_kN (kN, one value per grid
     sample; None: uncontrolled), integrated by "cvode" or "rk4". The GIL is released while
@@ -180,16 +185,19 @@ def simulate(cfg, u_kN=None, integrator="cvode", controller=None):
     sampling rate (20001 calls for the nominal trial): expect seconds, not milliseconds. A
     return that is not a number (float, int, NumPy scalar) raises TypeError naming it; NaN or
     inf raises ValueError."""
+    cfg = _as_config(cfg)
     return Result(_core.simulate(cfg._core, u_kN, integrator, controller))
 
 
 def learner_options(cfg):
     """The config's learner settings as a gearsim.learner.Options."""
+    cfg = _as_config(cfg)
     return _core.learner_options(cfg._core)
 
 
 def derived(cfg):
     """Derived quantities of the config's gear: G_yu_kN_per_um, x_bias_m, natural_frequency_Hz, m_eq_kg."""
+    cfg = _as_config(cfg)
     return _core.derived(cfg._core)
 
 
@@ -214,21 +222,25 @@ def _summary(text):
 
 def run(cfg):
     """The CF-ILC learning run: the summary.json of `gearsim run` (a Summary)."""
+    cfg = _as_config(cfg)
     return _summary(_core.run_json(cfg._core))
 
 
 def ablate(cfg):
     """The Table 2 ablation: the summary.json of `gearsim ablate` (a Summary)."""
+    cfg = _as_config(cfg)
     return _summary(_core.ablate_json(cfg._core))
 
 
 def compare(cfg):
     """No control, the two PIDs and CF-ILC: the summary.json of `gearsim compare` (a Summary)."""
+    cfg = _as_config(cfg)
     return _summary(_core.compare_json(cfg._core))
 
 
 def perturb_case(cfg, seed, i):
     """Case i of the perturbation batch with this seed: its record as the batch journals it."""
+    cfg = _as_config(cfg)
     return _summary(_core.perturb_case_json(cfg._core, int(seed), int(i)))
 
 

@@ -332,6 +332,22 @@ err(gearsim.load_config, None, **{"gear.module_mm": "0." + "0" * 50000 + "3"})
     assert "gear.module_mm" in got[0][1], got
 
 
+def test_every_entry_point_takes_a_path_dict_or_yaml_text_as_load_config_does():
+    # simulate("configs/nominal.yaml") raised AttributeError: 'str' object has no attribute '_core'
+    ref = gearsim.simulate(gearsim.load_config(NOMINAL)).metrics["dte_ac_rms_um"]
+    assert gearsim.simulate(NOMINAL).metrics["dte_ac_rms_um"] == ref
+    with open(NOMINAL) as f:
+        text = f.read()
+    assert gearsim.simulate(text).metrics["dte_ac_rms_um"] == ref
+    assert gearsim.derived(NOMINAL)["natural_frequency_Hz"] == gearsim.derived(gearsim.load_config(NOMINAL))["natural_frequency_Hz"]
+    try:
+        gearsim.simulate(os.path.join(SRC, "no_such.yaml"))
+    except gearsim.ConfigError:
+        pass
+    else:
+        raise AssertionError("a missing file is a ConfigError")
+
+
 if __name__ == "__main__":
     failed = 0
     for name, f in sorted(globals().items()):

@@ -40,11 +40,27 @@ class ConfigError(ValueError):
                 self.key = m.group(1)
 
 
+def _python_words(message):
+    """The loader speaks of --set KEY=VALUE; a Python caller gave a keyword: say it so, with the
+    suggestion as a whole key path ("contact.damping_N_s_per_m", not "damping_N_s_per_m")."""
+    m = re.match(r"^--set ([A-Za-z_][A-Za-z0-9_.\[\]]*)=(.*?): (.*)$", message, re.S)
+    if not m:
+        return message
+    key, value, rest = m.groups()
+    section = key.rsplit(".", 1)[0] + "." if "." in key else ""
+    rest = re.sub(r"did you mean '([^']+)'\?", lambda s: f'did you mean "{section}{s.group(1)}"?', rest)
+    return f'keyword "{key}" (= {value}): {rest}'
+
+
 def _translate(call, *args):
     try:
         return call(*args)
     except _core.ConfigErrorBase as e:
-        raise ConfigError(str(e)) from None
+        err = ConfigError(_python_words(str(e)))
+        if err.key is None:  # the keyword's key path
+            m = re.match(r'^keyword "([^"]+)"', err.message)
+            err.key = m.group(1) if m else None
+        raise err from None
 
 
 class Config:

@@ -217,12 +217,24 @@ std::string NearestName(const std::string& section, const std::string& name) {
   std::string best;
   std::size_t best_d = std::max<std::size_t>(2, name.size() / 4) + 1;
   auto known = shape.children.find(section);
-  if (known != shape.children.end())
-    for (const auto& n : known->second) {
-      const auto d = Distance(name, n);
-      if (d < best_d) best_d = d, best = n;
-    }
-  return best;
+  if (known == shape.children.end()) return best;
+  for (const auto& n : known->second) {
+    const auto d = Distance(name, n);
+    if (d < best_d) best_d = d, best = n;
+  }
+  if (!best.empty() || name.size() < 4) return best;
+  // a key's leading word typed without its unit suffix ("dampng" for damping_N_s_per_m):
+  // one edit from the start of exactly one key
+  std::string only;
+  int found = 0;
+  for (const auto& n : known->second)
+    for (std::size_t len = name.size() - 1; len <= name.size() + 1; ++len)
+      if (len <= n.size() && Distance(name, n.substr(0, len)) <= 1) {
+        if (only != n) ++found;
+        only = n;
+        break;
+      }
+  return found == 1 ? only : best;
 }
 
 // pass 1: the document's shape. section: the table path of this mapping; path: its real path

@@ -348,6 +348,21 @@ def test_every_entry_point_takes_a_path_dict_or_yaml_text_as_load_config_does():
         raise AssertionError("a missing file is a ConfigError")
 
 
+def test_a_keyword_typo_says_did_you_mean_in_python_words():
+    # it said "--set contact.dampng=3: ..." to a Python caller
+    for call in (lambda: gearsim.load_config(None, **{"contact.dampng": 3}),
+                 lambda: gearsim.load_config(NOMINAL).with_(**{"contact.dampng": 3})):
+        try:
+            call()
+        except gearsim.ConfigError as e:
+            assert "--set" not in e.message, e.message
+            assert e.message.startswith('keyword "contact.dampng" (= 3): '), e.message
+            assert 'did you mean "contact.damping_N_s_per_m"?' in e.message, e.message
+            assert e.key == "contact.dampng"
+        else:
+            raise AssertionError("a misspelt keyword loaded")
+
+
 if __name__ == "__main__":
     failed = 0
     for name, f in sorted(globals().items()):

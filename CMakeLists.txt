@@ -201,14 +201,20 @@ if(GEARSIM_BUILD_BENCH)
   endforeach()
 endif()
 
-# the man page, from --help and --version (help2man, where it is installed)
+# the man page, from --help and --version (help2man, where it is installed), with a section
+# per subcommand
 find_program(GEARSIM_HELP2MAN help2man)
 if(GEARSIM_HELP2MAN)
+  # the top-level help, then a section per subcommand from its own --help (the same CLI11
+  # definitions), through help2man's include material
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/gearsim.1
+    COMMAND ${CMAKE_COMMAND} -DGEARSIM=$<TARGET_FILE:gearsim> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/gearsim_subcommands.h2m
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/man_subcommands.cmake
     COMMAND ${GEARSIM_HELP2MAN} --no-info --section=1
             --name "spur-gear contact vibration under variable speed, and its suppression by CF-ILC"
+            --include=${CMAKE_CURRENT_BINARY_DIR}/gearsim_subcommands.h2m
             --output=${CMAKE_CURRENT_BINARY_DIR}/gearsim.1 $<TARGET_FILE:gearsim>
-    DEPENDS gearsim VERBATIM)
+    DEPENDS gearsim ${CMAKE_CURRENT_SOURCE_DIR}/cmake/man_subcommands.cmake VERBATIM)
   add_custom_target(gearsim_man ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/gearsim.1)
 else()
   message(STATUS "gearsim: help2man not found: no man page (scripts/bootstrap.sh installs it)")

@@ -22,6 +22,11 @@ check "docs and licence" "[ -f '$prefix/usr/share/doc/gearsim/LICENSE' ] && [ -f
 check "configs" "[ -f '$prefix/usr/share/gearsim/configs/nominal.yaml' ]"
 if command -v help2man > /dev/null; then
   check "man page" "[ -f '$prefix/usr/share/man/man1/gearsim.1' ] && grep -q 'perturb' '$prefix/usr/share/man/man1/gearsim.1'"
+  # a section per subcommand, with its own flags (the top-level help alone had none of them)
+  for sub in RUN ABLATE PERTURB COMPARE SWEEP CALIBRATE MERGE KEYS CONFIG; do
+    check "man page: section $sub" "grep -q 'COMMAND $sub' '$prefix/usr/share/man/man1/gearsim.1'"
+  done
+  check "man page: a subcommand's flag" "grep -q 'unconverged' '$prefix/usr/share/man/man1/gearsim.1'"
 fi
 # a consumer project with find_package
 cmake -S "$src/tests/install/consumer" -B "$prefix/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \

@@ -43,7 +43,12 @@ cmake --build --preset release
 # the Python package (import gearsim), built by scikit-build-core with this CMake project;
 # a python3 that refuses pip (PEP 668) or lacks pybind11 keeps the CLI and skips it
 if command -v python3 > /dev/null && python3 -c "import pybind11, scikit_build_core" 2> /dev/null; then
-  echo "bootstrap: installing the gearsim Python package (python3 -m pip install .)"
-  python3 -m pip install --quiet --no-build-isolation . ||
+  echo "bootstrap: installing the gearsim Python package (python3 -m pip install .: scikit-build-core compiles" \
+       "the library and the module in build/python-wheel, a few minutes on 2 cores)"
+  pip_start=$(date +%s)
+  if python3 -m pip install --quiet --no-build-isolation .; then
+    echo "bootstrap: the Python package installed in $(($(date +%s) - pip_start)) s"
+  else
     echo "bootstrap: warning: the Python package did not install; the CLI is built (see docs/python.md)"
+  fi
 fi

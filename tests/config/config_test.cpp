@@ -432,3 +432,27 @@ TEST_CASE("a learning window that weighs no grid sample is refused like the metr
   CHECK_NOTHROW(LoadNominalConfig({"learning.window_start_s=0.29995", "learning.window_end_s=0.30005",
                                    "learning.window_ramp_s=0"}));
 }
+
+TEST_CASE("an empty list index in --set is not a key path, never an exception", "[config]") {
+  std::string err;
+  try {
+    LoadNominalConfig({"stiffness.harmonics[].order=1"});
+  } catch (const ConfigError& e) {
+    err = e.what();
+  }
+  CHECK_THAT(err, Catch::Contains("is not a key path"));
+}
+
+TEST_CASE("an exponent without digits is no number in a config", "[config]") {
+  std::string text = gearilc::testing::ReadSource("configs/nominal.yaml");
+  const auto at = text.find("module_mm: 3.0");
+  REQUIRE(at != std::string::npos);
+  text.replace(at, 14, "module_mm: 3e");
+  std::string err;
+  try {
+    LoadConfigFromString(text, "e.yaml", {});
+  } catch (const ConfigError& e) {
+    err = e.what();
+  }
+  CHECK_THAT(err, Catch::Contains("gear.module_mm: expected a number"));
+}

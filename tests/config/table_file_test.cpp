@@ -107,3 +107,11 @@ TEST_CASE("table values obey the range of the keys they replace; an empty table 
   CHECK_THAT(error_of({"task.profile=table", "task.table_file=\"\""}),
              Catch::Contains("task.table_file=\"\": the path is empty"));
 }
+
+TEST_CASE("a row with more fields than the header is refused", "[table_file]") {
+  const auto p = Write("long", "t_s,speed_rpm\n0,0\n0.5,10,7\n");
+  CHECK(ErrorOf(p, {"t_s", "speed_rpm"}) == p + ":3:1: task.table_file: this row has 3 fields, the header 2");
+  // an exponent without digits is no number (from_chars would read "1e" as 1)
+  const auto e = Write("exp", "t_s,speed_rpm\n0,0\n1,1e\n");
+  CHECK(ErrorOf(e, {"t_s", "speed_rpm"}) == e + ":3:3: task.table_file: speed_rpm: expected a number, got '1e'");
+}

@@ -97,3 +97,43 @@ TEST_CASE("a one-parameter fit finds the damping behind a target and flags a par
   CHECK(again.replayed == again.evaluations);
   CHECK(again.best.x == r.best.x);
 }
+
+TEST_CASE("the first evaluation is x0 itself, and the covariance scales with the squared tolerance", "[calibrate]") {
+  Config truth = testing::Nominal();
+  truth.gear.contact_damping_N_s_per_m = 6000;
+  const double target = RunTrial(truth, "t", false).metrics.mesh_force_ac_rms_kN;
+  CalibrationSpec s;
+  s.parameters = {{"contact.damping_N_s_per_m", 3000, 9000, true}, {"contact.separated_damping_N_s_per_m", 0, 100, false}};
+  CalibrationTarget t;
+  t.metric = "mesh_force_ac_rms_kN";
+  t.value = target;
+  s.targets = {t};
+  s.global_evaluations = 12;
+  s.local_evaluations = 40;
+  MemoryStore store;
+  const auto r = Calibrate(Maker(), s, {4783, 0}, 2, &store);
+  CHECK(r.initial.x[0] == Approx(4783).epsilon(1e-12));  // the first evaluation is at x0
+  s.target_tolerance *= 2;
+  const auto wide = Calibrate(Maker(), s, {4783, 0}, 1, &store);
+  CHECK(wide.replayed == wide.evaluations);
+  CHECK(wide.std[0] == Approx(2.0 * r.std[0]).epsilon(1e-9));
+}
+
+TEST_CASE("a trace target between samples reads the trace linearly interpolated", "[calibrate]") {
+  const Config nominal = testing::Nominal();
+  const auto tr = RunTrial(nominal, "t", false).result.trace;
+  CalibrationSpec s;
+  s.parameters = {{"contact.damping_N_s_per_m", 1000, 10000, false}};
+  CalibrationTarget t;
+  t.column = "dte_um";
+  t.trace_file = "measured.csv";
+  t.relative = false;
+  const double dt = tr.t_s[1] - tr.t_s[0];
+  for (std::size_t k = 100; k + 1 < tr.size(); k += 37) {
+    t.t_s.push_back(tr.t_s[k] + 0.3 * dt);
+    t.y.push_back(1e6 * (tr.x_rel_m[k] + 0.3 * (tr.x_rel_m[k + 1] - tr.x_rel_m[k])));
+  }
+  s.targets = {t};
+  const Evaluation e = Evaluate(Maker(), s, {nominal.gear.contact_damping_N_s_per_m}, 1);
+  CHECK(e.simulated[0] < 1e-9);  // the trace, interpolated linearly at the target's times
+}

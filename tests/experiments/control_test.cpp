@@ -98,3 +98,27 @@ TEST_CASE("an actuator delay shifts the applied force; the learner still learns 
     CHECK(tr.F_c_N[k + 10] == Approx(1000.0 * u[k]).margin(1e-12));
   }
 }
+
+TEST_CASE("u_fb's integral does not wind up while the feedback is saturated", "[control]") {
+  Config c = testing::LinearOscillator(30.0);
+  DisturbanceTerm on, off;
+  on.kind = off.kind = DisturbanceKind::kStep;
+  on.amplitude_N = 600.0;
+  on.time_s = 0.3;
+  off.amplitude_N = -600.0;
+  off.time_s = 1.5;
+  c.gear.disturbance = {on, off};
+  c.control.feedback.law = FeedbackLaw::kPid;
+  c.control.feedback.kp_kN_per_um = 0.02;
+  c.control.feedback.kd_kN_s_per_um = 2e-6;
+  c.control.feedback.ki_kN_per_um_s = 5.0;
+  c.control.feedback.bound_kN = 0.2;
+  Validate(c);
+  const Plant plant = MakePlant(c);
+  const auto r = RunTrial(c, "windup", false).result;
+  const double x_bias = plant.derived().x_bias_m, k = c.gear.mesh_stiffness_N_per_m;
+  INFO("end: x - x_bias " << r.trace.x_rel_m.back() - x_bias << " m, F_c " << r.trace.F_c_N.back() << " N");
+  // the load is gone at 1.5 s: the integral, held at the bound while saturated, has decayed by 2 s
+  CHECK(std::fabs(r.trace.x_rel_m.back() - x_bias) < 1e-3 * 600.0 / k);
+  CHECK(std::fabs(r.trace.F_c_N.back()) < 1.0);
+}

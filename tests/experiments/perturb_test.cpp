@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "gearilc/experiments/perturb.hpp"
+#include "gearilc/experiments/random.hpp"
 #include "test_support.hpp"
 
 using namespace gearilc;
@@ -122,4 +123,47 @@ TEST_CASE("batch statistics on hand-built records", "[perturb]") {
   CHECK(s.selected_trial_histogram[5] == 2);
   CHECK(s.unsafe_executed == 10);
   CHECK(s.norollback_unsafe_executed == 20);
+}
+
+TEST_CASE("the noise is drawn after the physical groups, the control groups after it, each floored", "[perturb]") {
+  PerturbOptions o;
+  const auto d = DrawCase(o, 2026, 17);
+  Random rng(2026, 17);
+  for (int g = 0; g < kNumPhysicalGroups; ++g) rng.Normal();
+  CHECK(d.noise_um == o.noise_scale_um * rng.HalfNormal());
+  CHECK(d.factor[static_cast<int>(FactorGroup::kGain)] == std::max(1.0 + o.sigma_gain * rng.Normal(), o.factor_floor));
+}
+
+TEST_CASE("the control groups are floored too", "[perturb]") {
+  PerturbOptions o;
+  o.sigma_gain = o.sigma_retention = o.sigma_cutoff = o.sigma_bounds = 50.0;
+  for (long i = 0; i < 200; ++i)
+    for (double f : DrawCase(o, 1, i).factor) REQUIRE(f >= o.factor_floor);
+}
+
+TEST_CASE("every control group scales exactly its learner settings", "[perturb]") {
+  const Config base = testing::Nominal();
+  struct Member {
+    FactorGroup group;
+    double (*get)(const Config&);
+  };
+  const Member members[] = {
+      {FactorGroup::kGain, [](const Config& c) { return c.learning.gamma0; }},
+      {FactorGroup::kGain, [](const Config& c) { return c.learning.gamma_max; }},
+      {FactorGroup::kRetention, [](const Config& c) { return 1.0 - c.learning.q_f; }},
+      {FactorGroup::kCutoff, [](const Config& c) { return c.learning.cutoff_Hz; }},
+      {FactorGroup::kBounds, [](const Config& c) { return c.learning.u_min_kN; }},
+      {FactorGroup::kBounds, [](const Config& c) { return c.learning.u_max_kN; }},
+      {FactorGroup::kBounds, [](const Config& c) { return c.learning.du_max_kN; }},
+  };
+  for (int g = 0; g < kNumFactorGroups; ++g) {
+    CaseDraw d;
+    d.factor.fill(1.0);
+    d.factor[static_cast<std::size_t>(g)] = 1.5;
+    const Config c = ApplyDraw(base, d, 1, 0);
+    for (const auto& m : members) {
+      INFO("group " << FactorGroupName(static_cast<FactorGroup>(g)) << ", member of " << FactorGroupName(m.group));
+      CHECK(m.get(c) == Approx(m.get(base) * (static_cast<int>(m.group) == g ? 1.5 : 1.0)).epsilon(1e-12));
+    }
+  }
 }

@@ -66,3 +66,15 @@ TEST_CASE("a PID trial: CVODE and RK4 agree, the bound holds on the trace", "[pi
   CHECK(dev > 0.1);   // and the mean speed is an integrated state that it moved
 }
 
+
+TEST_CASE("the positional PID does not integrate while saturated", "[pid]") {
+  const double x_bias = 160e-6;
+  SpeedPid p(SpeedPid::Form::kPositional, {1.0, 100.0, 0.0}, 20.0, x_bias, 1e4);
+  p.Reset();
+  HeldInput h;
+  long k = 0;
+  for (; k < 1000; ++k) p.Act(k, k / 1e4, State{x_bias - 10e-6, 0, 0, 0}, &h);  // e = +10 um: saturated
+  CHECK(h.a_extra_rad_per_s2 == 20.0);
+  p.Act(k, k / 1e4, State{x_bias, 0, 0, 0}, &h);  // e = 0: the integral alone, held where the bound began
+  CHECK(h.a_extra_rad_per_s2 == Approx(10.0).epsilon(0.02));
+}

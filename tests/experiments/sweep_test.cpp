@@ -46,3 +46,23 @@ TEST_CASE("a point is the trial of its config; a branch runs its points in order
   // the first point of a branch starts from the nominal state: the same as the plain point
   CHECK(down.points[0].metrics.dte_ac_rms_um == direct.dte_ac_rms_um);
 }
+
+TEST_CASE("a continuation point starts at the previous end, at its own speed", "[sweep]") {
+  const ConfigMaker make = [](const std::vector<std::string>& o) {
+    return LoadConfig(testing::SourcePath("configs/nominal.yaml"), o);
+  };
+  SweepSpec s;
+  s.axes = {{"contact.damping_N_s_per_m", {3000, 5000}, false}};
+  s.continuation = Continuation::kDown;
+  const SweepItem down = RunSweepItem(make, s, 0);
+  REQUIRE(down.points.size() == 2);
+  // the second point starts where the first ended, at its own initial speed
+  const auto first = RunTrial(make({"contact.damping_N_s_per_m=5000"}), "x", false).result.trace;
+  const Config c0 = make({"contact.damping_N_s_per_m=3000"});
+  TrialInput in;
+  in.x0 = State{first.x_rel_m.back(), first.v_rel_m_per_s.back(), first.theta_avg_rad.back(),
+                MakePlant(c0).InitialState()[3]};
+  const auto cont = RunTrial(c0, "x", false, in).metrics;
+  CHECK(down.points[1].metrics.dte_ac_rms_um == cont.dte_ac_rms_um);
+  CHECK(down.points[1].metrics.mesh_force_ac_rms_kN == cont.mesh_force_ac_rms_kN);
+}

@@ -222,3 +222,17 @@ TEST_CASE("the current folder, one that holds it, the root and a mount point are
   CHECK(fs::is_directory(d / "inner"));
   fs::remove_all(d);
 }
+
+TEST_CASE("an unmarked staging look-alike of a dead pid stays", "[io][stage]") {
+  const fs::path parent = fs::temp_directory_path() / ("gearsim_probe_reap" + std::to_string(::getpid()));
+  fs::remove_all(parent);
+  fs::create_directories(parent);
+  const fs::path users = parent / (".run.tmp" + std::to_string(DeadPid()));
+  fs::create_directories(users);
+  std::ofstream(users / "notes.txt") << "mine\n";
+  {
+    gearilc::io::OutputStage s((parent / "run").string(), "run");
+  }
+  CHECK(fs::exists(users / "notes.txt"));
+  fs::remove_all(parent);
+}

@@ -55,3 +55,19 @@ TEST_CASE("the order spectrum resampled on the phase: lines at their orders whil
   std::vector<double> still(100, 1.0);
   CHECK(ComputeOrderSpectrum(still, still, 0, 99, 64, 10).order.empty());
 }
+
+TEST_CASE("a signal linear in the phase resamples exactly (the ramp closed form)", "[orders]") {
+  std::vector<double> theta, y;
+  for (int k = 0; k <= 10000; ++k) {
+    const double t = k * 1e-4;
+    theta.push_back(30.0 * t + 20.0 * t * t);
+    y.push_back(2.0 * theta.back() + 1.0);
+  }
+  const int spr = 256;
+  const auto s = ComputeOrderSpectrum(y, theta, 0, 10000, spr, 60.0);
+  REQUIRE(s.revolutions == 7.0);
+  // r_i = 1 + 2 theta_0 + c i with c = 2 * 2 pi / spr: bin j of a ramp, 2 |X_j| / n = c / sin(pi j / n)
+  const double n = 7.0 * spr, c = 2.0 * 6.283185307179586 / spr;
+  for (std::size_t j = 1; j < 20; ++j)
+    CHECK(s.amplitude[j] == Approx(c / std::sin(3.141592653589793 * static_cast<double>(j) / n)).epsilon(1e-9));
+}

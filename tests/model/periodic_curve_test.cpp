@@ -103,3 +103,23 @@ TEST_CASE("a closing row one period past the first is dropped; bad tables are re
   longer.push_back({7.0, 1.0});
   CHECK(PeriodicCurve::CheckPoints(longer, kTwoPi));
 }
+
+TEST_CASE("a cubic curve's extremes lie between its points, found by a dense scan", "[periodic_curve]") {
+  std::vector<CurvePoint> p;
+  for (int i = 0; i < 8; ++i) {
+    const double x = 6.283185307179586 * i / 8;
+    p.push_back({x, 3.0 + std::cos(x) + 0.5 * std::sin(3.0 * x + 0.2)});
+  }
+  const PeriodicCurve c(p, 6.283185307179586, Interpolation::kCubic);
+  double lo = 1e300, hi = -1e300;
+  for (int i = 0; i < 100000; ++i) {
+    const double v = c.Value(6.283185307179586 * i / 100000.0);
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  double plo = 1e300, phi = -1e300;
+  for (const auto& q : p) plo = std::min(plo, q.y), phi = std::max(phi, q.y);
+  INFO("points " << plo << " .. " << phi << ", dense " << lo << " .. " << hi << ", Min/Max " << c.Min() << " .. " << c.Max());
+  CHECK(c.Min() == Approx(lo).epsilon(1e-3));
+  CHECK(c.Max() == Approx(hi).epsilon(1e-3));
+}

@@ -3,11 +3,20 @@
 fresh clone of the committed tree, rebuild the Catch2 suite, run the tests that should catch it,
 and report which mutants the suite kills. A mutant survives when its tests still pass.
 
-    tests/mutation/run.sh [--only 'SUBSTRING|SUBSTRING...'] [--keep]
+    tests/mutation/run.sh [--only 'SUBSTRING|SUBSTRING...'] [--keep] [--check]
 
-Outside the default ctest (it takes about half an hour on two cores). Target: >= 95 % killed;
-every survivor must be listed in EQUIVALENT with why the suite cannot (or need not) tell it
-from the real code. Exit 0 when the target holds and every survivor is listed.
+--only runs the mutants whose names contain one of the substrings; --keep leaves the clone;
+--check only looks for every original text in the committed files (HEAD), building nothing.
+A mutant whose original text is not in its file once (the code moved), or that does not
+build, has failed: it is reported, the run goes on, and it counts against the score.
+
+Outside the default ctest: the 101 mutants took 46 minutes with one build job (measured
+2026-12-18 on two shared cores, with ccache): 38 of them for the 22 mutants of headers that
+20-67 files include (contact_law, mesh, the learner's), 8 for the 79 others; cloning,
+building and running the suite once adds 2 minutes with a warm ccache, 6 with a cold one.
+Builds use one job (ninja -j1) and ccache when installed. Target: >= 95 % killed; every
+survivor must be listed in EQUIVALENT with why the suite cannot (or need not) tell it from
+the real code. Exit 0 when the target holds, every survivor is listed and no mutant failed.
 """
 import os
 import shutil
@@ -26,8 +35,9 @@ MUTANTS = [
     ("linear law: flank offset sign", "include/gearilc/model/contact_law.hpp",
      "return k_t * (x_gap - s * b) + c * x_gap_rate;", "return k_t * (x_gap + s * b) + c * x_gap_rate;",
      "[contact_law],[closed_form]"),
+    # the order-1 TE rate now takes cos(phi_e) from TeSinCos (remembered per phase)
     ("gap rate without the TE rate", "src/model/plant.cpp",
-     "*x_gap_rate = x[1] - gear_.te_amplitude_m * gear_.teeth_pinion * omega * std::cos(phi_e);",
+     "*x_gap_rate = x[1] - gear_.te_amplitude_m * gear_.teeth_pinion * omega * cos_e;",
      "*x_gap_rate = x[1];", "[closed_form],[plant],[invariants]"),
     ("TVMS phase without the x_rel correction", "include/gearilc/model/mesh.hpp",
      "return g.teeth_pinion * (theta_avg + x_rel / (d.base_radius_pinion_m + d.base_radius_gear_m));",
@@ -47,8 +57,9 @@ MUTANTS = [
      "Jp * Jg / (Jp * rg * rg + Jg * rp * rp)", "Jp * Jg / (Jp * rp * rp + Jg * rg * rg)", "[params]"),
     ("x_bias without the static deflection", "src/model/params.cpp",
      "(g.half_backlash_m + std::fabs(g.static_load_N) / k)", "(g.half_backlash_m)", "[params]"),
+    # no_tvms now also resets a table or ISO 6336 stiffness model to the harmonics (k_raw = k_m)
     ("ablation: TVMS never removed", "src/model/params.cpp",
-     "if (!terms.tvms) g.harmonics.clear();", "", "[ablation],[closed_form]"),
+     "  if (!terms.tvms) {\n", "  if (false) {\n", "[ablation],[closed_form]"),
     ("braking stage over the wrong time", "src/model/params.cpp",
      "(low_speed_rad_per_s - high_speed_rad_per_s) / (brake_end_s - accel_end_s)",
      "(low_speed_rad_per_s - high_speed_rad_per_s) / brake_end_s", "[params],[closed_form]"),
@@ -99,9 +110,10 @@ MUTANTS = [
      "for (std::size_t k = 0; k < u.size(); ++k) u[k] = u_cand[k];", "[update],[supervisor]"),
     ("no plateau DC removal", "include/gearilc/learner/update.hpp",
      "u = RemovePlateauMean(std::move(u), op.window.plateau);", "", "[update],[supervisor]"),
+    # the mask is no longer a keep_[k] per bin: the highest bin kept, K, sets a Dirichlet kernel
     ("low-pass cutoff halved", "include/gearilc/learner/lowpass.hpp",
-     "keep_[k] = static_cast<double>(j) * fs / static_cast<double>(n) <= cutoff_Hz;",
-     "keep_[k] = static_cast<double>(j) * fs / static_cast<double>(n) <= 0.5 * cutoff_Hz;", "[lowpass],[selection]"),
+     "static_cast<double>(K + 1) * fs / static_cast<double>(n_) <= cutoff_Hz",
+     "static_cast<double>(K + 1) * fs / static_cast<double>(n_) <= 0.5 * cutoff_Hz", "[lowpass],[selection]"),
     ("rollback keeps the rejected feedback", "include/gearilc/learner/supervisor.hpp",
      "    d.retained = d.safe || !o.rollback;\n", "    d.retained = d.safe || !o.rollback;\n    y_ = y_um;\n",
      "[supervisor]"),
@@ -127,84 +139,284 @@ MUTANTS = [
     # the perturbation batch
     ("TVMS amplitudes not scaled with k_m", "src/experiments/perturb.cpp",
      "for (auto& h : g.harmonics) h.amplitude_N_per_m *= f(FactorGroup::kStiffness);", "", "[perturb]"),
+    # the floor now appears twice (physical and control groups): this one is the physical draws'
     ("no factor floor", "src/experiments/perturb.cpp",
-     "std::max(1.0 + sigma[g] * rng.Normal(), o.factor_floor)", "1.0 + sigma[g] * rng.Normal()", "[perturb]"),
+     "g < kNumPhysicalGroups; ++g)\n    d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + sigma[g] * rng.Normal(), "
+     "o.factor_floor);",
+     "g < kNumPhysicalGroups; ++g)\n    d.factor[static_cast<std::size_t>(g)] = 1.0 + sigma[g] * rng.Normal();",
+     "[perturb]"),
     ("percentile without interpolation", "src/experiments/perturb.cpp",
      "return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);", "return v[lo];", "[perturb]"),
     ("both-positive counts zeros", "src/experiments/perturb.cpp",
      "if (c.dte_suppression_pct > 0 && c.force_suppression_pct > 0) ++st.both_positive;",
      "if (c.dte_suppression_pct >= 0 && c.force_suppression_pct >= 0) ++st.both_positive;", "[perturb]"),
-    ("shards that overlap", "src/experiments/batch.cpp",
-     "for (long i = shard_index - 1; i < cases; i += shard_count) out.push_back(i);",
-     "for (long i = shard_index - 1; i < cases; i += 1) out.push_back(i);", "[batch],[io]"),
-    ("resume recomputes everything", "src/experiments/batch.cpp",
+    # shards and resume moved into the batch engine that perturb and sweep share
+    ("shards that overlap", "include/gearilc/experiments/engine.hpp",
+     "for (long i = shard_index - 1; i < items; i += shard_count) out.push_back(i);",
+     "for (long i = shard_index - 1; i < items; i += 1) out.push_back(i);", "[batch]"),
+    ("resume recomputes everything", "include/gearilc/experiments/engine.hpp",
      "if (done.count(i)) ++result.resumed;", "if (false) ++result.resumed;", "[batch]"),
     # the config
     ("um read as mm", "src/config/key_table.cpp",
      "case Conversion::kMicro: return v * 1e-6;", "case Conversion::kMicro: return v * 1e-3;", "[keys],[config]"),
+    # the perturbation batch: the control groups (gain, retention, cutoff, bounds)
+    ("control groups drawn before the noise", "include/gearilc/experiments/perturb.hpp",
+     "inline constexpr int kNumPhysicalGroups = 9;", "inline constexpr int kNumPhysicalGroups = 13;", "[perturb]"),
+    ("control factors without the floor", "src/experiments/perturb.cpp",
+     "g < kNumFactorGroups; ++g)\n    d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + sigma[g] * rng.Normal(), "
+     "o.factor_floor);",
+     "g < kNumFactorGroups; ++g)\n    d.factor[static_cast<std::size_t>(g)] = 1.0 + sigma[g] * rng.Normal();",
+     "[perturb]"),
+    ("gain cap not perturbed", "src/experiments/perturb.cpp",
+     "  l.gamma_max *= f(FactorGroup::kGain);\n", "", "[perturb]"),
+    ("retention factor scales q_f, not 1 - q_f", "src/experiments/perturb.cpp",
+     "l.q_f = std::clamp(1.0 - (1.0 - l.q_f) * f(FactorGroup::kRetention), 0.0, 1.0);",
+     "l.q_f = std::clamp(l.q_f * f(FactorGroup::kRetention), 0.0, 1.0);", "[perturb]"),
+    ("cutoff not perturbed", "src/experiments/perturb.cpp",
+     "  l.cutoff_Hz *= f(FactorGroup::kCutoff);\n", "", "[perturb]"),
+    ("increment bound not perturbed", "src/experiments/perturb.cpp",
+     "  l.du_max_kN *= f(FactorGroup::kBounds);\n", "", "[perturb]"),
+    # CSV tables and periodic curves
+    ("periodic spline without the Sherman-Morrison wrap", "src/model/periodic_curve.cpp",
+     "m_[i] = yv[i] - vy / (1.0 + vz) * zv[i];", "m_[i] = yv[i];", "[periodic_curve],[tables]"),
+    ("spline mean as the trapezoids", "src/model/periodic_curve.cpp",
+     "area += 0.5 * h_[i] * (y_[i] + y_[in]) - h_[i] * h_[i] * h_[i] * (m_[i] + m_[in]) / 24.0;",
+     "area += 0.5 * h_[i] * (y_[i] + y_[in]);", "[periodic_curve],[tables]"),
+    ("linear interpolation from the wrong end", "src/model/periodic_curve.cpp",
+     "return y_[i] + (y_[in] - y_[i]) * (s / h);", "return y_[i] + (y_[in] - y_[i]) * (r / h);",
+     "[periodic_curve],[tables]"),
+    ("spline extremes from the points only", "src/model/periodic_curve.cpp",
+     "const int inner = interpolation == Interpolation::kCubic ? 16 : 0;", "const int inner = 0;",
+     "[periodic_curve],[mesh_stiffness],[tables]"),
+    ("a table over part of a period accepted", "src/model/periodic_curve.cpp",
+     "if (gap > 1.5 * widest)", "if (gap > period)", "[periodic_curve],[tables]"),
+    ("CR-only line ends not split", "src/config/table_file.cpp",
+     "if (i < content.size() && content[i] != '\\n' && content[i] != '\\r') continue;",
+     "if (i < content.size() && content[i] != '\\n') continue;", "[table_file],[tables]"),
+    ("CRLF counted as two line ends", "src/config/table_file.cpp",
+     "    if (i + 1 < content.size() && content[i] == '\\r' && content[i + 1] == '\\n') ++i;\n", "",
+     "[table_file],[tables]"),
+    ("columns by position, not by the header's names", "src/config/table_file.cpp",
+     "        index.push_back(found);", "        index.push_back(static_cast<int>(index.size()));",
+     "[table_file],[tables]"),
+    ("a row with extra fields accepted", "src/config/table_file.cpp",
+     "if (fields.size() != n_fields)", "if (fields.size() < n_fields)", "[table_file],[tables]"),
+    # the token scanners
+    ("no length bound on a number", "include/gearilc/config/lexical.hpp",
+     "if (n == 0 || n > kMaxTokenChars) return false;", "if (n == 0) return false;", "[config],[table_file]"),
+    ("an exponent without digits", "include/gearilc/config/lexical.hpp",
+     "    if (digits() == 0) return false;\n", "    digits();\n", "[config],[table_file]"),
+    ("an integer with a decimal point", "include/gearilc/config/lexical.hpp",
+     "if (s[i] < '0' || s[i] > '9') return false;", "if ((s[i] < '0' || s[i] > '9') && s[i] != '.') return false;",
+     "[config],[table_file]"),
+    ("an empty index in a key path", "include/gearilc/config/lexical.hpp",
+     "if (i == open || i == s.size() || s[i] != ']') return false;", "if (i == s.size() || s[i] != ']') return false;",
+     "[config]"),
+    # ISO 6336 stiffness
+    ("working pressure angle from the pinion's shift alone", "src/model/iso6336.cpp",
+     "2.0 * std::tan(al) * (g.profile_shift_pinion + g.profile_shift_gear)", "2.0 * std::tan(al) * (g.profile_shift_pinion)",
+     "[iso6336],[mesh_stiffness]"),
+    ("C_B with the pressure-angle term reversed", "src/model/iso6336.cpp",
+     "(1.0 - 0.02 * (20.0 - alpha_deg))", "(1.0 + 0.02 * (20.0 - alpha_deg))", "[iso6336],[mesh_stiffness]"),
+    ("c_gamma_alpha with the eps weights swapped", "src/model/iso6336.cpp",
+     "r.c_prime_N_per_mm_um * (0.75 * s.eps_alpha + 0.25)", "r.c_prime_N_per_mm_um * (0.25 * s.eps_alpha + 0.75)",
+     "[iso6336],[mesh_stiffness]"),
+    ("period shape: the ramp out rises", "src/model/iso6336.cpp",
+     "return hi + lo - rise(t - (d - h));", "return rise(t - (d - h));", "[iso6336],[mesh_stiffness]"),
+    # load disturbances
+    ("a pulse train that never ends", "src/model/disturbance.cpp",
+     "return p.count > 0 ? std::min<long>(j, p.count - 1) : j;", "return j;", "[disturbance]"),
+    ("a pulse lasts its whole period", "src/model/disturbance.cpp",
+     "if (j >= 0 && t < d.time_s + j * d.period_s + d.width_s) F += d.amplitude_N;",
+     "if (j >= 0) F += d.amplitude_N;", "[disturbance]"),
+    ("harmonic disturbance without its phase", "src/model/disturbance.cpp",
+     "F += d.amplitude_N * std::sin(phase + d.phase_rad);", "F += d.amplitude_N * std::sin(phase);", "[disturbance]"),
+    ("a step is no restart stop", "src/model/disturbance.cpp",
+     "    if (d.kind == DisturbanceKind::kStep) add(d.time_s, true);\n", "", "[disturbance]"),
+    # the force channel: the actuator and the feedback u_fb
+    ("actuator lag by forward Euler", "src/experiments/control.cpp",
+     "1.0 - std::exp(-kTwoPi * o.bandwidth_Hz / fs)", "kTwoPi * o.bandwidth_Hz / fs", "[control]"),
+    ("actuator delay one sample short", "src/experiments/control.cpp",
+     "line_.assign(static_cast<std::size_t>(o_.delay_samples), 0.0);",
+     "line_.assign(static_cast<std::size_t>(std::max(0L, o_.delay_samples - 1)), 0.0);", "[control]"),
+    ("rate limit per second applied per sample", "src/experiments/control.cpp",
+     "1000.0 * o.rate_limit_kN_per_s / fs", "1000.0 * o.rate_limit_kN_per_s", "[control]"),
+    ("u_fb integral winds up", "src/experiments/control.cpp",
+     "if (std::fabs(p + f.ki_kN_per_um_s * trial) <= f.bound_kN) integral_ = trial;", "integral_ = trial;",
+     "[control]"),
+    # the speed-channel PIDs
+    ("positional PID integrates while saturated", "include/gearilc/experiments/pid.hpp",
+     "if (sat == a) integral_ = trial_int;", "integral_ = trial_int;", "[pid]"),
+    ("incremental PID with a first-difference D", "include/gearilc/experiments/pid.hpp",
+     "g_.kd * (e - 2.0 * e1_ + e2_) / ts_", "g_.kd * (e - e1_) / ts_", "[pid]"),
+    ("PID pushes with the DTE", "include/gearilc/experiments/pid.hpp",
+     "const double e = -(x[0] - x_bias_) * 1e6;", "const double e = (x[0] - x_bias_) * 1e6;", "[pid]"),
+    ("incremental PID starts from zero", "include/gearilc/experiments/pid.hpp",
+     "a_ = std::clamp(g_.kp * e, -bound_, bound_);", "a_ = 0.0;", "[pid]"),
+    # continuation sweeps
+    ("sweep grid with the first axis fastest", "src/experiments/sweep.cpp",
+     "for (std::size_t i = axes.size(); i-- > 0;) {", "for (std::size_t i = 0; i < axes.size(); ++i) {",
+     "[sweep],[sweep_folder]"),
+    ("down branch runs up", "src/experiments/sweep.cpp",
+     "(spec.continuation == Continuation::kBoth && item == 1)", "(spec.continuation == Continuation::kBoth && item == 0)",
+     "[sweep],[sweep_folder]"),
+    ("continuation restarts every point", "src/experiments/sweep.cpp",
+     "down ? 2 : 1, x, &pt);", "down ? 2 : 1, std::nullopt, &pt);", "[sweep],[sweep_folder]"),
+    ("continuation carries the old speed", "src/experiments/sweep.cpp",
+     "in.x0 = State{(*x0)[0], (*x0)[1], (*x0)[2], s[3]};", "in.x0 = State{(*x0)[0], (*x0)[1], (*x0)[2], (*x0)[3]};",
+     "[sweep],[sweep_folder]"),
+    # order analysis
+    ("order amplitude from the sine part only", "src/metrics/orders.cpp",
+     "amp[i] = std::hypot(x[1 + 2 * i], x[2 + 2 * i]);", "amp[i] = std::fabs(x[1 + 2 * i]);", "[orders],[metrics]"),
+    ("order spectrum not doubled", "src/metrics/orders.cpp",
+     "(j == 0 ? 1.0 : 2.0) * std::abs(X[j])", "1.0 * std::abs(X[j])", "[orders],[metrics]"),
+    ("order spectrum keeps the mean", "src/metrics/orders.cpp",
+     "  for (double& v : r) v -= mean;\n", "", "[orders],[metrics]"),
+    ("angle resampling without interpolation", "src/metrics/orders.cpp",
+     "const double f = (a - theta[k]) / (theta[k + 1] - theta[k]);", "const double f = 0.0;", "[orders],[metrics]"),
+    # calibrate
+    ("target weight not square-rooted", "src/experiments/calibrate.cpp",
+     "e.residuals.push_back(std::sqrt(t.weight) * r);", "e.residuals.push_back(t.weight * r);", "[calibrate]"),
+    ("log parameter mapped back linearly", "src/experiments/calibrate.cpp",
+     "  if (p.log) return std::exp(std::log(p.min) + u * (std::log(p.max) - std::log(p.min)));\n", "",
+     "[calibrate]"),
+    ("trace target without interpolation", "src/experiments/calibrate.cpp",
+     "const double s = sim[k] + f * (sim[k + 1] - sim[k]);", "const double s = sim[k];",
+     "[calibrate],[calibration_files]"),
+    ("covariance without the squared tolerance", "src/experiments/calibrate.cpp",
+     "spec.target_tolerance * spec.target_tolerance * reg.ldlt()", "spec.target_tolerance * reg.ldlt()",
+     "[calibrate],[calibration_files]"),
+    # the output folder's claim
+    ("a foreign folder replaced without --force", "src/io/output_stage.cpp",
+     "    if (!force)\n      throw OutputRefused(\"--out \" + shown + \" \" + what",
+     "    if (false)\n      throw OutputRefused(\"--out \" + shown + \" \" + what", "[stage]"),
+    ("a user's file in the same command's folder replaced", "src/io/output_stage.cpp",
+     "    if (!extra.empty())\n", "    if (false)\n", "[stage]"),
+    ("the folder lock never refuses", "src/io/output_stage.cpp",
+     "if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {", "if (false) {", "[stage]"),
+    ("a staging look-alike's pid read", "src/io/output_stage.cpp",
+     "const bool hidden_form = name[0] == '.' && j == name.size();", "const bool hidden_form = name[0] == '.';",
+     "[stage]"),
+    ("a pid we may not signal taken for dead", "src/io/output_stage.cpp",
+     "::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH", "::kill(static_cast<pid_t>(pid), 0) != 0", "[stage]"),
+    ("an unmarked staging look-alike reaped", "src/io/output_stage.cpp",
+     "    if (!fs::is_empty(e.path(), ec) && !fs::exists(e.path() / kMark)) continue;\n", "", "[stage]"),
 ]
 
-# survivors that are equivalent or out of the suite's reach, with the reason (none expected)
-EQUIVALENT = {}
+# survivors that are equivalent or out of the suite's reach, with the reason
+EQUIVALENT = {
+    "a pid we may not signal taken for dead":
+        "equivalent when the suite runs as root (as the measured run did): kill(pid, 0) never fails with EPERM "
+        "for root, so dropping the errno == ESRCH test changes nothing; as any other user the reap test's live "
+        "staging .run.tmp1 (pid 1, EPERM) kills it",
+}
 
 
-def sh(cmd, cwd, timeout):
+def sh(cmd, cwd, timeout, env=None):
     try:
         return subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=timeout,
-                              text=True).returncode
+                              text=True, env=env).returncode
     except subprocess.TimeoutExpired:
         return 124
+
+
+def check_patterns(src, mutants):
+    """--check: each mutant's original text against the committed tree, nothing built."""
+    bad = 0
+    for name, rel, old, _, _ in mutants:
+        shown = subprocess.run(["git", "show", f"HEAD:{rel}"], cwd=src, stdout=subprocess.PIPE,
+                               stderr=subprocess.DEVNULL, text=True)
+        count = shown.stdout.count(old) if shown.returncode == 0 else -1
+        if count != 1:
+            bad += 1
+            print(f"  {name}: " + (f"no file {rel}" if count < 0 else f"the original text occurs {count} times in {rel}"))
+    print(f"mutation: {len(mutants) - bad} of {len(mutants)} patterns found once in HEAD")
+    return 0 if bad == 0 else 1
 
 
 def main():
     src = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     only = sys.argv[sys.argv.index("--only") + 1].split("|") if "--only" in sys.argv else None
+    mutants = [m for m in MUTANTS if not only or any(o in m[0] for o in only)]
+    if not mutants:
+        sys.exit("mutation: --only matches no mutant")
+    if "--check" in sys.argv:
+        sys.exit(check_patterns(src, mutants))
     work = tempfile.mkdtemp(prefix="gearsim_mutation_")
     print(f"mutation: cloning the committed tree into {work}", flush=True)
     subprocess.run(["git", "clone", "--quiet", "--no-hardlinks", src, work], check=True)
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=work, stdout=subprocess.PIPE,
+                            text=True).stdout.strip()
+    print(f"mutation: {len(mutants)} mutants of commit {commit}", flush=True)
     build = os.path.join(work, "build")
     # -O1: a mutant costs mostly its rebuild (a header reaches many files), and the tests
-    # chosen for it run in seconds either way
-    if sh(["cmake", "-S", work, "-B", build, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=None", "-DCMAKE_CXX_FLAGS=-O1",
-           "-DGEARSIM_BUILD_BENCH=OFF"], work, 600) != 0:
+    # chosen for it run in seconds either way. One build job: the machine is shared.
+    configure = ["cmake", "-S", work, "-B", build, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=None", "-DCMAKE_CXX_FLAGS=-O1",
+                 "-DGEARSIM_BUILD_BENCH=OFF"]
+    # the optimised CVODE of the checkout (scripts/build_sundials.sh), which a clone lacks
+    sundials = os.path.join(src, "build", "sundials")
+    if os.path.isdir(sundials):
+        configure.append(f"-DGEARSIM_SUNDIALS_PREFIX={sundials}")
+    # ccache, when installed, makes restoring a mutated file a cache hit instead of a recompile
+    env = dict(os.environ)
+    if shutil.which("ccache"):
+        configure.append("-DCMAKE_CXX_COMPILER_LAUNCHER=ccache")
+        env["CCACHE_BASEDIR"] = work
+    if sh(configure, work, 600, env) != 0:
         sys.exit("mutation: configure failed")
     tests = os.path.join(build, "tests", "gearsim_tests")
-    if sh(["ninja", "-C", build, "gearsim_tests"], work, 1800) != 0:
+    ninja = ["ninja", "-j1", "-C", build, "gearsim_tests"]
+    t0 = time.time()
+    if sh(ninja, work, 3600, env) != 0:
         sys.exit("mutation: the unmutated build fails")
-    mutants = [m for m in MUTANTS if not only or any(o in m[0] for o in only)]
     filters = ",".join(sorted({f for m in mutants for f in m[4].split(",")}))
-    if sh([tests, filters], work, 1800) != 0:
+    if sh([tests, filters], work, 3600) != 0:
         sys.exit(f"mutation: the unmutated suite fails {filters}")
-    killed, survived, stillborn = [], [], []
+    print(f"mutation: the unmutated build and suite pass ({time.time() - t0:.0f} s)", flush=True)
+    # broken: mutants that test nothing (their text is not in the file, or they do not build);
+    # they count against the score like a survivor
+    killed, survived, broken = [], [], []
     t0 = time.time()
     for i, (name, rel, old, new, flt) in enumerate(mutants, 1):
+        t1 = time.time()
         path = os.path.join(work, rel)
-        text = open(path).read()
-        if text.count(old) != 1:
-            sys.exit(f"mutation: '{name}': the original text occurs {text.count(old)} times in {rel}")
-        open(path, "w").write(text.replace(old, new))
-        if sh(["ninja", "-C", build, "gearsim_tests"], work, 900) != 0:
-            stillborn.append(name)
-            verdict = "does not build"
-        elif sh([tests, flt], work, 600) != 0:
-            killed.append(name)
-            verdict = "killed"
+        text = open(path).read() if os.path.exists(path) else None
+        count = text.count(old) if text is not None else 0
+        if text is None or count != 1:
+            why = (f"no file {rel}" if text is None else
+                   f"pattern not found: {old.strip()[:60]!r}" if count == 0 else
+                   f"pattern occurs {count} times in {rel}: {old.strip()[:60]!r}")
+            broken.append((name, why))
+            verdict = "FAILED"
         else:
-            survived.append(name)
-            verdict = "SURVIVED" + (f" (equivalent: {EQUIVALENT[name]})" if name in EQUIVALENT else "")
-        open(path, "w").write(text)
-        print(f"{i:3d}/{len(mutants)} {verdict:14s} {name}  [{flt}]  {time.time() - t0:.0f} s", flush=True)
-    scored = len(killed) + len(survived)
-    rate = 100.0 * len(killed) / scored if scored else 0.0
-    print(f"\nmutation: {len(killed)} killed, {len(survived)} survived, {len(stillborn)} did not build; "
-          f"kill rate {rate:.1f} % of {scored}")
+            open(path, "w").write(text.replace(old, new))
+            try:
+                if sh(ninja, work, 1800, env) != 0:
+                    broken.append((name, "does not build"))
+                    verdict = "FAILED"
+                elif sh([tests, "--abort", flt], work, 900) != 0:  # the first failure is enough
+                    killed.append(name)
+                    verdict = "killed"
+                else:
+                    survived.append(name)
+                    verdict = "SURVIVED" + (" (listed equivalent)" if name in EQUIVALENT else "")
+            finally:
+                open(path, "w").write(text)
+        extra = f" ({broken[-1][1]})" if broken and broken[-1][0] == name else ""
+        print(f"{i:3d}/{len(mutants)} {verdict:14s} {name}{extra}  [{flt}]  {time.time() - t1:.0f} s, "
+              f"{time.time() - t0:.0f} s in all", flush=True)
+    total = len(mutants)
+    rate = 100.0 * len(killed) / total
+    print(f"\nmutation: commit {commit}: {len(killed)} killed of {total} ({rate:.1f} %), {len(survived)} survived, "
+          f"{len(broken)} failed to run; {time.time() - t0:.0f} s")
     for s in survived:
         print(f"  survivor: {s}: {EQUIVALENT.get(s, 'NOT LISTED: a gap in the suite')}")
+    for name, why in broken:
+        print(f"  FAILED: {name}: {why}")
     if "--keep" not in sys.argv:
         shutil.rmtree(work, ignore_errors=True)
     unlisted = [s for s in survived if s not in EQUIVALENT]
-    print(f"mutation: {len(killed)} passed, {len(survived)} failed")
-    sys.exit(0 if rate >= 95.0 and not unlisted else 1)
+    sys.exit(0 if rate >= 95.0 and not unlisted and not broken else 1)
 
 
 if __name__ == "__main__":

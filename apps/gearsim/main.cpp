@@ -8,6 +8,7 @@
 
 #include "common.hpp"
 
+#include "gearilc/config/lexical.hpp"
 #include "gearilc/config/nominal.hpp"
 #include "gearilc/integrate/integrator.hpp"
 #include "gearilc/io/output_stage.hpp"
@@ -108,25 +109,12 @@ int CheckStdout(int code) {
 
 int Main(int argc, char** argv);
 
-// edit distance, for "did you mean" on a misspelt subcommand or flag
-std::size_t Distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
 // the nearest of names to typed, within two edits (or none)
 std::string Nearest(const std::string& typed, const std::vector<std::string>& names) {
   std::string best;
   std::size_t best_d = 3;
   for (const auto& n : names)
-    if (const std::size_t d = Distance(typed, n); d < best_d) best_d = d, best = n;
+    if (const std::size_t d = gearilc::config::EditDistance(typed, n); d < best_d) best_d = d, best = n;
   return best;
 }
 

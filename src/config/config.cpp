@@ -48,18 +48,7 @@ using config::IsKeyPath;
 using config::kMaxTokenChars;
 using config::Shorten;
 
-// edit distance, for "did you mean" on misspelled keys
-std::size_t Distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
+using config::EditDistance;  // "did you mean" on misspelled keys
 
 // a node as a message may quote it: one line, at most 60 characters
 std::string Describe(const YAML::Node& n) {
@@ -219,7 +208,7 @@ std::string NearestName(const std::string& section, const std::string& name) {
   auto known = shape.children.find(section);
   if (known == shape.children.end()) return best;
   for (const auto& n : known->second) {
-    const auto d = Distance(name, n);
+    const auto d = EditDistance(name, n);
     if (d < best_d) best_d = d, best = n;
   }
   if (!best.empty() || name.size() < 4) return best;
@@ -229,7 +218,7 @@ std::string NearestName(const std::string& section, const std::string& name) {
   int found = 0;
   for (const auto& n : known->second)
     for (std::size_t len = name.size() - 1; len <= name.size() + 1; ++len)
-      if (len <= n.size() && Distance(name, n.substr(0, len)) <= 1) {
+      if (len <= n.size() && EditDistance(name, n.substr(0, len)) <= 1) {
         if (only != n) ++found;
         only = n;
         break;
@@ -936,7 +925,7 @@ std::string NearestWord(const std::string& name, const std::vector<std::string>&
   std::string best;
   std::size_t best_d = std::max<std::size_t>(2, name.size() / 4) + 1;
   for (const auto& n : known) {
-    const auto d = Distance(name, n);
+    const auto d = EditDistance(name, n);
     if (d < best_d) best_d = d, best = n;
   }
   return best;

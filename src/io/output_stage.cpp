@@ -300,7 +300,7 @@ OutputStage::OutputStage(std::string dir, std::string command, Mode mode, bool f
   }
   // the lock before anything is changed: a second gearsim on this folder stops here
   try {
-    lock_ = new FolderLock(dir_);
+    lock_ = std::make_unique<FolderLock>(dir_);
   } catch (...) {
     if (made_dir_) fs::remove_all(final_dir, ec);
     throw;
@@ -349,7 +349,6 @@ OutputStage::~OutputStage() {
   Unregister(temp_dir_);
   Unregister(dir_);
   for (const auto& [tmp, final_path] : staged_) Unregister(tmp);
-  delete lock_;
 }
 
 std::string OutputStage::Path(const std::string& name) {

@@ -96,23 +96,9 @@ TEST_CASE("a one-parameter fit finds the damping behind a target and flags a par
   const auto again = Calibrate(Maker(), s, {4783, 0}, 1, &store);
   CHECK(again.replayed == again.evaluations);
   CHECK(again.best.x == r.best.x);
-}
-
-TEST_CASE("the first evaluation is x0 itself, and the covariance scales with the squared tolerance", "[calibrate]") {
-  Config truth = testing::Nominal();
-  truth.gear.contact_damping_N_s_per_m = 6000;
-  const double target = RunTrial(truth, "t", false).metrics.mesh_force_ac_rms_kN;
-  CalibrationSpec s;
-  s.parameters = {{"contact.damping_N_s_per_m", 3000, 9000, true}, {"contact.separated_damping_N_s_per_m", 0, 100, false}};
-  CalibrationTarget t;
-  t.metric = "mesh_force_ac_rms_kN";
-  t.value = target;
-  s.targets = {t};
-  s.global_evaluations = 12;
-  s.local_evaluations = 40;
-  MemoryStore store;
-  const auto r = Calibrate(Maker(), s, {4783, 0}, 2, &store);
-  CHECK(r.initial.x[0] == Approx(4783).epsilon(1e-12));  // the first evaluation is at x0
+  // the first evaluation is x0 itself (not x0 mapped through the log scale and back wrongly)
+  CHECK(r.initial.x[0] == Approx(4783).epsilon(1e-12));
+  // the covariance scales with the squared tolerance: twice the tolerance, twice the std
   s.target_tolerance *= 2;
   const auto wide = Calibrate(Maker(), s, {4783, 0}, 1, &store);
   CHECK(wide.replayed == wide.evaluations);

@@ -28,6 +28,7 @@ TEST_CASE("every factor group scales exactly its members, and the floor binds", 
   struct Member {
     FactorGroup group;
     double (*get)(const Config&);
+    double epsilon = 1e-15;
   };
   const Member members[] = {
       {FactorGroup::kStiffness, [](const Config& c) { return c.gear.mesh_stiffness_N_per_m; }},
@@ -42,6 +43,14 @@ TEST_CASE("every factor group scales exactly its members, and the floor binds", 
       {FactorGroup::kTe, [](const Config& c) { return c.gear.te_amplitude_m; }},
       {FactorGroup::kInertiaPinion, [](const Config& c) { return c.gear.inertia_pinion_kg_m2; }},
       {FactorGroup::kInertiaGear, [](const Config& c) { return c.gear.inertia_gear_kg_m2; }},
+      // the control groups scale the learner's settings (1 - q_f loses digits: 1e-12)
+      {FactorGroup::kGain, [](const Config& c) { return c.learning.gamma0; }},
+      {FactorGroup::kGain, [](const Config& c) { return c.learning.gamma_max; }},
+      {FactorGroup::kRetention, [](const Config& c) { return 1.0 - c.learning.q_f; }, 1e-12},
+      {FactorGroup::kCutoff, [](const Config& c) { return c.learning.cutoff_Hz; }},
+      {FactorGroup::kBounds, [](const Config& c) { return c.learning.u_min_kN; }},
+      {FactorGroup::kBounds, [](const Config& c) { return c.learning.u_max_kN; }},
+      {FactorGroup::kBounds, [](const Config& c) { return c.learning.du_max_kN; }},
   };
   for (int g = 0; g < kNumFactorGroups; ++g) {
     CaseDraw d;
@@ -50,7 +59,7 @@ TEST_CASE("every factor group scales exactly its members, and the floor binds", 
     const Config c = ApplyDraw(base, d, 1, 0);
     for (const auto& m : members) {
       INFO("group " << FactorGroupName(static_cast<FactorGroup>(g)) << ", member of " << FactorGroupName(m.group));
-      CHECK(m.get(c) == Approx(m.get(base) * (static_cast<int>(m.group) == g ? 1.5 : 1.0)).epsilon(1e-15));
+      CHECK(m.get(c) == Approx(m.get(base) * (static_cast<int>(m.group) == g ? 1.5 : 1.0)).epsilon(m.epsilon));
     }
     CHECK(c.task.accel_end_s == base.task.accel_end_s);
     CHECK(c.gear.separated_damping_N_s_per_m == base.gear.separated_damping_N_s_per_m);
@@ -139,31 +148,4 @@ TEST_CASE("the control groups are floored too", "[perturb]") {
   o.sigma_gain = o.sigma_retention = o.sigma_cutoff = o.sigma_bounds = 50.0;
   for (long i = 0; i < 200; ++i)
     for (double f : DrawCase(o, 1, i).factor) REQUIRE(f >= o.factor_floor);
-}
-
-TEST_CASE("every control group scales exactly its learner settings", "[perturb]") {
-  const Config base = testing::Nominal();
-  struct Member {
-    FactorGroup group;
-    double (*get)(const Config&);
-  };
-  const Member members[] = {
-      {FactorGroup::kGain, [](const Config& c) { return c.learning.gamma0; }},
-      {FactorGroup::kGain, [](const Config& c) { return c.learning.gamma_max; }},
-      {FactorGroup::kRetention, [](const Config& c) { return 1.0 - c.learning.q_f; }},
-      {FactorGroup::kCutoff, [](const Config& c) { return c.learning.cutoff_Hz; }},
-      {FactorGroup::kBounds, [](const Config& c) { return c.learning.u_min_kN; }},
-      {FactorGroup::kBounds, [](const Config& c) { return c.learning.u_max_kN; }},
-      {FactorGroup::kBounds, [](const Config& c) { return c.learning.du_max_kN; }},
-  };
-  for (int g = 0; g < kNumFactorGroups; ++g) {
-    CaseDraw d;
-    d.factor.fill(1.0);
-    d.factor[static_cast<std::size_t>(g)] = 1.5;
-    const Config c = ApplyDraw(base, d, 1, 0);
-    for (const auto& m : members) {
-      INFO("group " << FactorGroupName(static_cast<FactorGroup>(g)) << ", member of " << FactorGroupName(m.group));
-      CHECK(m.get(c) == Approx(m.get(base) * (static_cast<int>(m.group) == g ? 1.5 : 1.0)).epsilon(1e-12));
-    }
-  }
 }

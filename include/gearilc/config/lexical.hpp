@@ -3,9 +3,12 @@
 // one linear scan each: no regular expressions (std::regex recurses per character and
 // overflows the stack on a long token), and a bound on every token's length.
 
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace gearilc::config {
 
@@ -77,6 +80,19 @@ inline bool IsKeyPath(std::string_view s) {
     if (s[i] != '.') return false;
     ++i;
   }
+}
+
+// Levenshtein distance, for "did you mean" on a misspelt key, subcommand or flag
+inline std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
 }
 
 // a token for a message: at most 40 characters, and how long it was when cut

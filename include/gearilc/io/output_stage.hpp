@@ -21,6 +21,7 @@
 // run starts (after the command has checked the journal is its own). Without Commit() the
 // destructor removes what was staged; Ctrl-C or SIGTERM removes it too (InstallInterruptCleanup).
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -74,7 +75,7 @@ class OutputStage {
   std::vector<std::pair<std::string, std::string>> staged_;  // temporary path, final path
   std::vector<std::string> names_;                          // the final names, for the mark
   bool committed_ = false, made_parent_ = false, made_dir_ = false;
-  FolderLock* lock_ = nullptr;
+  std::unique_ptr<FolderLock> lock_;
 };
 
 // fsync a file or a folder; throws std::runtime_error naming the path

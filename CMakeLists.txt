@@ -8,6 +8,16 @@ option(GEARSIM_BUILD_BENCH "Build the benchmark programs" ${PROJECT_IS_TOP_LEVEL
 option(GEARSIM_INSTALL "Install gearsim, the gearilc library, its CMake package and docs" ${PROJECT_IS_TOP_LEVEL})
 option(GEARSIM_WERROR "Treat our own warnings as errors" OFF)
 
+# ninja's default is cores + 2 jobs; on a 2-core machine with 4 GiB per compile that swaps, so
+# compile and link jobs are capped at the core count (0: ninja's own default)
+cmake_host_system_information(RESULT _gearsim_cores QUERY NUMBER_OF_LOGICAL_CORES)
+set(GEARSIM_BUILD_JOBS "${_gearsim_cores}" CACHE STRING "Parallel compile and link jobs under Ninja (0: Ninja's default)")
+if(GEARSIM_BUILD_JOBS GREATER 0)
+  set_property(GLOBAL APPEND PROPERTY JOB_POOLS gearsim_jobs=${GEARSIM_BUILD_JOBS})
+  set(CMAKE_JOB_POOL_COMPILE gearsim_jobs)
+  set(CMAKE_JOB_POOL_LINK gearsim_jobs)
+endif()
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -160,17 +170,25 @@ if(NOT GEARSIM_PYTHON_MODULE STREQUAL "off")
     set_target_properties(gearsim_python_core PROPERTIES OUTPUT_NAME _core
                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/gearsim)
     target_link_libraries(gearsim_python_core PRIVATE gearilc::gearilc)
-    # the package's Python beside the module, copied whenever it changes
-    add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/gearsim/__init__.py
-                       COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/python/gearsim/__init__.py
-                               ${CMAKE_BINARY_DIR}/python/gearsim/__init__.py
-                       DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/gearsim/__init__.py)
-    add_custom_target(gearsim_python_files ALL DEPENDS ${CMAKE_BINARY_DIR}/python/gearsim/__init__.py)
-    if(SKBUILD)
-      install(TARGETS gearsim_python_core LIBRARY DESTINATION gearsim)
-    endif()
+    # the package's Python beside the module (gearsim/*.py, gearsim/plot/*.py, the stubs), copied
+    # whenever one changes, so PYTHONPATH=build/<preset>/python imports the whole package
+    file(GLOB_RECURSE _gearsim_py_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/python
+         ${CMAKE_CURRENT_SOURCE_DIR}/python/gearsim/*.py ${CMAKE_CURRENT_SOURCE_DIR}/python/gearsim/*.pyi
+         ${CMAKE_CURRENT_SOURCE_DIR}/python/gearsim/py.typed)
+    set(_gearsim_py_copies)
+    foreach(_f IN LISTS _gearsim_py_sources)
+      add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/${_f}
+                         COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/python/${_f}
+                                 ${CMAKE_BINARY_DIR}/python/${_f}
+                         DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/${_f})
+      list(APPEND _gearsim_py_copies ${CMAKE_BINARY_DIR}/python/${_f})
+    endforeach()
+    add_custom_target(gearsim_python_files ALL DEPENDS ${_gearsim_py_copies})
+    # pip install . (scikit-build-core) reuses this build folder (pyproject.toml: build-dir) and
+    # installs only this component into the wheel: the library is compiled once, by the preset
+    install(TARGETS gearsim_python_core LIBRARY DESTINATION gearsim COMPONENT python EXCLUDE_FROM_ALL)
     message(STATUS "gearsim: the Python module gearsim._core (pybind11 ${pybind11_VERSION})")
-  elseif(GEARSIM_PYTHON_MODULE STREQUAL "on")
+  elseif(GEARSIM_PYTHON_MODULE STREQUAL "on" OR SKBUILD)
     message(FATAL_ERROR "GEARSIM_PYTHON_MODULE=on but pybind11 was not found (python3 -m pip install pybind11)")
   else()
     message(STATUS "gearsim: no pybind11: the Python module is not built (python3 -m pip install pybind11)")

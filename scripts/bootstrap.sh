@@ -40,11 +40,12 @@ scripts/build_sundials.sh
 cmake --preset release
 cmake --build --preset release
 
-# the Python package (import gearsim), built by scikit-build-core with this CMake project;
+# the Python package (import gearsim): pip reuses the release build folder (pyproject.toml), so
+# the library and the module compiled above are installed, not compiled again;
 # a python3 that refuses pip (PEP 668) or lacks pybind11 keeps the CLI and skips it
 if command -v python3 > /dev/null && python3 -c "import pybind11, scikit_build_core" 2> /dev/null; then
-  echo "bootstrap: installing the gearsim Python package (python3 -m pip install .: scikit-build-core compiles" \
-       "the library and the module in build/python-wheel, a few minutes on 2 cores)"
+  echo "bootstrap: installing the gearsim Python package (python3 -m pip install . from build/release:" \
+       "the module the build above made, nothing compiled again)"
   pip_start=$(date +%s)
   if python3 -m pip install --quiet --no-build-isolation .; then
     echo "bootstrap: the Python package installed in $(($(date +%s) - pip_start)) s"

@@ -76,7 +76,7 @@ cmake -S "$work/src/sundials" -B "$work/build" -G Ninja \
   -DENABLE_MPI=OFF -DENABLE_OPENMP=OFF -DENABLE_PTHREAD=OFF -DENABLE_LAPACK=OFF \
   > "$work/configure.log" 2>&1 ||
   { tail -30 "$work/configure.log" >&2; echo "build_sundials: configure failed" >&2; exit 1; }
-cmake --build "$work/build" > "$work/build.log" 2>&1 ||
+cmake --build "$work/build" --parallel "$(nproc)" > "$work/build.log" 2>&1 ||
   { tail -30 "$work/build.log" >&2; echo "build_sundials: build failed" >&2; exit 1; }
 rm -rf "$prefix"
 cmake --install "$work/build" > "$work/install.log" 2>&1 ||

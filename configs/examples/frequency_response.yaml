@@ -37,10 +37,8 @@ task:
   settle_s: 0.1
   horizon_s: 0.3
 
-windows:                              # after the settle time
-  mid_start_s: 0.0
-  mid_end_s: 0.2
-  steady_start_s: 0.0
+# no windows: a constant task's metric windows default to the steady state, settle_s to the
+# horizon (0.1-0.3 s)
 
 learning:                             # the learning window must lie in the short horizon
   window_start_s: 0.1

@@ -25,7 +25,8 @@ __version__ = _core.version
 
 
 class ConfigError(ValueError):
-    """A bad config: the loader's one-line message, with file, line, column and key."""
+    """A bad config: the loader's one-line message, with file, line, column and key (line and
+    column are None where there is no position: a key not in the file, a dict's key)."""
 
     def __init__(self, message):
         super().__init__(message)
@@ -34,10 +35,14 @@ class ConfigError(ValueError):
         m = re.match(r"^(.*?):(\d+):(\d+): ([^:]+): ", message)
         if m:
             self.file, self.line, self.column, self.key = m.group(1), int(m.group(2)), int(m.group(3)), m.group(4)
-        else:
-            m = re.match(r"^--set ([^=]+)=", message)
-            if m:
-                self.key = m.group(1)
+            return
+        m = re.match(r"^--set ([^=]+)=", message)
+        if m:
+            self.key = m.group(1)
+            return
+        m = re.match(r"^(.*?): ([A-Za-z_][A-Za-z0-9_.\[\]]*)(?: \(not in the file[^)]*\))?: ", message)
+        if m:
+            self.file, self.key = m.group(1), m.group(2)
 
 
 def _python_words(message):

@@ -108,13 +108,14 @@ const Shape& TheShape() {
 
 // where a path's node came from: a file position, or a --set assignment
 struct Origin {
-  YAML::Mark mark;
-  std::string assignment;  // non-empty: the --set text
+  YAML::Mark mark = YAML::Mark::null_mark();  // null: no position (a key not in the file)
+  std::string assignment;                      // non-empty: the --set text
 };
 
 class Context {
  public:
-  explicit Context(std::string file) : file_(std::move(file)) {}
+  // a dict from Python arrives as one line of JSON: its columns locate nothing for the user
+  explicit Context(std::string file) : file_(std::move(file)), located_(file_ != "(dict)") {}
 
   [[noreturn]] void Fail(const Origin& at, const std::string& key, const std::string& msg) const {
     std::ostringstream os;
@@ -122,22 +123,32 @@ class Context {
       // the key, when it is not the one assigned (a field inside an assigned list)
       const std::string assigned = at.assignment.substr(0, at.assignment.find('='));
       os << "--set " << config::Shorten(at.assignment, 80) << ": " << (key == assigned || key.empty() ? "" : key + ": ") << msg;
+    } else if (at.mark.is_null() || !located_) {
+      os << file_ << ": " << key << ": " << msg;  // no position to show
     } else {
-      os << file_ << ":" << (at.mark.line >= 0 ? at.mark.line + 1 : 1) << ":"
-         << (at.mark.column >= 0 ? at.mark.column + 1 : 1) << ": " << key << ": " << msg;
+      os << file_ << ":" << at.mark.line + 1 << ":" << at.mark.column + 1 << ": " << key << ": " << msg;
     }
     throw ConfigError(os.str());
   }
-  // a failure of a key path: point at the key if it was read, else at its nearest section
-  [[noreturn]] void Fail(const Invalid& bad) const {
-    std::string key = bad.key;
-    while (!key.empty()) {
+  // a failure of a key path: point at the key if it was read; a key the file does not have
+  // is named as such, with the value it took (its default), at no position
+  [[noreturn]] void Fail(const Invalid& bad, const Config& c) const {
+    for (std::string key = bad.key; !key.empty();) {
       auto it = origins_.find(key);
-      if (it != origins_.end()) Fail(it->second, bad.key, bad.message);
+      if (it != origins_.end()) {
+        if (key == bad.key || !it->second.assignment.empty()) Fail(it->second, bad.key, bad.message);
+        break;  // only a section of it was read
+      }
       const auto cut = key.find_last_of(".[");
       key = cut == std::string::npos ? "" : key.substr(0, cut);
     }
-    Fail(Origin{}, bad.key, bad.message);
+    std::string took;
+    if (auto v = config::FileValue(c, bad.key)) {
+      char buf[48];
+      std::snprintf(buf, sizeof buf, "%.10g", *v);
+      took = " (not in the file; it took " + std::string(buf) + ")";
+    }
+    Fail(Origin{}, bad.key + took, bad.message);
   }
 
   void Remember(const std::string& path, const Origin& o) { origins_[path] = o; }
@@ -153,6 +164,7 @@ class Context {
 
  private:
   std::string file_;
+  bool located_ = true;
   std::map<std::string, Origin> origins_;
 };
 
@@ -168,6 +180,7 @@ void WarnDeprecated(const std::string& where, const std::string& old_path, const
 
 std::string Where(const std::string& file, const Origin& o) {
   if (!o.assignment.empty()) return "--set " + config::Shorten(o.assignment, 80);
+  if (o.mark.is_null()) return file;
   return file + ":" + std::to_string(o.mark.line + 1) + ":" + std::to_string(o.mark.column + 1);
 }
 
@@ -477,6 +490,25 @@ void LoadTable(Context* ctx, const std::string& source, const Key& key, const st
 
 // after every value is read: what is required under the chosen models, what is given but
 // does not matter, then the tables
+// a constant-speed task has no transient: the windows the file leaves out cover the steady
+// state, from task.settle_s to the horizon (the metric windows are shifted by settle_s, so
+// they are stored from 0), and so does the learning window, with the default ramp where it fits
+void DefaultSteadyWindows(const Context& ctx, Config* c) {
+  if (c->task.profile != SpeedProfile::kConstant) return;
+  const double settle = c->task.settle_s, horizon = c->task.horizon_s;
+  auto absent = [&](const char* path) { return ctx.values.count(path) == 0; };
+  if (absent("windows.mid_start_s")) c->windows.mid_start_s = 0.0;
+  // T - settle as a person writes it (0.3 - 0.1 is 0.19999999999999998 in binary): the
+  // resolved YAML shows 0.2, and the window is the one the file would give by hand
+  if (absent("windows.mid_end_s")) c->windows.mid_end_s = std::round((horizon - settle) * 1e12) / 1e12;
+  if (absent("windows.steady_start_s")) c->windows.steady_start_s = 0.0;
+  if (absent("learning.window_start_s")) c->learning.window_start_s = settle;
+  if (absent("learning.window_end_s")) c->learning.window_end_s = horizon;
+  if (absent("learning.window_ramp_s"))
+    c->learning.window_ramp_s =
+        std::min(c->learning.window_ramp_s, 0.25 * (c->learning.window_end_s - c->learning.window_start_s));
+}
+
 void Complete(Context* ctx, const std::string& source, Config* c) {
   auto one = [&](const Key& key, const std::string& path, std::size_t element) {
     const bool applies = key.Applies(*c, element);
@@ -533,7 +565,7 @@ std::vector<YAML::Node> ParseYaml(const std::string& text, const std::string& so
     os << source << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": (syntax): " << e.msg;
     throw ConfigError(os.str());
   } catch (const std::bad_alloc&) {
-    throw ConfigError(source + ":1:1: (syntax): the YAML parser ran away on this text (a known fault of "
+    throw ConfigError(source + ": (syntax): the YAML parser ran away on this text (a known fault of "
                                "yaml-cpp on malformed YAML, often a stray ',' or an unclosed '[' or '{')");
   }
 }
@@ -610,8 +642,9 @@ Config Parse(const std::string& text, const std::string& source, const std::vect
   c.overrides = overrides;
   Scan(&ctx, source, root, "", "", "", assigned);
   ReadAll(&ctx, &c);
+  DefaultSteadyWindows(ctx, &c);
   Complete(&ctx, source, &c);
-  if (auto bad = c.Check()) ctx.Fail(*bad);
+  if (auto bad = c.Check()) ctx.Fail(*bad, c);
   return c;
 }
 
@@ -690,6 +723,13 @@ void EmitValue(YAML::Emitter& e, const Key& key, const Config& c, std::size_t el
   }
 }
 
+// "0.2 s": a time as a message shows it
+std::string Seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g s", t);
+  return buf;
+}
+
 std::optional<Invalid> CheckRange(const Key& key, const Config& c, std::size_t element, const std::string& path) {
   if (key.kind == Kind::kPath) return std::nullopt;
   if (key.kind == Kind::kChoice) {
@@ -749,12 +789,18 @@ std::optional<Invalid> Config::Check() const {
   if (auto bad = numerics.Check(sampling)) return bad;
   if (auto bad = CheckControl(control)) return bad;
   if (auto bad = learning.Check()) return Invalid{"learning." + bad->field, bad->message};
-  if (!(learning.window_start_s < task.horizon_s))
-    return Invalid{"learning.window_start_s", "the learning window lies outside the horizon"};
-  if (!(learning.window_end_s <= task.horizon_s))
-    return Invalid{"learning.window_end_s", "must exceed learning.window_start_s and lie in the horizon"};
+  // the learning window matters only where learning runs (--trials 0 is a baseline study)
+  if (learning.trials > 0) {
+    char window[96];
+    std::snprintf(window, sizeof window, "the learning window [%g, %g] s", learning.window_start_s,
+                  learning.window_end_s);
+    if (!(learning.window_start_s < task.horizon_s))
+      return Invalid{"learning.window_start_s", window + (" starts past the horizon " + Seconds(task.horizon_s))};
+    if (!(learning.window_end_s <= task.horizon_s))
+      return Invalid{"learning.window_end_s", window + (" ends past the horizon " + Seconds(task.horizon_s))};
+  }
   // the window must weigh at least one grid sample, or learning silently does nothing
-  {
+  if (learning.trials > 0) {
     const double fs = sampling.rate_Hz;
     const long k0 = std::max(0L, static_cast<long>(std::floor(learning.window_start_s * fs)));
     const long k1 = static_cast<long>(std::ceil(learning.window_end_s * fs));
@@ -824,7 +870,7 @@ Config LoadConfig(const std::string& path, const std::vector<std::string>& overr
     return LoadConfigFromString(ss.str(), "-", overrides);
   }
   std::ifstream in(path);
-  if (!in) throw ConfigError(path + ":1:1: (file): " + CannotOpen(path));
+  if (!in) throw ConfigError(path + ": " + CannotOpen(path));
   ss << in.rdbuf();
   return LoadConfigFromString(ss.str(), path, overrides);
 }

@@ -464,10 +464,11 @@ std::vector<Key> LoadKeys() {
           .From("P: F_static = 2.5 kN"),
       Bind("load.speed_linear_N_s_per_rad", M(gear.speed_linear_N_s_per_rad)).Unit("N s/rad").Symbol("C_v")
           .In(-1e9, 1e9)
-          .Required().Doc("C_v, load term C_v omega_avg (Eq. 3)").From("C"),
+          .Doc("C_v, load term C_v omega_avg (Eq. 3); 0: none").From("C: 2.040 in configs/nominal.yaml"),
       Bind("load.speed_quadratic_N_s2_per_rad2", M(gear.speed_quadratic_N_s2_per_rad2)).Unit("N s2/rad2")
           .In(-1e9, 1e9)
-          .Symbol("C_a").Required().Doc("C_a, load term C_a omega_avg |omega_avg| (Eq. 3)").From("C"),
+          .Symbol("C_a").Doc("C_a, load term C_a omega_avg |omega_avg| (Eq. 3); 0: none")
+          .From("C: 0.04472 in configs/nominal.yaml"),
       DisturbanceList(),
   };
 }
@@ -531,11 +532,11 @@ std::vector<Key> SamplingKeys() {
 std::vector<Key> WindowKeys() {
   return {
       Bind("windows.mid_start_s", M(windows.mid_start_s)).Unit("s").NonNegative()
-          .Doc("start of the mid-transient window (inclusive)").From("P: Sec. 3.1"),
+          .Doc("start of the mid-transient window (inclusive); constant task: 0, the window from task.settle_s").From("P: Sec. 3.1"),
       Bind("windows.mid_end_s", M(windows.mid_end_s)).Unit("s").NonNegative()
-          .Doc("end of the mid-transient window (inclusive); > mid_start_s, <= T").From("P: Sec. 3.1"),
+          .Doc("end of the mid-transient window (inclusive); > mid_start_s, <= T; constant task: T - task.settle_s, to the horizon").From("P: Sec. 3.1"),
       Bind("windows.steady_start_s", M(windows.steady_start_s)).Unit("s").NonNegative()
-          .Doc("start of the steady window, t >= this up to T (Omega_std of Eq. 24)").From("P: Sec. 3.1"),
+          .Doc("start of the steady window, t >= this up to T (Omega_std of Eq. 24); constant task: 0, from task.settle_s").From("P: Sec. 3.1"),
   };
 }
 
@@ -646,12 +647,12 @@ std::vector<Key> LearningKeys() {
       Bind("learning.gamma_down", M(learning.gamma_down)).In(0, 1, true, false)
           .Doc("gain factor after a rollback (Algorithm 1, line 9)").From("conventions"),
       Bind("learning.window_start_s", M(learning.window_start_s)).Unit("s").NonNegative()
-          .Doc("start of the support of the raised-cosine learning window w (Eq. 19-20)")
+          .Doc("start of the support of the raised-cosine learning window w (Eq. 19-20); constant task: task.settle_s")
           .From("conventions: support 0.30-1.95 s"),
       Bind("learning.window_end_s", M(learning.window_end_s)).Unit("s").Positive()
-          .Doc("end of the support of w; > window_start_s, <= T").From("conventions"),
+          .Doc("end of the support of w; > window_start_s, <= T; constant task: T").From("conventions"),
       Bind("learning.window_ramp_s", M(learning.window_ramp_s)).Unit("s").NonNegative()
-          .Doc("raised-cosine ramp at each end of w; the plateau P between them is where D_P removes the mean")
+          .Doc("raised-cosine ramp at each end of w; the plateau P between them is where D_P removes the mean; constant task: at most a quarter of the window")
           .From("conventions: plateau P = 0.35-1.90 s"),
       Bind("learning.cutoff_Hz", M(learning.cutoff_Hz)).Unit("Hz").Symbol("f_c").Positive().AtLeastSane(1e-3, "below one cycle in 1000 s the filter passes nothing of a trial")
           .Doc("cutoff of the zero-phase FFT brick-wall low-pass Q_lp (Eq. 20)").From("P: Q_lp cutoff"),

@@ -46,7 +46,7 @@ CsvTable ReadCsv(const std::string& path, const std::vector<std::string>& column
   t.path = path;
   t.columns = columns;
   std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(path, 1, 1, key, "cannot open the table");
+  if (!in) throw ConfigError(path + ": " + key + ": cannot open the table");  // no position to show
   // the whole file, bounded: a table is rows of a few numbers, not a data dump
   constexpr std::streamoff kMaxBytes = 64 << 20;
   constexpr std::size_t kMaxLine = 64 << 10;

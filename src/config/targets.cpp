@@ -287,7 +287,7 @@ CalibrationSpec LoadCalibrationSpecFromString(const std::string& text, const std
 
 CalibrationSpec LoadCalibrationSpec(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw ConfigError(path + ":1:1: (file): cannot open the targets file");
+  if (!in) throw ConfigError(path + ": cannot open the targets file");
   std::stringstream ss;
   ss << in.rdbuf();
   return LoadCalibrationSpecFromString(ss.str(), path);

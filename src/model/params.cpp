@@ -143,23 +143,28 @@ std::optional<Invalid> Windows::Check(const Task& task) const {
   // a round-off's slack at the horizon: a window shifted by the settle time (0.2 + 0.1 s)
   // may end a bit past 0.3 s
   const double T = task.horizon_s * (1.0 + 1e-12);
+  char mid[96], horizon[48];
+  std::snprintf(mid, sizeof mid, "the mid window [%g, %g] s", mid_start_s, mid_end_s);
+  std::snprintf(horizon, sizeof horizon, "the horizon %g s", task.horizon_s);
   if (!(mid_start_s >= 0.0 && mid_start_s <= T))
-    return Invalid{"windows.mid_start_s", "the window lies outside the horizon [0, " +
-                                              std::to_string(task.horizon_s) + "] s"};
+    return Invalid{"windows.mid_start_s", std::string(mid) + " starts past " + horizon};
   if (!(mid_end_s > mid_start_s)) return Invalid{"windows.mid_end_s", "must exceed windows.mid_start_s"};
-  if (!(mid_end_s <= T))
-    return Invalid{"windows.mid_end_s", "the window lies outside the horizon [0, " +
-                                            std::to_string(task.horizon_s) + "] s"};
-  if (!(steady_start_s >= 0.0 && steady_start_s < task.horizon_s))
-    return Invalid{"windows.steady_start_s", "the window lies outside the horizon [0, " +
-                                                 std::to_string(task.horizon_s) + ") s"};
+  if (!(mid_end_s <= T)) return Invalid{"windows.mid_end_s", std::string(mid) + " ends past " + horizon};
+  if (!(steady_start_s >= 0.0 && steady_start_s < task.horizon_s)) {
+    char steady[64];
+    std::snprintf(steady, sizeof steady, "the steady window starts at %g s, not before ", steady_start_s);
+    return Invalid{"windows.steady_start_s", std::string(steady) + horizon};
+  }
   return std::nullopt;
 }
 
 std::optional<Invalid> Windows::Check(const Task& task, const Sampling& sampling) const {
   if (auto bad = Effective(task).Check(task)) {
-    if (task.profile == SpeedProfile::kConstant && task.settle_s > 0.0)
-      bad->message += " (the windows start task.settle_s later)";
+    if (task.profile == SpeedProfile::kConstant && task.settle_s > 0.0) {
+      char note[80];
+      std::snprintf(note, sizeof note, " (the windows start task.settle_s = %g s later)", task.settle_s);
+      bad->message += note;
+    }
     return bad;
   }
   const Windows w = Effective(task);

@@ -73,7 +73,7 @@ TEST_CASE("every error is one line: file:line:col: key.path: message", "[config]
       {Edit("inertia_gear_kg_m2: 0.11225", "inertia_gear_kg_m2: 0"), "gear.inertia_gear_kg_m2", "positive"},
       {Edit("mean_N_per_m: 2.5e8", "mean_N_per_m: -2.5e8"), "stiffness.mean_N_per_m", "positive"},
       {Edit("min_ratio: 0.5", "min_ratio: 1.5"), "stiffness.min_ratio", "k_min"},
-      {Edit("mid_end_s: 0.60", "mid_end_s: 2.5"), "windows.mid_end_s", "outside the horizon"},
+      {Edit("mid_end_s: 0.60", "mid_end_s: 2.5"), "windows.mid_end_s", "the mid window [0.4, 2.5] s ends past the horizon 2 s"},
       {Edit("horizon_s: 2.0", "horizon_s: 2.00005"), "task.horizon_s", "whole number of samples"},
       {Edit("teeth_pinion: 25", "teeth_pinion: 25.5"), "gear.teeth_pinion", "expected an integer"},
       {Edit("law: unilateral", "law: sticky"), "contact.law", "expected one of"},
@@ -103,7 +103,8 @@ TEST_CASE("syntax errors and missing files are reported the same way", "[config]
     LoadConfig("/nonexistent/x.yaml");
     FAIL("no error");
   } catch (const ConfigError& e) {
-    CHECK(std::string(e.what()).rfind("/nonexistent/x.yaml:1:1:", 0) == 0);
+    // the file, and no position (there is no line 1 to point at)
+    CHECK(std::string(e.what()).rfind("/nonexistent/x.yaml: cannot open", 0) == 0);
   }
 }
 
@@ -272,7 +273,7 @@ TEST_CASE("YAML that makes the parser run away is refused, not allowed to take t
 #else
   // yaml-cpp 0.7 allocates forever on a stray ',' at the start of a line (its issue 1040)
   const std::string err = ErrorOf(Edit("gear:\n", ",gear:\n"));
-  CHECK(err.rfind("bad.yaml:1:1: (syntax): the YAML parser ran away", 0) == 0);
+  CHECK(err.rfind("bad.yaml: (syntax): the YAML parser ran away", 0) == 0);
   // and the process is whole afterwards: a good config still loads
   CHECK(testing::Nominal().gear.teeth_pinion == 25);
 #endif
@@ -455,4 +456,74 @@ TEST_CASE("an exponent without digits is no number in a config", "[config]") {
     err = e.what();
   }
   CHECK_THAT(err, Catch::Contains("gear.module_mm: expected a number"));
+}
+
+TEST_CASE("a key the file does not have is named so, with the value it took, at no position", "[config]") {
+  // the nominal file without its windows: they take the defaults 0.4-0.6 s
+  std::string text = Edit("windows:                          # P: Sec. 3.1\n  mid_start_s: 0.40\n  mid_end_s: 0.60\n"
+                          "  steady_start_s: 1.0\n", "");
+  const std::string horizon = "  horizon_s: 2.0\n";
+  text.replace(text.find(horizon), horizon.size(), "  horizon_s: 0.2\n");
+  text.replace(text.find("accel_end_s: 0.5"), 16, "accel_end_s: 0.1");
+  text.replace(text.find("brake_end_s: 0.8"), 16, "brake_end_s: 0.15");
+  CHECK(ErrorOf(text) == "bad.yaml: windows.mid_start_s (not in the file; it took 0.4): the mid window [0.4, 0.6] s "
+                         "starts past the horizon 0.2 s");
+  // a key the file has is shown at its value, with the values compared
+  CHECK(ErrorOf(Edit("mid_end_s: 0.60", "mid_end_s: 2.5")) ==
+        "bad.yaml:48:14: windows.mid_end_s: the mid window [0.4, 2.5] s ends past the horizon 2 s");
+  // a dict from Python is one line of JSON: no column of it locates anything
+  try {
+    LoadConfigFromString(R"({"task": {"horizon_s": -1}})", "(dict)");
+    FAIL("a negative horizon loaded");
+  } catch (const ConfigError& e) {
+    CHECK(std::string(e.what()).rfind("(dict): task.horizon_s: ", 0) == 0);
+  }
+}
+
+TEST_CASE("a constant-speed task's windows default to the steady state after task.settle_s", "[config]") {
+  std::string text = NominalText();
+  const auto task = text.find("task:");
+  const auto sampling = text.find("sampling:");
+  text.replace(task, sampling - task, "task:\n  profile: constant\n  speed_rpm: 1500\n  settle_s: 0.2\n  horizon_s: 0.5\n\n");
+  for (const char* section : {"windows:", "learning:"}) {
+    const auto at = text.find(section);
+    text.erase(at, text.find("\n\n", at) + 2 - at);
+  }
+  const Config c = LoadConfigFromString(text, "constant.yaml");
+  const Windows w = c.windows.Effective(c.task);
+  CHECK(w.mid_start_s == 0.2);
+  CHECK(w.mid_end_s == Approx(0.5).epsilon(1e-15));
+  CHECK(w.steady_start_s == 0.2);
+  CHECK(c.learning.window_start_s == 0.2);
+  CHECK(c.learning.window_end_s == 0.5);
+  CHECK(c.learning.window_ramp_s == 0.05);  // the default fits: a quarter of 0.3 s is 0.075
+  // a window the file gives is the file's, shifted by the settle time as before
+  const Config given = LoadConfigFromString(text, "constant.yaml", {"windows.mid_start_s=0.1"});
+  CHECK(given.windows.Effective(given.task).mid_start_s == Approx(0.3));
+  CHECK(given.windows.Effective(given.task).mid_end_s == Approx(0.5));
+  // a short window keeps its ramp below a quarter of it
+  const Config short_one = LoadConfigFromString(text, "constant.yaml", {"task.horizon_s=0.3"});
+  CHECK(short_one.learning.window_ramp_s == Approx(0.025));
+}
+
+TEST_CASE("the learning window is checked only where learning runs", "[config]") {
+  // a 1 s three-stage task: the default learning window (0.30-1.95 s) ends past it
+  std::string text = Edit("  horizon_s: 2.0\n", "  horizon_s: 1.0\n");
+  text.replace(text.find("steady_start_s: 1.0"), 19, "steady_start_s: 0.9");
+  const auto at = text.find("learning:");
+  text.erase(at, text.find("\n\n", at) + 2 - at);
+  const std::string err = ErrorOf(text);
+  CHECK(err == "bad.yaml: learning.window_end_s (not in the file; it took 1.95): the learning window [0.3, 1.95] s "
+               "ends past the horizon 1 s");
+  CHECK_NOTHROW(LoadConfigFromString(text, "baseline.yaml", {"learning.trials=0"}));
+}
+
+TEST_CASE("the speed-dependent load terms default to none", "[config]") {
+  const Config c = LoadConfigFromString(Edit("  speed_linear_N_s_per_rad: 2.040     # C: C_v\n"
+                                             "  speed_quadratic_N_s2_per_rad2: 0.04472  # C: C_a\n", ""),
+                                        "no_resistance.yaml");
+  CHECK(c.gear.speed_linear_N_s_per_rad == 0.0);
+  CHECK(c.gear.speed_quadratic_N_s2_per_rad2 == 0.0);
+  // and the paper's values where the file gives them
+  CHECK(testing::Nominal().gear.speed_linear_N_s_per_rad == 2.040);
 }

@@ -42,7 +42,7 @@ TEST_CASE("a config file that does not exist gets a hint", "[config][nominal]") 
     FAIL("a missing file was read");
   } catch (const ConfigError& e) {
     const std::string what = e.what();
-    CHECK(what.find("no/such/dir/nominal.yaml:1:1:") == 0);
+    CHECK(what.find("no/such/dir/nominal.yaml: cannot open") == 0);
     CHECK(what.find("no such file") != std::string::npos);
     CHECK(what.find("gearsim config") != std::string::npos);
   }

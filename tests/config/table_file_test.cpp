@@ -48,7 +48,7 @@ TEST_CASE("bad tables name the file, the line, the column and the key", "[table_
   CHECK(ErrorOf(short_row, {"t_s", "speed_rpm"}) == short_row + ":3:1: task.table_file: this row has 1 fields, the header 2");
   const auto empty = Write("empty", "# nothing\n");
   CHECK(ErrorOf(empty, {"t_s"}).find(":1:1: task.table_file: the table is empty") != std::string::npos);
-  CHECK(ErrorOf("/nonexistent/x.csv", {"t_s"}) == "/nonexistent/x.csv:1:1: task.table_file: cannot open the table");
+  CHECK(ErrorOf("/nonexistent/x.csv", {"t_s"}) == "/nonexistent/x.csv: task.table_file: cannot open the table");
   const auto p = Write("rows", "t_s,speed_rpm\n0,0\n0.5,10\n0.4,10\n");
   const auto t = config::ReadCsv(p, {"t_s", "speed_rpm"}, "task.table_file");
   try {

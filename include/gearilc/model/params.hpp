@@ -88,8 +88,8 @@ struct GearParams {
   double separated_damping_N_s_per_m = 0.0;    // c_sep: no effect by Eq. 14, kept as a parameter
   std::string contact_law = "unilateral";  // a name of ContactLaws() (contact_law.hpp)
   double static_load_N = 2500.0;               // F_static (Eq. 3)
-  double speed_linear_N_s_per_rad = 2.040;     // C_v
-  double speed_quadratic_N_s2_per_rad2 = 0.04472;  // C_a
+  double speed_linear_N_s_per_rad = 0.0;       // C_v (the paper's pair: 2.040)
+  double speed_quadratic_N_s2_per_rad2 = 0.0;  // C_a (the paper's pair: 0.04472)
   std::vector<DisturbanceTerm> disturbance;         // F_dist (Eq. 3)
 
   std::optional<Invalid> Check() const;

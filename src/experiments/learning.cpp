@@ -84,7 +84,7 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
     const bool replayed = ju <= replay_upto && replay->u_exec_kN[ju] == in.u_kN;
     TrialResult r = replayed ? replay->results[ju] : SimulateWithChannel(plant, config.sampling, config.numerics, config.control, in);
     lt.metrics = ComputeMetrics(r, config.windows.Effective(config.task), config.sampling,
-                                config.gear.teeth_pinion);
+                                ExcitedOrdersOf(config.gear));
     lt.stats = r.stats;
     lt.input_peak_kN = learner::MaxAbs(in.u_kN);
     lt.input_max_step_kN = learner::MaxIncrement(in.u_kN);
@@ -94,7 +94,7 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
     if (check) {
       const TrialResult rt = SimulateTightened(plant, config, in);
       lt.check = CompareMetrics(lt.metrics, ComputeMetrics(rt, config.windows.Effective(config.task), config.sampling,
-                                config.gear.teeth_pinion), config.check);
+                                ExcitedOrdersOf(config.gear)), config.check);
     }
     if (!lt.decision.safe) ++run.unsafe_executed;
     if (!lt.decision.safe && lt.decision.retained) ++run.unsafe_retained;

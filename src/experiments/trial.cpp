@@ -48,12 +48,12 @@ TrialOutcome RunTrial(const Config& config, const std::string& name, bool check,
   out.name = name;
   out.result = SimulateWithChannel(plant, config.sampling, config.numerics, config.control, input);
   out.metrics = ComputeMetrics(out.result, config.windows.Effective(config.task), config.sampling,
-                                config.gear.teeth_pinion);
+                                ExcitedOrdersOf(config.gear));
   if (check) {
     // the same trial at tolerances tightened by the configured factor
     const TrialResult r = SimulateTightened(plant, config, input);
     out.check = CompareMetrics(out.metrics, ComputeMetrics(r, config.windows.Effective(config.task), config.sampling,
-                                config.gear.teeth_pinion),
+                                ExcitedOrdersOf(config.gear)),
                                config.check);
   }
   return out;

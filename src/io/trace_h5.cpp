@@ -87,21 +87,26 @@ void Attach(H5::DataSet& ds, H5::DataSet& scale, unsigned dim) {
     throw H5::DataSetIException("H5DSattach_scale", "cannot attach a scale");
 }
 
-// the order spectrum of DTE and mesh force over the mid window, in orders of the pinion's
-// rotation (metrics/orders.hpp: resampled on theta_avg), derived from the trace written beside it
+// the order spectrum of DTE, mesh force and the static TE over the mid window, in orders of
+// the pinion's rotation (metrics/orders.hpp: resampled on theta_avg over whole periods of
+// every excited order), derived from the trace written beside it; the TE's lines are the
+// config's amplitudes, so a reader can check the analysis against them
 void WriteOrderSpectrum(H5::Group& g, const Trace& tr, const Config& config, const Sets& sets) {
   const Windows w = config.windows.Effective(config.task);
   const auto range = SamplesBetween(w.mid_start_s, w.mid_end_s, config.sampling, static_cast<long>(tr.size()));
   if (range.count() < 2) return;
-  std::vector<double> dte(tr.size()), force(tr.size());
+  std::vector<double> dte(tr.size()), force(tr.size()), te(tr.size());
   for (std::size_t k = 0; k < tr.size(); ++k) {
     dte[k] = tr.x_rel_m[k] * 1e6;
     force[k] = tr.F_mesh_N[k] * 1e-3;
+    te[k] = tr.e_m[k] * 1e6;
   }
   const auto k0 = static_cast<std::size_t>(range.begin), k1 = static_cast<std::size_t>(range.end);
   const double max_order = 4.0 * config.gear.teeth_pinion;  // four mesh orders
-  const OrderSpectrum a = ComputeOrderSpectrum(dte, tr.theta_avg_rad, k0, k1, 1024, max_order);
-  const OrderSpectrum f = ComputeOrderSpectrum(force, tr.theta_avg_rad, k0, k1, 1024, max_order);
+  const long period = ExcitedOrdersOf(config.gear).period_revs;
+  const OrderSpectrum a = ComputeOrderSpectrum(dte, tr.theta_avg_rad, k0, k1, 1024, max_order, period);
+  const OrderSpectrum f = ComputeOrderSpectrum(force, tr.theta_avg_rad, k0, k1, 1024, max_order, period);
+  const OrderSpectrum e = ComputeOrderSpectrum(te, tr.theta_avg_rad, k0, k1, 1024, max_order, period);
   if (a.order.empty()) return;  // the shaft does not turn through a revolution in the window
   H5::Group os = g.createGroup("order_spectrum");
   StringAttribute(os, "description",
@@ -113,8 +118,10 @@ void WriteOrderSpectrum(H5::Group& g, const Trace& tr, const Config& config, con
   MakeScale(order, "order");
   H5::DataSet d = sets.Double(os, "dte", a.amplitude, "um", "DTE amplitude spectrum (mean removed)");
   H5::DataSet m = sets.Double(os, "mesh_force", f.amplitude, "kN", "mesh-force amplitude spectrum (mean removed)");
+  H5::DataSet s = sets.Double(os, "te", e.amplitude, "um", "static TE amplitude spectrum (mean removed)");
   Attach(d, order, 0);
   Attach(m, order, 0);
+  Attach(s, order, 0);
 }
 
 void WriteTrial(H5::H5File& file, const NamedTrial& nt, const Sets& sets, const Config& config) {

@@ -76,8 +76,15 @@ double PeakAbs(std::span<const double> s) {
   return p;
 }
 
-TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows,
-                            const Sampling& sampling, int teeth_pinion) {
+TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows, const Sampling& sampling,
+                            int teeth_pinion) {
+  ExcitedOrders orders;
+  for (int n = 1; n <= 3 && teeth_pinion > 0; ++n) orders.mesh.push_back(static_cast<double>(n * teeth_pinion));
+  return ComputeMetrics(trial, windows, sampling, orders);
+}
+
+TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows, const Sampling& sampling,
+                            const ExcitedOrders& excited) {
   const Trace& tr = trial.trace;
   const long n = static_cast<long>(tr.size());
   const SampleRange w = SamplesBetween(windows.mid_start_s, windows.mid_end_s, sampling, n);
@@ -116,8 +123,10 @@ TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows,
     }
   }
   if (m.impacts_in_window > 0) m.impact_velocity_mean_m_per_s /= static_cast<double>(m.impacts_in_window);
-  if (teeth_pinion > 0) {
-    const std::vector<double> orders = {1.0 * teeth_pinion, 2.0 * teeth_pinion, 3.0 * teeth_pinion};
+  if (excited.mesh.size() == 3) {
+    // the mesh orders first, then every other excited one: left out, it would leak into them
+    std::vector<double> orders = excited.mesh;
+    orders.insert(orders.end(), excited.others.begin(), excited.others.end());
     std::vector<double> theta(tr.theta_avg_rad.begin() + w.begin, tr.theta_avg_rad.begin() + w.end + 1);
     const auto a = OrderAmplitudes(dte, theta, 0, dte.size() - 1, orders);
     const auto f = OrderAmplitudes(force, theta, 0, force.size() - 1, orders);

@@ -5,9 +5,45 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <numeric>
 #include <utility>
 
 namespace gearilc {
+
+ExcitedOrders ExcitedOrdersOf(const GearParams& gear) {
+  ExcitedOrders out;
+  const double zp = gear.teeth_pinion;
+  if (gear.teeth_pinion <= 0) return out;
+  for (int n = 1; n <= 3; ++n) out.mesh.push_back(n * zp);
+  std::vector<double> others;
+  auto mesh_order = [&](int n) {
+    if (n > 3) others.push_back(n * zp);
+  };
+  if (gear.stiffness_model == StiffnessModel::kHarmonics) {
+    for (const auto& h : gear.harmonics) mesh_order(h.order);
+  } else {
+    mesh_order(4);  // a tabulated or ISO mesh period: its fourth harmonic beside the three
+  }
+  for (const auto& h : gear.te_harmonics) mesh_order(h.order);
+  for (const auto& t : gear.te_long_period) {
+    if (t.per == TePer::kPinion) {
+      others.push_back(t.order);
+    } else {
+      // order n of the gear is n Z_p / Z_g of the pinion: it repeats after Z_g / gcd(n Z_p, Z_g) revolutions
+      const long num = static_cast<long>(t.order) * gear.teeth_pinion, den = gear.teeth_gear;
+      others.push_back(static_cast<double>(num) / static_cast<double>(den));
+      out.period_revs = std::lcm(out.period_revs, den / std::gcd(num, den));
+    }
+  }
+  if (!gear.te_table.empty())
+    for (int n = 1; n <= 4; ++n) others.push_back(n);
+  std::sort(others.begin(), others.end());
+  for (double o : others) {
+    const bool mesh = std::find(out.mesh.begin(), out.mesh.end(), o) != out.mesh.end();
+    if (o > 0.0 && !mesh && (out.others.empty() || out.others.back() != o)) out.others.push_back(o);
+  }
+  return out;
+}
 
 std::vector<double> OrderAmplitudes(const std::vector<double>& y, const std::vector<double>& theta, std::size_t k0,
                                     std::size_t k1, const std::vector<double>& orders) {
@@ -53,24 +89,70 @@ std::vector<double> OrderAmplitudes(const std::vector<double>& y, const std::vec
   return amp;
 }
 
+namespace {
+
+constexpr int kStencil = 8;  // Lagrange points: error ~ (omega h)^8 / 8!, 1e-4 at 8 samples per period
+
+// the Lagrange weights of nodes 0..7 at x, and their derivatives
+void LagrangeWeights(double x, double* w, double* dw) {
+  for (int j = 0; j < kStencil; ++j) {
+    double prod = 1.0, deriv = 0.0;
+    for (int m = 0; m < kStencil; ++m) {
+      if (m == j) continue;
+      const double scale = 1.0 / (j - m);
+      // d/dx of prod * (x - m) scale, by the product rule
+      deriv = deriv * (x - m) * scale + prod * scale;
+      prod *= (x - m) * scale;
+    }
+    w[j] = prod;
+    dw[j] = deriv;
+  }
+}
+
+// y at the time where theta reaches a, between samples k and k + 1 of uniformly sampled
+// records: theta's interpolant inverted by Newton's method, then y's interpolant there
+double ValueAtPhase(const std::vector<double>& y, const std::vector<double>& theta, std::size_t k, double a) {
+  const double f0 = (a - theta[k]) / (theta[k + 1] - theta[k]);
+  if (y.size() < kStencil || theta.size() < kStencil) return y[k] + f0 * (y[k + 1] - y[k]);
+  const std::size_t b = std::min(k >= 3 ? k - 3 : 0, y.size() - kStencil);  // stencil b .. b + 7
+  const double lo = static_cast<double>(k - b), hi = lo + 1.0;
+  double x = lo + f0, w[kStencil], dw[kStencil];
+  for (int it = 0; it < 4; ++it) {
+    LagrangeWeights(x, w, dw);
+    double p = -a, dp = 0.0;
+    for (int j = 0; j < kStencil; ++j) {
+      p += w[j] * theta[b + j];
+      dp += dw[j] * theta[b + j];
+    }
+    if (!(dp > 0.0)) break;
+    x = std::clamp(x - p / dp, lo, hi);
+  }
+  LagrangeWeights(x, w, dw);
+  double v = 0.0;
+  for (int j = 0; j < kStencil; ++j) v += w[j] * y[b + j];
+  return v;
+}
+
+}  // namespace
+
 OrderSpectrum ComputeOrderSpectrum(const std::vector<double>& y, const std::vector<double>& theta, std::size_t k0,
-                                   std::size_t k1, int samples_per_rev, double max_order) {
+                                   std::size_t k1, int samples_per_rev, double max_order, long period_revs) {
   OrderSpectrum out;
   constexpr double kTwoPi = 6.283185307179586;
   if (k1 >= y.size() || k1 >= theta.size() || k1 <= k0) return out;
   for (std::size_t k = k0 + 1; k <= k1; ++k)
     if (!(theta[k] > theta[k - 1])) return out;  // order tracking needs a turning shaft
-  const long revs = static_cast<long>(std::floor((theta[k1] - theta[k0]) / kTwoPi));
+  long revs = static_cast<long>(std::floor((theta[k1] - theta[k0]) / kTwoPi));
   if (revs < 1) return out;
+  if (period_revs > 1 && revs >= period_revs) revs -= revs % period_revs;  // whole periods of every order
   const std::size_t n = static_cast<std::size_t>(revs) * static_cast<std::size_t>(samples_per_rev);
-  // the angle-domain record: linear interpolation between the samples around each angle
+  // the angle-domain record: y where theta passes each angle of the uniform grid
   std::vector<double> r(n);
   std::size_t k = k0;
   for (std::size_t i = 0; i < n; ++i) {
     const double a = theta[k0] + kTwoPi * static_cast<double>(i) / samples_per_rev;
     while (k + 1 < k1 && theta[k + 1] <= a) ++k;
-    const double f = (a - theta[k]) / (theta[k + 1] - theta[k]);
-    r[i] = y[k] + f * (y[k + 1] - y[k]);
+    r[i] = ValueAtPhase(y, theta, k, a);
   }
   double mean = 0.0;
   for (double v : r) mean += v;

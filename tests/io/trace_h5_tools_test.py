@@ -27,9 +27,28 @@ def check(name, ok):
         print("FAIL:", name)
 
 
+def te_spectrum_lines(gearsim, work):
+    """The static TE's order spectrum in trace.h5 reads the config's lines within 0.1 %:
+    configs/examples/te_spectrum.yaml, 12 / 4 / 1.5 um at mesh orders 1-3, a gear runout of
+    15 um (order 0.5 of the pinion) and a pinion eccentricity of 5 um (order 1)."""
+    cfg = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "configs", "examples", "te_spectrum.yaml")
+    out = os.path.join(work, "te")
+    subprocess.run([gearsim, "run", cfg, "--trials", "0", "--out", out], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    with h5py.File(os.path.join(out, "trace.h5"), "r") as f:
+        g = f["baseline/order_spectrum"]
+        order, te = g["order"][:], g["te"][:]
+        check("te spectrum unit", g["te"].attrs["units"] == "um")
+        for o, amp in ((25, 12.0), (50, 4.0), (75, 1.5), (0.5, 15.0), (1.0, 5.0)):
+            j = int(np.argmin(np.abs(order - o)))
+            check(f"te spectrum order {o}: {te[j]:.5f} within 0.1 % of {amp}",
+                  abs(order[j] - o) < 1e-12 and abs(te[j] / amp - 1) < 1e-3)
+
+
 def main():
     gearsim = sys.argv[1]
     with tempfile.TemporaryDirectory() as work:
+        te_spectrum_lines(gearsim, work)
         run = os.path.join(work, "run")
         subprocess.run([gearsim, "run", "--trials", "3", "--set", "output.h5_deflate_level=1", "--out", run], check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

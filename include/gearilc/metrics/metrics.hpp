@@ -7,8 +7,9 @@
 #include <span>
 #include <vector>
 
-#include "gearilc/model/params.hpp"
 #include "gearilc/integrate/trace.hpp"
+#include "gearilc/metrics/orders.hpp"
+#include "gearilc/model/params.hpp"
 
 namespace gearilc {
 
@@ -45,9 +46,12 @@ struct TrialMetrics {
   std::array<double, 3> dte_order_um{}, force_order_kN{};
 };
 
-// teeth_pinion: Z_p for the mesh-order amplitudes (0: none). A metric that is not finite
-// throws SolverFailure naming it (with the first sample whose state is not finite): a NaN is
-// never a result
+// orders: the excited orders (metrics/orders.hpp), all fitted together, the mesh ones
+// reported (none: no order amplitudes). A metric that is not finite throws SolverFailure
+// naming it (with the first sample whose state is not finite): a NaN is never a result
+TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows, const Sampling& sampling,
+                            const ExcitedOrders& orders);
+// teeth_pinion: Z_p for the mesh-order amplitudes, fitted alone (0: none)
 TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows,
                             const Sampling& sampling, int teeth_pinion = 0);
 

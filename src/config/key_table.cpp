@@ -786,6 +786,13 @@ std::vector<Key> ControlKeys() {
       Bind("actuator.bandwidth_Hz", M(control.actuator.bandwidth_Hz)).Unit("Hz").NonNegative()
           .Doc("first-order lag corner of the actuator, discretised exactly for the held input; 0: no lag")
           .From("A: ideal, 0"),
+      Bind("actuator.discretisation", M(control.actuator.discretisation)).Choices({"end_value", "interval_mean"})
+          .When([](const Config& c, std::size_t) { return c.control.actuator.bandwidth_Hz > 0.0; },
+                "actuator.bandwidth_Hz is positive")
+          .Doc("the force held over a sample, of the lag's continuous output: its value at the end of the sample "
+               "(about half a sample of lead against the continuous lag) or its mean over the sample (the "
+               "impulse the continuous lag delivers)")
+          .From("A: end_value, the 0.2 behaviour"),
       Bind("actuator.rate_limit_kN_per_s", M(control.actuator.rate_limit_kN_per_s)).Unit("kN/s").NonNegative()
           .Doc("bound on the applied force's rate of change; 0: none").From("A: ideal, 0"),
   };

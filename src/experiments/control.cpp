@@ -12,6 +12,7 @@ constexpr double kTwoPi = 6.283185307179586;
 Actuator::Actuator(const ActuatorOptions& o, double fs)
     : o_(o),
       alpha_(o.bandwidth_Hz > 0.0 ? 1.0 - std::exp(-kTwoPi * o.bandwidth_Hz / fs) : 1.0),
+      mean_factor_(o.bandwidth_Hz > 0.0 ? alpha_ / (kTwoPi * o.bandwidth_Hz / fs) : 1.0),
       max_step_N_(o.rate_limit_kN_per_s > 0.0 ? 1000.0 * o.rate_limit_kN_per_s / fs : 0.0) {
   Reset();
 }
@@ -19,6 +20,7 @@ Actuator::Actuator(const ActuatorOptions& o, double fs)
 void Actuator::Reset() {
   line_.assign(static_cast<std::size_t>(o_.delay_samples), 0.0);
   head_ = 0;
+  s_ = 0.0;
   y_ = 0.0;
 }
 
@@ -30,8 +32,13 @@ double Actuator::Step(double u) {
     head_ = (head_ + 1) % line_.size();
     u = out;
   }
-  double next = y_ + alpha_ * (u - y_);
-  if (o_.bandwidth_Hz == 0.0) next = u;  // no lag: exactly the command
+  double next = u;  // no lag: exactly the command
+  if (o_.bandwidth_Hz > 0.0 && o_.discretisation == LagDiscretisation::kEndValue) {
+    next = y_ + alpha_ * (u - y_);
+  } else if (o_.bandwidth_Hz > 0.0) {
+    next = u - (u - s_) * mean_factor_;  // the mean over the sample, from the state at its start
+    s_ += alpha_ * (u - s_);
+  }
   if (max_step_N_ > 0.0) next = std::clamp(next, y_ - max_step_N_, y_ + max_step_N_);
   y_ = next;
   return y_;

@@ -24,6 +24,41 @@ TEST_CASE("the actuator: a pure delay, the exact held first-order lag, a rate li
   Actuator lag(l, fs);
   for (int k = 0; k < 50; ++k)
     CHECK(lag.Step(1.0) == Approx(1.0 - std::exp(-2.0 * M_PI * 500.0 * (k + 1) / fs)).epsilon(1e-12));
+  // interval_mean: the force held over sample k is the mean of the continuous step response
+  // over [kT, (k+1)T], 1 - exp(-a k T) (1 - exp(-a T)) / (a T), a = 2 pi f_b; checked against
+  // the closed form and against a midpoint quadrature of 1 - exp(-a t) itself
+  ActuatorOptions m = l;
+  m.discretisation = LagDiscretisation::kIntervalMean;
+  Actuator mean(m, fs);
+  const double a_rad_per_s = 2.0 * M_PI * 500.0, T = 1.0 / fs;
+  for (int k = 0; k < 50; ++k) {
+    const double got = mean.Step(1.0);
+    CHECK(got == Approx(1.0 - std::exp(-a_rad_per_s * k * T) * (1.0 - std::exp(-a_rad_per_s * T)) / (a_rad_per_s * T))
+                     .epsilon(1e-12));
+    double quad = 0.0;
+    for (int i = 0; i < 1000; ++i) quad += 1.0 - std::exp(-a_rad_per_s * (k + (i + 0.5) / 1000.0) * T);
+    CHECK(got == Approx(quad / 1000.0).epsilon(1e-7));  // the midpoint rule: ~1e-8
+  }
+  // and the lead it removes: a 417 Hz command through a 2 kHz lag, the end value leads the
+  // continuous lag's interval means by 0.4-0.5 of a sample (0.10 rad at 10 kHz)
+  ActuatorOptions fast;
+  fast.bandwidth_Hz = 2000.0;
+  ActuatorOptions fast_mean = fast;
+  fast_mean.discretisation = LagDiscretisation::kIntervalMean;
+  std::vector<double> u_sin;
+  for (int k = 0; k < 20000; ++k) u_sin.push_back(std::sin(2.0 * M_PI * 417.0 * k / fs));
+  auto phase = [&](const std::vector<double>& y) {  // of the 417 Hz component over the last second
+    double c = 0.0, sn = 0.0;
+    for (int k = 10000; k < 20000; ++k) {
+      c += y[static_cast<std::size_t>(k)] * std::cos(2.0 * M_PI * 417.0 * k / fs);
+      sn += y[static_cast<std::size_t>(k)] * std::sin(2.0 * M_PI * 417.0 * k / fs);
+    }
+    return std::atan2(c, sn);
+  };
+  const double lead = phase(Actuate(fast, fs, u_sin)) - phase(Actuate(fast_mean, fs, u_sin));
+  const double sample_rad = 2.0 * M_PI * 417.0 / fs;
+  CHECK(lead > 0.35 * sample_rad);  // 0.104 rad: 0.40 of a sample
+  CHECK(lead < 0.5 * sample_rad);
   ActuatorOptions r;
   r.rate_limit_kN_per_s = 100.0;  // 10 N per sample
   Actuator rate(r, fs);

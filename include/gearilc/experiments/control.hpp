@@ -24,11 +24,18 @@ struct FeedbackOptions {
   double bound_kN = 1.0;         // |u_fb| <= bound; the integral stops growing at the bound
 };
 
+// what the held applied force of a sample is, of the lag's continuous output over it
+enum class LagDiscretisation {
+  kEndValue,      // its value at the end of the interval (leads the continuous lag by ~T/2)
+  kIntervalMean,  // its mean over the interval (the impulse the plant receives is the lag's)
+};
+
 // commanded -> applied force, sample by sample: delay, then lag, then rate limit
 struct ActuatorOptions {
   long delay_samples = 0;           // pure delay, in samples of the grid
   double bandwidth_Hz = 0.0;        // first-order lag corner; 0: none
   double rate_limit_kN_per_s = 0.0;  // |dF/dt| bound; 0: none
+  LagDiscretisation discretisation = LagDiscretisation::kEndValue;
 
   bool ideal() const { return delay_samples == 0 && bandwidth_Hz == 0.0 && rate_limit_kN_per_s == 0.0; }
 };
@@ -39,8 +46,11 @@ struct ControlOptions {
   bool active() const { return feedback.law != FeedbackLaw::kNone || !actuator.ideal(); }
 };
 
-// the actuator as a discrete filter: the lag is the exact zero-order-hold discretisation of
-// 1 / (1 + s / (2 pi f_b)), y_k = y_k-1 + (1 - exp(-2 pi f_b / fs)) (u_k - y_k-1)
+// the actuator as a discrete filter. The lag 1 / (1 + s / a), a = 2 pi f_b, driven by the held
+// command u_k over [t_k, t_k + T): its continuous state runs s_k+1 = s_k + alpha (u_k - s_k),
+// alpha = 1 - exp(-a T), exactly; the force applied over the sample is s_k+1 (end_value, the
+// default: y_k = y_k-1 + alpha (u_k - y_k-1)) or the state's mean over the interval,
+// u_k - (u_k - s_k) alpha / (a T) (interval_mean)
 class Actuator {
  public:
   Actuator(const ActuatorOptions& options, double rate_Hz);
@@ -49,10 +59,11 @@ class Actuator {
 
  private:
   ActuatorOptions o_;
-  double alpha_, max_step_N_;
+  double alpha_, mean_factor_, max_step_N_;
   std::vector<double> line_;  // the delay line
   std::size_t head_ = 0;
-  double y_ = 0.0;
+  double s_ = 0.0;  // the lag's continuous state at the start of the sample
+  double y_ = 0.0;  // the force applied over the last sample
 };
 
 // the applied force sequence of a commanded one (an input given in advance), kN

@@ -183,10 +183,17 @@ if(NOT GEARSIM_PYTHON_MODULE STREQUAL "off")
                          DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/${_f})
       list(APPEND _gearsim_py_copies ${CMAKE_BINARY_DIR}/python/${_f})
     endforeach()
+    # the paper's published figures, which the plots and the report draw beside gearsim's
+    add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/gearsim/data/reference.json
+                       COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/data/reference.json
+                               ${CMAKE_BINARY_DIR}/python/gearsim/data/reference.json
+                       DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/reference.json)
+    list(APPEND _gearsim_py_copies ${CMAKE_BINARY_DIR}/python/gearsim/data/reference.json)
     add_custom_target(gearsim_python_files ALL DEPENDS ${_gearsim_py_copies})
     # pip install . (scikit-build-core) reuses this build folder (pyproject.toml: build-dir) and
     # installs only this component into the wheel: the library is compiled once, by the preset
     install(TARGETS gearsim_python_core LIBRARY DESTINATION gearsim COMPONENT python EXCLUDE_FROM_ALL)
+    install(FILES data/reference.json DESTINATION gearsim/data COMPONENT python EXCLUDE_FROM_ALL)
     message(STATUS "gearsim: the Python module gearsim._core (pybind11 ${pybind11_VERSION})")
   elseif(GEARSIM_PYTHON_MODULE STREQUAL "on" OR SKBUILD)
     message(FATAL_ERROR "GEARSIM_PYTHON_MODULE=on but pybind11 was not found (python3 -m pip install pybind11)")

@@ -159,6 +159,9 @@ if(GEARSIM_PYTHON)
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/trace_h5_tools_test.py $<TARGET_FILE:gearsim>)
   add_test(NAME plot_report
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+  # every figure: no two texts overlap, no label leaves its axes, legible at column width
+  add_test(NAME plot_layout
+    COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_layout_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
 else()
-  message(WARNING "no python3 on PATH: the plot_report test is not registered")
+  message(WARNING "no python3 on PATH: the plot_report and plot_layout tests are not registered")
 endif()

@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
-"""scripts/plot.py on short outputs of every command: every expected figure exists and is a
-valid, non-empty PNG (and PDF); the numbers in report.md equal those in summary.json."""
+"""scripts/plot.py and python3 -m gearsim.plot on short outputs of every command: every expected
+figure exists and is a valid, non-empty PNG (and PDF), both write the same figures, two sweep
+folders get both figures, a missing matplotlib is one line; the numbers in report.md equal
+those in summary.json."""
 
 import json
 import os
@@ -9,6 +11,10 @@ import struct
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plot_outputs  # noqa: E402
+from plot_outputs import sh  # noqa: E402
 
 gearsim, src = sys.argv[1], sys.argv[2]
 cfg = os.path.join(src, "configs", "nominal.yaml")
@@ -24,29 +30,9 @@ def check(name, ok, detail=""):
         print(f"FAIL: {name} {detail}")
 
 
-def sh(*args):
-    r = subprocess.run(list(args), capture_output=True, text=True)
-    if r.returncode != 0:
-        print(r.stdout, r.stderr)
-    return r.returncode
-
-
 with tempfile.TemporaryDirectory() as w:
-    d = {k: os.path.join(w, k) for k in ("run", "norollback", "ablate", "compare", "perturb", "fig", "frf", "map")}
-    check("run", sh(gearsim, "run", cfg, "--trials", "6", "--out", d["run"]) == 0)
-    check("run --no-rollback", sh(gearsim, "run", cfg, "--trials", "3", "--no-rollback", "--out", d["norollback"]) == 0)
-    check("ablate", sh(gearsim, "ablate", cfg, "--out", d["ablate"]) == 0)
-    check("compare", sh(gearsim, "compare", cfg, "--out", d["compare"]) == 0)
-    check("perturb", sh(gearsim, "perturb", cfg, "--cases", "4", "--trials", "2", "--out", d["perturb"]) == 0)
-    check("sweep (frequency response)", sh(gearsim, "sweep", cfg, "--set", "task.profile=constant", "--set",
-                                           "task.horizon_s=0.3", "--set", "task.settle_s=0.1", "--set",
-                                           "windows.mid_start_s=0", "--set", "windows.mid_end_s=0.2", "--set",
-                                           "windows.steady_start_s=0", "--set", "learning.window_start_s=0.1",
-                                           "--set", "learning.window_end_s=0.3", "--set", "learning.window_ramp_s=0.02",
-                                           "--param", "task.speed_rpm=1500:2000:6", "--continuation", "both",
-                                           "--out", d["frf"]) == 0)
-    check("sweep (two keys)", sh(gearsim, "sweep", cfg, "--param", "contact.damping_N_s_per_m=3000:6000:2",
-                                 "--values", "contact.half_backlash_um=100,150", "--out", d["map"]) == 0)
+    d = plot_outputs.make(gearsim, src, w, check)
+    d["fig"] = os.path.join(w, "fig")
     plot = os.path.join(src, "scripts", "plot.py")
     # degenerate folders: a run without learning trials, a one-case batch, a shard
     deg = {k: os.path.join(w, k) for k in ("run0", "one", "shard")}
@@ -62,13 +48,40 @@ with tempfile.TemporaryDirectory() as w:
     check("plot.py", sh(sys.executable, plot, d["run"], d["norollback"], d["ablate"], d["compare"], d["perturb"],
                         d["frf"], "--out", d["fig"], "--report") == 0)
     check("plot.py on a two-key sweep", sh(sys.executable, plot, d["map"], "--out", d["fig"]) == 0)
-    tfile = os.path.join(w, "targets.yaml")
-    with open(tfile, "w") as f:
-        f.write("parameters:\n  - {key: contact.damping_N_s_per_m, min: 3000, max: 8000, scale: log}\n"
-                "targets:\n  - {case: full, metric: mesh_force_ac_rms_kN, value: 1.5}\n"
-                "options: {global_evaluations: 6, local_evaluations: 8}\n")
-    check("calibrate", sh(gearsim, "calibrate", "--targets", tfile, "--out", os.path.join(w, "cal")) == 0)
-    check("plot.py on a calibration", sh(sys.executable, plot, os.path.join(w, "cal"), "--out", d["fig"]) == 0)
+    check("plot.py on a calibration", sh(sys.executable, plot, d["cal"], "--out", d["fig"]) == 0)
+
+    def written(cmd, env=None):
+        """The figure files a plotting command wrote (their names), its exit code, its stderr."""
+        r = subprocess.run(cmd, capture_output=True, text=True, env=env)
+        return sorted(os.path.basename(x) for x in r.stdout.split()), r.returncode, r.stderr
+
+    # the package, as installed beside the built module: the same figures as scripts/plot.py
+    pybuild = os.path.join(os.path.dirname(os.path.abspath(gearsim)), "python")
+    env = dict(os.environ, PYTHONPATH=pybuild)
+    every = [d[k] for k in ("run", "norollback", "ablate", "compare", "perturb", "frf", "map", "cal")]
+    by_script = written([sys.executable, plot, *every, "--out", os.path.join(w, "fig_script")])
+    by_module = written([sys.executable, "-m", "gearsim.plot", *every, "--out", os.path.join(w, "fig_module")], env)
+    check("python3 -m gearsim.plot runs", by_module[1] == 0, by_module[2])
+    check("python3 -m gearsim.plot writes the figures scripts/plot.py writes", by_module[0] == by_script[0]
+          and len(by_script[0]) == 34, (by_module[0], by_script[0]))
+    # two sweep folders at once: each gets its figure
+    both = written([sys.executable, plot, d["frf"], d["map"], "--out", os.path.join(w, "fig_both")])
+    check("frf and map together draw Figures 15 and 16", both[1] == 0 and "fig15_frequency_response.png" in both[0]
+          and "fig16_sweep_map.png" in both[0], both)
+    # no matplotlib: one line saying what is missing and how to get it, exit 1
+    fake = os.path.join(w, "fake", "matplotlib")
+    os.makedirs(fake)
+    with open(os.path.join(fake, "__init__.py"), "w") as f:
+        f.write("raise ImportError('No module named matplotlib')\n")
+    for name, cmd, path in (("scripts/plot.py", [sys.executable, plot], os.path.dirname(fake)),
+                            ("python3 -m gearsim.plot", [sys.executable, "-m", "gearsim.plot"],
+                             os.path.dirname(fake) + os.pathsep + pybuild)):
+        r = subprocess.run(cmd + [d["run"], "--out", os.path.join(w, "fig_none")], capture_output=True, text=True,
+                           env=dict(os.environ, PYTHONPATH=path))
+        lines = r.stderr.strip().splitlines()
+        check(f"{name} without matplotlib: one line, exit 1", r.returncode == 1 and len(lines) == 1
+              and "matplotlib" in lines[0] and "pip install" in lines[0] and "Traceback" not in r.stderr,
+              (r.returncode, r.stderr))
 
     # every figure, as a real PNG (signature, IHDR with a sensible size) and a PDF
     names = ["fig02_task", "fig03_improvement", "fig04_cost", "fig05_overlay", "fig06_input", "fig07_ablation",
@@ -116,7 +129,7 @@ with tempfile.TemporaryDirectory() as w:
         r = row(c["label"])
         check(f"table 2 {key}", r is not None and r[1] == f"{c['dte_ac_rms_um']:.2f}"
               and r[4] == f"{c['mesh_force_ac_rms_kN']:.3f}" and r[7] == f"{c['contact_loss_pct']:.2f}"
-              and r[9] == str(c["reengagements"]), r)
+              and r[10] == str(c["reengagements"]), r)
     c = cmpj["controllers"]["pid"]
     r = row("Traditional PID")
     check("section 3.5 PID", r is not None and r[0] == f"{c['dte_ac_rms_um']:.2f}"
@@ -136,11 +149,13 @@ with tempfile.TemporaryDirectory() as w:
                                                                          "fig16_sweep_map", "fig18_calibration"))
     check("the report prints no nan", "nan" not in report.lower().replace("nanometre", ""), "")
 
-# the rank statistics against independent figures
+# the rank statistics against independent figures, from the package in the source tree (the
+# wrapper loads it without the compiled core)
 sys.path.insert(0, os.path.join(src, "scripts"))
 import importlib  # noqa: E402
 import numpy as np  # noqa: E402
-plotmod = importlib.import_module("plot")
+importlib.import_module("plot")
+plotmod = importlib.import_module("gearsim.plot.perturb")
 iq = [106, 100, 86, 101, 99, 103, 97, 113, 112, 110]
 tv = [7, 27, 2, 50, 28, 29, 20, 12, 6, 17]
 check("Spearman of the textbook IQ/TV example is -29/165", abs(plotmod.spearman(iq, tv) + 29 / 165) < 1e-12,

@@ -719,6 +719,11 @@ std::vector<Key> PerturbKeys() {
           .Doc("relative spread of J_p").From("A: from mass properties"),
       Bind("perturb.sigma_inertia_gear", M(perturb.sigma_inertia_gear)).NonNegative()
           .Doc("relative spread of J_g").From("A: from mass properties"),
+      Bind("perturb.spread_scale", M(perturb.spread_scale)).NonNegative()
+          .AtMost(20.0, "twenty times every spread floors most factors at factor_floor")
+          .Doc("multiplies every physical spread (stiffness .. inertia_gear) together, not the control ones; "
+               "docs/paper-fit.md studies it against the paper's section 3.6 statistics")
+          .From("A: 1, the spreads as given"),
       Bind("perturb.sigma_gain", M(perturb.sigma_gain)).NonNegative()
           .Doc("relative spread of the learning gain: gamma_0 and gamma_max together")
           .From("A: the paper scales 'physical and control parameter groups' with no spreads given; 10 %"),

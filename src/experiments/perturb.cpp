@@ -37,8 +37,9 @@ CaseDraw DrawCase(const PerturbOptions& o, std::uint64_t seed, long case_index) 
                                           o.sigma_te,        o.sigma_inertia_pinion, o.sigma_inertia_gear,
                                           o.sigma_gain,      o.sigma_retention, o.sigma_cutoff, o.sigma_bounds};
   CaseDraw d;
+  // the physical spreads scaled together (1: as given, bit for bit)
   for (int g = 0; g < kNumPhysicalGroups; ++g)
-    d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + sigma[g] * rng.Normal(), o.factor_floor);
+    d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + o.spread_scale * sigma[g] * rng.Normal(), o.factor_floor);
   d.noise_um = o.noise_scale_um * rng.HalfNormal();
   for (int g = kNumPhysicalGroups; g < kNumFactorGroups; ++g)
     d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + sigma[g] * rng.Normal(), o.factor_floor);

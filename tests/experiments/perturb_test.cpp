@@ -149,3 +149,25 @@ TEST_CASE("the control groups are floored too", "[perturb]") {
   for (long i = 0; i < 200; ++i)
     for (double f : DrawCase(o, 1, i).factor) REQUIRE(f >= o.factor_floor);
 }
+
+TEST_CASE("perturb.spread_scale widens every physical spread and no control one", "[perturb]") {
+  PerturbOptions one, two;
+  two.spread_scale = 2.0;
+  for (long i = 0; i < 50; ++i) {
+    const auto a = DrawCase(one, 2026, i), b = DrawCase(two, 2026, i);
+    for (int g = 0; g < kNumFactorGroups; ++g) {
+      const double fa = a.factor[static_cast<std::size_t>(g)], fb = b.factor[static_cast<std::size_t>(g)];
+      INFO("case " << i << ", group " << FactorGroupName(static_cast<FactorGroup>(g)));
+      if (g >= kNumPhysicalGroups) {
+        CHECK(fb == fa);  // the control spreads are not scaled
+      } else if (fa > one.factor_floor && fb > two.factor_floor) {
+        CHECK(fb - 1.0 == Approx(2.0 * (fa - 1.0)).epsilon(1e-12));  // the same normal, twice the spread
+      }
+    }
+    CHECK(b.noise_um == a.noise_um);
+  }
+  // 1 is the identity, bit for bit (the stored batches do not move)
+  PerturbOptions same;
+  same.spread_scale = 1.0;
+  CHECK(DrawCase(same, 7, 3).factor == DrawCase(PerturbOptions{}, 7, 3).factor);
+}

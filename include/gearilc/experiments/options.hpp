@@ -32,6 +32,7 @@ struct PerturbOptions {
   double sigma_te = 0.10;          // e_a: manufacturing error amplitude
   double sigma_inertia_pinion = 0.03;  // J_p: from mass properties
   double sigma_inertia_gear = 0.03;    // J_g
+  double spread_scale = 1.0;       // multiplies every physical spread above (docs/paper-fit.md)
   // the control groups ("positive physical and control parameter groups were scaled", Sec. 3.6)
   double sigma_gain = 0.10;        // gamma_0 and gamma_max together
   double sigma_retention = 0.10;   // the forgetting 1 - q_f (q_f stays in (0, 1])

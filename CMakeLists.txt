@@ -66,6 +66,11 @@ find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS CXX HL)  # HL: dimension scales
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# trace.h5's deflate: libdeflate (MIT, Debian libdeflate-dev) writes the same zlib streams
+# HDF5's deflate filter reads, at twice zlib's speed (level 1: 0.065 s against 0.134 s for a
+# nominal run's 12.8 MB), so compression is on by default without a plugin for readers
+find_path(GEARSIM_LIBDEFLATE_INCLUDE libdeflate.h REQUIRED)
+find_library(GEARSIM_LIBDEFLATE NAMES deflate REQUIRED)
 # gearsim calibrate: NLopt (LGPL, Debian libnlopt-cxx-dev): its C library and the nlopt.hpp wrapper
 find_package(NLopt 2.7 REQUIRED CONFIG)
 
@@ -123,12 +128,13 @@ target_include_directories(gearilc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # HDF5's C++ headers are system headers: keep their warnings out of ours
-target_include_directories(gearilc SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_include_directories(gearilc SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS} ${GEARSIM_LIBDEFLATE_INCLUDE})
 # the public headers need Eigen (the learner's FFT) and nlohmann/json (summaries); the rest
 # is the implementation's
 target_link_libraries(gearilc
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE ${GEARSIM_SUNDIALS_LIBS} yaml-cpp ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES} NLopt::nlopt Threads::Threads)
+  PRIVATE ${GEARSIM_SUNDIALS_LIBS} yaml-cpp ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES} ${GEARSIM_LIBDEFLATE} NLopt::nlopt
+          Threads::Threads)
 target_compile_options(gearilc PRIVATE ${GEARSIM_WARNINGS})
 configure_file(include/gearilc/version.hpp.in generated/gearilc/version.hpp @ONLY)
 # the checkout's commit, checked at every build (summaries carry it as git_commit)
@@ -282,7 +288,7 @@ if(GEARSIM_INSTALL)
   foreach(lib ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES})
     string(APPEND GEARSIM_PC_LIBS " ${lib}")
   endforeach()
-  string(APPEND GEARSIM_PC_LIBS " -lyaml-cpp -lnlopt -pthread")
+  string(APPEND GEARSIM_PC_LIBS " -lyaml-cpp -ldeflate -lnlopt -pthread")
   # relocatable: the prefix is found from the .pc file's own folder, so --prefix at install works
   file(RELATIVE_PATH GEARSIM_PC_UP /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
   string(REGEX REPLACE "/$" "" GEARSIM_PC_UP "${GEARSIM_PC_UP}")

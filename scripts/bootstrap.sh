@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake ninja-build g++ pkg-config libsundials-dev libeigen3-dev libyaml-cpp-dev libnlopt-cxx-dev catch2
-          libcli11-dev libhdf5-dev nlohmann-json3-dev parallel dpkg-dev xz-utils help2man)
+          libcli11-dev libhdf5-dev libdeflate-dev nlohmann-json3-dev parallel dpkg-dev xz-utils help2man)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -625,9 +625,10 @@ std::vector<Key> OutputKeys() {
                "trade-off trial; all: every trial (CSV: the baseline and the trade-off trial)")
           .From("default"),
       Bind("output.h5_deflate_level", M(output.h5_deflate_level)).In(0, 9)
-          .Doc("trace.h5: deflate level of every dataset, with the shuffle filter; 0 writes them uncompressed")
-          .From("A: off by default: level 1 makes the nominal run's trace.h5 0.47 of its size (5.4 of "
-                "11.6 MB, as level 4 does) but adds a third to the run's CPU time (zlib)"),
+          .Doc("trace.h5: deflate level of every dataset, with the shuffle filter (readable without plugins); "
+               "0 writes them uncompressed")
+          .From("A: 1: the nominal run's trace.h5 at 0.45 of its size (6.1 of 13.6 MB), libdeflate's chunks "
+                "filtered in parallel; higher levels save 1-3 % more for 10-30 % more time"),
   };
 }
 

@@ -1,5 +1,6 @@
 #include <H5Cpp.h>
 #include <hdf5_hl.h>
+#include <libdeflate.h>
 
 #include "gearilc/io/trace_h5.hpp"
 
@@ -11,8 +12,10 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 
 namespace gearilc::io {
 
@@ -31,45 +34,147 @@ void Describe(H5::DataSet& ds, const std::string& units, const std::string& long
   StringAttribute(ds, "long_name", long_name);
 }
 
+// a chunk filtered by our own code before HDF5 stores it (H5Dwrite_chunk): shuffled, then
+// deflated by libdeflate into the zlib stream HDF5's deflate filter reads, so a reader needs
+// no plugin; a chunk deflate does not shrink is stored shuffled only (its filter mask says so)
+struct PendingChunk {
+  H5::DataSet ds;                  // holds the dataset open until the chunk is written
+  hsize_t offset[2] = {0, 0};
+  std::size_t element = 8;         // bytes per value
+  std::vector<unsigned char> raw;  // the chunk's values, padded to the whole chunk
+  std::vector<unsigned char> out;  // what is stored
+  std::uint32_t mask = 0;          // bit 1: the deflate filter skipped
+};
+
+void FilterChunk(libdeflate_compressor* c, PendingChunk* p) {
+  const std::size_t n = p->raw.size() / p->element;
+  std::vector<unsigned char> shuffled(p->raw.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t b = 0; b < p->element; ++b) shuffled[b * n + i] = p->raw[i * p->element + b];
+  p->out.resize(libdeflate_zlib_compress_bound(c, shuffled.size()));
+  const std::size_t size = libdeflate_zlib_compress(c, shuffled.data(), shuffled.size(), p->out.data(), p->out.size());
+  if (size == 0 || size >= shuffled.size()) {
+    p->out = std::move(shuffled);
+    p->mask = 1u << 1;  // the pipeline is shuffle (0), deflate (1)
+  } else {
+    p->out.resize(size);
+  }
+  p->raw = {};
+}
+
 // the datasets of one file, each laid out with the file's deflate level
 // (output.h5_deflate_level): 0 contiguous, else chunked (the whole row up to 64 Ki values),
-// shuffled and deflated
-struct Sets {
-  int deflate_level = 0;
+// shuffled and deflated. Chunks are filtered in parallel, a few MiB at a time, then written
+// in their order: the file's bytes do not depend on the thread count.
+class Sets {
+ public:
+  explicit Sets(int deflate_level) : deflate_level_(deflate_level) {}
+  Sets(const Sets&) = delete;
+  Sets& operator=(const Sets&) = delete;
 
   H5::DSetCreatPropList Layout(int rank, const hsize_t* dims) const {
     H5::DSetCreatPropList p;
-    if (deflate_level <= 0) return p;
+    if (deflate_level_ <= 0) return p;
     hsize_t chunk[2] = {1, 1};
     bool empty = false;
     for (int i = 0; i < rank; ++i) {
-      chunk[i] = std::min<hsize_t>(std::max<hsize_t>(dims[i], 1), i == rank - 1 ? 65536 : 1);
+      chunk[i] = ChunkOf(rank, dims, i);
       empty = empty || dims[i] == 0;
     }
     if (empty) return p;  // an empty dataset stays contiguous
     p.setChunk(rank, chunk);
     p.setShuffle();
-    p.setDeflate(static_cast<unsigned>(deflate_level));
+    p.setDeflate(static_cast<unsigned>(deflate_level_));
     return p;
+  }
+
+  // values (row-major, rank 1 or 2) into a dataset made with Layout
+  template <class T>
+  void Write(H5::DataSet& ds, int rank, const hsize_t* dims, const T* values, const H5::PredType& type) {
+    hsize_t total = 1;
+    for (int i = 0; i < rank; ++i) total *= dims[i];
+    if (total == 0) return;
+    if (deflate_level_ <= 0) {
+      ds.write(values, type);
+      return;
+    }
+    const hsize_t rows = rank == 2 ? dims[0] : 1, cols = dims[rank - 1], width = ChunkOf(rank, dims, rank - 1);
+    for (hsize_t r = 0; r < rows; ++r)
+      for (hsize_t c0 = 0; c0 < cols; c0 += width) {
+        PendingChunk p;
+        p.ds = ds;
+        p.element = sizeof(T);
+        if (rank == 2) {
+          p.offset[0] = r;
+          p.offset[1] = c0;
+        } else {
+          p.offset[0] = c0;
+        }
+        p.raw.assign(width * sizeof(T), 0);  // an edge chunk is stored whole, padded
+        const hsize_t n = std::min(width, cols - c0);
+        std::memcpy(p.raw.data(), values + r * cols + c0, n * sizeof(T));
+        pending_bytes_ += p.raw.size();
+        pending_.push_back(std::move(p));
+      }
+    if (pending_bytes_ > (std::size_t{32} << 20)) Flush();  // bounded: a long horizon's trace is not copied whole
   }
 
   template <class T>
   H5::DataSet Vector(H5::Group& g, const std::string& name, const std::vector<T>& v, const H5::PredType& type,
-                     const std::string& units, const std::string& long_name) const {
+                     const std::string& units, const std::string& long_name) {
     hsize_t dims[1] = {v.size()};
     H5::DataSet ds = g.createDataSet(name, type, H5::DataSpace(1, dims), Layout(1, dims));
-    if (!v.empty()) ds.write(v.data(), type);
+    Write(ds, 1, dims, v.data(), type);
     Describe(ds, units, long_name);
     return ds;
   }
   H5::DataSet Double(H5::Group& g, const std::string& name, const std::vector<double>& v, const std::string& units,
-                     const std::string& long_name) const {
+                     const std::string& long_name) {
     return Vector(g, name, v, H5::PredType::NATIVE_DOUBLE, units, long_name);
   }
   H5::DataSet Int(H5::Group& g, const std::string& name, const std::vector<int>& v, const std::string& units,
-                  const std::string& long_name) const {
+                  const std::string& long_name) {
     return Vector(g, name, v, H5::PredType::NATIVE_INT, units, long_name);
   }
+
+  // filter the pending chunks on up to 4 threads (each its own compressor, chunk i on thread
+  // i mod threads), then write them in order
+  void Flush() {
+    if (pending_.empty()) return;
+    const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 4);
+    const std::size_t used = std::min(threads, pending_.size());
+    std::vector<std::thread> pool;
+    bool failed = false;
+    std::mutex mu;
+    auto work = [&](std::size_t first) {
+      libdeflate_compressor* c = libdeflate_alloc_compressor(deflate_level_);
+      if (!c) {
+        std::lock_guard<std::mutex> lock(mu);
+        failed = true;
+        return;
+      }
+      for (std::size_t i = first; i < pending_.size(); i += used) FilterChunk(c, &pending_[i]);
+      libdeflate_free_compressor(c);
+    };
+    for (std::size_t t = 1; t < used; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+    if (failed) throw H5::DataSetIException("libdeflate_alloc_compressor", "no memory for the compressor");
+    for (auto& p : pending_)
+      if (H5Dwrite_chunk(p.ds.getId(), H5P_DEFAULT, p.mask, p.offset, p.out.size(), p.out.data()) < 0)
+        throw H5::DataSetIException("H5Dwrite_chunk", "cannot write a chunk");
+    pending_.clear();
+    pending_bytes_ = 0;
+  }
+
+ private:
+  static hsize_t ChunkOf(int rank, const hsize_t* dims, int i) {
+    return std::min<hsize_t>(std::max<hsize_t>(dims[i], 1), i == rank - 1 ? 65536 : 1);
+  }
+
+  int deflate_level_ = 0;
+  std::vector<PendingChunk> pending_;
+  std::size_t pending_bytes_ = 0;
 };
 
 // the event kinds as an HDF5 enum: tools show names, not codes
@@ -91,7 +196,7 @@ void Attach(H5::DataSet& ds, H5::DataSet& scale, unsigned dim) {
 // the pinion's rotation (metrics/orders.hpp: resampled on theta_avg over whole periods of
 // every excited order), derived from the trace written beside it; the TE's lines are the
 // config's amplitudes, so a reader can check the analysis against them
-void WriteOrderSpectrum(H5::Group& g, const Trace& tr, const Config& config, const Sets& sets) {
+void WriteOrderSpectrum(H5::Group& g, const Trace& tr, const Config& config, Sets& sets) {
   const Windows w = config.windows.Effective(config.task);
   const auto range = SamplesBetween(w.mid_start_s, w.mid_end_s, config.sampling, static_cast<long>(tr.size()));
   if (range.count() < 2) return;
@@ -124,7 +229,7 @@ void WriteOrderSpectrum(H5::Group& g, const Trace& tr, const Config& config, con
   Attach(s, order, 0);
 }
 
-void WriteTrial(H5::H5File& file, const NamedTrial& nt, const Sets& sets, const Config& config) {
+void WriteTrial(H5::H5File& file, const NamedTrial& nt, Sets& sets, const Config& config) {
   H5::Group g = file.createGroup("/" + nt.group);
   if (!nt.description.empty()) StringAttribute(g, "description", nt.description);
   const Trace& tr = nt.trial->trace;
@@ -187,7 +292,7 @@ void WriteTrial(H5::H5File& file, const NamedTrial& nt, const Sets& sets, const 
   WriteOrderSpectrum(g, tr, config, sets);
 }
 
-void WriteInputs(H5::H5File& file, const InputRows& in, const Sets& sets) {
+void WriteInputs(H5::H5File& file, const InputRows& in, Sets& sets) {
   H5::Group root = file.openGroup("/");
   H5::DataSet t = sets.Double(root, "t", in.t_s, "s", "time");
   MakeScale(t, "t");
@@ -202,7 +307,7 @@ void WriteInputs(H5::H5File& file, const InputRows& in, const Sets& sets) {
   }
   H5::DataSet u = root.createDataSet("u_exec", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims),
                                      sets.Layout(2, dims));
-  if (!data.empty()) u.write(data.data(), H5::PredType::NATIVE_DOUBLE);
+  sets.Write(u, 2, dims, data.data(), H5::PredType::NATIVE_DOUBLE);
   Describe(u, "kN", "executed learning input u_exec of each trial (Algorithm 1, line 4)");
   Attach(u, trial, 0);
   Attach(u, t, 1);
@@ -211,7 +316,7 @@ void WriteInputs(H5::H5File& file, const InputRows& in, const Sets& sets) {
 void WriteTraceH5Unchecked(const std::string& path, const std::vector<NamedTrial>& trials,
                            const std::vector<GroupLink>& links, const InputRows* inputs, const Config& config) {
   H5::Exception::dontPrint();
-  const Sets sets{config.output.h5_deflate_level};
+  Sets sets(config.output.h5_deflate_level);
   H5::H5File file(path, H5F_ACC_TRUNC);
   H5::Group root = file.openGroup("/");
   StringAttribute(root, "config", ToYaml(config));
@@ -224,6 +329,7 @@ void WriteTraceH5Unchecked(const std::string& path, const std::vector<NamedTrial
   for (const auto& nt : trials) WriteTrial(file, nt, sets, config);
   for (const auto& l : links) file.link(H5L_TYPE_SOFT, "/" + l.target, "/" + l.name);
   if (inputs) WriteInputs(file, *inputs, sets);
+  sets.Flush();
   file.close();
 }
 

@@ -7,6 +7,7 @@
 #include <H5Cpp.h>
 #include <hdf5_hl.h>
 
+#include <cstring>
 #include <filesystem>
 
 #include "gearilc/io/trace_h5.hpp"
@@ -104,4 +105,53 @@ TEST_CASE("an HDF5 write failure is an error naming the path, not an abort", "[i
   } catch (const std::runtime_error& e) {
     CHECK(std::string(e.what()).find("cannot write /dev/full") == 0);
   }
+}
+
+TEST_CASE("trace.h5's own chunk filter reads back through HDF5's: edge chunks, incompressible data", "[io][h5]") {
+  // 70000 samples: a whole 65536-value chunk and a padded edge chunk; x_rel is noise that
+  // deflate cannot shrink (stored shuffled only), the rest smooth
+  TrialResult r;
+  std::uint64_t s = 88172645463325252ull;
+  std::vector<double> noise;
+  for (int k = 0; k < 70000; ++k) {
+    s ^= s << 13, s ^= s >> 7, s ^= s << 17;  // xorshift64
+    double bits;
+    const std::uint64_t m = (s >> 12) | 0x3ff0000000000000ull;  // a double in [1, 2) of random mantissa
+    std::memcpy(&bits, &m, sizeof bits);
+    noise.push_back(bits);
+    Observation o{1e-6 * k, 0.1, 2e-6, 2.5e8, 100.0 + k, 100.0, 2500.0, 5.0, 1, 1};
+    r.trace.Append(k * 1e-4, {bits, 0.0, 1e-3 * k, 5.0}, o);
+  }
+  io::InputRows in{r.trace.t_s, {0, 1}, {std::vector<double>(70000, 0.0), noise}};
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string packed = (dir / "gearsim_chunks_1.h5").string(), plain = (dir / "gearsim_chunks_0.h5").string();
+  Config cfg = testing::Nominal();
+  cfg.output.h5_deflate_level = 1;
+  io::WriteTraceH5(packed, {{"baseline", &r, ""}}, {}, &in, cfg);
+  cfg.output.h5_deflate_level = 0;
+  io::WriteTraceH5(plain, {{"baseline", &r, ""}}, {}, &in, cfg);
+  H5::H5File a(packed, H5F_ACC_RDONLY), b(plain, H5F_ACC_RDONLY);
+  for (const char* name : {"/baseline/x_rel", "/baseline/theta_avg", "/baseline/F_n", "/baseline/t", "/u_exec"}) {
+    INFO(name);
+    H5::DataSet da = a.openDataSet(name), db = b.openDataSet(name);
+    CHECK(da.getCreatePlist().getLayout() == H5D_CHUNKED);
+    const hssize_t n = da.getSpace().getSimpleExtentNpoints();
+    REQUIRE(n == db.getSpace().getSimpleExtentNpoints());
+    std::vector<double> va(static_cast<std::size_t>(n)), vb(static_cast<std::size_t>(n));
+    da.read(va.data(), H5::PredType::NATIVE_DOUBLE);
+    db.read(vb.data(), H5::PredType::NATIVE_DOUBLE);
+    CHECK(va == vb);
+  }
+  std::vector<double> x(70000);
+  a.openDataSet("/baseline/x_rel").read(x.data(), H5::PredType::NATIVE_DOUBLE);
+  CHECK(x == noise);
+  std::vector<int> flags(70000);
+  a.openDataSet("/baseline/I_c").read(flags.data(), H5::PredType::NATIVE_INT);
+  CHECK(flags.back() == 1);
+  // and it is smaller: the smooth signals deflate
+  CHECK(std::filesystem::file_size(packed) < std::filesystem::file_size(plain) * 3 / 4);
+  a.close();
+  b.close();
+  std::filesystem::remove(packed);
+  std::filesystem::remove(plain);
 }

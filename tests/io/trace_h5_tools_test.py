@@ -50,7 +50,8 @@ def main():
     with tempfile.TemporaryDirectory() as work:
         te_spectrum_lines(gearsim, work)
         run = os.path.join(work, "run")
-        subprocess.run([gearsim, "run", "--trials", "3", "--set", "output.h5_deflate_level=1", "--out", run], check=True,
+        # compressed by default (shuffle + deflate, gearsim's own chunk filter): readers need no plugin
+        subprocess.run([gearsim, "run", "--trials", "3", "--out", run], check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         path = os.path.join(run, "trace.h5")
         with h5py.File(path, "r") as f:

@@ -15,7 +15,7 @@ enum class SaveTrials {
 struct OutputOptions {
   TraceFormat format = TraceFormat::kH5;        // trace file format
   SaveTrials save_trials = SaveTrials::kSelected;  // run: the trials in trace.h5
-  int h5_deflate_level = 0;  // shuffle + deflate of every trace.h5 dataset; 0: uncompressed
+  int h5_deflate_level = 1;  // shuffle + deflate of every trace.h5 dataset; 0: uncompressed
 };
 
 }  // namespace gearilc

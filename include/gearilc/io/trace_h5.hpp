@@ -3,7 +3,9 @@
 //   - one group per trace: every sampled signal in SI units plus dte_um, each 1-D over the
 //     group's time axis `t`, which is an HDF5 dimension scale (xarray: the coordinate);
 //     CF-style `units` (UDUNITS grammar: "m s-1", "N m-1", "1") and a `long_name` on every
-//     dataset; shuffle + deflate on every dataset (output.h5_deflate_level; 0: none);
+//     dataset; shuffle + deflate on every dataset (output.h5_deflate_level, default 1; 0:
+//     none), its chunks filtered by gearsim (libdeflate, in parallel) into the zlib streams
+//     HDF5's own deflate filter reads;
 //   - `events` in each group: time, kind (an HDF5 enum of the event names) and the flank
 //     after the event;
 //   - soft links naming trials by role (tradeoff -> trial_5, ...);

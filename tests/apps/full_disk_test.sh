@@ -22,8 +22,8 @@ check() {  # name, condition
 nominal="$src/configs/nominal.yaml"
 leftovers() { find "$mnt" -mindepth 1 \( -name '.*tmp*' -o -name '*.tmp*' -o -size 0 \) -print; }
 
-# the nominal trace.h5 (about 5 MB) cannot fit
-for cmd in "run $nominal --trials 0" "ablate $nominal" "perturb $nominal --cases 2 --trials 1 --save-traces --jobs 1"; do
+# the nominal trace.h5 cannot fit (a run's 3 trials: about 3.4 MB compressed)
+for cmd in "run $nominal --trials 2" "ablate $nominal" "perturb $nominal --cases 2 --trials 1 --save-traces --jobs 1"; do
   name=${cmd%% *}
   # shellcheck disable=SC2086
   "$gearsim" $cmd --out "$mnt/$name" > /dev/null 2> "$work/$name.err"

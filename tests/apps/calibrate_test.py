@@ -118,6 +118,13 @@ check("a measured series gives back its damping within 1 %",
 check("its residual is the relative RMS difference, near zero at the fit", sc["residuals"][0]["rms_difference"] < 1e-3,
       sc["residuals"][0])
 
+# the README's example, as written: its measured series ships beside it (configs/calibration/)
+example = os.path.join(src, "configs", "calibration", "example.yaml")
+run(["calibrate", os.path.join(src, "configs", "nominal.yaml"), "--targets", example, "--out", f"{work}/example"])
+ex = json.load(open(f"{work}/example/summary.json"))["calibration"]
+check("the README's example runs and fits its three targets", len(ex["residuals"]) == 3 and ex["cost"] < ex["cost_initial"],
+      ex["residuals"])
+
 # refusals: exit 2 with the file's line and column, nothing written
 with open(f"{work}/bad.yaml", "w") as f:
     f.write("parameters:\n  - {key: contact.no_such, min: 1, max: 2}\ntargets:\n  - {metric: dte_ac_rms_um, value: 1}\n")

@@ -10,6 +10,8 @@
 //     - {trace: measured.csv, column: dte_um, loss: rms}
 //   options: {seed: 1, global_evaluations: 0, local_evaluations: 0, target_tolerance: 0.01}
 //
+// (docs/calibrate.md is the users' page; 0 evaluations mean the defaults, 30 and 60 per parameter)
+//
 // Every problem is a ConfigError `file:line:col: path: message`, as for a config, and the
 // values follow the config reader's rules (yaml_scalars.hpp): plain decimal numbers and
 // integers (a quoted '3000' is refused), each key once, unknown keys with "did you mean".

@@ -318,6 +318,7 @@ BatchHeader BatchHeaderFromJson(const Json& s) {
     h.learning_trials = s.at("learning_trials").get<int>();
     h.shard = s.value("shard", std::string());
     for (const auto& [name, member] : SigmaFields()) h.sigma.*member = s.at("sigma").at(name).get<double>();
+    h.sigma.spread_scale = s.at("sigma").value("spread_scale", 1.0);  // before 0.3: always 1
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(std::string("not a perturb summary: ") + e.what());
   }
@@ -357,6 +358,7 @@ Json BatchSummary(const Invocation& inv, const BatchHeader& h, const BatchStatis
   if (!h.shard.empty()) j["shard"] = h.shard;
   Json sigma;
   for (const auto& [name, member] : SigmaFields()) sigma[name] = h.sigma.*member;
+  sigma["spread_scale"] = h.sigma.spread_scale;  // the physical spreads above are drawn times this
   j["sigma"] = sigma;
   j["statistics"] = StatisticsJson(stats);
   return j;

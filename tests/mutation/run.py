@@ -10,7 +10,7 @@ and report which mutants the suite kills. A mutant survives when its tests still
 A mutant whose original text is not in its file once (the code moved), or that does not
 build, has failed: it is reported, the run goes on, and it counts against the score.
 
-Outside the default ctest: the 101 mutants took 46 minutes with one build job (measured
+Outside the default ctest: the 101 mutants (112 since) took 46 minutes with one build job (measured
 2026-12-18 on two shared cores, with ccache): 38 of them for the 22 mutants of headers that
 20-67 files include (contact_law, mesh, the learner's), 8 for the 79 others; cloning,
 building and running the suite once adds 2 minutes with a warm ccache, 6 with a cold one.
@@ -141,9 +141,9 @@ MUTANTS = [
      "for (auto& h : g.harmonics) h.amplitude_N_per_m *= f(FactorGroup::kStiffness);", "", "[perturb]"),
     # the floor now appears twice (physical and control groups): this one is the physical draws'
     ("no factor floor", "src/experiments/perturb.cpp",
-     "g < kNumPhysicalGroups; ++g)\n    d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + sigma[g] * rng.Normal(), "
-     "o.factor_floor);",
-     "g < kNumPhysicalGroups; ++g)\n    d.factor[static_cast<std::size_t>(g)] = 1.0 + sigma[g] * rng.Normal();",
+     "g < kNumPhysicalGroups; ++g)\n    d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + o.spread_scale * sigma[g] * "
+     "rng.Normal(), o.factor_floor);",
+     "g < kNumPhysicalGroups; ++g)\n    d.factor[static_cast<std::size_t>(g)] = 1.0 + o.spread_scale * sigma[g] * rng.Normal();",
      "[perturb]"),
     ("percentile without interpolation", "src/experiments/perturb.cpp",
      "return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);", "return v[lo];", "[perturb]"),
@@ -273,7 +273,7 @@ MUTANTS = [
     ("order spectrum keeps the mean", "src/metrics/orders.cpp",
      "  for (double& v : r) v -= mean;\n", "", "[orders],[metrics]"),
     ("angle resampling without interpolation", "src/metrics/orders.cpp",
-     "const double f = (a - theta[k]) / (theta[k + 1] - theta[k]);", "const double f = 0.0;", "[orders],[metrics]"),
+     "r[i] = ValueAtPhase(y, theta, k, a);", "r[i] = y[k];", "[orders],[metrics]"),
     # calibrate
     ("target weight not square-rooted", "src/experiments/calibrate.cpp",
      "e.residuals.push_back(std::sqrt(t.weight) * r);", "e.residuals.push_back(t.weight * r);", "[calibrate]"),
@@ -301,6 +301,41 @@ MUTANTS = [
      "::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH", "::kill(static_cast<pid_t>(pid), 0) != 0", "[stage]"),
     ("an unmarked staging look-alike reaped", "src/io/output_stage.cpp",
      "    if (!fs::is_empty(e.path(), ec) && !fs::exists(e.path() / kMark)) continue;\n", "", "[stage]"),
+    # order analysis (issue 22): the interpolant, whole periods, the excited orders
+    ("order spectrum with a linear interpolant", "src/metrics/orders.cpp",
+     "if (y.size() < kStencil || theta.size() < kStencil) return y[k] + f0 * (y[k + 1] - y[k]);",
+     "return y[k] + f0 * (y[k + 1] - y[k]);", "[orders]"),
+    ("order spectrum over any whole revolutions", "src/metrics/orders.cpp",
+     "if (period_revs > 1 && revs >= period_revs) revs -= revs % period_revs;", "(void)period_revs;", "[orders]"),
+    ("a gear runout taken as a pinion order", "src/metrics/orders.cpp",
+     "others.push_back(static_cast<double>(num) / static_cast<double>(den));",
+     "others.push_back(static_cast<double>(t.order));", "[orders]"),
+    ("the least-squares fit without the other excited orders", "src/metrics/metrics.cpp",
+     "orders.insert(orders.end(), excited.others.begin(), excited.others.end());", "(void)excited.others;",
+     "[orders],[metrics]"),
+    # the actuator's interval mean
+    ("interval mean from the state at the end of the sample", "src/experiments/control.cpp",
+     "next = u - (u - s_) * mean_factor_;  // the mean over the sample, from the state at its start\n    s_ += alpha_ * (u - s_);",
+     "s_ += alpha_ * (u - s_);\n    next = u - (u - s_) * mean_factor_;", "[control]"),
+    # trace.h5's own chunk filter
+    ("an incompressible chunk stored without its filter mask", "src/io/trace_h5.cpp",
+     "p->mask = 1u << 1;  // the pipeline is shuffle (0), deflate (1)", "p->mask = 0;", "[h5]"),
+    ("chunks stored unshuffled", "src/io/trace_h5.cpp",
+     "shuffled[b * n + i] = p->raw[i * p->element + b];", "shuffled[i * p->element + b] = p->raw[i * p->element + b];",
+     "[h5]"),
+    # config defaults and messages (issue 22)
+    ("a key not in the file shown at a position", "src/config/config.cpp",
+     "} else if (at.mark.is_null() || !located_) {", "} else if (!located_) {", "[config]"),
+    ("a constant task's metric window not to the horizon", "src/config/config.cpp",
+     "if (absent(\"windows.mid_end_s\")) c->windows.mid_end_s = std::round((horizon - settle) * 1e12) / 1e12;",
+     "if (absent(\"windows.mid_end_s\")) c->windows.mid_end_s = horizon;", "[config]"),
+    ("the learning window checked without learning", "src/config/config.cpp",
+     "  if (learning.trials > 0) {\n    char window[96];", "  if (true) {\n    char window[96];", "[config]"),
+    # the section 3.6 spread scale
+    ("spread_scale scales the control spreads too", "src/experiments/perturb.cpp",
+     "d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + sigma[g] * rng.Normal(), o.factor_floor);\n  return d;",
+     "d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + o.spread_scale * sigma[g] * rng.Normal(), o.factor_floor);\n  return d;",
+     "[perturb]"),
 ]
 
 # survivors that are equivalent or out of the suite's reach, with the reason

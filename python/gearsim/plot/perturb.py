@@ -95,6 +95,18 @@ def sensitivity_order(table):
 
 # ---------------------------------------------------------------- Figure 10: distributions
 
+def far_tail(v):
+    """The few cases far above the rest (fewer than a tenth of them, past a gap of more than a
+    third of the whole range above the median), which would squeeze the bulk into a corner."""
+    s = np.unique(v)
+    med = float(np.median(v))
+    span = s[-1] - s[0] if len(s) > 1 else 0.0
+    for lo, hi in zip(s[:-1], s[1:]):
+        if lo >= med and hi - lo > span / 3 and np.count_nonzero(v >= hi) < 0.1 * len(v):
+            return v >= hi
+    return np.zeros(len(v), dtype=bool)
+
+
 def fig10_distributions(per, rows, out, paper):
     from matplotlib.ticker import MaxNLocator
     plt = pyplot()
@@ -104,9 +116,11 @@ def fig10_distributions(per, rows, out, paper):
             ("selected_loss_pct", "(c) contact loss", "contact-loss rate [%]", 0.05, "loss_median"),
             ("selected_reeng", "(d) re-engagements", "re-engagements [-]", 1.0, "reeng_median")]
     fig, axes = new_figure(5.0, 4.6, 2, 2)
-    logged = []
+    logged, clipped = [], []
     for ax, (k, title, xlabel, step, pk) in zip(axes.flat, cols):
-        v = np.array([float(r[k]) for r in rows])
+        v_all = np.array([float(r[k]) for r in rows])
+        far = far_tail(v_all)
+        v = v_all[~far]
         if step:
             # a discrete quantity (a count, or a count over the window's samples): one bar per value
             # step, wider steps when the values spread far
@@ -122,7 +136,15 @@ def fig10_distributions(per, rows, out, paper):
             logged.append(title[:3])
         else:
             ax.yaxis.set_major_locator(MaxNLocator(integer=True, steps=[1, 2, 5, 10]))
-        med = float(np.median(v))
+        if far.any():
+            # the far cases are counted in a note at the right edge, not drawn as lone bars
+            unit = " %" if k.endswith("_pct") else ""
+            lo, hi = v_all[far].min(), v_all[far].max()
+            span = f"{lo:.3g}{unit}" if lo == hi else f"{lo:.3g}\u2013{hi:.3g}{unit}"
+            ax.text(0.97, 0.95, f"+{int(far.sum())} beyond:\n{span}", transform=ax.transAxes, ha="right", va="top",
+                    fontsize="small", color="0.3")
+            clipped.append(f"{title[:3]} {int(far.sum())} cases at {span} are counted in the note")
+        med = float(np.median(v_all))
         ax.axvline(med, color="k", ls="-", lw=1.0)
         txt = f"median {med:g}" if step == 1.0 else f"median {med:.2f}"
         if p.get(pk) is not None:
@@ -138,8 +160,9 @@ def fig10_distributions(per, rows, out, paper):
     out.save(fig, "fig10_distributions",
              f"Distributions over the {len(rows)} completed paired perturbation cases: (a) the DTE and (b) the "
              "mesh-force AC RMS suppression of the selected trial, its (c) contact-loss rate and (d) re-engagements "
-             "(one bar per possible value); solid black: gearsim's median, dashed red: the paper's" + (f"; {', '.join(logged)} on a log count axis, one bar holding most cases"
-                                  if logged else "") + ".")
+             "(one bar per possible value); solid black: gearsim's median (of every case), dashed red: the paper's" +
+             (f"; {', '.join(logged)} on a log count axis, one bar holding most cases" if logged else "") +
+             (f"; {'; '.join(clipped)}" if clipped else "") + ".")
 
 
 # ---------------------------------------------------------------- Figure 11: paired

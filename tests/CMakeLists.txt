@@ -162,6 +162,11 @@ if(GEARSIM_PYTHON)
   # every figure: no two texts overlap, no label leaves its axes, legible at column width
   add_test(NAME plot_layout
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_layout_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+  if(_gearsim_preload)
+    # python3 -m gearsim.plot imports the package, and so the sanitized module: its runtimes first
+    set_tests_properties(plot_report plot_layout PROPERTIES
+                         ENVIRONMENT "LD_PRELOAD=${_gearsim_preload};ASAN_OPTIONS=detect_leaks=0")
+  endif()
 else()
   message(WARNING "no python3 on PATH: the plot_report and plot_layout tests are not registered")
 endif()

@@ -13,6 +13,8 @@ or in the source tree; --reference names another).
 
 From Python, render() returns the files it wrote, and on_figure(name, figure) sees each
 finished matplotlib figure before it is saved. Needs numpy, matplotlib and (for trace.h5)
-h5py: python3 -m pip install 'gearsim[plot]'. Never imports gearsim._core."""
+h5py: python3 -m pip install 'gearsim[plot]'. The plotting code itself uses no part of the
+compiled module gearsim._core: from a source checkout where it is not built, scripts/plot.py
+runs the same program."""
 
 from .cli import main, render  # noqa: F401

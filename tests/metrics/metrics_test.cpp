@@ -95,3 +95,26 @@ TEST_CASE("a metric that is not finite is a solver failure naming it, never a re
     }
   }
 }
+
+TEST_CASE("the mesh-order amplitudes are fitted with every excited order, so a runout does not leak", "[metrics]") {
+  // a DTE of known lines on a run-up's phase over the mid window (0.4-0.6 s): mesh orders
+  // 12 / 4 / 1.5 um, a gear runout (order 0.5) of 15 um, a pinion eccentricity of 5 um
+  const Config c = testing::Nominal();
+  TrialResult r;
+  for (long k = 0; k <= 20000; ++k) {
+    const double t = k / 1e4, th = 80.0 * t + 60.0 * t * t;
+    const double x = 1e-6 * (12.0 * std::sin(25 * th) + 4.0 * std::sin(50 * th + 0.6) + 1.5 * std::sin(75 * th - 1.1) +
+                             15.0 * std::sin(0.5 * th) + 5.0 * std::sin(th + 1.0));
+    r.trace.Append(t, State{160e-6 + x, 0, th, 80.0 + 120.0 * t}, Observation{});
+  }
+  ExcitedOrders orders;
+  orders.mesh = {25, 50, 75};
+  orders.others = {0.5, 1.0};
+  const TrialMetrics m = ComputeMetrics(r, c.windows, c.sampling, orders);
+  CHECK(m.dte_order_um[0] == Approx(12.0).epsilon(1e-3));
+  CHECK(m.dte_order_um[1] == Approx(4.0).epsilon(1e-3));
+  CHECK(m.dte_order_um[2] == Approx(1.5).epsilon(1e-3));
+  // the mesh orders alone read the runout's leakage into order 3
+  const TrialMetrics mesh_only = ComputeMetrics(r, c.windows, c.sampling, c.gear.teeth_pinion);
+  CHECK(std::fabs(mesh_only.dte_order_um[2] / 1.5 - 1.0) > 1e-3);
+}

@@ -36,8 +36,9 @@ struct PerturbCmdOptions {
 // selected input, and the case's own config; written whole under a temporary name, then
 // renamed, so a case's file is either complete or absent
 void WriteCaseTraces(const std::string& dir, const gearilc::CaseRecord& r, const gearilc::Config& cfg,
-                     const gearilc::LearningRun& run) {
+                     gearilc::LearningRun& run) {
   using namespace gearilc;
+  RestoreRecords(cfg, {r.selected_trial}, &run);  // a record the memory rule dropped
   namespace fs = std::filesystem;
   const fs::path folder = fs::path(dir) / "traces";
   std::error_code ec;
@@ -155,7 +156,7 @@ void Perturb(const PerturbCmdOptions& opt) {
   Progress progress("perturb", "cases");
   b.on_progress = [&](long d, long t, long r) { progress(d, t, r); };
   if (opt.save_traces)
-    b.on_case = [&opt](const CaseRecord& r, const Config& c, const LearningRun& run) {
+    b.on_case = [&opt](const CaseRecord& r, const Config& c, LearningRun& run) {
       WriteCaseTraces(opt.out, r, c, run);
     };
   BatchResult res;

@@ -90,9 +90,10 @@ void PrintLearning(const gearilc::LearningRun& run) {
 
 // the trials trace.h5 holds (output.save_trials), each as trial_J (the baseline as
 // baseline), and the roles as links to them: tradeoff, performance, p2p, terminal
-void TraceSelection(const gearilc::Config& cfg, const gearilc::LearningRun& run,
+void TraceSelection(const gearilc::Config& cfg, gearilc::LearningRun* run_in,
                     std::vector<gearilc::io::NamedTrial>* named, std::vector<gearilc::io::GroupLink>* links) {
   using gearilc::SaveTrials;
+  gearilc::LearningRun& run = *run_in;
   const auto& sel = run.selection;
   auto group = [](int j) { return j == 0 ? std::string("baseline") : "trial_" + std::to_string(j); };
   std::vector<std::pair<std::string, int>> roles = {{"tradeoff", sel.tradeoff}};
@@ -109,6 +110,7 @@ void TraceSelection(const gearilc::Config& cfg, const gearilc::LearningRun& run,
     for (int j = 1; j < static_cast<int>(run.results.size()); ++j) keep.push_back(j);
   std::sort(keep.begin(), keep.end());
   keep.erase(std::unique(keep.begin(), keep.end()), keep.end());
+  gearilc::RestoreRecords(cfg, keep, &run);  // the records the memory rule dropped, simulated again
   for (int j : keep) {
     std::string what = j == 0 ? "the same-initial-condition baseline (trial 0, no input)"
                               : "learning trial " + std::to_string(j);
@@ -132,28 +134,27 @@ void Run(const RunOptions& opt) {
   const Config cfg = LoadOrFail(opt.config, flags);
   // simulate everything first: nothing is written unless every trial finished
   io::OutputStage stage(opt.out, "run", io::OutputStage::Mode::kReplace, opt.force);  // checked before simulating
-  const LearningRun run = RunLearning(cfg, opt.check);
+  LearningRun run = RunLearning(cfg, opt.check);
 
   const io::Json summary = io::RunSummary(Invoked("run"), cfg, run);
 
   // traces: the baseline, the trade-off trial, and u_exec of every trial
   const int tradeoff = run.selection.tradeoff;
-  const auto& tradeoff_result = run.results[static_cast<std::size_t>(tradeoff)];
   if (cfg.output.format == TraceFormat::kH5) {
     std::vector<io::NamedTrial> named;
     std::vector<io::GroupLink> links;
-    TraceSelection(cfg, run, &named, &links);
+    TraceSelection(cfg, &run, &named, &links);
     io::InputRows u;
     u.t_s = run.results[0].trace.t_s;
-    for (std::size_t j = 0; j < run.u_exec_kN.size(); ++j) {
-      u.trials.push_back(static_cast<int>(j));
-      u.u_kN.push_back(run.u_exec_kN[j]);
-    }
+    for (std::size_t j = 0; j < run.u_exec_kN.size(); ++j) u.trials.push_back(static_cast<int>(j));
+    u.u_kN = std::move(run.u_exec_kN);  // written, not copied: nothing below reads them
     io::WriteTraceH5(stage.Path("trace.h5"), named, links, &u, cfg);
   } else {
     io::WriteTraceCsv(stage.Path("baseline.csv"), run.results[0]);
     io::WriteEventsCsv(stage.Path("baseline_events.csv"), run.results[0]);
     if (tradeoff > 0) {
+      RestoreRecords(cfg, {tradeoff}, &run);
+      const auto& tradeoff_result = run.results[static_cast<std::size_t>(tradeoff)];
       io::WriteTraceCsv(stage.Path("tradeoff.csv"), tradeoff_result);
       io::WriteEventsCsv(stage.Path("tradeoff_events.csv"), tradeoff_result);
     }

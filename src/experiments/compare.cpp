@@ -58,6 +58,7 @@ CompareResult RunCompare(const Config& config) {
   const int sel = out.learning.selection.tradeoff;
   ControllerOutcome cf{"cf_ilc", "CF-ILC (trade-off trial " + std::to_string(sel) + ")", none};
   cf.trial.name = "cf_ilc";
+  RestoreRecords(config, {sel}, &out.learning);  // a record the memory rule dropped
   cf.trial.result = out.learning.results[static_cast<std::size_t>(sel)];
   cf.trial.metrics = out.learning.MetricsOf(sel);
   suppression(&cf);

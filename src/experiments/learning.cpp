@@ -4,6 +4,8 @@
 
 #include "gearilc/experiments/random.hpp"
 
+#include <optional>
+
 namespace gearilc {
 
 learner::Performance PerformanceOf(const TrialMetrics& m) {
@@ -51,7 +53,26 @@ void ScoreAndSelect(const Config& config, const learner::LowPass& lp, LearningRu
   run.selection = learner::Select(ids, cand_scores, o.selection_rms_fraction);
 }
 
+// the bytes a trial's record holds: every sampled signal and the events
+std::size_t RecordBytes(const TrialResult& r) {
+  constexpr std::size_t kSignals = 20;  // the trace's vectors, doubles and ints alike rounded up
+  return r.trace.size() * kSignals * sizeof(double) + r.events.size() * sizeof(Event);
+}
+
 }  // namespace
+
+void RestoreRecords(const Config& config, const std::vector<int>& trials, LearningRun* run) {
+  std::optional<Plant> plant;
+  for (int j : trials) {
+    if (j <= 0 || !run->Dropped(j)) continue;
+    if (!plant) plant.emplace(MakePlant(config));
+    TrialInput in;
+    in.u_kN = run->u_exec_kN[static_cast<std::size_t>(j)];
+    run->results[static_cast<std::size_t>(j)] =
+        SimulateWithChannel(*plant, config.sampling, config.numerics, config.control, in);
+    run->dropped[static_cast<std::size_t>(j)] = false;
+  }
+}
 
 LearningRun RunLearning(const Config& config, bool check, const LearningRun* replay) {
   Validate(config);
@@ -73,6 +94,9 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
   sup.Start(MeasuredFeedback(run.baseline.result.trace, x_bias, config.noise, 0), MeasuresOf(run.baseline.metrics));
   run.u_exec_kN.push_back(std::vector<double>(n, 0.0));
   run.results.push_back(run.baseline.result);
+  run.dropped.push_back(false);
+  int kept = 0;
+  std::size_t kept_bytes = 0;
 
   // trials 1 .. J: propose, execute, judge
   for (int j = 1; j <= o.trials; ++j) {
@@ -81,7 +105,7 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
     LearningTrial lt;
     lt.trial = j;
     const auto ju = static_cast<std::size_t>(j);
-    const bool replayed = ju <= replay_upto && replay->u_exec_kN[ju] == in.u_kN;
+    const bool replayed = ju <= replay_upto && !replay->Dropped(j) && replay->u_exec_kN[ju] == in.u_kN;
     TrialResult r = replayed ? replay->results[ju] : SimulateWithChannel(plant, config.sampling, config.numerics, config.control, in);
     lt.metrics = ComputeMetrics(r, config.windows.Effective(config.task), config.sampling,
                                 ExcitedOrdersOf(config.gear));
@@ -101,7 +125,19 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
     if (!lt.decision.retained) run.rejected.push_back(j);
     else run.terminal_trial = j;
     run.u_exec_kN.push_back(std::move(in.u_kN));
+    // the memory rule: the record is kept while the kept ones fit, else dropped now it is judged
+    const std::size_t bytes = RecordBytes(r);
+    const bool keep = kept < kKeptRecords && kept_bytes + bytes <= kKeptRecordBytes;
+    if (keep) {
+      ++kept;
+      kept_bytes += bytes;
+    } else {
+      TrialResult light;
+      light.stats = r.stats;
+      r = std::move(light);
+    }
     run.results.push_back(std::move(r));
+    run.dropped.push_back(!keep);
     run.trials.push_back(std::move(lt));
   }
 

@@ -91,7 +91,7 @@ CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index, cons
   try {
     // the full CF-ILC learning (its trial 0 is the paired baseline) ...
     cfg.learning.rollback = true;
-    const LearningRun rb = RunLearning(cfg);
+    LearningRun rb = RunLearning(cfg);
     // ... and the rollback-disabled audit on the same sampled plant
     Config nr_cfg = cfg;
     nr_cfg.learning.rollback = false;

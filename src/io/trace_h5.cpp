@@ -113,10 +113,31 @@ class Sets {
         p.raw.assign(width * sizeof(T), 0);  // an edge chunk is stored whole, padded
         const hsize_t n = std::min(width, cols - c0);
         std::memcpy(p.raw.data(), values + r * cols + c0, n * sizeof(T));
-        pending_bytes_ += p.raw.size();
-        pending_.push_back(std::move(p));
+        Queue(std::move(p));
       }
-    if (pending_bytes_ > (std::size_t{32} << 20)) Flush();  // bounded: a long horizon's trace is not copied whole
+  }
+
+  // row r of a rank-2 dataset made with Layout
+  void WriteRow(H5::DataSet& ds, const hsize_t* dims, hsize_t r, const double* row) {
+    if (dims[1] == 0) return;
+    if (deflate_level_ <= 0) {
+      const hsize_t start[2] = {r, 0}, count[2] = {1, dims[1]};
+      H5::DataSpace file_space = ds.getSpace();
+      file_space.selectHyperslab(H5S_SELECT_SET, count, start);
+      const H5::DataSpace mem_space(2, count);
+      ds.write(row, H5::PredType::NATIVE_DOUBLE, mem_space, file_space);
+      return;
+    }
+    const hsize_t width = ChunkOf(2, dims, 1);
+    for (hsize_t c0 = 0; c0 < dims[1]; c0 += width) {
+      PendingChunk p;
+      p.ds = ds;
+      p.offset[0] = r;
+      p.offset[1] = c0;
+      p.raw.assign(width * sizeof(double), 0);
+      std::memcpy(p.raw.data(), row + c0, std::min(width, dims[1] - c0) * sizeof(double));
+      Queue(std::move(p));
+    }
   }
 
   template <class T>
@@ -170,6 +191,13 @@ class Sets {
  private:
   static hsize_t ChunkOf(int rank, const hsize_t* dims, int i) {
     return std::min<hsize_t>(std::max<hsize_t>(dims[i], 1), i == rank - 1 ? 65536 : 1);
+  }
+
+  // bounded: a long horizon's trace is not copied whole, and 8 MiB keeps both cores busy
+  void Queue(PendingChunk p) {
+    pending_bytes_ += p.raw.size();
+    pending_.push_back(std::move(p));
+    if (pending_bytes_ > (std::size_t{8} << 20)) Flush();
   }
 
   int deflate_level_ = 0;
@@ -299,15 +327,12 @@ void WriteInputs(H5::H5File& file, const InputRows& in, Sets& sets) {
   H5::DataSet trial = sets.Int(root, "trial", in.trials, "1", "learning trial index (0: the baseline)");
   MakeScale(trial, "trial");
   hsize_t dims[2] = {in.u_kN.size(), in.t_s.size()};
-  std::vector<double> data;
-  data.reserve(dims[0] * dims[1]);
-  for (const auto& row : in.u_kN) {
+  for (const auto& row : in.u_kN)
     if (row.size() != in.t_s.size()) throw std::invalid_argument("u_exec row of another length than t");
-    data.insert(data.end(), row.begin(), row.end());
-  }
   H5::DataSet u = root.createDataSet("u_exec", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims),
                                      sets.Layout(2, dims));
-  sets.Write(u, 2, dims, data.data(), H5::PredType::NATIVE_DOUBLE);
+  // row by row: the rows are not copied into one block first (a run of many trials)
+  for (hsize_t r = 0; r < dims[0]; ++r) sets.WriteRow(u, dims, r, in.u_kN[r].data());
   Describe(u, "kN", "executed learning input u_exec of each trial (Algorithm 1, line 4)");
   Attach(u, trial, 0);
   Attach(u, t, 1);

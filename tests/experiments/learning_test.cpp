@@ -63,3 +63,32 @@ TEST_CASE("the measured feedback: DTE in um plus uniform noise from the trial's 
   CHECK(std::fabs(mean) < 0.01);
   CHECK(std::sqrt(sq / y3.size()) == Approx(0.5 / std::sqrt(3.0)).epsilon(0.02));  // uniform in +-a
 }
+
+TEST_CASE("the memory rule: records past the first ten are dropped and come back bit for bit", "[learning][memory]") {
+  Config c = testing::Nominal();
+  c.learning.trials = kKeptRecords + 3;
+  LearningRun run = RunLearning(c);
+  REQUIRE(run.results.size() == static_cast<std::size_t>(kKeptRecords + 4));
+  for (int j = 0; j <= c.learning.trials; ++j) {
+    INFO("trial " << j);
+    CHECK(run.Dropped(j) == (j > kKeptRecords));
+    if (run.Dropped(j)) CHECK(run.results[static_cast<std::size_t>(j)].trace.size() == 0);
+  }
+  // what the learner and the selection need is all there: every trial's metrics and input
+  CHECK(run.trials.size() == static_cast<std::size_t>(c.learning.trials));
+  CHECK(run.u_exec_kN.size() == run.results.size());
+  // restored from the executed input: the metrics computed from the restored record equal,
+  // bit for bit, those the run computed from the record it dropped
+  const std::vector<int> late = {kKeptRecords + 1, kKeptRecords + 3};
+  RestoreRecords(c, late, &run);
+  for (int j : late) {
+    INFO("trial " << j);
+    CHECK_FALSE(run.Dropped(j));
+    const TrialResult& r = run.results[static_cast<std::size_t>(j)];
+    REQUIRE(r.trace.size() == run.results[0].trace.size());
+    const TrialMetrics again = ComputeMetrics(r, c.windows.Effective(c.task), c.sampling, ExcitedOrdersOf(c.gear));
+    CHECK(MetricValues(again) == MetricValues(run.MetricsOf(j)));
+    CHECK(r.stats.steps == run.trials[static_cast<std::size_t>(j - 1)].stats.steps);
+  }
+  CHECK(run.Dropped(kKeptRecords + 2));  // only the ones asked for
+}

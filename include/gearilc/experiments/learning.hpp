@@ -3,6 +3,7 @@
 // plant, each judged by the supervisor, then representative selection. With
 // options.rollback = false it is the matched no-rollback comparator of section 3.5.
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,11 +25,22 @@ struct LearningTrial {
   std::optional<ConvergenceReport> check;  // the same input at tightened tolerances (--check)
 };
 
+// The memory rule: a learning run keeps what the learner and the selection need for every
+// trial (metrics, decisions, scores, the executed input), the baseline's record, and the
+// records (trace and events) of at most kKeptRecords further trials within kKeptRecordBytes,
+// the first ones to come; a later trial's record is dropped once judged. RestoreRecords
+// simulates a dropped record again from its executed input, bit for bit the one dropped (the
+// integrator is deterministic), so a run of 100 trials holds about what a run of 10 does, and
+// writing the representatives costs at most their re-simulation.
+inline constexpr int kKeptRecords = 10;
+inline constexpr std::size_t kKeptRecordBytes = std::size_t{256} << 20;
+
 struct LearningRun {
   TrialOutcome baseline;
   std::vector<LearningTrial> trials;            // j = 1 .. trials
   std::vector<std::vector<double>> u_exec_kN;   // [j] the executed input of trial j ([0] = 0)
-  std::vector<TrialResult> results;             // [j] the record of trial j ([0] = baseline)
+  std::vector<TrialResult> results;             // [j] the record of trial j ([0] = baseline); see Dropped
+  std::vector<bool> dropped;                    // [j] the record was dropped (the memory rule)
   learner::Selection selection;
   std::vector<int> rejected;                    // trials rolled back
   long unsafe_executed = 0, unsafe_retained = 0;  // the audit
@@ -40,7 +52,11 @@ struct LearningRun {
   const TrialMetrics& MetricsOf(int j) const {
     return j == 0 ? baseline.metrics : trials[static_cast<std::size_t>(j - 1)].metrics;
   }
+  bool Dropped(int j) const { return dropped[static_cast<std::size_t>(j)]; }
 };
+
+// simulate the dropped records of the given trials again (the others are left as they are)
+void RestoreRecords(const Config& config, const std::vector<int>& trials, LearningRun* run);
 
 // the DTE feedback the learner sees for trial j: y = (x_rel - x_bias) 1e6 um, plus white
 // noise uniform in +-noise.amplitude_um drawn from the stream (noise.seed, j)

@@ -70,8 +70,9 @@ struct CaseRecord {
 };
 
 // what a case's learning run leaves besides its record (e.g. its traces), given the case's
-// own config; called only for a case whose solver did not fail
-using CaseObserver = std::function<void(const CaseRecord&, const Config&, const LearningRun&)>;
+// own config; called only for a case whose solver did not fail. The run is the observer's to
+// change (RestoreRecords: a record the memory rule dropped)
+using CaseObserver = std::function<void(const CaseRecord&, const Config&, LearningRun&)>;
 
 // run one case; a solver failure is recorded in the record, not thrown
 CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index, const CaseObserver& observe = {});

@@ -90,10 +90,11 @@ void PrintLearning(const gearilc::LearningRun& run) {
 
 // the trials trace.h5 holds (output.save_trials), each as trial_J (the baseline as
 // baseline), and the roles as links to them: tradeoff, performance, p2p, terminal
-void TraceSelection(const gearilc::Config& cfg, gearilc::LearningRun* run_in,
-                    std::vector<gearilc::io::NamedTrial>* named, std::vector<gearilc::io::GroupLink>* links) {
+// (u_rows: the executed inputs, from which a record the memory rule dropped is simulated again)
+void TraceSelection(const gearilc::Config& cfg, const gearilc::LearningRun& run,
+                    const std::vector<std::vector<double>>& u_rows, std::vector<gearilc::io::NamedTrial>* named,
+                    std::vector<gearilc::io::GroupLink>* links) {
   using gearilc::SaveTrials;
-  gearilc::LearningRun& run = *run_in;
   const auto& sel = run.selection;
   auto group = [](int j) { return j == 0 ? std::string("baseline") : "trial_" + std::to_string(j); };
   std::vector<std::pair<std::string, int>> roles = {{"tradeoff", sel.tradeoff}};
@@ -110,7 +111,6 @@ void TraceSelection(const gearilc::Config& cfg, gearilc::LearningRun* run_in,
     for (int j = 1; j < static_cast<int>(run.results.size()); ++j) keep.push_back(j);
   std::sort(keep.begin(), keep.end());
   keep.erase(std::unique(keep.begin(), keep.end()), keep.end());
-  gearilc::RestoreRecords(cfg, keep, &run);  // the records the memory rule dropped, simulated again
   for (int j : keep) {
     std::string what = j == 0 ? "the same-initial-condition baseline (trial 0, no input)"
                               : "learning trial " + std::to_string(j);
@@ -118,7 +118,13 @@ void TraceSelection(const gearilc::Config& cfg, gearilc::LearningRun* run_in,
       what += ", rejected (rolled back)";
     for (const auto& [role, r] : roles)
       if (r == j) what += "; " + role;
-    named->push_back({group(j), &run.results[static_cast<std::size_t>(j)], what});
+    if (run.Dropped(j)) {
+      // dropped by the memory rule: simulated again as its group is written, then freed
+      const std::vector<double>& u = u_rows[static_cast<std::size_t>(j)];
+      named->push_back({group(j), nullptr, what, [&cfg, &u] { return gearilc::SimulateRecord(cfg, u); }});
+    } else {
+      named->push_back({group(j), &run.results[static_cast<std::size_t>(j)], what});
+    }
   }
   for (const auto& [role, j] : roles) links->push_back({role, group(j)});
 }
@@ -141,13 +147,13 @@ void Run(const RunOptions& opt) {
   // traces: the baseline, the trade-off trial, and u_exec of every trial
   const int tradeoff = run.selection.tradeoff;
   if (cfg.output.format == TraceFormat::kH5) {
-    std::vector<io::NamedTrial> named;
-    std::vector<io::GroupLink> links;
-    TraceSelection(cfg, &run, &named, &links);
     io::InputRows u;
     u.t_s = run.results[0].trace.t_s;
     for (std::size_t j = 0; j < run.u_exec_kN.size(); ++j) u.trials.push_back(static_cast<int>(j));
-    u.u_kN = std::move(run.u_exec_kN);  // written, not copied: nothing below reads them
+    u.u_kN = std::move(run.u_exec_kN);  // moved, not copied: only the writer reads them now
+    std::vector<io::NamedTrial> named;
+    std::vector<io::GroupLink> links;
+    TraceSelection(cfg, run, u.u_kN, &named, &links);
     io::WriteTraceH5(stage.Path("trace.h5"), named, links, &u, cfg);
   } else {
     io::WriteTraceCsv(stage.Path("baseline.csv"), run.results[0]);

@@ -4,8 +4,6 @@
 
 #include "gearilc/experiments/random.hpp"
 
-#include <optional>
-
 namespace gearilc {
 
 learner::Performance PerformanceOf(const TrialMetrics& m) {
@@ -61,15 +59,16 @@ std::size_t RecordBytes(const TrialResult& r) {
 
 }  // namespace
 
+TrialResult SimulateRecord(const Config& config, const std::vector<double>& u_exec_kN) {
+  TrialInput in;
+  in.u_kN = u_exec_kN;
+  return SimulateWithChannel(MakePlant(config), config.sampling, config.numerics, config.control, in);
+}
+
 void RestoreRecords(const Config& config, const std::vector<int>& trials, LearningRun* run) {
-  std::optional<Plant> plant;
   for (int j : trials) {
     if (j <= 0 || !run->Dropped(j)) continue;
-    if (!plant) plant.emplace(MakePlant(config));
-    TrialInput in;
-    in.u_kN = run->u_exec_kN[static_cast<std::size_t>(j)];
-    run->results[static_cast<std::size_t>(j)] =
-        SimulateWithChannel(*plant, config.sampling, config.numerics, config.control, in);
+    run->results[static_cast<std::size_t>(j)] = SimulateRecord(config, run->u_exec_kN[static_cast<std::size_t>(j)]);
     run->dropped[static_cast<std::size_t>(j)] = false;
   }
 }

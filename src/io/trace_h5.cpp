@@ -14,6 +14,7 @@
 #include <cstring>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -258,9 +259,13 @@ void WriteOrderSpectrum(H5::Group& g, const Trace& tr, const Config& config, Set
 }
 
 void WriteTrial(H5::H5File& file, const NamedTrial& nt, Sets& sets, const Config& config) {
+  // a record made for this group only, freed once its chunks are written
+  std::optional<TrialResult> made;
+  if (!nt.trial) made.emplace(nt.restore());
+  const TrialResult& rec = nt.trial ? *nt.trial : *made;
   H5::Group g = file.createGroup("/" + nt.group);
   if (!nt.description.empty()) StringAttribute(g, "description", nt.description);
-  const Trace& tr = nt.trial->trace;
+  const Trace& tr = rec.trace;
   H5::DataSet t = sets.Double(g, "t", tr.t_s, "s", "time");
   MakeScale(t, "t");
   // a trace built without the driver may lack the commanded force and the torques
@@ -300,7 +305,7 @@ void WriteTrial(H5::H5File& file, const NamedTrial& nt, Sets& sets, const Config
   StringAttribute(ev, "description", "switching events located by the integrator's root finding");
   std::vector<double> time, approach, energy;
   std::vector<int> kind, flank;
-  for (const auto& e : nt.trial->events) {
+  for (const auto& e : rec.events) {
     time.push_back(e.t_s);
     kind.push_back(static_cast<int>(e.kind));
     flank.push_back(e.flank);

@@ -55,6 +55,8 @@ struct LearningRun {
   bool Dropped(int j) const { return dropped[static_cast<std::size_t>(j)]; }
 };
 
+// a trial's record simulated again from its executed input (what the memory rule dropped)
+TrialResult SimulateRecord(const Config& config, const std::vector<double>& u_exec_kN);
 // simulate the dropped records of the given trials again (the others are left as they are)
 void RestoreRecords(const Config& config, const std::vector<int>& trials, LearningRun* run);
 

@@ -13,6 +13,7 @@
 //     `trial` (the trial index) and `t`;
 //   - the resolved config, its hash and the gearsim version as root attributes.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,8 +25,11 @@ namespace gearilc::io {
 // a trace to store under a group name, with one line saying what it is
 struct NamedTrial {
   std::string group;
-  const TrialResult* trial;
+  const TrialResult* trial;  // nullptr: made by restore, written, then freed
   std::string description;
+  // a record that is not in memory (a learning run's memory rule): made when its group is
+  // written, so a file of many such records never holds more than one of them
+  std::function<TrialResult()> restore = {};
 };
 // another name for a group (an HDF5 soft link): e.g. tradeoff -> trial_5
 struct GroupLink {

@@ -7,6 +7,7 @@
 #include <H5Cpp.h>
 #include <hdf5_hl.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
@@ -154,4 +155,34 @@ TEST_CASE("trace.h5's own chunk filter reads back through HDF5's: edge chunks, i
   b.close();
   std::filesystem::remove(packed);
   std::filesystem::remove(plain);
+}
+
+TEST_CASE("a record made as its group is written is the record itself (NamedTrial::restore)", "[io][h5]") {
+  TrialResult r;
+  for (int k = 0; k < 300; ++k) {
+    Observation o{1e-6 * k, 0.1, 2e-6, 2.5e8, 100.0 + k, 100.0, 2500.0, 5.0, 1, 1};
+    r.trace.Append(k * 1e-4, {1e-6 * std::sin(0.1 * k), 0.0, 1e-3 * k, 5.0}, o);
+  }
+  r.events = {{1.5e-4, EventKind::kContactLoss, 0}};
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string direct = (dir / "gearsim_direct.h5").string(), made = (dir / "gearsim_made.h5").string();
+  const Config cfg = testing::Nominal();
+  int calls = 0;
+  io::WriteTraceH5(direct, {{"trial_3", &r, "kept"}}, {}, nullptr, cfg);
+  io::WriteTraceH5(made, {{"trial_3", nullptr, "kept", [&] { ++calls; return r; }}}, {}, nullptr, cfg);
+  CHECK(calls == 1);
+  H5::H5File a(direct, H5F_ACC_RDONLY), b(made, H5F_ACC_RDONLY);
+  for (const char* name : {"/trial_3/x_rel", "/trial_3/theta_avg", "/trial_3/events/time"}) {
+    INFO(name);
+    H5::DataSet da = a.openDataSet(name), db = b.openDataSet(name);
+    const auto n = static_cast<std::size_t>(da.getSpace().getSimpleExtentNpoints());
+    std::vector<double> va(n), vb(static_cast<std::size_t>(db.getSpace().getSimpleExtentNpoints()));
+    da.read(va.data(), H5::PredType::NATIVE_DOUBLE);
+    db.read(vb.data(), H5::PredType::NATIVE_DOUBLE);
+    CHECK(va == vb);
+  }
+  a.close();
+  b.close();
+  std::filesystem::remove(direct);
+  std::filesystem::remove(made);
 }

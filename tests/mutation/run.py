@@ -10,7 +10,7 @@ and report which mutants the suite kills. A mutant survives when its tests still
 A mutant whose original text is not in its file once (the code moved), or that does not
 build, has failed: it is reported, the run goes on, and it counts against the score.
 
-Outside the default ctest: the 101 mutants (112 since) took 46 minutes with one build job (measured
+Outside the default ctest: the 101 mutants (114 since) took 46 minutes with one build job (measured
 2026-12-18 on two shared cores, with ccache): 38 of them for the 22 mutants of headers that
 20-67 files include (contact_law, mesh, the learner's), 8 for the 79 others; cloning,
 building and running the suite once adds 2 minutes with a warm ccache, 6 with a cold one.
@@ -331,6 +331,14 @@ MUTANTS = [
      "if (absent(\"windows.mid_end_s\")) c->windows.mid_end_s = horizon;", "[config]"),
     ("the learning window checked without learning", "src/config/config.cpp",
      "  if (learning.trials > 0) {\n    char window[96];", "  if (true) {\n    char window[96];", "[config]"),
+    # the memory rule (issue 26)
+    ("a dropped record restored from the wrong trial's input", "src/experiments/learning.cpp",
+     "run->results[static_cast<std::size_t>(j)] = SimulateRecord(config, run->u_exec_kN[static_cast<std::size_t>(j)]);",
+     "run->results[static_cast<std::size_t>(j)] = SimulateRecord(config, run->u_exec_kN[static_cast<std::size_t>(j - 1)]);",
+     "[memory]"),
+    ("every record kept past the rule", "src/experiments/learning.cpp",
+     "const bool keep = kept < kKeptRecords && kept_bytes + bytes <= kKeptRecordBytes;", "const bool keep = true;",
+     "[memory]"),
     # the section 3.6 spread scale
     ("spread_scale scales the control spreads too", "src/experiments/perturb.cpp",
      "d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + sigma[g] * rng.Normal(), o.factor_floor);\n  return d;",

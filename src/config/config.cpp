@@ -816,12 +816,17 @@ std::optional<Invalid> Config::Check() const {
       return Invalid{"learning.window_end_s", msg};
     }
   }
-  // a learning run keeps the record of every trial
+  // a learning run keeps every trial's executed input (and at most 11 records: the memory
+  // rule of docs/architecture.md), 8 bytes a sample: at most 4 GiB of them
   const double samples = sampling.SamplesOf(task);
-  if (samples * (learning.trials + 1) > 11.0 * Sampling::kMaxSamples)
-    return Invalid{"learning.trials", "a run of " + std::to_string(learning.trials + 1) + " trials of " +
-                                          std::to_string(static_cast<long long>(samples)) +
-                                          " samples keeps more trace than fits (at most 11 x 2000001 samples)"};
+  constexpr double kMaxInputSamples = 536870912.0;  // 2^29 x 8 bytes = 4 GiB
+  if (samples * (learning.trials + 1) > kMaxInputSamples) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "a run of %d trials of %lld samples keeps their executed inputs, %.1f GiB; at "
+                  "most 4 GiB (fewer trials, or a shorter horizon)", learning.trials + 1,
+                  static_cast<long long>(samples), samples * (learning.trials + 1) * 8.0 / 1073741824.0);
+    return Invalid{"learning.trials", msg};
+  }
   return std::nullopt;
 }
 

@@ -257,7 +257,10 @@ TEST_CASE("sizes and physics past any gear are refused, not run", "[config][boun
   }
   // each key in its range, together too many samples for memory
   CHECK(SetError({"task.horizon_s=300", "sampling.rate_Hz=10000"}).find("samples (T x fs + 1)") != std::string::npos);
-  CHECK(SetError({"task.horizon_s=100", "learning.trials=30"}).find("keeps more trace than fits") != std::string::npos);
+  // a learning run keeps every trial's input (8 bytes a sample), not every trial's trace
+  CHECK(SetError({"task.horizon_s=200", "learning.trials=300"}).find("keeps their executed inputs, 4.5 GiB; at most 4 GiB") !=
+        std::string::npos);
+  CHECK(SetError({"task.horizon_s=100", "learning.trials=30"}).empty());  // refused before the memory rule
   // a window with no sample in it would give NaN metrics
   CHECK(SetError({"windows.mid_start_s=0.40001", "windows.mid_end_s=0.40002"}).find("the mid window holds 0 samples") !=
         std::string::npos);

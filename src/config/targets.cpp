@@ -188,6 +188,10 @@ CalibrationSpec LoadCalibrationSpecFromString(const std::string& text, const std
     const config::Key* key = NumericKey(q.key);
     if (!key)
       r.Fail(p["key"], path + ".key", "'" + Shorten(q.key) + "' is not a numeric config key (gearsim keys)");
+    // the search moves continuously: an integer key would be handed 3.7 and every evaluation fail
+    if (key->kind == config::Kind::kInteger)
+      r.Fail(p["key"], path + ".key", q.key + " takes integers, and calibrate fits continuous keys: compare its "
+             "values with gearsim sweep --values " + q.key + "=...");
     if (!keys.insert(q.key).second) r.Fail(p["key"], path + ".key", q.key + " is fitted twice");
     q.min = r.Number(p["min"], path + ".min");
     q.max = r.Number(p["max"], path + ".max");

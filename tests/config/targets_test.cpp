@@ -81,6 +81,9 @@ TEST_CASE("a bad targets file is one line at its position", "[targets]") {
   CHECK(ErrorOf(p + "targets:\n  - {metric: dte_rms, value: 1}\n").rfind("t.yaml:4:14: targets[0].metric:", 0) == 0);
   CHECK(ErrorOf("parameters:\n  - {key: contact.law, min: 0, max: 1}\ntargets:\n  - {metric: dte_ac_rms_um, value: 1}\n")
             .find("not a numeric config key") != std::string::npos);
+  // an integer key would be handed non-integer values by the search: refused at the key
+  CHECK(ErrorOf("parameters:\n  - {key: learning.trials, min: 2, max: 8}\ntargets:\n  - {metric: dte_ac_rms_um, value: 1}\n")
+            .rfind("t.yaml:2:11: parameters[0].key: learning.trials takes integers", 0) == 0);
   CHECK(ErrorOf("parameters:\n  - {key: contact.damping_N_s_per_m, min: 5, max: 2}\ntargets:\n"
                 "  - {metric: dte_ac_rms_um, value: 1}\n")
             .rfind("t.yaml:2:51: parameters[0].max: must exceed min", 0) == 0);

@@ -15,6 +15,7 @@ config keys are read and set in the file's units (docs/config.md)."""
 import json
 import os
 import re
+import warnings
 
 import numpy as np
 
@@ -68,12 +69,21 @@ def _translate(call, *args):
         raise err from None
 
 
+class PlausibilityWarning(UserWarning):
+    """A config that loads but describes no real gear pair (a mesh frequency, damping ratio or
+    deflection past what gears have: docs/config.md, "Plausibility checks"), as the CLI warns."""
+
+
 class Config:
     """A validated config. cfg["key.path"] reads a numeric key in the file's units;
-    cfg.with_(**{"key.path": value}) is a new config with --set-style overrides."""
+    cfg.with_(**{"key.path": value}) is a new config with --set-style overrides. A config
+    implausible for a gear pair warns (PlausibilityWarning), as the CLI does; the
+    warnings module turns that into an error where wanted (the CLI's --strict)."""
 
     def __init__(self, core, loader, sets):
         self._core, self._loader, self._sets = core, loader, list(sets)
+        for key, message in _core.plausibility(core):
+            warnings.warn(f"{key}: {message}", PlausibilityWarning, stacklevel=3)
 
     def __getitem__(self, key):
         return self._core.value(key)

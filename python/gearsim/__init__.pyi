@@ -9,6 +9,8 @@ from . import learner as learner
 
 __version__: str
 
+class PlausibilityWarning(UserWarning): ...
+
 class ConfigError(ValueError):
     message: str
     file: Optional[str]

@@ -23,6 +23,7 @@
 #include "gearilc/io/batch_folder.hpp"
 #include "gearilc/io/summary_json.hpp"
 #include "gearilc/learner.hpp"
+#include "gearilc/model/plausibility.hpp"
 #include "gearilc/version.hpp"
 
 namespace py = pybind11;
@@ -184,6 +185,12 @@ PYBIND11_MODULE(_core, m) {
   m.def("simulate", &Simulate, py::arg("config"), py::arg("u_kN") = py::none(), py::arg("integrator") = "cvode",
         py::arg("controller") = py::none());
   m.def("learner_options", [](const Config& c) { return c.learning; }, "the config's learner options");
+  m.def("plausibility", [](const Config& c) {
+    // the CLI's warnings (model/plausibility.hpp) as (key, message) pairs
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto& w : CheckPlausibility(ApplyTerms(c.gear, c.terms), c.task).warnings) out.emplace_back(w.key, w.message);
+    return out;
+  }, "the plausibility warnings of a config: (key, message) pairs");
   m.def("derived", [](const Config& c) {
     const Derived d = ComputeDerived(ApplyTerms(c.gear, c.terms));
     return py::dict(py::arg("G_yu_kN_per_um") = d.G_yu_kN_per_um, py::arg("x_bias_m") = d.x_bias_m,

@@ -363,6 +363,25 @@ def test_a_keyword_typo_says_did_you_mean_in_python_words():
             raise AssertionError("a misspelt keyword loaded")
 
 
+def test_an_implausible_config_warns_as_the_cli_does():
+    import warnings
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        cfg = gearsim.load_config(NOMINAL)
+        assert not w, [str(x.message) for x in w]  # the paper's pair is a gear pair
+        cfg.with_(**{"contact.damping_N_s_per_m": 5e5})  # a damping ratio of 4.7
+    assert len(w) == 1 and issubclass(w[0].category, gearsim.PlausibilityWarning), w
+    assert str(w[0].message).startswith("contact.damping_N_s_per_m: the mesh damping ratio is 4.704"), str(w[0].message)
+    # the CLI's --strict, in Python words: warnings as errors
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", gearsim.PlausibilityWarning)
+        try:
+            cfg.with_(**{"contact.damping_N_s_per_m": 5e5})
+            raise AssertionError("no error")
+        except gearsim.PlausibilityWarning:
+            pass
+
+
 if __name__ == "__main__":
     failed = 0
     for name, f in sorted(globals().items()):

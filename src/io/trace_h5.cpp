@@ -89,33 +89,16 @@ class Sets {
     return p;
   }
 
-  // values (row-major, rank 1 or 2) into a dataset made with Layout
+  // the n values of a rank-1 dataset made with Layout
   template <class T>
-  void Write(H5::DataSet& ds, int rank, const hsize_t* dims, const T* values, const H5::PredType& type) {
-    hsize_t total = 1;
-    for (int i = 0; i < rank; ++i) total *= dims[i];
-    if (total == 0) return;
+  void Write(H5::DataSet& ds, const T* values, hsize_t n, const H5::PredType& type) {
+    if (n == 0) return;
     if (deflate_level_ <= 0) {
       ds.write(values, type);
       return;
     }
-    const hsize_t rows = rank == 2 ? dims[0] : 1, cols = dims[rank - 1], width = ChunkOf(rank, dims, rank - 1);
-    for (hsize_t r = 0; r < rows; ++r)
-      for (hsize_t c0 = 0; c0 < cols; c0 += width) {
-        PendingChunk p;
-        p.ds = ds;
-        p.element = sizeof(T);
-        if (rank == 2) {
-          p.offset[0] = r;
-          p.offset[1] = c0;
-        } else {
-          p.offset[0] = c0;
-        }
-        p.raw.assign(width * sizeof(T), 0);  // an edge chunk is stored whole, padded
-        const hsize_t n = std::min(width, cols - c0);
-        std::memcpy(p.raw.data(), values + r * cols + c0, n * sizeof(T));
-        Queue(std::move(p));
-      }
+    const hsize_t dims[1] = {n};
+    QueueRow(ds, 1, 0, values, n, ChunkOf(1, dims, 0));
   }
 
   // row r of a rank-2 dataset made with Layout
@@ -129,16 +112,7 @@ class Sets {
       ds.write(row, H5::PredType::NATIVE_DOUBLE, mem_space, file_space);
       return;
     }
-    const hsize_t width = ChunkOf(2, dims, 1);
-    for (hsize_t c0 = 0; c0 < dims[1]; c0 += width) {
-      PendingChunk p;
-      p.ds = ds;
-      p.offset[0] = r;
-      p.offset[1] = c0;
-      p.raw.assign(width * sizeof(double), 0);
-      std::memcpy(p.raw.data(), row + c0, std::min(width, dims[1] - c0) * sizeof(double));
-      Queue(std::move(p));
-    }
+    QueueRow(ds, 2, r, row, dims[1], ChunkOf(2, dims, 1));
   }
 
   template <class T>
@@ -146,7 +120,7 @@ class Sets {
                      const std::string& units, const std::string& long_name) {
     hsize_t dims[1] = {v.size()};
     H5::DataSet ds = g.createDataSet(name, type, H5::DataSpace(1, dims), Layout(1, dims));
-    Write(ds, 1, dims, v.data(), type);
+    Write(ds, v.data(), dims[0], type);
     Describe(ds, units, long_name);
     return ds;
   }
@@ -192,6 +166,22 @@ class Sets {
  private:
   static hsize_t ChunkOf(int rank, const hsize_t* dims, int i) {
     return std::min<hsize_t>(std::max<hsize_t>(dims[i], 1), i == rank - 1 ? 65536 : 1);
+  }
+
+  // the chunks of one row of n values (rank 1: the dataset; rank 2: row r), each padded to the
+  // whole chunk width (HDF5 stores an edge chunk whole)
+  template <class T>
+  void QueueRow(H5::DataSet& ds, int rank, hsize_t r, const T* values, hsize_t n, hsize_t width) {
+    for (hsize_t c0 = 0; c0 < n; c0 += width) {
+      PendingChunk p;
+      p.ds = ds;
+      p.element = sizeof(T);
+      p.offset[0] = rank == 2 ? r : c0;
+      p.offset[1] = rank == 2 ? c0 : 0;
+      p.raw.assign(width * sizeof(T), 0);
+      std::memcpy(p.raw.data(), values + c0, std::min(width, n - c0) * sizeof(T));
+      Queue(std::move(p));
+    }
   }
 
   // bounded: a long horizon's trace is not copied whole, and 8 MiB keeps both cores busy

@@ -488,8 +488,6 @@ void LoadTable(Context* ctx, const std::string& source, const Key& key, const st
     if (auto bad = key.check_rows(*c, element)) config::FailRow(table, *bad, path);
 }
 
-// after every value is read: what is required under the chosen models, what is given but
-// does not matter, then the tables
 // a constant-speed task has no transient: the windows the file leaves out cover the steady
 // state, from task.settle_s to the horizon (the metric windows are shifted by settle_s, so
 // they are stored from 0), and so does the learning window, with the default ramp where it fits
@@ -509,6 +507,8 @@ void DefaultSteadyWindows(const Context& ctx, Config* c) {
         std::min(c->learning.window_ramp_s, 0.25 * (c->learning.window_end_s - c->learning.window_start_s));
 }
 
+// after every value is read: what is required under the chosen models, what is given but
+// does not matter, then the tables
 void Complete(Context* ctx, const std::string& source, Config* c) {
   auto one = [&](const Key& key, const std::string& path, std::size_t element) {
     const bool applies = key.Applies(*c, element);
@@ -798,9 +798,7 @@ std::optional<Invalid> Config::Check() const {
       return Invalid{"learning.window_start_s", window + (" starts past the horizon " + Seconds(task.horizon_s))};
     if (!(learning.window_end_s <= task.horizon_s))
       return Invalid{"learning.window_end_s", window + (" ends past the horizon " + Seconds(task.horizon_s))};
-  }
-  // the window must weigh at least one grid sample, or learning silently does nothing
-  if (learning.trials > 0) {
+    // the window must weigh at least one grid sample, or learning silently does nothing
     const double fs = sampling.rate_Hz;
     const long k0 = std::max(0L, static_cast<long>(std::floor(learning.window_start_s * fs)));
     const long k1 = static_cast<long>(std::ceil(learning.window_end_s * fs));

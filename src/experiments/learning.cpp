@@ -106,8 +106,7 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
     const auto ju = static_cast<std::size_t>(j);
     const bool replayed = ju <= replay_upto && !replay->Dropped(j) && replay->u_exec_kN[ju] == in.u_kN;
     TrialResult r = replayed ? replay->results[ju] : SimulateWithChannel(plant, config.sampling, config.numerics, config.control, in);
-    lt.metrics = ComputeMetrics(r, config.windows.Effective(config.task), config.sampling,
-                                ExcitedOrdersOf(config.gear));
+    lt.metrics = MetricsOf(r, config);
     lt.stats = r.stats;
     lt.input_peak_kN = learner::MaxAbs(in.u_kN);
     lt.input_max_step_kN = learner::MaxIncrement(in.u_kN);
@@ -116,8 +115,7 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
     lt.decision = sup.Report(MeasuredFeedback(r.trace, x_bias, config.noise, j), MeasuresOf(lt.metrics));
     if (check) {
       const TrialResult rt = SimulateTightened(plant, config, in);
-      lt.check = CompareMetrics(lt.metrics, ComputeMetrics(rt, config.windows.Effective(config.task), config.sampling,
-                                ExcitedOrdersOf(config.gear)), config.check);
+      lt.check = CompareMetrics(lt.metrics, MetricsOf(rt, config), config.check);
     }
     if (!lt.decision.safe) ++run.unsafe_executed;
     if (!lt.decision.safe && lt.decision.retained) ++run.unsafe_retained;

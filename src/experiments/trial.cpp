@@ -40,6 +40,10 @@ TrialResult SimulateTightened(const Plant& plant, const Config& config, const Tr
   }
 }
 
+TrialMetrics MetricsOf(const TrialResult& result, const Config& config) {
+  return ComputeMetrics(result, config.windows.Effective(config.task), config.sampling, ExcitedOrdersOf(config.gear));
+}
+
 TrialOutcome RunTrial(const Config& config, const std::string& name, bool check,
                       const TrialInput& input) {
   Validate(config);
@@ -47,14 +51,11 @@ TrialOutcome RunTrial(const Config& config, const std::string& name, bool check,
   TrialOutcome out;
   out.name = name;
   out.result = SimulateWithChannel(plant, config.sampling, config.numerics, config.control, input);
-  out.metrics = ComputeMetrics(out.result, config.windows.Effective(config.task), config.sampling,
-                                ExcitedOrdersOf(config.gear));
+  out.metrics = MetricsOf(out.result, config);
   if (check) {
     // the same trial at tolerances tightened by the configured factor
     const TrialResult r = SimulateTightened(plant, config, input);
-    out.check = CompareMetrics(out.metrics, ComputeMetrics(r, config.windows.Effective(config.task), config.sampling,
-                                ExcitedOrdersOf(config.gear)),
-                               config.check);
+    out.check = CompareMetrics(out.metrics, MetricsOf(r, config), config.check);
   }
   return out;
 }

@@ -32,6 +32,9 @@ double RelativeChange(double a, double b);
 ConvergenceReport CompareMetrics(const TrialMetrics& nominal, const TrialMetrics& tight,
                                  const CheckOptions& options);
 
+// a trial's metrics under its config: the effective windows, every excited order in the fit
+TrialMetrics MetricsOf(const TrialResult& result, const Config& config);
+
 // an executed trial and what was measured on it
 struct TrialOutcome {
   std::string name;

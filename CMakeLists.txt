@@ -88,6 +88,8 @@ add_library(gearilc
   src/config/table_file.cpp
   src/config/targets.cpp
   src/model/params.cpp
+  src/model/hybrid_system.cpp
+  src/model/mesh_model.cpp
   src/model/plant.cpp
   src/model/periodic_curve.cpp
   src/model/mesh_stiffness.cpp

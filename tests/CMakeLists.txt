@@ -15,6 +15,8 @@ add_executable(gearsim_tests
   model/params_test.cpp
   model/plausibility_test.cpp
   model/contact_law_test.cpp
+  model/hybrid_system_test.cpp
+  model/mesh_model_test.cpp
   model/plant_test.cpp
   model/periodic_curve_test.cpp
   model/mesh_stiffness_test.cpp

@@ -63,9 +63,9 @@ class PythonController : public OnlineController {
  public:
   PythonController(py::function f, std::vector<double> u_kN) : f_(std::move(f)), u_(std::move(u_kN)) {}
   void Reset() override {}
-  void Act(long k, double t, const State& x, HeldInput* held) override {
+  void Act(long k, double t, const MeshState& x, HeldInput* held) override {
     py::gil_scoped_acquire hold;
-    const py::object r = f_(k, t, x[0], x[1], x[2], x[3]);
+    const py::object r = f_(k, t, x.x_rel_m, x.v_rel_m_per_s, x.theta_avg_rad, x.omega_avg_rad_per_s);
     // float, int, bool, NumPy scalars: what float() takes by __float__ or __index__, not a str
     const double fb = PyFloat_AsDouble(r.ptr());
     if (fb == -1.0 && PyErr_Occurred()) {

@@ -20,8 +20,7 @@ double MaxSpeedDeviation(const Trace& tr, const Task& task) {
 CompareResult RunCompare(const Config& config) {
   Validate(config);
   CompareResult out;
-  const Plant plant = MakePlant(config);
-  const double x_bias = plant.derived().x_bias_m;
+  const double x_bias = MakeSystem(config)->x_bias_m();
   const auto& o = config.compare;
 
   // CF-ILC first: its baseline is the no-control row

@@ -63,11 +63,11 @@ void ForceChannel::Reset() {
   commanded_.clear();
 }
 
-void ForceChannel::Act(long k, double, const State& x, HeldInput* held) {
+void ForceChannel::Act(long k, double, const MeshState& x, HeldInput* held) {
   const auto& f = o_.feedback;
   double u_fb = 0.0;
   if (f.law != FeedbackLaw::kNone) {
-    const double e = (x[0] - x_bias_m_) * 1e6;  // the DTE the learner measures, um
+    const double e = (x.x_rel_m - x_bias_m_) * 1e6;  // the DTE the learner measures, um
     const double rate = first_ ? 0.0 : (e - last_e_) * fs_;
     const double p = f.kp_kN_per_um * e + f.kd_kN_s_per_um * rate;
     if (f.law == FeedbackLaw::kPid) {
@@ -87,7 +87,7 @@ void ForceChannel::Act(long k, double, const State& x, HeldInput* held) {
   held->a_extra_rad_per_s2 = 0.0;
 }
 
-TrialResult SimulateWithChannel(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+TrialResult SimulateWithChannel(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics,
                                 const ControlOptions& control, const TrialInput& input) {
   if (input.controller || !control.active()) return SimulateTrial(plant, sampling, numerics, input);
   if (control.feedback.law == FeedbackLaw::kNone) {
@@ -99,7 +99,7 @@ TrialResult SimulateWithChannel(const Plant& plant, const Sampling& sampling, co
       r.trace.F_cmd_N[k] = 1000.0 * input.u_kN[k];
     return r;
   }
-  ForceChannel channel(control, sampling.rate_Hz, plant.derived().x_bias_m, input.u_kN);
+  ForceChannel channel(control, sampling.rate_Hz, plant.x_bias_m(), input.u_kN);
   TrialInput in;
   in.x0 = input.x0;
   in.controller = &channel;

@@ -62,7 +62,7 @@ std::size_t RecordBytes(const TrialResult& r) {
 TrialResult SimulateRecord(const Config& config, const std::vector<double>& u_exec_kN) {
   TrialInput in;
   in.u_kN = u_exec_kN;
-  return SimulateWithChannel(MakePlant(config), config.sampling, config.numerics, config.control, in);
+  return SimulateWithChannel(*MakeSystem(config), config.sampling, config.numerics, config.control, in);
 }
 
 void RestoreRecords(const Config& config, const std::vector<int>& trials, LearningRun* run) {
@@ -75,7 +75,7 @@ void RestoreRecords(const Config& config, const std::vector<int>& trials, Learni
 
 LearningRun RunLearning(const Config& config, bool check, const LearningRun* replay) {
   Validate(config);
-  const Plant plant = MakePlant(config);
+  const auto plant = MakeSystem(config);
   const auto& o = config.learning;
   const std::size_t n = static_cast<std::size_t>(std::lround(config.task.horizon_s * config.sampling.rate_Hz)) + 1;
   LearningRun run;
@@ -88,8 +88,8 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
     replay_upto = replay->trials.size();
     if (!replay->rejected.empty()) replay_upto = static_cast<std::size_t>(replay->rejected.front());
   }
-  const double x_bias = plant.derived().x_bias_m;
-  learner::Supervisor sup(learner::UpdateOperators(o, n, config.sampling.rate_Hz, plant.derived().G_yu_kN_per_um));
+  const double x_bias = plant->x_bias_m();
+  learner::Supervisor sup(learner::UpdateOperators(o, n, config.sampling.rate_Hz, plant->G_yu_kN_per_um()));
   sup.Start(MeasuredFeedback(run.baseline.result.trace, x_bias, config.noise, 0), MeasuresOf(run.baseline.metrics));
   run.u_exec_kN.push_back(std::vector<double>(n, 0.0));
   run.results.push_back(run.baseline.result);
@@ -105,7 +105,7 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
     lt.trial = j;
     const auto ju = static_cast<std::size_t>(j);
     const bool replayed = ju <= replay_upto && !replay->Dropped(j) && replay->u_exec_kN[ju] == in.u_kN;
-    TrialResult r = replayed ? replay->results[ju] : SimulateWithChannel(plant, config.sampling, config.numerics, config.control, in);
+    TrialResult r = replayed ? replay->results[ju] : SimulateWithChannel(*plant, config.sampling, config.numerics, config.control, in);
     lt.metrics = MetricsOf(r, config);
     lt.stats = r.stats;
     lt.input_peak_kN = learner::MaxAbs(in.u_kN);
@@ -114,7 +114,7 @@ LearningRun RunLearning(const Config& config, bool check, const LearningRun* rep
                    lt.input_max_step_kN <= o.du_max_kN + 1e-12;
     lt.decision = sup.Report(MeasuredFeedback(r.trace, x_bias, config.noise, j), MeasuresOf(lt.metrics));
     if (check) {
-      const TrialResult rt = SimulateTightened(plant, config, in);
+      const TrialResult rt = SimulateTightened(*plant, config, in);
       lt.check = CompareMetrics(lt.metrics, MetricsOf(rt, config), config.check);
     }
     if (!lt.decision.safe) ++run.unsafe_executed;

@@ -65,13 +65,13 @@ void Orders(const TrialMetrics& m, SweepPoint* pt) {
 
 // one point; x0: the continuation's start (none: the nominal initial state); returns the
 // state the trial ended in
-std::optional<State> RunPoint(const ConfigMaker& make, const SweepSpec& spec, long p, int branch,
-                              const std::optional<State>& x0, SweepPoint* pt) {
+std::optional<StateVector> RunPoint(const ConfigMaker& make, const SweepSpec& spec, long p, int branch,
+                                    const std::optional<StateVector>& x0, SweepPoint* pt) {
   const auto start = std::chrono::steady_clock::now();
   pt->point = p;
   pt->branch = branch;
   pt->values = spec.ValuesAt(p);
-  std::optional<State> end;
+  std::optional<StateVector> end;
   try {
     const Config c = make(spec.OverridesAt(p));
     if (spec.learning) {
@@ -89,14 +89,14 @@ std::optional<State> RunPoint(const ConfigMaker& make, const SweepSpec& spec, lo
       TrialInput in;
       if (x0) {
         // carry the vibration and the phase; the speed is the new point's own
-        const State s = MakePlant(c).InitialState();
-        in.x0 = State{(*x0)[0], (*x0)[1], (*x0)[2], s[3]};
+        const StateVector s = MakeSystem(c)->InitialState();
+        in.x0 = *x0;
+        in.x0->back() = s.back();
       }
       const TrialOutcome o = RunTrial(c, "point", false, in);
       pt->metrics = o.metrics;
       Orders(o.metrics, pt);
-      const auto& tr = o.result.trace;
-      end = State{tr.x_rel_m.back(), tr.v_rel_m_per_s.back(), tr.theta_avg_rad.back(), tr.omega_avg_rad_per_s.back()};
+      end = o.result.final_state;
     }
   } catch (const SolverFailure& e) {
     pt->failed = true;
@@ -124,7 +124,7 @@ SweepItem RunSweepItem(const ConfigMaker& make, const SweepSpec& spec, long item
   // a branch: up is the values in the order given, down the reverse
   const bool down = spec.continuation == Continuation::kDown || (spec.continuation == Continuation::kBoth && item == 1);
   const long n = spec.Points();
-  std::optional<State> x;
+  std::optional<StateVector> x;
   for (long i = 0; i < n; ++i) {
     SweepPoint pt;
     x = RunPoint(make, spec, down ? n - 1 - i : i, down ? 2 : 1, x, &pt);

@@ -9,6 +9,8 @@ namespace gearilc {
 
 Plant MakePlant(const Config& c) { return Plant(ApplyTerms(c.gear, c.terms), c.task); }
 
+std::unique_ptr<const HybridSystem> MakeSystem(const Config& c) { return std::make_unique<Plant>(MakePlant(c)); }
+
 double RelativeChange(double a, double b) {
   const double scale = std::max(std::fabs(a), std::fabs(b));
   return scale == 0.0 ? 0.0 : std::fabs(a - b) / scale;
@@ -29,7 +31,7 @@ ConvergenceReport CompareMetrics(const TrialMetrics& nominal, const TrialMetrics
   return r;
 }
 
-TrialResult SimulateTightened(const Plant& plant, const Config& config, const TrialInput& input) {
+TrialResult SimulateTightened(const HybridSystem& plant, const Config& config, const TrialInput& input) {
   const Numerics tight = config.numerics.Tightened(config.check.tighten_factor);
   try {
     return SimulateWithChannel(plant, config.sampling, tight, config.control, input);
@@ -47,7 +49,8 @@ TrialMetrics MetricsOf(const TrialResult& result, const Config& config) {
 TrialOutcome RunTrial(const Config& config, const std::string& name, bool check,
                       const TrialInput& input) {
   Validate(config);
-  const Plant plant = MakePlant(config);
+  const auto system = MakeSystem(config);
+  const HybridSystem& plant = *system;
   TrialOutcome out;
   out.name = name;
   out.result = SimulateWithChannel(plant, config.sampling, config.numerics, config.control, input);

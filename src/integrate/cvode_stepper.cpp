@@ -13,14 +13,15 @@
 
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 namespace gearilc {
 
 namespace {
 
-State ToState(N_Vector y) {
+StateVector ToState(N_Vector y, std::size_t n) {
   const double* p = N_VGetArrayPointer(y);
-  return {p[0], p[1], p[2], p[3]};
+  return StateVector(p, p + n);
 }
 
 class CvodeStepper : public Stepper {
@@ -42,19 +43,21 @@ class CvodeStepper : public Stepper {
   const char* name() const override { return "cvode"; }
   bool LocatesRoots() const override { return true; }
 
-  void Restart(const OdeSystem* system, double t, const State& y, const PerSurface<Direction>& dir) override {
+  void Restart(const OdeSystem* system, double t, std::span<const double> y, std::span<const Direction> dir) override {
     system_ = system;
+    if (mem_ && (system->size() != n_ || system->witness_count() != n_g_)) throw StepperError("the system changed size");
+    n_ = system->size();
+    n_g_ = system->witness_count();
     double* yp = N_VGetArrayPointer(Vector());
-    for (int i = 0; i < 4; ++i) yp[i] = y[i];
+    for (std::size_t i = 0; i < n_; ++i) yp[i] = y[i];
     if (!mem_) {
       Create(t);
     } else {
       Harvest();
       Check(CVodeReInit(mem_, t, y_), "CVodeReInit");
     }
-    int d[kNumSurfaces];
-    for (Surface s : kSurfaces) d[static_cast<int>(s)] = static_cast<int>(dir[s]);
-    Check(CVodeSetRootDirection(mem_, d), "CVodeSetRootDirection");
+    for (std::size_t i = 0; i < n_g_; ++i) dir_[i] = static_cast<int>(dir[i]);
+    Check(CVodeSetRootDirection(mem_, dir_.data()), "CVodeSetRootDirection");
   }
 
   void SetStopTime(double t_stop) override { Check(CVodeSetStopTime(mem_, t_stop), "CVodeSetStopTime"); }
@@ -63,20 +66,20 @@ class CvodeStepper : public Stepper {
     StepResult r;
     const int flag = CVode(mem_, t_stop, y_, &r.t, CV_ONE_STEP);
     Check(flag, "CVode");
-    r.y = ToState(y_);
+    r.y = ToState(y_, n_);
     r.at_stop = flag == CV_TSTOP_RETURN || r.t >= t_stop;
     if (flag == CV_ROOT_RETURN) {
-      int found[kNumSurfaces];
-      Check(CVodeGetRootInfo(mem_, found), "CVodeGetRootInfo");
+      Check(CVodeGetRootInfo(mem_, found_.data()), "CVodeGetRootInfo");
       r.root = true;
-      for (Surface s : kSurfaces) r.roots[s] = found[static_cast<int>(s)] != 0;
+      r.roots.resize(n_g_);
+      for (std::size_t i = 0; i < n_g_; ++i) r.roots[i] = found_[i] != 0;
     }
     return r;
   }
 
-  State StateAt(double t) override {
+  StateVector StateAt(double t) override {
     Check(CVodeGetDky(mem_, t, 0, dky_), "CVodeGetDky");
-    return ToState(dky_);
+    return ToState(dky_, n_);
   }
 
   void AddStats(SolverStats* s) override {
@@ -92,17 +95,12 @@ class CvodeStepper : public Stepper {
  private:
   static int RhsCallback(realtype t, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<CvodeStepper*>(user);
-    State dx;
-    self->system_->Rhs(t, ToState(y), &dx);
-    double* out = N_VGetArrayPointer(ydot);
-    for (int i = 0; i < 4; ++i) out[i] = dx[i];
+    self->system_->Rhs(t, {N_VGetArrayPointer(y), self->n_}, {N_VGetArrayPointer(ydot), self->n_});
     return 0;
   }
   static int RootCallback(realtype t, N_Vector y, realtype* gout, void* user) {
     auto* self = static_cast<CvodeStepper*>(user);
-    PerSurface<double> g;
-    self->system_->Witnesses(t, ToState(y), &g);
-    for (int i = 0; i < kNumSurfaces; ++i) gout[i] = g.values[static_cast<std::size_t>(i)];
+    self->system_->Witnesses(t, {N_VGetArrayPointer(y), self->n_}, {gout, self->n_g_});
     return 0;
   }
   // keep CVODE's own message for the failure report instead of printing it
@@ -112,18 +110,19 @@ class CvodeStepper : public Stepper {
 
   N_Vector Vector() {
     if (!ctx_ && SUNContext_Create(nullptr, &ctx_) != 0) throw StepperError("SUNContext_Create failed");
-    if (!y_) y_ = N_VNew_Serial(4, ctx_);
+    if (!y_) y_ = N_VNew_Serial(static_cast<sunindextype>(n_), ctx_);
     return y_;
   }
 
   void Create(double t) {
-    atol_ = N_VNew_Serial(4, ctx_);
-    dky_ = N_VNew_Serial(4, ctx_);
+    const auto n = static_cast<sunindextype>(n_);
+    atol_ = N_VNew_Serial(n, ctx_);
+    dky_ = N_VNew_Serial(n, ctx_);
     double* ap = N_VGetArrayPointer(atol_);
-    ap[0] = numerics_.atol_x_m;
-    ap[1] = numerics_.atol_v_m_per_s;
-    ap[2] = numerics_.atol_theta_rad;
-    ap[3] = numerics_.atol_omega_rad_per_s;
+    const auto atol = AbsoluteTolerances(system_->Kinds(), numerics_);
+    for (std::size_t i = 0; i < n_; ++i) ap[i] = atol[i];
+    dir_.assign(n_g_, 0);
+    found_.assign(n_g_, 0);
     const bool adams = numerics_.method == CvodeMethod::kAdams;
     mem_ = CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx_);
     if (!mem_) throw StepperError("CVodeCreate failed");
@@ -133,15 +132,15 @@ class CvodeStepper : public Stepper {
     Check(CVodeSVtolerances(mem_, numerics_.rtol, atol_), "CVodeSVtolerances");
     Check(CVodeSetMaxStep(mem_, numerics_.max_step_s), "CVodeSetMaxStep");
     Check(CVodeSetMaxNumSteps(mem_, numerics_.max_steps), "CVodeSetMaxNumSteps");
-    Check(CVodeRootInit(mem_, kNumSurfaces, RootCallback), "CVodeRootInit");
+    Check(CVodeRootInit(mem_, static_cast<int>(n_g_), RootCallback), "CVodeRootInit");
     Check(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
     if (adams) {
       // non-stiff: functional (fixed-point) iteration, no Jacobian
       nls_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
       Check(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
     } else {
-      // BDF: Newton with a dense 4x4 difference-quotient Jacobian
-      A_ = SUNDenseMatrix(4, 4, ctx_);
+      // BDF: Newton with a dense difference-quotient Jacobian
+      A_ = SUNDenseMatrix(n, n, ctx_);
       ls_ = SUNLinSol_Dense(y_, A_, ctx_);
       Check(CVodeSetLinearSolver(mem_, ls_, A_), "CVodeSetLinearSolver");
     }
@@ -180,6 +179,8 @@ class CvodeStepper : public Stepper {
   SUNNonlinearSolver nls_ = nullptr;
   SUNMatrix A_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
+  std::size_t n_ = 0, n_g_ = 0;       // states, witnesses
+  std::vector<int> dir_, found_;       // root directions and root info, one per witness
   long steps_ = 0, rhs_ = 0, g_ = 0, etf_ = 0, ncf_ = 0;
   std::string last_error_;
 };

@@ -8,37 +8,63 @@
 namespace gearilc {
 
 namespace {
-std::string DescribeFailure(const std::string& what, double t, const State& x, const Mode& m) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "%s at t = %.9f s; state x_rel = %.9g um, v_rel = %.6g m/s, theta_avg = %.9g rad, "
-                "omega_avg = %.9g rad/s; mode flank %+d%s%s",
-                what.c_str(), t, x[0] * 1e6, x[1], x[2], x[3], static_cast<int>(m.flank),
-                m.clipped ? " clipped" : "", m.floored ? " floored" : "");
-  return buf;
+std::string DescribeFailure(const std::string& what, double t, const std::string& state_text) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, " at t = %.9f s; ", t);
+  return what + buf + state_text;
 }
+
+std::unique_ptr<Stepper> MakeCvode(const Sampling&, const Numerics& numerics) { return MakeCvodeStepper(numerics); }
 }  // namespace
 
-SolverFailure::SolverFailure(const std::string& what, double t_s, const State& x, const Mode& mode)
-    : std::runtime_error(DescribeFailure(what, t_s, x, mode)), reason_(what), t_s_(t_s), x_(x), mode_(mode) {}
+SolverFailure::SolverFailure(const std::string& what, double t_s, StateVector x, Modes modes, std::string state_text)
+    : std::runtime_error(DescribeFailure(what, t_s, state_text)),
+      reason_(what),
+      t_s_(t_s),
+      x_(std::move(x)),
+      modes_(std::move(modes)),
+      state_text_(std::move(state_text)) {}
 
-TrialResult SimulateTrial(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+std::vector<double> AbsoluteTolerances(const std::vector<CoordinateKind>& kinds, const Numerics& numerics) {
+  std::vector<double> atol;
+  for (CoordinateKind k : kinds) {
+    if (k == CoordinateKind::kLength) {
+      atol.push_back(numerics.atol_x_m);
+      atol.push_back(numerics.atol_v_m_per_s);
+    } else {
+      atol.push_back(numerics.atol_theta_rad);
+      atol.push_back(numerics.atol_omega_rad_per_s);
+    }
+  }
+  return atol;
+}
+
+// in the order of IntegratorKind: CVODE integrates split coordinates when numerics.zoh_split
+// asks; RK4 steps on the sample grid in direct coordinates, so the held input never splits a step
+const std::vector<StepperEntry>& Steppers() {
+  static const std::vector<StepperEntry> entries = {{"cvode", MakeCvode, true}, {"rk4", MakeRk4Stepper, false}};
+  return entries;
+}
+
+TrialResult SimulateTrial(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics,
                           const TrialInput& input) {
-  if (numerics.integrator == IntegratorKind::kRk4) return RunRk4(plant, sampling, numerics, input);
-  return RunCvode(plant, sampling, numerics, input);
+  const StepperEntry& e = Steppers().at(static_cast<std::size_t>(numerics.integrator));
+  auto stepper = e.make(sampling, numerics);
+  return DriveTrial(plant, sampling, numerics, input, stepper.get(), e.split && numerics.zoh_split);
 }
 
-TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+TrialResult RunCvode(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics,
                      const TrialInput& input) {
-  auto stepper = MakeCvodeStepper(numerics);
-  return DriveTrial(plant, sampling, numerics, input, stepper.get(), numerics.zoh_split);
+  Numerics n = numerics;
+  n.integrator = IntegratorKind::kCvode;
+  return SimulateTrial(plant, sampling, n, input);
 }
 
-// RK4 steps on the sample grid in direct coordinates: the held input never splits a step
-TrialResult RunRk4(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+TrialResult RunRk4(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics,
                    const TrialInput& input) {
-  auto stepper = MakeRk4Stepper(sampling, numerics);
-  return DriveTrial(plant, sampling, numerics, input, stepper.get(), false);
+  Numerics n = numerics;
+  n.integrator = IntegratorKind::kRk4;
+  return SimulateTrial(plant, sampling, n, input);
 }
 
 }  // namespace gearilc

@@ -19,10 +19,13 @@ class Rk4Stepper : public Stepper {
   const char* name() const override { return "rk4"; }
   bool LocatesRoots() const override { return false; }
 
-  void Restart(const OdeSystem* system, double t, const State& y, const PerSurface<Direction>&) override {
+  void Restart(const OdeSystem* system, double t, std::span<const double> y, std::span<const Direction>) override {
     system_ = system;
     t0_ = t1_ = t;
-    y0_ = y1_ = y;
+    y0_.assign(y.begin(), y.end());
+    y1_ = y0_;
+    const std::size_t n = y0_.size();
+    for (auto* v : {&k1_, &k2_, &k3_, &k4_, &tmp_}) v->assign(n, 0.0);
     // the next fine point after t (a restart inside an interval keeps that interval's end)
     while (FineTime(next_) <= t) ++next_;
   }
@@ -43,7 +46,7 @@ class Rk4Stepper : public Stepper {
     return r;
   }
 
-  State StateAt(double t) override {
+  StateVector StateAt(double t) override {
     if (t == t1_) return y1_;
     return Advance(y0_, t - t0_);
   }
@@ -60,17 +63,17 @@ class Rk4Stepper : public Stepper {
     return (static_cast<double>(j / n_sub_) + static_cast<double>(j % n_sub_) / static_cast<double>(n_sub_)) / fs_;
   }
 
-  State Advance(const State& x, double h) {
-    State k1, k2, k3, k4, tmp;
-    system_->Rhs(t0_, x, &k1);
-    for (int i = 0; i < 4; ++i) tmp[i] = x[i] + 0.5 * h * k1[i];
-    system_->Rhs(t0_ + 0.5 * h, tmp, &k2);
-    for (int i = 0; i < 4; ++i) tmp[i] = x[i] + 0.5 * h * k2[i];
-    system_->Rhs(t0_ + 0.5 * h, tmp, &k3);
-    for (int i = 0; i < 4; ++i) tmp[i] = x[i] + h * k3[i];
-    system_->Rhs(t0_ + h, tmp, &k4);
-    State out;
-    for (int i = 0; i < 4; ++i) out[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  StateVector Advance(const StateVector& x, double h) {
+    const std::size_t n = x.size();
+    system_->Rhs(t0_, x, k1_);
+    for (std::size_t i = 0; i < n; ++i) tmp_[i] = x[i] + 0.5 * h * k1_[i];
+    system_->Rhs(t0_ + 0.5 * h, tmp_, k2_);
+    for (std::size_t i = 0; i < n; ++i) tmp_[i] = x[i] + 0.5 * h * k2_[i];
+    system_->Rhs(t0_ + 0.5 * h, tmp_, k3_);
+    for (std::size_t i = 0; i < n; ++i) tmp_[i] = x[i] + h * k3_[i];
+    system_->Rhs(t0_ + h, tmp_, k4_);
+    StateVector out(n);
+    for (std::size_t i = 0; i < n; ++i) out[i] = x[i] + h / 6.0 * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
     rhs_ += 4;
     return out;
   }
@@ -79,7 +82,8 @@ class Rk4Stepper : public Stepper {
   long n_sub_;
   const OdeSystem* system_ = nullptr;
   double t0_ = 0.0, t1_ = 0.0, t_stop_ = 0.0;
-  State y0_{}, y1_{};
+  StateVector y0_, y1_;
+  StateVector k1_, k2_, k3_, k4_, tmp_;  // the stages, sized at the restart
   long next_ = 1;
   long steps_ = 0, rhs_ = 0;
 };

@@ -10,7 +10,7 @@
 
 namespace gearilc {
 
-std::vector<Segment> BuildSegments(const Plant& plant, const Sampling& sampling, const std::vector<double>& u_kN,
+std::vector<Segment> BuildSegments(const HybridSystem& plant, const Sampling& sampling, const std::vector<double>& u_kN,
                                    bool every_sample) {
   const double fs = sampling.rate_Hz;
   const Task& task = plant.task();
@@ -57,71 +57,118 @@ std::vector<Segment> BuildSegments(const Plant& plant, const Sampling& sampling,
   return segs;
 }
 
-Crossings Crossed(const PerSurface<double>& g0, const PerSurface<double>& g1, const PerSurface<Direction>& dir) {
-  Crossings c;
-  for (Surface s : kSurfaces) {
-    if (dir[s] == Direction::kRising) c[s] = g0[s] < 0.0 && g1[s] >= 0.0;
-    else if (dir[s] == Direction::kFalling) c[s] = g0[s] > 0.0 && g1[s] <= 0.0;
+std::vector<char> Crossed(std::span<const double> g0, std::span<const double> g1, std::span<const Direction> dir) {
+  std::vector<char> c(dir.size(), 0);
+  for (std::size_t i = 0; i < dir.size(); ++i) {
+    if (dir[i] == Direction::kRising) c[i] = g0[i] < 0.0 && g1[i] >= 0.0;
+    else if (dir[i] == Direction::kFalling) c[i] = g0[i] > 0.0 && g1[i] <= 0.0;
   }
   return c;
 }
 
 namespace {
 
+bool Any(const std::vector<char>& c) {
+  for (char b : c)
+    if (b) return true;
+  return false;
+}
+
 // the equations of a segment in plant coordinates, or in split coordinates z = x - x_c,
 // theta_z = theta - theta_c, omega_z = omega - omega_c for a held input (input_response.hpp)
 class SegmentSystem : public OdeSystem {
  public:
-  SegmentSystem(const Plant& plant, const InputResponse* split) : plant_(plant), split_(split) {}
-  Mode mode;
+  SegmentSystem(const HybridSystem& plant, const InputResponse* split)
+      : plant_(plant), split_(split), n_(plant.size()), shifted_(plant.size()) {
+    if (split_) direction_ = plant.Reference().direction;
+  }
+  Modes modes;
   Piece piece;     // the task piece and the stepwise disturbance of the segment
   HeldInput held;  // direct coordinates: the segment's held input
 
-  void Rhs(double t, const State& y, State* dx) const override {
+  std::size_t size() const override { return n_; }
+  std::size_t witness_count() const override { return plant_.witness_count(); }
+  std::vector<CoordinateKind> Kinds() const override { return plant_.Kinds(); }
+
+  void Rhs(double t, std::span<const double> y, std::span<double> dx) const override {
     if (!split_) {
-      plant_.Rhs(t, y, mode, piece, held, dx);
+      plant_.Rhs(t, y, modes, piece, held, dx);
       return;
     }
-    // z'' = (F_load - F_mesh(x, v)) / m + (k x_c + c v_c) / m: the held force is in x_c;
-    // theta_z' = omega_z and omega_z' = the stage's acceleration: the held one is in omega_c
-    const State r = Reference(t);
-    plant_.Rhs(t, Shifted(y, r, +1.0), mode, piece, HeldInput{}, dx);
-    (*dx)[0] = y[1];
-    (*dx)[1] += (split_->k() * r[0] + split_->c() * r[1]) / split_->m();
-    (*dx)[2] = y[3];
+    // z'' = (F_load - F_mesh(x, v)) / m + (k x_c + c v_c) / m along the held force's
+    // direction: the held force is in x_c; theta_z' = omega_z and omega_z' = the stage's
+    // acceleration: the held one is in omega_c
+    const Ref r = Reference(t);
+    Shift(y, r, +1.0, shifted_);
+    plant_.Rhs(t, shifted_, modes, piece, HeldInput{}, dx);
+    const double push = (split_->k() * r.x + split_->c() * r.v) / split_->m();
+    for (const auto& [p, coef] : direction_) {
+      dx[2 * p] = y[2 * p + 1];
+      dx[2 * p + 1] += coef * push;
+    }
+    dx[n_ - 2] = y[n_ - 1];
   }
-  void Witnesses(double t, const State& y, PerSurface<double>* g) const override {
-    plant_.Witnesses(ToPlant(t, y), mode, g);
+  void Witnesses(double t, std::span<const double> y, std::span<double> g) const override {
+    if (!split_) {
+      plant_.EvalWitnesses(y, modes, g);
+      return;
+    }
+    Shift(y, Reference(t), +1.0, shifted_);
+    plant_.EvalWitnesses(shifted_, modes, g);
   }
-  State ToPlant(double t, const State& y) const { return split_ ? Shifted(y, Reference(t), +1.0) : y; }
-  State FromPlant(double t, const State& x) const { return split_ ? Shifted(x, Reference(t), -1.0) : x; }
+  StateVector ToPlant(double t, const StateVector& y) const {
+    if (!split_) return y;
+    StateVector x(n_);
+    Shift(y, Reference(t), +1.0, x);
+    return x;
+  }
+  StateVector FromPlant(double t, const StateVector& x) const {
+    if (!split_) return x;
+    StateVector y(n_);
+    Shift(x, Reference(t), -1.0, y);
+    return y;
+  }
   // the input held at t, in direct coordinates
   HeldInput HeldAt(double t) const { return split_ ? HeldInput{split_->ForceAt(t), split_->AccelAt(t)} : held; }
   bool split() const { return split_ != nullptr; }
 
  private:
   // the reference at t: x_c, v_c, theta_c, omega_c (the last two 0 without a speed input)
-  State Reference(double t) const {
-    State r{};
-    split_->At(t, &r[0], &r[1]);
-    if (split_->has_speed()) split_->SpeedAt(t, &r[2], &r[3]);
+  struct Ref {
+    double x = 0.0, v = 0.0, theta = 0.0, omega = 0.0;
+  };
+  Ref Reference(double t) const {
+    Ref r;
+    split_->At(t, &r.x, &r.v);
+    if (split_->has_speed()) split_->SpeedAt(t, &r.theta, &r.omega);
     return r;
   }
-  // y + sign r; the angle and speed untouched without a speed input (same bits as before it)
-  State Shifted(const State& y, const State& r, double sign) const {
-    if (!split_->has_speed()) return {y[0] + sign * r[0], y[1] + sign * r[1], y[2], y[3]};
-    return {y[0] + sign * r[0], y[1] + sign * r[1], y[2] + sign * r[2], y[3] + sign * r[3]};
+  // out = y + sign r along the direction; the angle and speed untouched without a speed
+  // input (same bits as before it)
+  void Shift(std::span<const double> y, const Ref& r, double sign, std::span<double> out) const {
+    for (std::size_t i = 0; i < n_; ++i) out[i] = y[i];
+    for (const auto& [p, coef] : direction_) {
+      out[2 * p] = y[2 * p] + sign * (coef * r.x);
+      out[2 * p + 1] = y[2 * p + 1] + sign * (coef * r.v);
+    }
+    if (split_->has_speed()) {
+      out[n_ - 2] = y[n_ - 2] + sign * r.theta;
+      out[n_ - 1] = y[n_ - 1] + sign * r.omega;
+    }
   }
 
-  const Plant& plant_;
+  const HybridSystem& plant_;
   const InputResponse* split_;
+  std::size_t n_;
+  std::vector<std::pair<std::size_t, double>> direction_;
+  mutable StateVector shifted_;  // scratch: the plant state of y
 };
 
 class Driver {
  public:
   // split: the held input's reference response; online: the same object, extended here
   // sample by sample as the controller decides (null for an input given in advance)
-  Driver(const Plant& plant, const Sampling& sampling, const Numerics& numerics, const TrialInput& input,
+  Driver(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics, const TrialInput& input,
          Stepper* stepper, const InputResponse* split, InputResponse* online)
       : plant_(plant), numerics_(numerics), input_(input), stepper_(stepper), sys_(plant, split), online_(online),
         fs_(sampling.rate_Hz), start_(std::chrono::steady_clock::now()) {
@@ -130,10 +177,17 @@ class Driver {
       throw std::invalid_argument("input sequence has " + std::to_string(input.u_kN.size()) +
                                   " samples, the grid has " + std::to_string(n_samples_));
     x_ = input.x0 ? *input.x0 : plant.InitialState();
-    sys_.mode = plant.ClassifyMode(x_);
+    if (x_.size() != plant.size())
+      throw std::invalid_argument("initial state has " + std::to_string(x_.size()) + " entries, the model " +
+                                  std::to_string(plant.size()));
+    sys_.modes = plant.ClassifyModes(x_);
     sys_.held = HeldInput{InputForce(0), 0.0};
-    last_flank_ = sys_.mode.flank;
-    result_.trace.Reserve(static_cast<std::size_t>(n_samples_));
+    for (const Mode& m : sys_.modes) last_flank_.push_back(m.flank);
+    n_g_ = plant.witness_count();
+    g0_.resize(n_g_);
+    g1_.resize(n_g_);
+    dir_.resize(n_g_);
+    plant.ReserveRecord(static_cast<std::size_t>(n_samples_), &result_.trace);
   }
 
   TrialResult Run(const std::vector<Segment>& segments) {
@@ -147,10 +201,12 @@ class Driver {
     tr.F_cmd_N = tr.F_c_N;
     tr.T_pinion_N_m.resize(tr.F_c_N.size());
     tr.T_gear_N_m.resize(tr.F_c_N.size());
+    const auto [r_p, r_g] = plant_.ControlledRadii();
     for (std::size_t k = 0; k < tr.F_c_N.size(); ++k) {
-      tr.T_pinion_N_m[k] = plant_.derived().base_radius_pinion_m * tr.F_c_N[k];
-      tr.T_gear_N_m[k] = plant_.derived().base_radius_gear_m * tr.F_c_N[k];
+      tr.T_pinion_N_m[k] = r_p * tr.F_c_N[k];
+      tr.T_gear_N_m[k] = r_g * tr.F_c_N[k];
     }
+    result_.final_state = x_;
     stepper_->AddStats(&result_.stats);
     result_.stats.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     return std::move(result_);
@@ -162,14 +218,19 @@ class Driver {
     return input_.u_kN.empty() ? 0.0 : 1000.0 * input_.u_kN[static_cast<std::size_t>(k)];
   }
   long next_sample() const { return static_cast<long>(result_.trace.size()); }
-  void Emit(long k, const State& x) {
-    const double t = GridTime(k);
-    result_.trace.Append(t, x, plant_.Observe(t, x, sys_.mode, InputForce(k)));
-  }
-  void EmitThrough(long k_last, const State& x) {
+  void Emit(long k, const StateVector& x) { plant_.Record(GridTime(k), x, sys_.modes, InputForce(k), &result_.trace); }
+  void EmitThrough(long k_last, const StateVector& x) {
     while (next_sample() <= k_last) Emit(next_sample(), x);
   }
-  [[noreturn]] void Fail(const std::string& what) const { throw SolverFailure(what, t_, x_, sys_.mode); }
+  [[noreturn]] void Fail(const std::string& what) const { Throw(what, sys_.modes); }
+  [[noreturn]] void Throw(const std::string& what, const Modes& modes) const {
+    throw SolverFailure(what, t_, x_, modes, plant_.Describe(x_, modes));
+  }
+  // the directions watched in the current modes
+  const std::vector<Direction>& Armed() {
+    plant_.Directions(sys_.modes, dir_);
+    return dir_;
+  }
 
   // a segment: its stage and held input, a restart where the equations jump, then steps
   void RunSegment(const Segment& seg) {
@@ -177,12 +238,12 @@ class Driver {
     const Piece prev_piece = sys_.piece;
     const HeldInput prev_held = sys_.held;
     if (seg.stage != sys_.piece.stage && seg.t_begin_s > 0.0)
-      result_.events.push_back({t_, EventKind::kStageSwitch, static_cast<int>(sys_.mode.flank)});
+      result_.events.push_back({t_, EventKind::kStageSwitch, static_cast<int>(sys_.modes[0].flank)});
     sys_.piece = Piece{seg.stage, seg.F_dist_N};
     if (input_.controller) {
       // a controller decides at grid samples; a stop between samples keeps its decision
       if (seg.k_begin >= 0) {
-        input_.controller->Act(seg.k_begin, t_, x_, &sys_.held);
+        input_.controller->Act(seg.k_begin, t_, plant_.Controlled(x_), &sys_.held);
         if (online_) online_->Append(sys_.held.F_c_N, sys_.held.a_extra_rad_per_s2);
       }
     } else {
@@ -210,9 +271,9 @@ class Driver {
   void Restart(double t_stop) {
     if (!first_) ++result_.stats.reinits;
     first_ = false;
-    sys_.mode = Settle(sys_.mode);
+    sys_.modes = Settle(sys_.modes);
     try {
-      stepper_->Restart(&sys_, t_, sys_.FromPlant(t_, x_), plant_.Directions(sys_.mode));
+      stepper_->Restart(&sys_, t_, sys_.FromPlant(t_, x_), Armed());
       stepper_->SetStopTime(t_stop);
     } catch (const StepperError& e) {
       Fail(e.what());
@@ -226,20 +287,19 @@ class Driver {
       Bridge(seg, t_end);
       return true;
     }
-    PerSurface<double> g0;
-    if (!stepper_->LocatesRoots()) plant_.Witnesses(x_, sys_.mode, &g0);
+    if (!stepper_->LocatesRoots()) plant_.EvalWitnesses(x_, sys_.modes, g0_);
     StepResult r;
     try {
       r = stepper_->Step(t_end);
     } catch (const StepperError& e) {
       Fail(e.what());
     }
-    if (!stepper_->LocatesRoots()) Isolate(g0, &r);
+    if (!stepper_->LocatesRoots()) Isolate(&r);
     // fill the grid up to the time reached from the dense output of this step
     const long k_hi = r.at_stop || seg.k_end < 0 ? seg.k_last_inside : seg.k_end;
     while (next_sample() <= k_hi && GridTime(next_sample()) <= r.t) {
       const double tk = GridTime(next_sample());
-      State yk;
+      StateVector yk;
       try {
         yk = stepper_->StateAt(tk);
       } catch (const StepperError& e) {
@@ -255,7 +315,7 @@ class Driver {
       Fail("step budget exceeded (" + std::to_string(numerics_.max_steps) + " steps)");
     if (r.root) {
       // a located switch: the new mode from the surfaces that fired, then restart there
-      sys_.mode = HandleCrossing(sys_.mode, r.roots);
+      sys_.modes = HandleCrossing(sys_.modes, r.roots);
       if (r.at_stop) {
         if (seg.k_end >= 0) EmitThrough(seg.k_end, x_);
         dirty_ = true;  // the new mode is not armed in the stepper yet
@@ -272,26 +332,25 @@ class Driver {
   }
 
   // for a stepper that locates no roots: bisect the step for the earliest watched crossing
-  void Isolate(const PerSurface<double>& g0, StepResult* r) {
-    const auto dir = plant_.Directions(sys_.mode);
-    PerSurface<double> g1;
-    plant_.Witnesses(sys_.ToPlant(r->t, r->y), sys_.mode, &g1);
+  void Isolate(StepResult* r) {
+    const auto& dir = Armed();
+    plant_.EvalWitnesses(sys_.ToPlant(r->t, r->y), sys_.modes, g1_);
     result_.stats.witness_evals += 2;
-    Crossings crossed = Crossed(g0, g1, dir);
+    std::vector<char> crossed = Crossed(g0_, g1_, dir);
     if (!Any(crossed)) return;
     const double t0 = t_, h = r->t - t_;
     double lo = 0.0, hi = h;
-    State y_hi = r->y;
+    StateVector y_hi = r->y;
     while (hi - lo > numerics_.event_time_tol_s) {
       const double mid = 0.5 * (lo + hi);
-      const State ym = stepper_->StateAt(t0 + mid);
-      plant_.Witnesses(sys_.ToPlant(t0 + mid, ym), sys_.mode, &g1);
+      const StateVector ym = stepper_->StateAt(t0 + mid);
+      plant_.EvalWitnesses(sys_.ToPlant(t0 + mid, ym), sys_.modes, g1_);
       ++result_.stats.witness_evals;
-      const Crossings c = Crossed(g0, g1, dir);
+      std::vector<char> c = Crossed(g0_, g1_, dir);
       if (Any(c)) {
         hi = mid;
         y_hi = ym;
-        crossed = c;
+        crossed = std::move(c);
       } else {
         lo = mid;
       }
@@ -303,86 +362,96 @@ class Driver {
     }
     r->y = y_hi;
     r->root = true;
-    r->roots = crossed;
+    r->roots = std::move(crossed);
   }
 
   // one explicit Euler step across a round-off gap, its witnesses checked across it
   void Bridge(const Segment& seg, double t_end) {
-    PerSurface<double> g0, g1;
-    plant_.Witnesses(x_, sys_.mode, &g0);
-    State dx;
-    plant_.Rhs(t_, x_, sys_.mode, sys_.piece, sys_.HeldAt(t_), &dx);
-    for (int i = 0; i < 4; ++i) x_[i] += (t_end - t_) * dx[i];
+    plant_.EvalWitnesses(x_, sys_.modes, g0_);
+    StateVector dx(x_.size());
+    plant_.Rhs(t_, x_, sys_.modes, sys_.piece, sys_.HeldAt(t_), dx);
+    for (std::size_t i = 0; i < x_.size(); ++i) x_[i] += (t_end - t_) * dx[i];
     ++result_.stats.rhs_evals;
     t_ = t_end;
-    plant_.Witnesses(x_, sys_.mode, &g1);
-    const Crossings crossed = Crossed(g0, g1, plant_.Directions(sys_.mode));
-    if (Any(crossed)) sys_.mode = HandleCrossing(sys_.mode, crossed);
+    plant_.EvalWitnesses(x_, sys_.modes, g1_);
+    const std::vector<char> crossed = Crossed(g0_, g1_, Armed());
+    if (Any(crossed)) sys_.modes = HandleCrossing(sys_.modes, crossed);
     if (seg.k_end >= 0) EmitThrough(seg.k_end, x_);
     dirty_ = true;  // x moved outside the stepper
   }
 
-  // a crossing was located at t: change mode, log events, guard against chattering
-  Mode HandleCrossing(const Mode& mode, const Crossings& crossed) {
-    const Mode next = plant_.Transition(mode, crossed);
-    const bool gap = crossed[Surface::kUpperGap] || crossed[Surface::kLowerGap];
-    // one event per surface crossed; a dead-zone crossing takes the clip with it
-    for (Surface s : kSurfaces) {
-      if (!crossed[s] || (s == Surface::kTrialForce && gap)) continue;
-      Event e{t_, Plant::KindOf(mode, next, last_flank_, s), static_cast<int>(next.flank)};
-      if (e.kind == EventKind::kReengagement || e.kind == EventKind::kFlankSwitch) {
-        e.approach_velocity_m_per_s = plant_.ApproachVelocity(x_, next.flank);
-        e.impact_energy_J = 0.5 * plant_.derived().equivalent_mass_kg * e.approach_velocity_m_per_s *
-                            e.approach_velocity_m_per_s;
+  // a crossing was located at t: change the modes of the meshes whose surfaces fired, log
+  // events, guard against chattering
+  Modes HandleCrossing(const Modes& modes, const std::vector<char>& crossed) {
+    Modes next = modes;
+    const int n_mesh = static_cast<int>(modes.size());
+    for (int m = 0; m < n_mesh; ++m) {
+      Crossings c;
+      for (Surface s : kSurfaces) c[s] = crossed[WitnessIndex(m, s)] != 0;
+      if (!gearilc::Any(c)) continue;
+      const Mode& from = modes[static_cast<std::size_t>(m)];
+      Mode& to = next[static_cast<std::size_t>(m)];
+      to = plant_.Transition(m, from, c);
+      const bool gap = c[Surface::kUpperGap] || c[Surface::kLowerGap];
+      // one event per surface crossed; a dead-zone crossing takes the clip with it
+      for (Surface s : kSurfaces) {
+        if (!c[s] || (s == Surface::kTrialForce && gap)) continue;
+        Flank& last = last_flank_[static_cast<std::size_t>(m)];
+        Event e{t_, KindOf(from, to, last, s), static_cast<int>(to.flank)};
+        e.mesh = m;
+        if (e.kind == EventKind::kReengagement || e.kind == EventKind::kFlankSwitch) {
+          const Impact imp = plant_.ImpactAt(x_, m, to.flank);
+          e.approach_velocity_m_per_s = imp.approach_velocity_m_per_s;
+          e.impact_energy_J = imp.impact_energy_J;
+        }
+        result_.events.push_back(e);
+        ++result_.stats.root_returns;
+        ++n_events_;
+        recent_.push_back(t_);
       }
-      result_.events.push_back(e);
-      ++result_.stats.root_returns;
-      ++n_events_;
-      recent_.push_back(t_);
+      if (to.flank != Flank::kNone) last_flank_[static_cast<std::size_t>(m)] = to.flank;
     }
-    if (next.flank != Flank::kNone) last_flank_ = next.flank;
     // chattering: too many events in a vanishing interval end the trial with a report
     while (static_cast<int>(recent_.size()) > numerics_.chatter_max_events) recent_.pop_front();
     if (static_cast<int>(recent_.size()) == numerics_.chatter_max_events &&
         recent_.back() - recent_.front() <= numerics_.chatter_window_s)
-      throw SolverFailure("chattering: " + std::to_string(numerics_.chatter_max_events) +
-                              " switching events within " + std::to_string(numerics_.chatter_window_s) + " s",
-                          t_, x_, next);
-    if (n_events_ > numerics_.max_events)
-      throw SolverFailure("event budget exceeded (" + std::to_string(numerics_.max_events) + ")", t_, x_, next);
+      Throw("chattering: " + std::to_string(numerics_.chatter_max_events) + " switching events within " +
+                std::to_string(numerics_.chatter_window_s) + " s",
+            next);
+    if (n_events_ > numerics_.max_events) Throw("event budget exceeded (" + std::to_string(numerics_.max_events) + ")", next);
     return next;
   }
 
   // make the mode agree with the state at a restart: a watched surface already on its far
   // side, or exactly on it and moving across (a root function zero at the restart would
   // never be reported), is handled here
-  Mode Settle(Mode mode) {
+  Modes Settle(Modes modes) {
     const HeldInput held = sys_.HeldAt(t_);
-    for (int pass = 0; pass < kNumSurfaces; ++pass) {
-      PerSurface<double> g;
-      plant_.Witnesses(x_, mode, &g);
-      const auto dir = plant_.Directions(mode);
-      Crossings pending;
+    std::vector<double> g(n_g_), gp(n_g_);
+    std::vector<char> pending(n_g_);
+    for (int pass = 0; pass < kNumSurfaces * static_cast<int>(modes.size()); ++pass) {
+      plant_.EvalWitnesses(x_, modes, g);
+      plant_.Directions(modes, dir_);
+      const auto& dir = dir_;
       bool zero = false;
-      for (Surface s : kSurfaces) {
-        pending[s] = (dir[s] == Direction::kRising && g[s] > 0.0) || (dir[s] == Direction::kFalling && g[s] < 0.0);
-        zero = zero || (dir[s] != Direction::kInactive && g[s] == 0.0);
+      for (std::size_t i = 0; i < n_g_; ++i) {
+        pending[i] = (dir[i] == Direction::kRising && g[i] > 0.0) || (dir[i] == Direction::kFalling && g[i] < 0.0);
+        zero = zero || (dir[i] != Direction::kInactive && g[i] == 0.0);
       }
       if (zero) {
         // exactly on a surface: probe which way the state moves with a tiny Euler step
-        State dx, probe;
-        plant_.Rhs(t_, x_, mode, sys_.piece, held, &dx);
-        for (int j = 0; j < 4; ++j) probe[j] = x_[j] + 1e-9 * dx[j];
-        PerSurface<double> gp;
-        plant_.Witnesses(probe, mode, &gp);
-        for (Surface s : kSurfaces)
-          if (g[s] == 0.0)
-            pending[s] = (dir[s] == Direction::kRising && gp[s] > 0.0) || (dir[s] == Direction::kFalling && gp[s] < 0.0);
+        StateVector dx(x_.size()), probe(x_.size());
+        plant_.Rhs(t_, x_, modes, sys_.piece, held, dx);
+        for (std::size_t j = 0; j < x_.size(); ++j) probe[j] = x_[j] + 1e-9 * dx[j];
+        plant_.EvalWitnesses(probe, modes, gp);
+        for (std::size_t i = 0; i < n_g_; ++i)
+          if (g[i] == 0.0)
+            pending[i] = (dir[i] == Direction::kRising && gp[i] > 0.0) || (dir[i] == Direction::kFalling && gp[i] < 0.0);
       }
-      if (!Any(pending)) return mode;
-      mode = HandleCrossing(mode, pending);
+      if (!Any(pending)) return modes;
+      modes = HandleCrossing(modes, pending);
     }
-    throw SolverFailure("the contact mode could not be made consistent with the state", t_, x_, mode);
+    Throw("the contact mode could not be made consistent with the state", modes);
   }
 
   void PatchHeld(long k, const HeldInput& held) {
@@ -390,7 +459,7 @@ class Driver {
     result_.trace.a_ctrl_rad_per_s2[static_cast<std::size_t>(k)] = held.a_extra_rad_per_s2;
   }
 
-  const Plant& plant_;
+  const HybridSystem& plant_;
   const Numerics& numerics_;
   const TrialInput& input_;
   Stepper* stepper_;
@@ -399,10 +468,13 @@ class Driver {
   double fs_;
   long n_samples_ = 0;
   double t_ = 0.0;
-  State x_{};
+  StateVector x_;
   bool first_ = true, dirty_ = false;
   long steps_ = 0, n_events_ = 0;
-  Flank last_flank_ = Flank::kNone;
+  std::vector<Flank> last_flank_;  // per mesh
+  std::size_t n_g_ = 0;            // witnesses
+  std::vector<double> g0_, g1_;    // witness values at a step's ends (bisection)
+  std::vector<Direction> dir_;     // the armed directions
   std::deque<double> recent_;  // times of the latest events, for the chattering guard
   std::chrono::steady_clock::time_point start_;
   TrialResult result_;
@@ -410,15 +482,14 @@ class Driver {
 
 }  // namespace
 
-TrialResult DriveTrial(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+TrialResult DriveTrial(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics,
                        const TrialInput& input, Stepper* stepper, bool split) {
   // with the split coordinates the held input needs no stop times: only the stages do (and,
   // for an online controller, every sample, where it decides, but without a restart)
   const bool online = input.controller != nullptr;
   const bool use_split = split && (!input.u_kN.empty() || online);
-  const auto& g = plant.gear();
-  InputResponse response(sampling.rate_Hz, plant.derived().equivalent_mass_kg, g.mesh_stiffness_N_per_m,
-                         g.contact_damping_N_s_per_m);
+  const SplitReference ref = plant.Reference();
+  InputResponse response(sampling.rate_Hz, ref.m_kg, ref.k_N_per_m, ref.c_N_s_per_m);
   if (use_split) {
     response.Reserve(static_cast<std::size_t>(std::lround(plant.task().horizon_s * sampling.rate_Hz)) + 1);
     // an input given in advance is appended whole; an online controller's as it decides

@@ -10,12 +10,18 @@ void Trace::Reserve(std::size_t n) {
   s_c.reserve(n);
 }
 
-void Trace::Append(double t, const State& x, const Observation& o) {
+void MeshTrace::Reserve(std::size_t n) {
+  for (auto* v : {&x_rel_m, &v_rel_m_per_s, &x_gap_m, &e_m, &k_t_N_per_m, &F_n_N, &F_mesh_N}) v->reserve(n);
+  I_c.reserve(n);
+  s_c.reserve(n);
+}
+
+void Trace::Append(double t, double x_rel, double v_rel, double theta, double omega, const Observation& o) {
   t_s.push_back(t);
-  x_rel_m.push_back(x[0]);
-  v_rel_m_per_s.push_back(x[1]);
-  theta_avg_rad.push_back(x[2]);
-  omega_avg_rad_per_s.push_back(x[3]);
+  x_rel_m.push_back(x_rel);
+  v_rel_m_per_s.push_back(v_rel);
+  theta_avg_rad.push_back(theta);
+  omega_avg_rad_per_s.push_back(omega);
   x_gap_m.push_back(o.x_gap_m);
   e_m.push_back(o.e_m);
   k_t_N_per_m.push_back(o.k_t_N_per_m);

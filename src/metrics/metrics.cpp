@@ -2,6 +2,7 @@
 
 #include "gearilc/metrics/orders.hpp"
 #include "gearilc/integrate/integrator.hpp"  // SolverFailure
+#include "gearilc/model/plant.hpp"          // DescribePairState
 
 #include <algorithm>
 #include <cmath>
@@ -36,7 +37,7 @@ void RequireFiniteMetrics(const TrialMetrics& m, const TrialResult& trial) {
     throw SolverFailure(std::string("the metric ") + name + " is " + (std::isnan(v) ? "nan" : "inf") +
                             ": the trial's signals are not finite (a parameter far outside a gear's range? "
                             "see the derived quantities printed at the start)",
-                        t, x, Mode{});
+                        t, StateVector(x.begin(), x.end()), Modes{Mode{}}, DescribePairState(x, Mode{}));
   }
 }
 

@@ -44,7 +44,7 @@ TEST_CASE("no-rollback comparator keeps the unsafe candidate and reports it", "[
 TEST_CASE("the measured feedback: DTE in um plus uniform noise from the trial's own stream", "[learning][noise]") {
   Trace tr;
   Observation o{};
-  for (int k = 0; k < 20000; ++k) tr.Append(k * 1e-4, {160e-6 + 1e-6 * std::sin(k * 0.01), 0, 0, 0}, o);
+  for (int k = 0; k < 20000; ++k) tr.Append(k * 1e-4, 160e-6 + 1e-6 * std::sin(k * 0.01), 0, 0, 0, o);
   NoiseOptions off;
   const auto clean = MeasuredFeedback(tr, 160e-6, off, 3);
   CHECK(clean[100] == Approx(std::sin(1.0)).margin(1e-9));  // (x - x_bias) in um

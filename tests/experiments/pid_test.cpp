@@ -17,7 +17,7 @@ TEST_CASE("unsaturated, the incremental PID is the positional PID differenced", 
   a.Reset();
   b.Reset();
   for (long k = 0; k < 5000; ++k) {
-    const State x{160e-6 + 20e-6 * std::sin(0.3 * k) + 1e-6 * std::cos(0.01 * k), 0, 0, 0};
+    const MeshState x{160e-6 + 20e-6 * std::sin(0.3 * k) + 1e-6 * std::cos(0.01 * k), 0, 0, 0};
     HeldInput ha, hb;
     a.Act(k, k / 1e4, x, &ha);
     b.Act(k, k / 1e4, x, &hb);
@@ -31,10 +31,10 @@ TEST_CASE("both PIDs respect the acceleration bound and push against the DTE", "
     SpeedPid p(form, {5.0, 100.0, 1e-3}, 20.0, 160e-6, 1e4);
     p.Reset();
     HeldInput h;
-    p.Act(0, 0, State{170e-6, 0, 0, 0}, &h);  // DTE 10 um above the bias: slow down
+    p.Act(0, 0, MeshState{170e-6, 0, 0, 0}, &h);  // DTE 10 um above the bias: slow down
     CHECK(h.a_extra_rad_per_s2 < 0.0);
     for (long k = 1; k < 2000; ++k) {
-      p.Act(k, k / 1e4, State{160e-6 + 50e-6 * std::sin(0.5 * k), 0, 0, 0}, &h);
+      p.Act(k, k / 1e4, MeshState{160e-6 + 50e-6 * std::sin(0.5 * k), 0, 0, 0}, &h);
       REQUIRE(std::fabs(h.a_extra_rad_per_s2) <= 20.0);
     }
     CHECK(p.peak_accel() == Approx(20.0));  // these gains do saturate
@@ -73,8 +73,8 @@ TEST_CASE("the positional PID does not integrate while saturated", "[pid]") {
   p.Reset();
   HeldInput h;
   long k = 0;
-  for (; k < 1000; ++k) p.Act(k, k / 1e4, State{x_bias - 10e-6, 0, 0, 0}, &h);  // e = +10 um: saturated
+  for (; k < 1000; ++k) p.Act(k, k / 1e4, MeshState{x_bias - 10e-6, 0, 0, 0}, &h);  // e = +10 um: saturated
   CHECK(h.a_extra_rad_per_s2 == 20.0);
-  p.Act(k, k / 1e4, State{x_bias, 0, 0, 0}, &h);  // e = 0: the integral alone, held where the bound began
+  p.Act(k, k / 1e4, MeshState{x_bias, 0, 0, 0}, &h);  // e = 0: the integral alone, held where the bound began
   CHECK(h.a_extra_rad_per_s2 == Approx(10.0).epsilon(0.02));
 }

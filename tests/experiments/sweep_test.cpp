@@ -60,7 +60,7 @@ TEST_CASE("a continuation point starts at the previous end, at its own speed", "
   const auto first = RunTrial(make({"contact.damping_N_s_per_m=5000"}), "x", false).result.trace;
   const Config c0 = make({"contact.damping_N_s_per_m=3000"});
   TrialInput in;
-  in.x0 = State{first.x_rel_m.back(), first.v_rel_m_per_s.back(), first.theta_avg_rad.back(),
+  in.x0 = StateVector{first.x_rel_m.back(), first.v_rel_m_per_s.back(), first.theta_avg_rad.back(),
                 MakePlant(c0).InitialState()[3]};
   const auto cont = RunTrial(c0, "x", false, in).metrics;
   CHECK(down.points[1].metrics.dte_ac_rms_um == cont.dte_ac_rms_um);

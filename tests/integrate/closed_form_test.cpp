@@ -49,7 +49,7 @@ TEST_CASE("an undamped unilateral impact lasts the closed-form time", "[closed_f
   TrialInput in;
   // in the dead zone, toward the loaded flank; slow enough not to reach the other flank after
   const double v0 = 0.2;
-  in.x0 = State{0.0, v0, 0.0, 0.0};
+  in.x0 = StateVector{0.0, v0, 0.0, 0.0};
   const double v1 = std::sqrt(v0 * v0 + 2.0 * F / m * b);
   const double t_c = (2.0 * M_PI - 2.0 * std::atan(v1 * k / (w * F))) / w;
   for (auto kind : {IntegratorKind::kCvode, IntegratorKind::kRk4}) {
@@ -75,7 +75,7 @@ TEST_CASE("energy is conserved through hundreds of undamped impacts", "[closed_f
   const double m = plant.derived().equivalent_mass_kg, k = c.gear.mesh_stiffness_N_per_m;
   const double F = c.gear.static_load_N, b = c.gear.half_backlash_m;
   TrialInput in;
-  in.x0 = State{0.0, 0.2, 0.0, 0.0};
+  in.x0 = StateVector{0.0, 0.2, 0.0, 0.0};
   auto drift = [&](const Numerics& n, long* impacts) {
     const auto r = SimulateTrial(plant, c.sampling, n, in);
     const auto& tr = r.trace;
@@ -109,7 +109,7 @@ TEST_CASE("a damped free decay follows the closed form, log decrement included",
   const double cm = c.gear.contact_damping_N_s_per_m, w = std::sqrt(k / m), z = cm / (2.0 * std::sqrt(k * m));
   const double wd = w * std::sqrt(1.0 - z * z), x_eq = c.gear.static_load_N / k, A = 20e-6;
   TrialInput in;
-  in.x0 = State{x_eq + A, 0.0, 0.0, 0.0};
+  in.x0 = StateVector{x_eq + A, 0.0, 0.0, 0.0};
   const auto r = SimulateTrial(plant, c.sampling, Tight(c, IntegratorKind::kCvode), in);
   double worst = 0.0;
   for (std::size_t i = 0; i < 200; ++i) {
@@ -132,7 +132,7 @@ TEST_CASE("the two-sided law with backlash: flight between the flanks, force on 
   const double cm = c.gear.contact_damping_N_s_per_m;
   const double v0 = -1.0, a = F / m;
   TrialInput in;
-  in.x0 = State{0.0, v0, 0.0, 0.0};
+  in.x0 = StateVector{0.0, v0, 0.0, 0.0};
   const auto r = SimulateTrial(plant, c.sampling, Tight(c, IntegratorKind::kCvode), in);
   // x = v0 t + a t^2 / 2 reaches -b first
   const double t_hit = (-v0 - std::sqrt(v0 * v0 - 2.0 * a * b)) / a;
@@ -233,7 +233,7 @@ TEST_CASE("a grazing contact shorter than a step: a documented limit that max_st
   const Plant plant = MakePlant(c);
   const double a = 2500.0 / plant.derived().equivalent_mass_kg, b = c.gear.half_backlash_m, eps = 1e-11;
   TrialInput in;
-  in.x0 = State{0.0, std::sqrt(2.0 * a * (b + eps)), 0.0, 0.0};  // apex at b + eps
+  in.x0 = StateVector{0.0, std::sqrt(2.0 * a * (b + eps)), 0.0, 0.0};  // apex at b + eps
   const double t_apex = in.x0->at(1) / a;
   auto contacts = [&](double max_step) {
     Numerics n = c.numerics;

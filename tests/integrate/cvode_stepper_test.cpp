@@ -25,9 +25,9 @@ TEST_CASE("CVODE locates y = 0 falling at t = pi / (2 w)", "[cvode_stepper]") {
   const Numerics n = Tight();
   auto st = MakeCvodeStepper(n);
   Oscillator o;
-  PerSurface<Direction> dir;
-  dir[Surface::kUpperGap] = Direction::kFalling;
-  st->Restart(&o, 0.0, {1.0, 0.0, 0.0, 0.0}, dir);
+  std::vector<Direction> dir = testing::kNoDirections;
+  dir[0] = Direction::kFalling;
+  st->Restart(&o, 0.0, testing::kOscStart, dir);
   st->SetStopTime(0.1);
   StepResult r;
   int steps = 0;
@@ -36,13 +36,13 @@ TEST_CASE("CVODE locates y = 0 falling at t = pi / (2 w)", "[cvode_stepper]") {
     ++steps;
   } while (!r.root && !r.at_stop && steps < 100000);
   REQUIRE(r.root);
-  CHECK(r.roots[Surface::kUpperGap]);
+  CHECK(r.roots[0]);
   CHECK(r.t == Approx(3.141592653589793 / (2 * o.w)).epsilon(1e-8));
   // dense output inside the step
   const double tm = r.t - 1e-6;
   CHECK(st->StateAt(tm)[0] == Approx(std::cos(o.w * tm)).margin(1e-7));
   // a restart from the root: the next root is the rising crossing, half a period later
-  dir[Surface::kUpperGap] = Direction::kRising;
+  dir[0] = Direction::kRising;
   st->Restart(&o, r.t, r.y, dir);
   const double t1 = r.t;
   do {
@@ -59,7 +59,7 @@ TEST_CASE("CVODE locates y = 0 falling at t = pi / (2 w)", "[cvode_stepper]") {
 TEST_CASE("CVODE stops exactly at the stop time", "[cvode_stepper]") {
   auto st = MakeCvodeStepper(Tight());
   Oscillator o;
-  st->Restart(&o, 0.0, {1.0, 0.0, 0.0, 0.0}, {});
+  st->Restart(&o, 0.0, testing::kOscStart, testing::kNoDirections);
   st->SetStopTime(0.0123);
   StepResult r;
   do {

@@ -53,7 +53,7 @@ TEST_CASE("free linear oscillation at sqrt(k / m_eq)", "[integrator]") {
   const Plant plant = MakePlant(c);
   const double x_bias = plant.derived().x_bias_m;
   TrialInput in;
-  in.x0 = State{x_bias + 5e-6, 0.0, 0.0, 0.0};
+  in.x0 = StateVector{x_bias + 5e-6, 0.0, 0.0, 0.0};
   for (auto kind : {IntegratorKind::kCvode, IntegratorKind::kRk4}) {
     // amplitude conservation over 1500 periods needs tighter CVODE tolerances than the
     // default (which loses 0.7 % of a 5 um amplitude to atol_v = 1e-8 m/s)
@@ -91,7 +91,7 @@ TEST_CASE("free flight across the gap: located event time against the closed for
   // x0 + v0 t + a t^2 / 2 = b
   const double t_star = (-v0 + std::sqrt(v0 * v0 + 2 * a * (b - x0))) / a;
   TrialInput in;
-  in.x0 = State{x0, v0, 0.0, 0.0};
+  in.x0 = StateVector{x0, v0, 0.0, 0.0};
   for (auto kind : {IntegratorKind::kCvode, IntegratorKind::kRk4}) {
     Numerics n = c.numerics;
     const auto r = SimulateTrial(plant, c.sampling, WithIntegrator(&n, kind), in);
@@ -125,7 +125,7 @@ TEST_CASE("a root exactly at a stop time and a grid time", "[integrator][traps]"
   const Plant plant = MakePlant(c);
   const double b = c.gear.half_backlash_m;
   TrialInput in;
-  in.x0 = State{0.0, b / 0.5, 0.0, 0.0};
+  in.x0 = StateVector{0.0, b / 0.5, 0.0, 0.0};
   for (auto kind : {IntegratorKind::kCvode, IntegratorKind::kRk4}) {
     Numerics n = c.numerics;
     const auto r = SimulateTrial(plant, c.sampling, WithIntegrator(&n, kind), in);
@@ -143,7 +143,7 @@ TEST_CASE("a root at the start of a segment is not lost or counted twice", "[int
   const Plant plant = MakePlant(c);
   const double b = c.gear.half_backlash_m;
   TrialInput in;
-  in.x0 = State{b, 0.01, 0.0, 0.0};
+  in.x0 = StateVector{b, 0.01, 0.0, 0.0};
   for (auto kind : {IntegratorKind::kCvode, IntegratorKind::kRk4}) {
     Numerics n = c.numerics;
     const auto r = SimulateTrial(plant, c.sampling, WithIntegrator(&n, kind), in);
@@ -165,7 +165,7 @@ TEST_CASE("simultaneous roots: undamped separation crosses the gap and the clip 
   c.terms.contact_damping = false;
   const Plant plant = MakePlant(c);
   TrialInput in;
-  in.x0 = State{180e-6, 0.0, 0.0, 0.0};  // 30 um compression under a 10 um preload: it bounces
+  in.x0 = StateVector{180e-6, 0.0, 0.0, 0.0};  // 30 um compression under a 10 um preload: it bounces
   const auto r = SimulateTrial(plant, c.sampling, c.numerics, in);
   const auto n = r.EventCounts();
   CHECK(n[static_cast<int>(EventKind::kContactLoss)] > 0);

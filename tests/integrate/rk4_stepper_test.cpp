@@ -19,7 +19,7 @@ double ErrorAt(double step_s, double t_end) {
   n.rk4_step_s = step_s;
   auto st = MakeRk4Stepper(s, n);
   Oscillator o;
-  st->Restart(&o, 0.0, {1.0, 0.0, 0.0, 0.0}, {});
+  st->Restart(&o, 0.0, testing::kOscStart, testing::kNoDirections);
   st->SetStopTime(t_end);
   StepResult r;
   do {
@@ -43,13 +43,13 @@ TEST_CASE("RK4 step ends land on the sample grid exactly, dense output between",
   n.rk4_step_s = 2.5e-4;
   auto st = MakeRk4Stepper(s, n);
   Oscillator o;
-  st->Restart(&o, 0.0, {1.0, 0.0, 0.0, 0.0}, {});
+  st->Restart(&o, 0.0, testing::kOscStart, testing::kNoDirections);
   st->SetStopTime(0.003);
   std::vector<double> ends;
   for (int i = 0; i < 12; ++i) ends.push_back(st->Step(0.003).t);
   CHECK(ends[3] == 1.0 / 1000.0);
   CHECK(ends[7] == 2.0 / 1000.0);
   CHECK(ends[11] == 0.003);
-  const State mid = st->StateAt(0.003 - 1e-4);
+  const StateVector mid = st->StateAt(0.003 - 1e-4);
   CHECK(mid[0] == Approx(std::cos(o.w * (0.003 - 1e-4))).margin(1e-6));
 }

@@ -30,16 +30,13 @@ TEST_CASE("segments stop at stage switches and at every input change", "[segment
 }
 
 TEST_CASE("a crossing counts only in the watched direction, landing on zero included", "[segment_driver]") {
-  PerSurface<double> g0, g1;
-  PerSurface<Direction> d;
-  g0.values = {-1, 1, 1, -1};
-  g1.values = {0, -1, 2, 1};
-  d.values = {Direction::kRising, Direction::kFalling, Direction::kFalling, Direction::kInactive};
-  const Crossings c = Crossed(g0, g1, d);
-  CHECK(c[Surface::kUpperGap]);
-  CHECK(c[Surface::kLowerGap]);
-  CHECK_FALSE(c[Surface::kTrialForce]);
-  CHECK_FALSE(c[Surface::kFloor]);
+  const std::vector<double> g0{-1, 1, 1, -1}, g1{0, -1, 2, 1};
+  const std::vector<Direction> d{Direction::kRising, Direction::kFalling, Direction::kFalling, Direction::kInactive};
+  const std::vector<char> c = Crossed(g0, g1, d);
+  CHECK(c[0]);
+  CHECK(c[1]);
+  CHECK_FALSE(c[2]);
+  CHECK_FALSE(c[3]);
 }
 
 namespace {
@@ -49,8 +46,8 @@ class Midpoint : public Stepper {
   explicit Midpoint(double h) : h_(h) {}
   const char* name() const override { return "midpoint"; }
   bool LocatesRoots() const override { return false; }
-  void Restart(const OdeSystem* s, double t, const State& y, const PerSurface<Direction>&) override {
-    sys_ = s, t0_ = t1_ = t, y0_ = y1_ = y;
+  void Restart(const OdeSystem* s, double t, std::span<const double> y, std::span<const Direction>) override {
+    sys_ = s, t0_ = t1_ = t, y0_.assign(y.begin(), y.end()), y1_ = y0_;
   }
   void SetStopTime(double t) override { stop_ = t; }
   StepResult Step(double t_stop) override {
@@ -62,23 +59,23 @@ class Midpoint : public Stepper {
     r.t = t, r.y = y1_, r.at_stop = t >= std::min(t_stop, stop_);
     return r;
   }
-  State StateAt(double t) override { return t == t1_ ? y1_ : Advance(t - t0_); }
+  StateVector StateAt(double t) override { return t == t1_ ? y1_ : Advance(t - t0_); }
   void AddStats(SolverStats* s) override { s->steps += 1; }
 
  private:
-  State Advance(double h) const {
-    State k1, k2, mid;
-    sys_->Rhs(t0_, y0_, &k1);
-    for (int i = 0; i < 4; ++i) mid[i] = y0_[i] + 0.5 * h * k1[i];
-    sys_->Rhs(t0_ + 0.5 * h, mid, &k2);
-    State out;
-    for (int i = 0; i < 4; ++i) out[i] = y0_[i] + h * k2[i];
+  StateVector Advance(double h) const {
+    const std::size_t n = y0_.size();
+    StateVector k1(n), k2(n), mid(n), out(n);
+    sys_->Rhs(t0_, y0_, k1);
+    for (std::size_t i = 0; i < n; ++i) mid[i] = y0_[i] + 0.5 * h * k1[i];
+    sys_->Rhs(t0_ + 0.5 * h, mid, k2);
+    for (std::size_t i = 0; i < n; ++i) out[i] = y0_[i] + h * k2[i];
     return out;
   }
   double h_;
   const OdeSystem* sys_ = nullptr;
   double t0_ = 0, t1_ = 0, stop_ = 0;
-  State y0_{}, y1_{};
+  StateVector y0_, y1_;
 };
 }  // namespace
 
@@ -96,7 +93,7 @@ TEST_CASE("any stepper drives a trial: a midpoint stepper matches RK4's events",
   c.learning.window_ramp_s = 0.001;
   const Plant plant = MakePlant(c);
   TrialInput in;
-  in.x0 = State{0.0, -0.2, 0.0, 0.0};  // inside the dead zone, moving toward -b_half
+  in.x0 = StateVector{0.0, -0.2, 0.0, 0.0};  // inside the dead zone, moving toward -b_half
   Midpoint mp(1e-7);
   const TrialResult a = DriveTrial(plant, c.sampling, c.numerics, in, &mp, false);
   const TrialResult b = RunRk4(plant, c.sampling, c.numerics, in);

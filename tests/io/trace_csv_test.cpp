@@ -13,7 +13,7 @@ using namespace gearilc;
 TEST_CASE("a trace CSV has 18 named columns and doubles that read back exactly", "[io][csv]") {
   TrialResult r;
   Observation o{1.0 / 3.0, 0.1, 2e-6, 2.5e8, 100.0, 100.0, 2500.0, 5.0, 1, -1};
-  r.trace.Append(0.0001, {160e-6 / 3.0, 0.01, 3.0, 100.0}, o);
+  r.trace.Append(0.0001, 160e-6 / 3.0, 0.01, 3.0, 100.0, o);
   const std::string path = (std::filesystem::temp_directory_path() / "gearsim_trace_test.csv").string();
   io::WriteTraceCsv(path, r);
   std::ifstream in(path);

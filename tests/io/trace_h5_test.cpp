@@ -28,7 +28,7 @@ std::string StringAttr(const H5::H5Object& obj, const std::string& name) {
 TEST_CASE("trace.h5 holds the signals with units, the events and the config", "[io][h5]") {
   TrialResult r;
   Observation o{1e-6, 0.1, 2e-6, 2.5e8, 100.0, 100.0, 2500.0, 5.0, 1, 1};
-  for (int k = 0; k < 5; ++k) r.trace.Append(k * 1e-4, {160e-6, 0.0, 0.0, 0.0}, o);
+  for (int k = 0; k < 5; ++k) r.trace.Append(k * 1e-4, 160e-6, 0.0, 0.0, 0.0, o);
   r.events = {{1.5e-4, EventKind::kContactLoss, 0}, {2.5e-4, EventKind::kReengagement, 1}};
   const std::string path = (std::filesystem::temp_directory_path() / "gearsim_trace_test.h5").string();
   io::InputRows in{r.trace.t_s, {0, 3}, {{0, 0, 0, 0, 0}, {0.1, 0.2, 0.3, 0.2, 0.1}}};
@@ -98,7 +98,7 @@ TEST_CASE("trace.h5 holds the signals with units, the events and the config", "[
 TEST_CASE("an HDF5 write failure is an error naming the path, not an abort", "[io][h5]") {
   TrialResult r;
   Observation o{};
-  for (int k = 0; k < 50000; ++k) r.trace.Append(k * 1e-4, {0.0, 0.0, 0.0, 0.0}, o);
+  for (int k = 0; k < 50000; ++k) r.trace.Append(k * 1e-4, 0.0, 0.0, 0.0, 0.0, o);
   // /dev/full takes the open and refuses every write with ENOSPC: a full disk
   try {
     io::WriteTraceH5("/dev/full", {{"baseline", &r, ""}}, {}, nullptr, testing::Nominal());
@@ -121,7 +121,7 @@ TEST_CASE("trace.h5's own chunk filter reads back through HDF5's: edge chunks, i
     std::memcpy(&bits, &m, sizeof bits);
     noise.push_back(bits);
     Observation o{1e-6 * k, 0.1, 2e-6, 2.5e8, 100.0 + k, 100.0, 2500.0, 5.0, 1, 1};
-    r.trace.Append(k * 1e-4, {bits, 0.0, 1e-3 * k, 5.0}, o);
+    r.trace.Append(k * 1e-4, bits, 0.0, 1e-3 * k, 5.0, o);
   }
   io::InputRows in{r.trace.t_s, {0, 1}, {std::vector<double>(70000, 0.0), noise}};
   const auto dir = std::filesystem::temp_directory_path();
@@ -161,7 +161,7 @@ TEST_CASE("a record made as its group is written is the record itself (NamedTria
   TrialResult r;
   for (int k = 0; k < 300; ++k) {
     Observation o{1e-6 * k, 0.1, 2e-6, 2.5e8, 100.0 + k, 100.0, 2500.0, 5.0, 1, 1};
-    r.trace.Append(k * 1e-4, {1e-6 * std::sin(0.1 * k), 0.0, 1e-3 * k, 5.0}, o);
+    r.trace.Append(k * 1e-4, 1e-6 * std::sin(0.1 * k), 0.0, 1e-3 * k, 5.0, o);
   }
   r.events = {{1.5e-4, EventKind::kContactLoss, 0}};
   const auto dir = std::filesystem::temp_directory_path();

@@ -38,7 +38,7 @@ TEST_CASE("contact loss and re-engagements on the grid", "[metrics]") {
     Observation o{};
     // dead zone on k = 3999 (just before the window), 4100..4109 and 5000
     o.I_c = (k == 3999 || (k >= 4100 && k < 4110) || k == 5000) ? 0 : 1;
-    r.trace.Append(k / 1e4, State{160e-6, 0, 0, 0}, o);
+    r.trace.Append(k / 1e4, 160e-6, 0, 0, 0, o);
   }
   const auto m = ComputeMetrics(r, c.windows, c.sampling);
   CHECK(m.contact_loss_pct == Approx(100.0 * 11 / 2001));
@@ -50,7 +50,7 @@ TEST_CASE("impact severity over the mid window: max, mean and energy of the loca
   TrialResult r;
   Observation o{};
   o.I_c = 1;
-  for (int k = 0; k <= 20000; ++k) r.trace.Append(k * 1e-4, {160e-6, 0.0, 0.0, 0.0}, o);
+  for (int k = 0; k <= 20000; ++k) r.trace.Append(k * 1e-4, 160e-6, 0.0, 0.0, 0.0, o);
   auto impact = [](double t, EventKind kind, double v) {
     Event e{t, kind, 1};
     e.approach_velocity_m_per_s = v;
@@ -84,7 +84,7 @@ TEST_CASE("a metric that is not finite is a solver failure naming it, never a re
       o.I_c = 1;
       // the state runs away from sample 4500 on (inside the mid window)
       const double x = k < 4500 ? 160e-6 : bad;
-      r.trace.Append(k / 1e4, State{x, 0, 0, 0}, o);
+      r.trace.Append(k / 1e4, x, 0, 0, 0, o);
     }
     try {
       (void)ComputeMetrics(r, c.windows.Effective(c.task), c.sampling, c.gear.teeth_pinion);
@@ -105,7 +105,7 @@ TEST_CASE("the mesh-order amplitudes are fitted with every excited order, so a r
     const double t = k / 1e4, th = 80.0 * t + 60.0 * t * t;
     const double x = 1e-6 * (12.0 * std::sin(25 * th) + 4.0 * std::sin(50 * th + 0.6) + 1.5 * std::sin(75 * th - 1.1) +
                              15.0 * std::sin(0.5 * th) + 5.0 * std::sin(th + 1.0));
-    r.trace.Append(t, State{160e-6 + x, 0, th, 80.0 + 120.0 * t}, Observation{});
+    r.trace.Append(t, 160e-6 + x, 0, th, 80.0 + 120.0 * t, Observation{});
   }
   ExcitedOrders orders;
   orders.mesh = {25, 50, 75};

@@ -74,7 +74,7 @@ class ForceChannel : public OnlineController {
  public:
   ForceChannel(const ControlOptions& options, double rate_Hz, double x_bias_m, std::vector<double> u_kN);
   void Reset() override;
-  void Act(long k, double t_s, const State& x, HeldInput* held) override;
+  void Act(long k, double t_s, const MeshState& x, HeldInput* held) override;
   // what was commanded at each sample (learned + feedback), N
   const std::vector<double>& commanded_N() const { return commanded_; }
 
@@ -90,7 +90,7 @@ class ForceChannel : public OnlineController {
 
 // the same trial with the configured force channel: the input given in advance is the
 // commanded one; the result's trace carries the commanded force beside the applied one
-TrialResult SimulateWithChannel(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+TrialResult SimulateWithChannel(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics,
                                 const ControlOptions& control, const TrialInput& input);
 
 // the options' consistency (ranges are in the key table); the key and a sentence

@@ -29,8 +29,8 @@ class SpeedPid : public OnlineController {
   }
 
   // e = -(x_rel - x_bias) in um: a positive DTE deviation asks for less speed (less load)
-  void Act(long /*k*/, double /*t*/, const State& x, HeldInput* held) override {
-    const double e = -(x[0] - x_bias_) * 1e6;
+  void Act(long /*k*/, double /*t*/, const MeshState& x, HeldInput* held) override {
+    const double e = -(x.x_rel_m - x_bias_) * 1e6;
     if (k_ == 0) {
       // no derivative kick at the first sample, and a bumpless start of the incremental
       // form from the proportional action (what the positional form outputs there)

@@ -3,6 +3,7 @@
 // convergence check at tightened tolerances, and what was measured. Experiments return
 // plain data; src/io formats it and computes nothing.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,10 +11,14 @@
 #include "gearilc/config/config.hpp"
 #include "gearilc/integrate/integrator.hpp"
 #include "gearilc/metrics/metrics.hpp"
+#include "gearilc/model/plant.hpp"
 
 namespace gearilc {
 
-// the plant a config describes, with its switched-off terms applied
+// the model a config describes, with its switched-off terms applied: the paper's pair, or
+// the drivetrain of a config with a drivetrain section
+std::unique_ptr<const HybridSystem> MakeSystem(const Config& config);
+// the paper's pair of a config (its gear, task and terms)
 Plant MakePlant(const Config& config);
 
 // one metric repeated at tightened tolerances
@@ -45,7 +50,7 @@ struct TrialOutcome {
 
 // the same trial at the tolerances of --check (numerics tightened by check.tighten_factor);
 // a solver failure there says so
-TrialResult SimulateTightened(const Plant& plant, const Config& config, const TrialInput& input);
+TrialResult SimulateTightened(const HybridSystem& plant, const Config& config, const TrialInput& input);
 
 // one uncontrolled trial of config (u = 0 unless input is given); throws SolverFailure
 TrialOutcome RunTrial(const Config& config, const std::string& name, bool check,

@@ -12,54 +12,72 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/model/params.hpp"
-#include "gearilc/model/plant.hpp"
+#include <memory>
+
+#include "gearilc/integrate/stepper.hpp"
 #include "gearilc/integrate/trace.hpp"
+#include "gearilc/model/hybrid_system.hpp"
+#include "gearilc/model/params.hpp"
 
 namespace gearilc {
 
-// a controller sampled on the grid: at each sample k it sees the state and sets what is held
-// on [t_k, t_{k+1}) (a line-of-action force and/or a speed-channel acceleration)
+// a controller sampled on the grid: at each sample k it sees the controlled mesh's state
+// and sets what is held on [t_k, t_{k+1}) (a line-of-action force and/or a speed-channel
+// acceleration)
 class OnlineController {
  public:
   virtual ~OnlineController() = default;
   virtual void Reset() = 0;
-  virtual void Act(long k, double t_s, const State& x, HeldInput* held) = 0;
+  virtual void Act(long k, double t_s, const MeshState& x, HeldInput* held) = 0;
 };
 
 // what a trial is driven by
 struct TrialInput {
   std::vector<double> u_kN;       // zero-order-held input on the grid (empty: none); Eq. 18
-  std::optional<State> x0;        // initial state override (default: Eq. 16)
+  std::optional<StateVector> x0;  // initial state override (default: Eq. 16)
   OnlineController* controller = nullptr;  // decides the held input sample by sample (u_kN unused)
 };
 
 // a trial the integrator could not finish: where, in what state, and why
 class SolverFailure : public std::runtime_error {
  public:
-  SolverFailure(const std::string& what, double t_s, const State& x, const Mode& mode);
+  // state_text: the model's one-line description of the state and modes (HybridSystem::Describe)
+  SolverFailure(const std::string& what, double t_s, StateVector x, Modes modes, std::string state_text);
   double t_s() const { return t_s_; }
-  const State& state() const { return x_; }
-  const Mode& mode() const { return mode_; }
+  const StateVector& state() const { return x_; }
+  const Modes& modes() const { return modes_; }
   const std::string& reason() const { return reason_; }  // what failed, without the time and state
   // the same failure, said to have happened in context (e.g. the --check repeat)
-  SolverFailure In(const std::string& context) const { return SolverFailure(context + ": " + reason_, t_s_, x_, mode_); }
+  SolverFailure In(const std::string& context) const {
+    return SolverFailure(context + ": " + reason_, t_s_, x_, modes_, state_text_);
+  }
 
  private:
   std::string reason_;
   double t_s_;
-  State x_;
-  Mode mode_;
+  StateVector x_;
+  Modes modes_;
+  std::string state_text_;
 };
 
+// the registry of steppers: a name, a factory, and whether CVODE-style split coordinates
+// absorb the held input (a stepper on the sample grid needs none); numerics.integrator
+// lists these names in this order
+struct StepperEntry {
+  const char* name;
+  std::unique_ptr<Stepper> (*make)(const Sampling& sampling, const Numerics& numerics);
+  bool split;
+};
+const std::vector<StepperEntry>& Steppers();
+
 // run one trial with the integrator the numerics select; throws SolverFailure
-TrialResult SimulateTrial(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+TrialResult SimulateTrial(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics,
                           const TrialInput& input = {});
 
 // the two integrators, callable directly
-TrialResult RunCvode(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+TrialResult RunCvode(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics,
                      const TrialInput& input);
-TrialResult RunRk4(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+TrialResult RunRk4(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics,
                    const TrialInput& input);
 
 }  // namespace gearilc

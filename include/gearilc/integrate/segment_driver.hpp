@@ -31,14 +31,14 @@ struct Segment {
 // stop times: the task's breakpoints, the disturbance's edges and table rows, and every
 // sample where the held input changes (every sample when an online controller decides the
 // input); a stop within 1e-9 samples of a grid sample is that sample
-std::vector<Segment> BuildSegments(const Plant& plant, const Sampling& sampling, const std::vector<double>& u_kN,
+std::vector<Segment> BuildSegments(const HybridSystem& plant, const Sampling& sampling, const std::vector<double>& u_kN,
                                    bool every_sample = false);
 
-// crossings between two witness vectors for the watched directions
-Crossings Crossed(const PerSurface<double>& g0, const PerSurface<double>& g1, const PerSurface<Direction>& dir);
+// crossings between two witness vectors for the watched directions (one entry per witness)
+std::vector<char> Crossed(std::span<const double> g0, std::span<const double> g1, std::span<const Direction> dir);
 
 // integrate one trial; split: integrate z = x - x_c for a held input (input_response.hpp)
-TrialResult DriveTrial(const Plant& plant, const Sampling& sampling, const Numerics& numerics,
+TrialResult DriveTrial(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics,
                        const TrialInput& input, Stepper* stepper, bool split);
 
 }  // namespace gearilc

@@ -1,15 +1,18 @@
 #pragma once
 // What an integrator is to the segment driver: a stepper that restarts, steps and gives
-// dense output, on equations the driver hands it. The driver (segment_driver.hpp) owns
-// the contact mode, event isolation, sample emission and budgets; a stepper knows nothing
-// of gears. A new integrator is one class implementing Stepper.
+// dense output, on equations the driver hands it, of a size known at run time. The driver
+// (segment_driver.hpp) owns the contact modes, event isolation, sample emission and
+// budgets; a stepper knows nothing of gears. A new integrator is one class implementing
+// Stepper and one entry of Steppers().
 
-#include <array>
+#include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "gearilc/integrate/trace.hpp"
-#include "gearilc/model/plant.hpp"
+#include "gearilc/model/hybrid_system.hpp"
 
 namespace gearilc {
 
@@ -18,17 +21,21 @@ namespace gearilc {
 class OdeSystem {
  public:
   virtual ~OdeSystem() = default;
-  virtual void Rhs(double t, const State& y, State* dydt) const = 0;
-  virtual void Witnesses(double t, const State& y, PerSurface<double>* g) const = 0;
+  virtual std::size_t size() const = 0;
+  virtual std::size_t witness_count() const = 0;
+  // the unit of each (position, velocity) pair: the absolute tolerances
+  virtual std::vector<CoordinateKind> Kinds() const = 0;
+  virtual void Rhs(double t, std::span<const double> y, std::span<double> dydt) const = 0;
+  virtual void Witnesses(double t, std::span<const double> y, std::span<double> g) const = 0;
 };
 
 // what one step reached
 struct StepResult {
-  double t = 0.0;        // time reached (t_stop exactly when at_stop)
-  State y{};             // the integrated state there
-  bool at_stop = false;  // the step ended at the stop time
-  bool root = false;     // a watched witness crossed at t (steppers that locate roots)
-  Crossings roots;       // which ones
+  double t = 0.0;          // time reached (t_stop exactly when at_stop)
+  StateVector y;           // the integrated state there
+  bool at_stop = false;    // the step ended at the stop time
+  bool root = false;       // a watched witness crossed at t (steppers that locate roots)
+  std::vector<char> roots;  // which ones, one per witness
 };
 
 // a stepper failed (the driver adds the time and state)
@@ -44,14 +51,17 @@ class Stepper {
   // true: Step() reports witness roots itself; false: the driver isolates them by bisection
   virtual bool LocatesRoots() const = 0;
   // (re)start at (t, y) on system: history discarded, the witnesses armed in directions dir
-  virtual void Restart(const OdeSystem* system, double t, const State& y, const PerSurface<Direction>& dir) = 0;
+  virtual void Restart(const OdeSystem* system, double t, std::span<const double> y, std::span<const Direction> dir) = 0;
   virtual void SetStopTime(double t_stop) = 0;
   // one step toward t_stop, never past it
   virtual StepResult Step(double t_stop) = 0;
   // the integrated state at t inside the last step (dense output)
-  virtual State StateAt(double t) = 0;
+  virtual StateVector StateAt(double t) = 0;
   // add the stepper's counters (steps, right-hand sides, witnesses, restarts) to stats
   virtual void AddStats(SolverStats* stats) = 0;
 };
+
+// the absolute tolerance of each state from its pair's kind
+std::vector<double> AbsoluteTolerances(const std::vector<CoordinateKind>& kinds, const Numerics& numerics);
 
 }  // namespace gearilc

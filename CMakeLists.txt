@@ -91,6 +91,7 @@ add_library(gearilc
   src/model/hybrid_system.cpp
   src/model/mesh_model.cpp
   src/model/plant.cpp
+  src/model/drivetrain.cpp
   src/model/periodic_curve.cpp
   src/model/mesh_stiffness.cpp
   src/model/plausibility.cpp
@@ -112,6 +113,7 @@ add_library(gearilc
   src/experiments/perturb.cpp
   src/experiments/batch.cpp
   src/experiments/compare.cpp
+  src/experiments/modes.cpp
   src/experiments/sweep.cpp
   src/experiments/calibrate.cpp
   src/io/output_stage.cpp
@@ -220,6 +222,7 @@ add_executable(gearsim
   apps/gearsim/cmd_calibrate.cpp
   apps/gearsim/cmd_merge.cpp
   apps/gearsim/cmd_compare.cpp
+  apps/gearsim/cmd_modes.cpp
   apps/gearsim/cmd_keys.cpp
   apps/gearsim/cmd_config.cpp
 )

@@ -137,6 +137,7 @@ void SetupAblate(CLI::App& app);
 void SetupPerturb(CLI::App& app);
 void SetupMerge(CLI::App& app);
 void SetupCompare(CLI::App& app);
+void SetupModes(CLI::App& app);
 void SetupSweep(CLI::App& app);
 void SetupCalibrate(CLI::App& app);
 void SetupKeys(CLI::App& app);

@@ -54,14 +54,44 @@ gearilc::Config LoadOrFail(const ConfigArgs& args, const std::vector<std::string
   } catch (const gearilc::ConfigError& e) {
     throw CommandError{kExitBadInput, e.what()};
   }
-  // what a gear dynamicist checks first, and a word where it is no gear's
-  const auto p = gearilc::CheckPlausibility(gearilc::ApplyTerms(cfg.gear, cfg.terms), cfg.task);
-  if (print_derived) std::printf("derived: %s\n", p.Brief().c_str());
-  for (const auto& w : p.warnings)
-    std::fprintf(stderr, "gearsim: %s: %s: %s\n", args.strict ? "error" : "warning", w.key.c_str(), w.message.c_str());
+  // what a gear dynamicist checks first, and a word where it is no gear's: the pair, or each
+  // drivetrain mesh between its two bodies (its load from the drivetrain's statics)
+  std::vector<std::pair<std::string, gearilc::PlausibilityReport>> reports;
+  if (cfg.drivetrain.empty()) {
+    reports.push_back({"", gearilc::CheckPlausibility(gearilc::ApplyTerms(cfg.gear, cfg.terms), cfg.task)});
+  } else {
+    const auto& d = cfg.drivetrain;
+    for (std::size_t i = 0; i < d.meshes.size(); ++i) {
+      gearilc::GearParams g = gearilc::ApplyTerms(d.meshes[i].params, cfg.terms);
+      g.inertia_pinion_kg_m2 = d.bodies[static_cast<std::size_t>(d.BodyIndex(d.meshes[i].pinion))].inertia_kg_m2;
+      g.inertia_gear_kg_m2 = d.bodies[static_cast<std::size_t>(d.BodyIndex(d.meshes[i].gear))].inertia_kg_m2;
+      reports.push_back({"drivetrain.meshes[" + std::to_string(i) + "]", gearilc::CheckPlausibility(g, cfg.task)});
+    }
+  }
+  std::size_t warned = 0;
+  for (std::size_t r = 0; r < reports.size(); ++r) {
+    const auto& [prefix, p] = reports[r];
+    if (print_derived) {
+      if (prefix.empty()) {
+        std::printf("derived: %s\n", p.Brief().c_str());
+      } else {
+        // a drivetrain mesh: its two bodies alone (the train's modes: gearsim modes)
+        std::printf("derived: mesh %s between its two bodies alone: f_n %.1f Hz, damping ratio %.3g (the "
+                    "drivetrain's modes: gearsim modes)\n",
+                    cfg.drivetrain.meshes[r].name.c_str(), p.natural_frequency_Hz, p.damping_ratio);
+      }
+    }
+    for (const auto& w : p.warnings) {
+      if (!prefix.empty() && w.key.rfind("load.", 0) == 0) continue;  // the pair's load: not a drivetrain's
+      std::string key = w.key;
+      if (!prefix.empty()) key = prefix + (key.rfind("gear.", 0) == 0 ? ".geometry" + key.substr(4) : "." + key);
+      std::fprintf(stderr, "gearsim: %s: %s: %s\n", args.strict ? "error" : "warning", key.c_str(), w.message.c_str());
+      ++warned;
+    }
+  }
   std::fflush(stdout);
-  if (args.strict && !p.warnings.empty())
-    throw CommandError{kExitBadInput, "--strict: " + std::to_string(p.warnings.size()) +
+  if (args.strict && warned > 0)
+    throw CommandError{kExitBadInput, "--strict: " + std::to_string(warned) +
                                           " plausibility warning(s) above; fix the config, or drop --strict"};
   return cfg;
 }
@@ -149,6 +179,7 @@ int gearsim::Main(int argc, char** argv) {
   gearsim::SetupAblate(app);
   gearsim::SetupPerturb(app);
   gearsim::SetupCompare(app);
+  gearsim::SetupModes(app);
   gearsim::SetupSweep(app);
   gearsim::SetupCalibrate(app);
   gearsim::SetupMerge(app);

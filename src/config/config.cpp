@@ -117,7 +117,8 @@ class Context {
   // a dict from Python arrives as one line of JSON: its columns locate nothing for the user
   explicit Context(std::string file) : file_(std::move(file)), located_(file_ != "(dict)") {}
 
-  [[noreturn]] void Fail(const Origin& at, const std::string& key, const std::string& msg) const {
+  [[noreturn]] void Fail(const Origin& at, const std::string& key_path, const std::string& msg) const {
+    const std::string key = Shown(key_path);
     std::ostringstream os;
     if (!at.assignment.empty()) {
       // the key, when it is not the one assigned (a field inside an assigned list)
@@ -152,6 +153,15 @@ class Context {
   }
 
   void Remember(const std::string& path, const Origin& o) { origins_[path] = o; }
+  // a drivetrain mesh's sections are read as the top-level sections they hold: its paths
+  // are shown under the mesh ("gear.module_mm" as "drivetrain.meshes[1].geometry.module_mm")
+  void ShowUnder(std::string prefix) { prefix_ = std::move(prefix); }
+  std::string Shown(const std::string& key) const {
+    if (prefix_.empty()) return key;
+    if (key == "(top level)" || key.empty()) return prefix_;
+    if (key == "gear" || key.rfind("gear.", 0) == 0) return prefix_ + ".geometry" + key.substr(4);
+    return prefix_ + "." + key;
+  }
   const Origin& OriginOf(const std::string& path) const {
     static const Origin none;
     auto it = origins_.find(path);
@@ -166,6 +176,7 @@ class Context {
   std::string file_;
   bool located_ = true;
   std::map<std::string, Origin> origins_;
+  std::string prefix_;
 };
 
 // a deprecated spelling warns once per process
@@ -343,7 +354,12 @@ Value ReadValue(const Context& ctx, const Key& key, const std::string& path, con
     case Kind::kPath:
       if (!n.IsScalar()) fail("expected a file name, got " + Describe(n));
       return n.Scalar();
-    case Kind::kList: break;
+    case Kind::kName:
+      if (!plain || !IsKeyName(n.Scalar()))
+        fail("expected a name (a letter, then letters, digits and _), got " + Describe(n));
+      return n.Scalar();
+    case Kind::kList:
+    case Kind::kSection: break;
   }
   fail("internal: not a scalar key");
   return {};
@@ -388,6 +404,7 @@ bool Ranged(const Key& key) { return key.kind == Kind::kNumber || key.kind == Ki
 
 // a key's value from the file (converted to the member's unit) into the config
 void ReadKey(Context* ctx, const Key& key, const std::string& path, std::size_t element, Config* c) {
+  if (key.kind == Kind::kSection) return;  // read as its own sections (ReadMeshModels)
   auto it = ctx->values.find(path);
   if (it == ctx->values.end()) return;
   Value v = ReadValue(*ctx, key, path, it->second);
@@ -466,7 +483,7 @@ void LoadTable(Context* ctx, const std::string& source, const Key& key, const st
                             (fs::exists(shown, ec) ? " (not a regular file)" : ": no such file") +
                             (from_file && fs::path(name).is_relative() ? " (a relative path is relative to the config file's folder)" : ""));
   key.set(*c, element, Value(shown));
-  const config::CsvTable table = config::ReadCsv(shown, key.csv_columns, path);
+  const config::CsvTable table = config::ReadCsv(shown, key.csv_columns, ctx->Shown(path));
   // each column within the range of the key it stands for (a TE of 1e300 um ran 40 s, then
   // failed with a 300-digit number)
   for (std::size_t col = 0; col < key.csv_bounds.size() && col < key.csv_columns.size(); ++col) {
@@ -480,12 +497,12 @@ void LoadTable(Context* ctx, const std::string& source, const Key& key, const st
       config::FailRow(table,
                       TableProblem{row, static_cast<int>(col),
                                            "like " + bound->path + ", " + RangeMessage(*bound, x) + " (got " + got + ")"},
-                      path);
+                      ctx->Shown(path));
     }
   }
   key.fill(*c, element, table.rows);
   if (key.check_rows)
-    if (auto bad = key.check_rows(*c, element)) config::FailRow(table, *bad, path);
+    if (auto bad = key.check_rows(*c, element)) config::FailRow(table, *bad, ctx->Shown(path));
 }
 
 // a constant-speed task has no transient: the windows the file leaves out cover the steady
@@ -507,20 +524,85 @@ void DefaultSteadyWindows(const Context& ctx, Config* c) {
         std::min(c->learning.window_ramp_s, 0.25 * (c->learning.window_end_s - c->learning.window_start_s));
 }
 
+// the sections a drivetrain mesh holds, and the keys of them it reads (a geometry has no inertias)
+bool MeshSectionKey(const Key& key) {
+  for (const char* s : {"stiffness.", "transmission_error.", "contact."})
+    if (key.path.rfind(s, 0) == 0) return true;
+  return key.path.rfind("gear.", 0) == 0 && key.path.find("inertia") == std::string::npos;
+}
+
 // after every value is read: what is required under the chosen models, what is given but
-// does not matter, then the tables
-void Complete(Context* ctx, const std::string& source, Config* c) {
+// does not matter, then the tables; only: the keys to complete (a mesh's sections), all when null
+void Complete(Context* ctx, const std::string& source, Config* c, bool (*only)(const Key&) = nullptr) {
   auto one = [&](const Key& key, const std::string& path, std::size_t element) {
+    if (key.kind == Kind::kSection) return;
     const bool applies = key.Applies(*c, element);
     if (key.required && applies) RequirePresent(*ctx, path, key.applies_when);
-    if (!applies && ctx->values.count(path)) WarnUnused(Where(source, ctx->OriginOf(path)), path, key.applies_when);
+    if (!applies && ctx->values.count(path))
+      WarnUnused(Where(source, ctx->OriginOf(path)), ctx->Shown(path), key.AppliesWhen(*c));
     if (applies && key.kind == Kind::kPath) LoadTable(ctx, source, key, path, element, c);
   };
   for (const auto& key : Keys()) {
+    if (only && !only(key)) continue;
     one(key, key.path, 0);
     if (key.kind != Kind::kList || !key.Applies(*c, 0)) continue;
     for (std::size_t i = 0; i < key.size(*c); ++i)
       for (const auto& f : key.fields) one(f, key.path + "[" + std::to_string(i) + "]." + f.Name(), i);
+  }
+}
+
+// what relates a mesh model's keys to each other (the stiffness model's table or ISO data,
+// the TE table), with the paths of the sections it was read from
+std::optional<Invalid> CheckMeshModel(const GearParams& gear) {
+  switch (gear.stiffness_model) {
+    case StiffnessModel::kHarmonics: break;
+    case StiffnessModel::kTable:
+      if (gear.stiffness_table.empty())
+        return Invalid{"stiffness.table_file", "stiffness.model is table, but no table was read"};
+      if (auto bad = CheckStiffnessTable(gear.stiffness_table))
+        return Invalid{"stiffness.table_file", "row " + std::to_string(bad->row + 1) + ": " + bad->message};
+      break;
+    case StiffnessModel::kIso6336:
+      if (auto bad = CheckIsoModel(gear)) return Invalid{"stiffness.model", "ISO 6336: " + *bad};
+      break;
+  }
+  if (!gear.te_table.empty())
+    if (auto bad = CheckTeTable(gear.te_table))
+      return Invalid{"transmission_error.table_file", "row " + std::to_string(bad->row + 1) + ": " + bad->message};
+  return std::nullopt;
+}
+
+// a drivetrain mesh's geometry, stiffness, transmission_error and contact: read by the keys
+// of the sections gear, stiffness, transmission_error and contact, as a document of their
+// own whose paths are shown under the mesh, into the mesh's params
+void ReadMeshModels(Context* ctx, const std::string& source, const std::map<std::string, std::string>& assigned,
+                    Config* c) {
+  for (std::size_t i = 0; i < c->drivetrain.meshes.size(); ++i) {
+    const std::string prefix = "drivetrain.meshes[" + std::to_string(i) + "]";
+    // a --set inside the mesh, under the section path it is read by
+    std::map<std::string, std::string> inside;
+    for (const auto& [path, text] : assigned) {
+      if (path.rfind(prefix + ".", 0) != 0) continue;
+      const std::string rest = path.substr(prefix.size() + 1);
+      inside[rest.rfind("geometry", 0) == 0 ? "gear" + rest.substr(8) : rest] = text;
+    }
+    YAML::Node root(YAML::NodeType::Map);
+    for (const auto& [name, section] : {std::pair{"geometry", "gear"}, {"stiffness", "stiffness"},
+                                        {"transmission_error", "transmission_error"}, {"contact", "contact"}})
+      if (auto it = ctx->values.find(prefix + "." + name); it != ctx->values.end()) root[section] = it->second;
+    Context sub(source);
+    sub.ShowUnder(prefix);
+    Config mesh;
+    mesh.source = source;
+    Scan(&sub, source, root, "", "", "", inside);
+    for (const auto& [path, node] : sub.values)
+      if (path.rfind("gear.inertia", 0) == 0)
+        sub.Fail(sub.OriginOf(path), path, "unknown key (a mesh's geometry is module_mm, teeth_pinion, teeth_gear, "
+                                           "pressure_angle_deg; a body's inertia is in drivetrain.bodies)");
+    ReadAll(&sub, &mesh);
+    Complete(&sub, source, &mesh, MeshSectionKey);
+    if (auto bad = CheckMeshModel(mesh.gear)) sub.Fail(*bad, mesh);
+    c->drivetrain.meshes[i].params = mesh.gear;
   }
 }
 
@@ -642,6 +724,7 @@ Config Parse(const std::string& text, const std::string& source, const std::vect
   c.overrides = overrides;
   Scan(&ctx, source, root, "", "", "", assigned);
   ReadAll(&ctx, &c);
+  ReadMeshModels(&ctx, source, assigned, &c);
   DefaultSteadyWindows(ctx, &c);
   Complete(&ctx, source, &c);
   if (auto bad = c.Check()) ctx.Fail(*bad, c);
@@ -712,6 +795,7 @@ void EmitValue(YAML::Emitter& e, const Key& key, const Config& c, std::size_t el
       if (for_hash && key.digest) e << "fnv1a:" + Fnv1a(key.digest(c, element));
       else e << YAML::DoubleQuoted << std::get<std::string>(v);
       break;
+    case Kind::kName: e << std::get<std::string>(v); break;
     case Kind::kNumber: e << FileNumber(key.conversion, std::get<double>(v)); break;
     case Kind::kInteger: e << static_cast<long long>(std::get<std::int64_t>(v)); break;
     case Kind::kBoolean: e << std::get<bool>(v); break;
@@ -719,7 +803,8 @@ void EmitValue(YAML::Emitter& e, const Key& key, const Config& c, std::size_t el
       if (auto word = std::get_if<std::string>(&v)) e << *word;
       else e << key.choices.at(static_cast<std::size_t>(std::get<std::int64_t>(v)));
       break;
-    case Kind::kList: break;
+    case Kind::kList:
+    case Kind::kSection: break;
   }
 }
 
@@ -731,7 +816,7 @@ std::string Seconds(double t) {
 }
 
 std::optional<Invalid> CheckRange(const Key& key, const Config& c, std::size_t element, const std::string& path) {
-  if (key.kind == Kind::kPath) return std::nullopt;
+  if (key.kind == Kind::kPath || key.kind == Kind::kName || key.kind == Kind::kSection) return std::nullopt;
   if (key.kind == Kind::kChoice) {
     const Value v = key.get(c, element);
     const auto* word = std::get_if<std::string>(&v);
@@ -763,23 +848,27 @@ std::optional<Invalid> Config::Check() const {
       for (const auto& f : key.fields)
         if (auto bad = CheckRange(f, *this, i, key.path + "[" + std::to_string(i) + "]." + f.Name())) return bad;
   }
-  // then what relates keys to each other
-  if (auto bad = gear.Check()) return bad;
-  switch (gear.stiffness_model) {
-    case StiffnessModel::kHarmonics: break;
-    case StiffnessModel::kTable:
-      if (gear.stiffness_table.empty())
-        return Invalid{"stiffness.table_file", "stiffness.model is table, but no table was read"};
-      if (auto bad = CheckStiffnessTable(gear.stiffness_table))
-        return Invalid{"stiffness.table_file", "row " + std::to_string(bad->row + 1) + ": " + bad->message};
-      break;
-    case StiffnessModel::kIso6336:
-      if (auto bad = CheckIsoModel(gear)) return Invalid{"stiffness.model", "ISO 6336: " + *bad};
-      break;
+  // then what relates keys to each other: the paper's pair, or the drivetrain and each mesh
+  if (drivetrain.empty()) {
+    if (auto bad = gear.Check()) return bad;
+    if (auto bad = CheckMeshModel(gear)) return bad;
+  } else {
+    if (auto bad = drivetrain.Check()) return bad;
+    for (std::size_t i = 0; i < drivetrain.meshes.size(); ++i) {
+      Config mesh;
+      mesh.gear = drivetrain.meshes[i].params;
+      const std::string prefix = "drivetrain.meshes[" + std::to_string(i) + "]";
+      auto shown = [&](Invalid bad) {
+        const bool geometry = bad.key.rfind("gear.", 0) == 0;
+        bad.key = prefix + (geometry ? ".geometry" + bad.key.substr(4) : "." + bad.key);
+        return bad;
+      };
+      for (const auto& key : Keys())
+        if (MeshSectionKey(key) && key.kind != Kind::kList)
+          if (auto bad = CheckRange(key, mesh, 0, key.path)) return shown(*bad);
+      if (auto bad = CheckMeshModel(mesh.gear)) return shown(*bad);
+    }
   }
-  if (!gear.te_table.empty())
-    if (auto bad = CheckTeTable(gear.te_table))
-      return Invalid{"transmission_error.table_file", "row " + std::to_string(bad->row + 1) + ": " + bad->message};
   for (std::size_t i = 0; i < gear.disturbance.size(); ++i)
     if (auto bad = LoadDisturbance::CheckTerm(gear.disturbance[i], "load.disturbance[" + std::to_string(i) + "]"))
       return bad;
@@ -879,16 +968,31 @@ Config LoadConfig(const std::string& path, const std::vector<std::string>& overr
 }
 
 namespace {
-std::string Emit(const Config& c, bool for_hash) {
-  YAML::Emitter e;
-  e.SetDoublePrecision(17);
+// the keys in table order under a section prefix ("" for all, "stiffness." for a mesh's
+// stiffness), their paths written without it
+void EmitKeys(YAML::Emitter& e, const Config& c, bool for_hash, const std::string& prefix);
+
+void EmitField(YAML::Emitter& e, const Key& f, const Config& c, std::size_t i, bool for_hash) {
+  if (f.kind != Kind::kSection) {
+    EmitValue(e, f, c, i, for_hash);
+    return;
+  }
+  // a drivetrain mesh's section: the keys of the section it holds, on the mesh's params
+  Config mesh;
+  mesh.gear = c.drivetrain.meshes[i].params;
   e << YAML::BeginMap;
+  EmitKeys(e, mesh, for_hash, f.section_of + ".");
+  e << YAML::EndMap;
+}
+
+void EmitKeys(YAML::Emitter& e, const Config& c, bool for_hash, const std::string& prefix) {
   Writer w(&e);
   // a key that does not matter under the chosen models is left out (and so out of the hash)
   for (const auto& key : Keys()) {
+    if (!prefix.empty() && (key.path.rfind(prefix, 0) != 0 || !MeshSectionKey(key))) continue;
     if (!key.Applies(c, 0)) continue;
     std::vector<std::string> parts;
-    std::stringstream ss(key.path);
+    std::stringstream ss(key.path.substr(prefix.size()));
     for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
     const std::string name = parts.back();
     parts.pop_back();
@@ -904,13 +1008,20 @@ std::string Emit(const Config& c, bool for_hash) {
       for (const auto& f : key.fields) {
         if (!f.Applies(c, i)) continue;
         e << YAML::Key << f.Name() << YAML::Value;
-        EmitValue(e, f, c, i, for_hash);
+        EmitField(e, f, c, i, for_hash);
       }
       e << YAML::EndMap;
     }
     e << YAML::EndSeq;
   }
   w.Close();
+}
+
+std::string Emit(const Config& c, bool for_hash) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::BeginMap;
+  EmitKeys(e, c, for_hash, "");
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

@@ -30,6 +30,12 @@ const std::map<std::string, std::string>& SectionIntros() {
                              "enters the gap rate (Eq. 9)."},
       {"contact", "Backlash dead zone and contact law (Eq. 10-14)."},
       {"load", "The equivalent line-of-action load F_load = F_static + C_v omega + C_a omega |omega| (Eq. 3)."},
+      {"drivetrain", "A drivetrain of bodies, shafts, bearings and meshes in place of the paper's pair "
+                     "(docs/model.md, \"Drivetrains\"). With one, the sections gear, stiffness, transmission_error, "
+                     "contact and load do not apply: each mesh holds its own geometry, stiffness, "
+                     "transmission_error and contact, read by those sections' keys, and the loads are "
+                     "drivetrain.loads. Names are a letter, then letters, digits and _. "
+                     "`configs/examples/drivetrain_nominal.yaml` is the paper's pair spelled this way."},
       {"task", "The prescribed three-stage mean-speed task (Eq. 15): accelerate to omega_h by t_1, brake to "
                "omega_l by t_2, hold omega_l to T."},
       {"sampling", "The uniform grid on which inputs, traces and metrics live."},
@@ -63,11 +69,13 @@ std::string Section(const Key& k) { return k.path.substr(0, k.path.find('.')); }
 std::string DefaultText(const Key& k, const Config& c, std::size_t element = 0) {
   if (k.required) return k.applies ? "required when " + k.applies_when : "required";
   if (k.kind == Kind::kList) return k.size(c) ? std::to_string(k.size(c)) + " entries" : "none";
+  if (k.kind == Kind::kSection) return "that section's";
   const Value v = k.get(c, element);
   switch (k.kind) {
     case Kind::kNumber: return Num(ToFile(k.conversion, std::get<double>(v)));
     case Kind::kInteger: return std::to_string(std::get<std::int64_t>(v));
     case Kind::kBoolean: return std::get<bool>(v) ? "true" : "false";
+    case Kind::kName: return std::get<std::string>(v).empty() ? "none" : "`" + std::get<std::string>(v) + "`";
     case Kind::kChoice:
       if (auto w = std::get_if<std::string>(&v)) return "`" + *w + "`";
       return "`" + k.choices.at(static_cast<std::size_t>(std::get<std::int64_t>(v))) + "`";
@@ -83,6 +91,8 @@ std::string RangeText(const Key& k) {
     return s;
   }
   if (k.kind == Kind::kList) return "up to " + Num(k.range.max) + " entries";
+  if (k.kind == Kind::kName) return "a name: a letter, then letters, digits, _";
+  if (k.kind == Kind::kSection) return "the keys of section `" + k.section_of + "`";
   if (k.kind == Kind::kPath) {
     std::string cols;
     for (const auto& c : k.csv_columns) cols += (cols.empty() ? "" : ",") + c;
@@ -103,6 +113,8 @@ std::string RangeText(const Key& k) {
 
 std::string UnitText(const Key& k, bool member = true) {
   if (k.kind == Kind::kPath) return "file";
+  if (k.kind == Kind::kName) return "name";
+  if (k.kind == Kind::kSection) return "mapping";
   if (k.unit.empty()) return k.kind == Kind::kBoolean ? "bool" : (k.kind == Kind::kChoice ? "word" : "");
   if (k.kind == Kind::kInteger) return "count";
   std::string u = k.unit;
@@ -137,6 +149,13 @@ Json SchemaOf(const Key& k, const Config& defaults) {
     case Kind::kBoolean: s["type"] = "boolean"; break;
     case Kind::kChoice: s["enum"] = k.choices; break;
     case Kind::kPath: s["type"] = "string"; break;
+    case Kind::kName:
+      s["type"] = "string";
+      s["pattern"] = "^[A-Za-z_][A-Za-z0-9_]*$";
+      break;
+    case Kind::kSection:
+      s["$ref"] = "#/properties/" + k.section_of;
+      return s;
     case Kind::kList: {
       Json item{{"type", "object"}, {"additionalProperties", false}};
       Json props = Json::object(), req = Json::array();
@@ -159,7 +178,7 @@ Json SchemaOf(const Key& k, const Config& defaults) {
     if (k.kind == Kind::kNumber) s["default"] = ToFile(k.conversion, std::get<double>(v));
     if (k.kind == Kind::kInteger) s["default"] = std::get<std::int64_t>(v);
     if (k.kind == Kind::kBoolean) s["default"] = std::get<bool>(v);
-    if (k.kind == Kind::kPath) s["default"] = std::get<std::string>(v);
+    if (k.kind == Kind::kPath || k.kind == Kind::kName) s["default"] = std::get<std::string>(v);
     if (k.kind == Kind::kChoice)
       s["default"] = std::holds_alternative<std::string>(v)
                          ? std::get<std::string>(v)

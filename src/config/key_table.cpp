@@ -17,6 +17,7 @@
 
 #include "gearilc/config/config.hpp"
 #include "gearilc/model/contact_law.hpp"
+#include "gearilc/model/drivetrain.hpp"
 #include "gearilc/model/mesh_stiffness.hpp"
 #include "gearilc/model/transmission_error.hpp"
 
@@ -122,6 +123,12 @@ struct Entry {
     k.fill = fill;
     k.check_rows = check;
     k.digest = digest;
+    return *this;
+  }
+  // a name the file gives (a body, a mesh): a word, not one of a fixed list
+  Entry& Word() {
+    k.kind = Kind::kName;
+    k.unit.clear();
     return *this;
   }
   Entry& Bounds(std::vector<std::string> keys) {
@@ -684,6 +691,11 @@ std::vector<Key> LearningKeys() {
                "after an unsafe one (true), or against the last kept trial, unsafe or not, with the gain raised "
                "every trial (false: gearsim 0.1)")
           .From("A: the last safe trial, so a slow drift through unsafe trials is counted"),
+      Bind("learning.mesh", M(drivetrain.controlled_mesh)).Word()
+          .When([](const Config& c, std::size_t) { return !c.drivetrain.empty(); }, "drivetrain.bodies is given")
+          .Doc("the drivetrain mesh the learner acts on (a line-of-action force) and measures (its DTE); "
+               "empty: the first mesh")
+          .From("A: the first mesh"),
   };
 }
 
@@ -804,20 +816,149 @@ std::vector<Key> ControlKeys() {
   };
 }
 
+// a list of a drivetrain's elements
+template <class Size, class Resize>
+Key DrivetrainList(std::string path, std::string doc, Size size, Resize resize, std::vector<Key> fields) {
+  Key k;
+  k.path = std::move(path);
+  k.kind = Kind::kList;
+  k.doc = std::move(doc);
+  k.provenance = "the user's drivetrain";
+  k.range = Range{0, 256};  // element count: more than any gearbox model needs
+  k.size = size;
+  k.resize = resize;
+  k.fields = std::move(fields);
+  return k;
+}
+
+// a mapping of a mesh that holds the keys of a top-level section
+Key MeshSection(const std::string& name, const std::string& section, const std::string& doc) {
+  Key k;
+  k.path = "drivetrain.meshes[]." + name;
+  k.kind = Kind::kSection;
+  k.section_of = section;
+  k.doc = doc;
+  k.provenance = "the user's drivetrain";
+  return k;
+}
+
+// a drivetrain of bodies, shafts, bearings and meshes (docs/model.md, "Drivetrains"); with
+// one, the sections gear, stiffness, transmission_error, contact and load do not apply
+std::vector<Key> DrivetrainKeys() {
+  return {
+      DrivetrainList(
+          "drivetrain.bodies", "the bodies: each rotates, and translates in x and y where a bearing holds it",
+          [](const Config& c) { return c.drivetrain.bodies.size(); },
+          [](Config& c, std::size_t n) { c.drivetrain.bodies.resize(n); },
+          {Bind("drivetrain.bodies[].name", M(drivetrain.bodies[i].name)).Word().Required()
+               .Doc("the body's name, as shafts, bearings, meshes and loads name it").From("the user's drivetrain"),
+           Bind("drivetrain.bodies[].inertia_kg_m2", M(drivetrain.bodies[i].inertia_kg_m2)).Unit("kg m2").Positive()
+               .AtLeastSane(1e-13, "a watch's escape wheel has about 5e-12 kg m2").AtMost(1e6, "1e6 kg m2 is a ship's main gear")
+               .Required().Doc("polar moment of inertia about its axis").From("the user's drivetrain"),
+           Bind("drivetrain.bodies[].mass_kg", M(drivetrain.bodies[i].mass_kg)).Unit("kg").NonNegative()
+               .AtMost(1e6, "1e6 kg is past any gear body")
+               .Doc("its mass, for the translation on its bearing; 0: the centre is fixed (no bearing)")
+               .From("A: 0, a torsional body")}),
+      DrivetrainList(
+          "drivetrain.shafts", "torsional spring-dampers between two bodies turning at one speed",
+          [](const Config& c) { return c.drivetrain.shafts.size(); },
+          [](Config& c, std::size_t n) { c.drivetrain.shafts.resize(n); },
+          {Bind("drivetrain.shafts[].name", M(drivetrain.shafts[i].name)).Word().Required()
+               .Doc("the shaft's name (its torque in traces and summaries)").From("the user's drivetrain"),
+           Bind("drivetrain.shafts[].from", M(drivetrain.shafts[i].from)).Word().Required()
+               .Doc("one end: a body's name; the twist is theta_from - theta_to").From("the user's drivetrain"),
+           Bind("drivetrain.shafts[].to", M(drivetrain.shafts[i].to)).Word().Required()
+               .Doc("the other end: a body's name").From("the user's drivetrain"),
+           Bind("drivetrain.shafts[].stiffness_N_m_per_rad", M(drivetrain.shafts[i].stiffness_N_m_per_rad))
+               .Unit("N m/rad").Positive().AtMost(1e12, "1e12 N m/rad is past a rigid coupling").Required()
+               .Doc("torsional stiffness").From("the user's drivetrain"),
+           Bind("drivetrain.shafts[].damping_N_m_s_per_rad", M(drivetrain.shafts[i].damping_N_m_s_per_rad))
+               .Unit("N m s/rad").NonNegative().AtMost(1e9, "1e9 N m s/rad is past any shaft").Doc("torsional damping")
+               .From("A: 0")}),
+      DrivetrainList(
+          "drivetrain.bearings", "isotropic x-y spring-dampers holding a body's centre (the body needs mass_kg)",
+          [](const Config& c) { return c.drivetrain.bearings.size(); },
+          [](Config& c, std::size_t n) { c.drivetrain.bearings.resize(n); },
+          {Bind("drivetrain.bearings[].body", M(drivetrain.bearings[i].body)).Word().Required()
+               .Doc("the body it holds").From("the user's drivetrain"),
+           Bind("drivetrain.bearings[].stiffness_N_per_m", M(drivetrain.bearings[i].stiffness_N_per_m)).Unit("N/m")
+               .Positive().AtMost(1e13, "1e13 N/m is past any rolling bearing").Required()
+               .Doc("radial stiffness, the same in x and y").From("the user's drivetrain"),
+           Bind("drivetrain.bearings[].damping_N_s_per_m", M(drivetrain.bearings[i].damping_N_s_per_m)).Unit("N s/m")
+               .NonNegative().AtMost(1e9, "1e9 N s/m is past any bearing").Doc("radial damping").From("A: 0")}),
+      DrivetrainList(
+          "drivetrain.meshes",
+          "the meshes: each the full mesh model (geometry, stiffness, TE, contact) between a pinion and a gear",
+          [](const Config& c) { return c.drivetrain.meshes.size(); },
+          [](Config& c, std::size_t n) { c.drivetrain.meshes.resize(n); },
+          {Bind("drivetrain.meshes[].name", M(drivetrain.meshes[i].name)).Word().Required()
+               .Doc("the mesh's name, in summaries, traces and events").From("the user's drivetrain"),
+           Bind("drivetrain.meshes[].pinion", M(drivetrain.meshes[i].pinion)).Word().Required()
+               .Doc("the driving body (its teeth are geometry.teeth_pinion; the mesh phase follows it)")
+               .From("the user's drivetrain"),
+           Bind("drivetrain.meshes[].gear", M(drivetrain.meshes[i].gear)).Word().Required()
+               .Doc("the driven body").From("the user's drivetrain"),
+           Bind("drivetrain.meshes[].line_of_action_deg", M(drivetrain.meshes[i].line_of_action_rad))
+               .Unit("deg", C::kDegree).In(-360, 360)
+               .Doc("direction of the line of action in the plane, from x; bearing translations project onto it")
+               .From("A: 90, along y as in Kahraman 1994"),
+           MeshSection("geometry", "gear",
+                       "the gear keys module_mm, teeth_pinion, teeth_gear, pressure_angle_deg (as in section gear)"),
+           MeshSection("stiffness", "stiffness", "the keys of section stiffness (model, mean_N_per_m, harmonics, ...)"),
+           MeshSection("transmission_error", "transmission_error", "the keys of section transmission_error"),
+           MeshSection("contact", "contact", "the keys of section contact (law, half_backlash_um, damping, ...)")}),
+      DrivetrainList(
+          "drivetrain.loads",
+          "loads: a torque resisting a body's turning (T0 + C_v w + C_a w|w|), or a force along a mesh's line of "
+          "action with the paper's sign (Eq. 3, as the torque pair F r_p, -F r_g); w: the rigid-motion speed",
+          [](const Config& c) { return c.drivetrain.loads.size(); },
+          [](Config& c, std::size_t n) { c.drivetrain.loads.resize(n); },
+          {Bind("drivetrain.loads[].body", M(drivetrain.loads[i].body)).Word()
+               .Doc("a torque load's body (give body or mesh)").From("the user's drivetrain"),
+           Bind("drivetrain.loads[].mesh", M(drivetrain.loads[i].mesh)).Word()
+               .Doc("a line-of-action load's mesh (give body or mesh)").From("the user's drivetrain"),
+           Bind("drivetrain.loads[].torque_N_m", M(drivetrain.loads[i].torque_N_m)).Unit("N m")
+               .In(-1e9, 1e9).Doc("torque T0 against the body's forward turning").From("the user's drivetrain"),
+           Bind("drivetrain.loads[].speed_linear_N_m_s_per_rad", M(drivetrain.loads[i].speed_linear_N_m_s_per_rad))
+               .Unit("N m s/rad").In(-1e9, 1e9).Doc("C_v of a torque load").From("A: 0"),
+           Bind("drivetrain.loads[].speed_quadratic_N_m_s2_per_rad2", M(drivetrain.loads[i].speed_quadratic_N_m_s2_per_rad2))
+               .Unit("N m s2/rad2").In(-1e9, 1e9).Doc("C_a of a torque load").From("A: 0"),
+           Bind("drivetrain.loads[].force_N", M(drivetrain.loads[i].force_N)).Unit("N").In(-1e9, 1e9)
+               .Doc("F_static of a line-of-action load (Eq. 3)").From("the user's drivetrain"),
+           Bind("drivetrain.loads[].speed_linear_N_s_per_rad", M(drivetrain.loads[i].speed_linear_N_s_per_rad))
+               .Unit("N s/rad").In(-1e9, 1e9).Doc("C_v of a line-of-action load (Eq. 3)").From("A: 0"),
+           Bind("drivetrain.loads[].speed_quadratic_N_s2_per_rad2", M(drivetrain.loads[i].speed_quadratic_N_s2_per_rad2))
+               .Unit("N s2/rad2").In(-1e9, 1e9).Doc("C_a of a line-of-action load (Eq. 3)").From("A: 0")}),
+      Bind("drivetrain.drive.body", M(drivetrain.drive_body)).Word()
+          .When([](const Config& c, std::size_t) { return !c.drivetrain.empty(); }, "drivetrain.bodies is given")
+          .Required()
+          .Doc("the body whose speed the task is written in (its rigid-motion speed)")
+          .From("the user's drivetrain"),
+      Bind("drivetrain.drive.kind", M(drivetrain.drive)).Choices({"mean", "body"})
+          .Doc("mean: the train's mass-weighted mean motion follows the task and the drive's torque is spread "
+               "over the bodies by their inertia (the paper's hybrid reference; the pair's m_eq); body: the drive "
+               "body's angle is the task's, an ideal speed-controlled motor whose torque enters at that body, so "
+               "loads and the task's acceleration pass through every mesh")
+          .From("A: mean, the paper's model"),
+  };
+}
+
 // the table in the order of the resolved YAML, one function per section
 std::vector<Key> MakeTable() {
   std::vector<Key> t;
-  for (auto section : {GearKeys, StiffnessKeys, TransmissionErrorKeys, ContactKeys, LoadKeys, TaskKeys,
+  for (auto section : {GearKeys, StiffnessKeys, TransmissionErrorKeys, ContactKeys, LoadKeys, DrivetrainKeys, TaskKeys,
                        SamplingKeys, WindowKeys, TermKeys, NumericsKeys, CheckKeys, OutputKeys, LearningKeys,
                        MeasurementKeys, PerturbKeys, CompareKeys, ControlKeys})
     for (auto& k : section()) t.push_back(std::move(k));
   // booleans and words carry no unit
   for (auto& k : t)
-    if (k.kind == Kind::kBoolean || k.kind == Kind::kChoice || k.kind == Kind::kList || k.kind == Kind::kPath)
+    if (k.kind == Kind::kBoolean || k.kind == Kind::kChoice || k.kind == Kind::kList || k.kind == Kind::kPath ||
+        k.kind == Kind::kName)
       k.unit.clear();
   for (auto& k : t)
     for (auto& f : k.fields)
-      if (f.kind == Kind::kBoolean || f.kind == Kind::kChoice || f.kind == Kind::kPath) f.unit.clear();
+      if (f.kind == Kind::kBoolean || f.kind == Kind::kChoice || f.kind == Kind::kPath || f.kind == Kind::kName)
+        f.unit.clear();
   return t;
 }
 
@@ -882,6 +1023,28 @@ std::string Range::Describe() const {
   }
   if (no_lo) return std::string(max_open ? "must be below " : "must be <= ") + num(max);
   return "must lie in " + std::string(min_open ? "(" : "[") + num(min) + ", " + num(max) + (max_open ? ")" : "]");
+}
+
+namespace {
+// the sections of the paper's pair, which a drivetrain's meshes and loads replace
+bool PaperSection(const std::string& path) {
+  for (const char* s : {"gear.", "stiffness.", "transmission_error.", "contact.", "load."})
+    if (path.rfind(s, 0) == 0) return true;
+  return false;
+}
+bool DrivetrainKey(const std::string& path) { return path.rfind("drivetrain.", 0) == 0; }
+}  // namespace
+
+bool Key::Applies(const Config& c, std::size_t element) const {
+  if (!c.drivetrain.empty() && PaperSection(path)) return false;
+  if (c.drivetrain.empty() && DrivetrainKey(path)) return false;
+  return !applies || applies(c, element);
+}
+
+std::string Key::AppliesWhen(const Config& c) const {
+  if (!c.drivetrain.empty() && PaperSection(path)) return "there is no drivetrain section";
+  if (c.drivetrain.empty() && DrivetrainKey(path)) return "drivetrain.bodies is given";
+  return applies_when;
 }
 
 std::string Key::Name() const {

@@ -9,7 +9,16 @@ namespace gearilc {
 
 Plant MakePlant(const Config& c) { return Plant(ApplyTerms(c.gear, c.terms), c.task); }
 
-std::unique_ptr<const HybridSystem> MakeSystem(const Config& c) { return std::make_unique<Plant>(MakePlant(c)); }
+std::unique_ptr<const HybridSystem> MakeSystem(const Config& c) {
+  if (c.drivetrain.empty()) return std::make_unique<Plant>(MakePlant(c));
+  DrivetrainParams p = c.drivetrain;
+  for (auto& m : p.meshes) m.params = ApplyTerms(m.params, c.terms);
+  if (!c.terms.speed_resistance)
+    for (auto& l : p.loads)
+      l.speed_linear_N_m_s_per_rad = l.speed_quadratic_N_m_s2_per_rad2 = l.speed_linear_N_s_per_rad =
+          l.speed_quadratic_N_s2_per_rad2 = 0.0;
+  return std::make_unique<Drivetrain>(p, c.task);
+}
 
 double RelativeChange(double a, double b) {
   const double scale = std::max(std::fabs(a), std::fabs(b));

@@ -11,7 +11,9 @@ void Trace::Reserve(std::size_t n) {
 }
 
 void MeshTrace::Reserve(std::size_t n) {
-  for (auto* v : {&x_rel_m, &v_rel_m_per_s, &x_gap_m, &e_m, &k_t_N_per_m, &F_n_N, &F_mesh_N}) v->reserve(n);
+  for (auto* v : {&x_rel_m, &v_rel_m_per_s, &x_gap_m, &e_m, &k_t_N_per_m, &F_n_N, &F_mesh_N, &theta_avg_rad,
+                  &omega_avg_rad_per_s})
+    v->reserve(n);
   I_c.reserve(n);
   s_c.reserve(n);
 }

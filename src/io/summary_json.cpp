@@ -256,6 +256,31 @@ std::string AblationMarkdown(const std::vector<TrialOutcome>& rows) {
   return md.str();
 }
 
+Json ModesSummary(const Invocation& inv, const Config& cfg, const ModesResult& res) {
+  Json summary = SummaryHeader(inv, cfg);
+  Json modes = Json::array();
+  for (const auto& m : res.modes) {
+    Json shape = Json::object();
+    for (std::size_t i = 0; i < res.dof_names.size(); ++i) {
+      // "motor.theta" -> shape["motor"]["theta_rad"]; absent DOFs are left out
+      const std::string& dof = res.dof_names[i];
+      const auto dot = dof.rfind('.');
+      const std::string body = dof.substr(0, dot), axis = dof.substr(dot + 1);
+      shape[body][axis == "theta" ? "theta_rad" : axis + "_m"] = m.shape[i];
+    }
+    Json energy = Json::object();
+    for (const auto& [name, fraction] : m.strain_energy) energy[name] = fraction;
+    modes.push_back({{"frequency_Hz", m.frequency_Hz}, {"damping_ratio", m.damping_ratio}, {"shape", shape},
+                     {"strain_energy", energy}});
+  }
+  summary["modes"] = modes;
+  Json meshes = Json::array();
+  for (const auto& o : res.meshes) meshes.push_back({{"name", o.name}, {"mesh_Hz_per_task_rpm", o.mesh_Hz_per_task_rpm}});
+  summary["meshes"] = meshes;
+  summary["task_speed_rpm"] = {res.task_min_rpm, res.task_max_rpm};
+  return summary;
+}
+
 Json CompareSummary(const Invocation& inv, const Config& cfg, const CompareResult& res) {
   Json summary = SummaryHeader(inv, cfg);
   summary["accel_bound_rad_per_s2"] = cfg.compare.accel_bound_rad_per_s2;

@@ -17,6 +17,7 @@
 #include "gearilc/experiments/options.hpp"
 #include "gearilc/io/options.hpp"
 #include "gearilc/learner/options.hpp"
+#include "gearilc/model/drivetrain.hpp"
 #include "gearilc/model/params.hpp"
 
 namespace gearilc {
@@ -38,6 +39,7 @@ struct Config {
   PerturbOptions perturb;
   CompareOptions compare;
   ControlOptions control;  // the force channel: feedback u_fb and the actuator
+  DrivetrainParams drivetrain;  // empty: the paper's pair of the sections gear ... load
 
   // the one validation: every key's range (key table), then what relates keys to each
   // other; the key path and a sentence, or nullopt. The loader calls it, and so do the

@@ -23,8 +23,11 @@ struct Config;
 
 namespace gearilc::config {
 
-// kPath: a file the config names (a CSV table), relative to the config file's folder
-enum class Kind { kNumber, kInteger, kBoolean, kChoice, kList, kPath };
+// kPath: a file the config names (a CSV table), relative to the config file's folder;
+// kName: a name the config gives (a body, a mesh), letters, digits, _ and -; kSection: a
+// mapping inside a list element that holds keys of top-level sections (a drivetrain mesh's
+// geometry, stiffness, transmission_error and contact), read by those sections' keys
+enum class Kind { kNumber, kInteger, kBoolean, kChoice, kList, kPath, kName, kSection };
 
 // how a number in the file becomes the member: the file says mm, the member holds m
 enum class Conversion { kNone, kMilli, kMicro, kDegree, kRpm, kGiga };
@@ -82,9 +85,15 @@ struct Key {
   std::size_t (*size)(const Config&) = nullptr;
   void (*resize)(Config&, std::size_t) = nullptr;
   std::vector<Key> fields;
+  // kSection: the top-level section whose keys it holds ("gear" for a mesh's geometry)
+  std::string section_of;
 
   std::string Name() const;  // the last path component
-  bool Applies(const Config& c, std::size_t element) const { return !applies || applies(c, element); }
+  // whether the key matters in c: its own condition, and the drivetrain's rule (with
+  // drivetrain bodies the sections gear, stiffness, transmission_error, contact and load do
+  // not apply; without them no drivetrain key does)
+  bool Applies(const Config& c, std::size_t element) const;
+  std::string AppliesWhen(const Config& c) const;  // when it would, for a message
 };
 
 // every key, in the order of the resolved YAML

@@ -37,6 +37,7 @@ struct SolverStats {
 // one mesh's signals in a drivetrain, in SI units (x_rel: its line-of-action deflection)
 struct MeshTrace {
   std::vector<double> x_rel_m, v_rel_m_per_s, x_gap_m, e_m, k_t_N_per_m, F_n_N, F_mesh_N;
+  std::vector<double> theta_avg_rad, omega_avg_rad_per_s;  // the rigid angle and speed of its pinion
   std::vector<int> I_c, s_c;
   void Reserve(std::size_t n);
 };

@@ -13,6 +13,7 @@
 #include "gearilc/config/config.hpp"
 #include "gearilc/experiments/compare.hpp"
 #include "gearilc/experiments/learning.hpp"
+#include "gearilc/experiments/modes.hpp"
 #include "gearilc/experiments/perturb.hpp"
 #include "gearilc/experiments/trial.hpp"
 
@@ -45,6 +46,9 @@ Json ScoresJson(const learner::Scores& s);
 Json RunSummary(const Invocation& inv, const Config& config, const LearningRun& run);
 Json AblationSummary(const Invocation& inv, const Config& config, const std::vector<TrialOutcome>& rows);
 Json CompareSummary(const Invocation& inv, const Config& config, const CompareResult& result);
+// modes.json: {"modes": [{frequency_Hz, damping_ratio, shape: {body: {theta_rad, x_m, y_m}},
+// strain_energy: {element: fraction}}], "meshes": [...], "task_speed_rpm": [min, max]}
+Json ModesSummary(const Invocation& inv, const Config& config, const ModesResult& result);
 // table2.md: the ablation beside the paper's Table 2 and the independent implementation's figures (docs/model.md)
 std::string AblationMarkdown(const std::vector<TrialOutcome>& rows);
 

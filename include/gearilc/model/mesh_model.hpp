@@ -18,10 +18,9 @@
 
 namespace gearilc {
 
-// the kinematics a mesh sees
-struct MeshKinematics {
-  double x_rel_m, v_rel_m_per_s, theta_avg_rad, omega_avg_rad_per_s;
-};
+// the kinematics a mesh sees: x_rel and v_rel along its line of action, the rigid angle
+// and speed of its pinion
+using MeshKinematics = MeshState;
 
 class MeshModel {
  public:

@@ -1,0 +1,44 @@
+#pragma once
+// The drivetrain linearised at each mesh's period-mean stiffness with contact closed, all
+// bodies free: natural frequencies (rigid-body modes at 0 Hz), modal damping ratios, mode
+// shapes and where each mode's strain energy sits (gearsim modes). The paper's pair is the
+// drivetrain of its two inertias and one mesh.
+
+#include <string>
+#include <vector>
+
+#include "gearilc/config/config.hpp"
+#include "gearilc/model/drivetrain.hpp"
+
+namespace gearilc {
+
+struct NaturalMode {
+  double frequency_Hz = 0.0;
+  // zeta = phi' C phi / (2 w phi' M phi) of the undamped shape (0 for a rigid-body mode)
+  double damping_ratio = 0.0;
+  std::vector<double> shape;  // per generalised coordinate (LinearDrivetrain::dof_names), max |.| = 1
+  std::vector<std::pair<std::string, double>> strain_energy;  // per element, fractions summing to 1 (0 at 0 Hz)
+};
+
+struct ModesResult {
+  std::vector<std::string> dof_names;
+  std::vector<NaturalMode> modes;  // ascending frequency
+  // for the interference diagram: each mesh's name, the mesh frequency per task rpm
+  // (Z_p x the pinion's speed ratio / 60) and the task's speed range
+  struct MeshOrder {
+    std::string name;
+    double mesh_Hz_per_task_rpm = 0.0;
+  };
+  std::vector<MeshOrder> meshes;
+  double task_min_rpm = 0.0, task_max_rpm = 0.0;
+};
+
+// the drivetrain a config describes: its drivetrain section, or the paper's pair as two
+// bodies (pinion, gear), one mesh and its load on the line of action
+DrivetrainParams DrivetrainOf(const Config& config);
+
+// the modes of a linear drivetrain (frequencies below 1e-6 Hz are reported as 0)
+ModesResult ComputeModes(const LinearDrivetrain& linear);
+ModesResult RunModes(const Config& config);
+
+}  // namespace gearilc

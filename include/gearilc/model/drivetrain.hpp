@@ -1,0 +1,204 @@
+#pragma once
+// A drivetrain: N bodies that rotate (and, on a bearing, translate in the plane), shafts
+// (torsional spring-dampers) between them, meshes (each the full mesh model of mesh_model.hpp)
+// acting along their lines of action, a drive and loads, as one HybridSystem.
+//
+// Coordinates (docs/model.md, "Drivetrains"). q holds every body's angle, each in the sense
+// the drive turns it, and the translations of the bodies on bearings. Every connection
+// deflects linearly in q: a mesh delta = r_p theta_p - r_g theta_g + n.(u_p - u_g), a shaft
+// phi = theta_from - theta_to, a bearing x or y. The rigid mode r (no connection deflects;
+// r = 1 at the drive body) carries the task: q = r s(t) + B eta, with s the task angle
+// (s'' = a_cmd, the paper's theta_avg) and eta the deflections of n - 1 independent
+// connections (meshes first, then shafts, then bearings), E B = I. The drive's torque acts
+// where the drive holds the motion, so it drops out of B' (M q'' - F) = 0:
+//   mean drive: B = M^-1 E^T (E M^-1 E^T)^-1, r' M B = 0: the train's mass-weighted mean
+//     motion follows the task, as the paper's hybrid coordinates do; eta'' = E M^-1 F;
+//   body drive: B has no entry at the drive body, whose angle is the task's (an ideal
+//     speed source); eta'' = (B' M B)^-1 (B' F - B' M r a_cmd).
+// Two bodies and one mesh with the mean drive give the paper's x_rel, m_eq and Eq. 4.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gearilc/model/hybrid_system.hpp"
+#include "gearilc/model/mesh_model.hpp"
+
+namespace gearilc {
+
+struct DrivetrainBody {
+  std::string name;
+  double inertia_kg_m2 = 0.0;
+  double mass_kg = 0.0;  // > 0 with a bearing: the centre translates in x and y
+};
+struct DrivetrainShaft {
+  std::string name, from, to;  // body names
+  double stiffness_N_m_per_rad = 0.0;
+  double damping_N_m_s_per_rad = 0.0;
+};
+struct DrivetrainBearing {
+  std::string body;
+  double stiffness_N_per_m = 0.0;  // isotropic in x and y
+  double damping_N_s_per_m = 0.0;
+};
+struct DrivetrainMesh {
+  std::string name, pinion, gear;  // body names
+  // the direction of the line of action in the plane (on which the pinion's contact point
+  // moves as it turns forward): the bodies' translations project onto it
+  double line_of_action_rad = 1.5707963267948966;  // 90 deg: along y (Kahraman 1994)
+  GearParams params;  // geometry, stiffness, TE, backlash, contact law and damping (inertias unused)
+};
+// a load: a torque at a body that resists its forward turning, T = T0 + C_v w + C_a w |w|,
+// or a force along a mesh's line of action with the paper's sign and speed terms (Eq. 3),
+// applied as the torque pair F r_p (pinion) and -F r_g (gear); w is the rigid-motion speed
+// of the body (of the pinion for a mesh load)
+struct DrivetrainLoad {
+  std::string body;  // a torque load ...
+  std::string mesh;  // ... or a line-of-action load
+  double torque_N_m = 0.0;
+  double speed_linear_N_m_s_per_rad = 0.0;
+  double speed_quadratic_N_m_s2_per_rad2 = 0.0;
+  double force_N = 0.0;
+  double speed_linear_N_s_per_rad = 0.0;
+  double speed_quadratic_N_s2_per_rad2 = 0.0;
+};
+
+struct DrivetrainParams {
+  std::vector<DrivetrainBody> bodies;
+  std::vector<DrivetrainShaft> shafts;
+  std::vector<DrivetrainBearing> bearings;
+  std::vector<DrivetrainMesh> meshes;
+  std::vector<DrivetrainLoad> loads;
+  std::string drive_body;       // the task is this body's rigid-motion speed
+  // mean: the train's mass-weighted mean motion follows the task (the paper's hybrid
+  // reference); body: the drive body's angle is the task's (an ideal speed-controlled motor)
+  enum class Drive { kMean, kBody } drive = Drive::kMean;
+  std::string controlled_mesh;  // the learner's mesh (learning.mesh); empty: the first
+
+  bool empty() const { return bodies.empty(); }
+  // names resolve, the connections make one kinematic chain; the key path and a sentence
+  std::optional<Invalid> Check() const;
+  int BodyIndex(const std::string& name) const;  // -1 when absent
+  int MeshIndex(const std::string& name) const;
+};
+
+// the linear part of a drivetrain, with every mesh at its mean stiffness in contact: what
+// `gearsim modes` solves and what the tests check against their own eigen-solutions
+struct LinearDrivetrain {
+  std::vector<std::string> dof_names;  // "motor.theta", "p1.x", ...
+  std::vector<double> mass;            // diagonal of M (kg m^2 or kg)
+  std::vector<std::vector<double>> K, C;  // n x n in q, every mesh at k_m and c_m
+  std::vector<double> rigid_mode;      // r (1 at the drive body)
+  // per connection: its name, kind ("mesh", "shaft", "bearing"), stiffness, damping and row
+  struct Element {
+    std::string name, kind;
+    double k = 0.0, c = 0.0;
+    std::vector<double> row;
+  };
+  std::vector<Element> elements;
+};
+
+class Drivetrain final : public HybridSystem {
+ public:
+  // params: checked (DrivetrainParams::Check); each mesh's params with its switched-off
+  // terms applied (ApplyTerms)
+  Drivetrain(const DrivetrainParams& params, const Task& task);
+
+  const DrivetrainParams& params() const { return p_; }
+  const MeshModel& mesh(int m) const { return meshes_[static_cast<std::size_t>(m)].model; }
+  int controlled() const { return controlled_; }
+  // the rigid-motion ratio of a body (its speed per unit task speed)
+  double Ratio(int body) const { return rigid_[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(body)])]; }
+  const LinearDrivetrain& linear() const { return linear_; }
+  // the mesh's equivalent mass on its line of action, 1 / (D M^-1 D')
+  double EquivalentMass(int m) const { return meshes_[static_cast<std::size_t>(m)].m_eq_kg; }
+
+  std::size_t size() const override { return 2 * (n_eta_ + 1); }
+  std::size_t mesh_count() const override { return meshes_.size(); }
+  std::vector<CoordinateKind> Kinds() const override { return kinds_; }
+  std::string MeshName(int m) const override { return p_.meshes[static_cast<std::size_t>(m)].name; }
+  const Task& task() const override { return task_; }
+  const std::vector<TaskSegment>& task_segments() const override { return segments_; }
+  const LoadDisturbance& disturbance() const override { return no_disturbance_; }
+  StateVector InitialState() const override;
+  Modes ClassifyModes(std::span<const double> x) const override;
+  void Rhs(double t, std::span<const double> x, const Modes& modes, const Piece& piece, const HeldInput& held,
+           std::span<double> dxdt) const override;
+  void EvalWitnesses(std::span<const double> x, const Modes& modes, std::span<double> g) const override;
+  void Directions(const Modes& modes, std::span<Direction> dir) const override;
+  Mode Transition(int m, const Mode& mode, const Crossings& crossed) const override {
+    return mesh(m).Transition(mode, crossed);
+  }
+  Impact ImpactAt(std::span<const double> x, int m, Flank flank) const override;
+  SplitReference Reference() const override;
+  MeshState Controlled(std::span<const double> x) const override { return Kin(x, controlled_); }
+  double x_bias_m() const override { return x_bias_m_; }
+  double G_yu_kN_per_um() const override;
+  std::pair<double, double> ControlledRadii() const override;
+  void Record(double t, std::span<const double> x, const Modes& modes, double F_c_N, Trace* trace) const override;
+  void ReserveRecord(std::size_t n, Trace* trace) const override;
+  std::string Describe(std::span<const double> x, const Modes& modes) const override;
+
+  // the body angles and speeds, and translations, at a state (q and q')
+  void Generalised(std::span<const double> x, std::vector<double>* q, std::vector<double>* qdot) const;
+
+ private:
+  // a connection's deflection in eta: the weights of its row (W = D B), sparse
+  struct Weights {
+    std::vector<std::pair<std::size_t, double>> w;
+    double Of(std::span<const double> x, std::size_t offset) const {  // offset 0: eta, 1: eta'
+      double s = 0.0;
+      for (const auto& [i, c] : w) s += c * x[2 * i + offset];
+      return s;
+    }
+  };
+  struct MeshSlot {
+    MeshModel model;
+    int pinion, gear;
+    double r_p, r_g, m_eq_kg;
+    Weights delta;                      // delta = W eta
+    std::vector<double> a_force;        // eta'' per unit mesh force: -A D'
+    std::vector<double> a_pair;         // eta'' per unit line-of-action load (torque pair)
+  };
+  struct Spring {  // a shaft or a bearing row
+    double k, c;
+    Weights phi;
+    std::vector<double> a_force;
+  };
+  struct TorqueLoad {
+    int body;
+    double T0, Cv, Ca, ratio;
+    std::vector<double> a_torque;  // eta'' per unit torque at the body
+  };
+  std::vector<double> a_rigid_;  // eta'' per unit task acceleration (zero for the mean drive)
+  struct ForceLoad {
+    int mesh;
+    double F0, Cv, Ca;
+  };
+
+  MeshState Kin(std::span<const double> x, int m) const;
+  StateVector Equilibrium(double s0, double w0) const;
+  double LoadForce(int m, double omega_pinion) const;  // the line-of-action loads on mesh m
+
+  DrivetrainParams p_;
+  Task task_;
+  std::vector<TaskSegment> segments_;
+  std::vector<double> stage_accel_;
+  LoadDisturbance no_disturbance_;
+  std::size_t n_q_ = 0, n_eta_ = 0;
+  std::vector<int> theta_dof_, x_dof_;  // per body: its q index (x_dof_ -1 without a bearing)
+  std::vector<double> rigid_;           // r in q
+  std::vector<std::vector<double>> B_;  // n_q x n_eta
+  std::vector<CoordinateKind> kinds_;
+  std::vector<MeshSlot> meshes_;
+  std::vector<Spring> shafts_, bearings_;
+  std::vector<TorqueLoad> torque_loads_;
+  std::vector<ForceLoad> force_loads_;
+  int controlled_ = 0;
+  bool single_ = false;  // one mesh, one coordinate: the paper's pair
+  StateVector x0_;
+  double x_bias_m_ = 0.0;
+  LinearDrivetrain linear_;
+};
+
+}  // namespace gearilc

@@ -1,0 +1,104 @@
+#include "gearilc/experiments/modes.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+
+#include "gearilc/experiments/trial.hpp"
+
+namespace gearilc {
+
+namespace {
+constexpr double kPi = 3.141592653589793;
+}
+
+DrivetrainParams DrivetrainOf(const Config& c) {
+  if (!c.drivetrain.empty()) {
+    DrivetrainParams p = c.drivetrain;
+    for (auto& m : p.meshes) m.params = ApplyTerms(m.params, c.terms);
+    return p;
+  }
+  const GearParams g = ApplyTerms(c.gear, c.terms);
+  DrivetrainParams p;
+  p.bodies = {{"pinion", g.inertia_pinion_kg_m2, 0.0}, {"gear", g.inertia_gear_kg_m2, 0.0}};
+  DrivetrainMesh m;
+  m.name = "mesh";
+  m.pinion = "pinion";
+  m.gear = "gear";
+  m.params = g;
+  p.meshes = {m};
+  DrivetrainLoad l;
+  l.mesh = "mesh";
+  l.force_N = g.static_load_N;
+  l.speed_linear_N_s_per_rad = g.speed_linear_N_s_per_rad;
+  l.speed_quadratic_N_s2_per_rad2 = g.speed_quadratic_N_s2_per_rad2;
+  p.loads = {l};
+  p.drive_body = "pinion";
+  return p;
+}
+
+ModesResult ComputeModes(const LinearDrivetrain& lin) {
+  const auto n = static_cast<Eigen::Index>(lin.mass.size());
+  Eigen::MatrixXd K(n, n), C(n, n), M = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    M(i, i) = lin.mass[static_cast<std::size_t>(i)];
+    for (Eigen::Index j = 0; j < n; ++j) {
+      K(i, j) = lin.K[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+      C(i, j) = lin.C[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+    }
+  }
+  // K phi = w^2 M phi, M diagonal positive: symmetric-definite
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, M);
+  ModesResult r;
+  r.dof_names = lin.dof_names;
+  const double k_scale = K.cwiseAbs().maxCoeff() / M.diagonal().maxCoeff();
+  for (Eigen::Index m = 0; m < n; ++m) {
+    NaturalMode nm;
+    const double w2 = eig.eigenvalues()(m);
+    // a rigid-body mode's eigenvalue is round-off of the stiffness scale
+    const double w = w2 > 1e-12 * k_scale ? std::sqrt(w2) : 0.0;
+    nm.frequency_Hz = w / (2.0 * kPi);
+    Eigen::VectorXd phi = eig.eigenvectors().col(m);
+    Eigen::Index big = 0;
+    phi.cwiseAbs().maxCoeff(&big);
+    phi /= phi(big);
+    nm.shape.assign(phi.data(), phi.data() + n);
+    const double modal_m = phi.dot(M * phi);
+    nm.damping_ratio = w > 0.0 ? phi.dot(C * phi) / (2.0 * w * modal_m) : 0.0;
+    double total = 0.0;
+    std::vector<double> u;
+    for (const auto& e : lin.elements) {
+      double d = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j) d += e.row[static_cast<std::size_t>(j)] * phi(j);
+      u.push_back(0.5 * e.k * d * d);
+      total += u.back();
+    }
+    for (std::size_t i = 0; i < lin.elements.size(); ++i)
+      nm.strain_energy.push_back({lin.elements[i].name, w > 0.0 && total > 0.0 ? u[i] / total : 0.0});
+    r.modes.push_back(std::move(nm));
+  }
+  return r;
+}
+
+ModesResult RunModes(const Config& config) {
+  Validate(config);
+  const DrivetrainParams p = DrivetrainOf(config);
+  const Drivetrain d(p, config.task);
+  ModesResult r = ComputeModes(d.linear());
+  for (std::size_t m = 0; m < p.meshes.size(); ++m)
+    r.meshes.push_back({p.meshes[m].name, p.meshes[m].params.teeth_pinion *
+                                              d.Ratio(p.BodyIndex(p.meshes[m].pinion)) / 60.0});
+  double lo = 1e300, hi = 0.0;
+  const double T = config.task.horizon_s;
+  for (int k = 0; k <= 2000; ++k) {
+    const double w = std::fabs(config.task.SpeedAt(T * k / 2000.0)) * 60.0 / (2.0 * kPi);
+    lo = std::min(lo, w);
+    hi = std::max(hi, w);
+  }
+  r.task_min_rpm = lo;
+  r.task_max_rpm = hi;
+  return r;
+}
+
+}  // namespace gearilc

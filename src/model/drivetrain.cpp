@@ -1,0 +1,644 @@
+// The drivetrain as a hybrid system: the rigid mode by propagation from the drive body, the
+// elastic coordinates as the deflections of n - 1 independent connections, and the
+// right-hand side as sums over meshes, shafts, bearings and loads of precomputed vectors.
+
+#include "gearilc/model/drivetrain.hpp"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <sstream>
+
+#include "gearilc/integrate/trace.hpp"
+
+namespace gearilc {
+
+namespace {
+
+using Matrix = Eigen::MatrixXd;
+using Vector = Eigen::VectorXd;
+
+std::vector<double> ToStd(const Vector& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+// a load's speed terms: T0 + C_v w + C_a w |w|
+double WithSpeed(double base, double Cv, double Ca, double w) { return base + Cv * w + Ca * w * std::fabs(w); }
+
+}  // namespace
+
+int DrivetrainParams::BodyIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int DrivetrainParams::MeshIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < meshes.size(); ++i)
+    if (meshes[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+std::optional<Invalid> DrivetrainParams::Check() const {
+  if (bodies.empty()) return std::nullopt;
+  auto item = [](const char* list, std::size_t i, const char* key) {
+    return std::string("drivetrain.") + list + "[" + std::to_string(i) + "]." + key;
+  };
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (bodies[i].name.empty() || bodies[i].name == "ground")
+      return Invalid{item("bodies", i, "name"), "needs a name (not 'ground')"};
+    for (std::size_t j = 0; j < i; ++j)
+      if (bodies[j].name == bodies[i].name)
+        return Invalid{item("bodies", i, "name"), "'" + bodies[i].name + "' names two bodies"};
+  }
+  auto body = [&](const std::string& name, const std::string& path) -> std::optional<Invalid> {
+    if (BodyIndex(name) < 0) return Invalid{path, "'" + name + "' is not a body of drivetrain.bodies"};
+    return std::nullopt;
+  };
+  for (std::size_t i = 0; i < shafts.size(); ++i) {
+    if (auto bad = body(shafts[i].from, item("shafts", i, "from"))) return bad;
+    if (auto bad = body(shafts[i].to, item("shafts", i, "to"))) return bad;
+    if (shafts[i].from == shafts[i].to) return Invalid{item("shafts", i, "to"), "a shaft joins two different bodies"};
+  }
+  std::vector<int> bearing_of(bodies.size(), -1);
+  for (std::size_t i = 0; i < bearings.size(); ++i) {
+    if (auto bad = body(bearings[i].body, item("bearings", i, "body"))) return bad;
+    const int b = BodyIndex(bearings[i].body);
+    if (bearing_of[static_cast<std::size_t>(b)] >= 0)
+      return Invalid{item("bearings", i, "body"), "'" + bearings[i].body + "' has two bearings"};
+    bearing_of[static_cast<std::size_t>(b)] = static_cast<int>(i);
+    if (!(bodies[static_cast<std::size_t>(b)].mass_kg > 0.0))
+      return Invalid{item("bearings", i, "body"),
+                     "the body '" + bearings[i].body + "' has no mass_kg: a bearing carries a body that translates"};
+  }
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i].mass_kg > 0.0 && bearing_of[i] < 0)
+      return Invalid{item("bodies", i, "mass_kg"),
+                     "'" + bodies[i].name + "' translates (mass_kg) but no bearing holds it (drivetrain.bearings)"};
+  if (meshes.empty()) return Invalid{"drivetrain.meshes", "a drivetrain needs at least one mesh"};
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    if (meshes[i].name.empty()) return Invalid{item("meshes", i, "name"), "needs a name"};
+    for (std::size_t j = 0; j < i; ++j)
+      if (meshes[j].name == meshes[i].name)
+        return Invalid{item("meshes", i, "name"), "'" + meshes[i].name + "' names two meshes"};
+    if (auto bad = body(meshes[i].pinion, item("meshes", i, "pinion"))) return bad;
+    if (auto bad = body(meshes[i].gear, item("meshes", i, "gear"))) return bad;
+    if (meshes[i].pinion == meshes[i].gear) return Invalid{item("meshes", i, "gear"), "a mesh joins two different bodies"};
+  }
+  for (std::size_t i = 0; i < loads.size(); ++i) {
+    const bool at_body = !loads[i].body.empty(), at_mesh = !loads[i].mesh.empty();
+    if (at_body == at_mesh) return Invalid{item("loads", i, "body"), "a load names either a body or a mesh"};
+    if (at_body) {
+      if (auto bad = body(loads[i].body, item("loads", i, "body"))) return bad;
+    } else if (MeshIndex(loads[i].mesh) < 0) {
+      return Invalid{item("loads", i, "mesh"), "'" + loads[i].mesh + "' is not a mesh of drivetrain.meshes"};
+    }
+  }
+  if (auto bad = body(drive_body, "drivetrain.drive.body")) return bad;
+  if (!controlled_mesh.empty() && MeshIndex(controlled_mesh) < 0)
+    return Invalid{"learning.mesh", "'" + controlled_mesh + "' is not a mesh of drivetrain.meshes"};
+  // one kinematic chain: every body turns with the drive, and every loop agrees
+  std::vector<double> ratio(bodies.size(), 0.0);
+  std::vector<char> seen(bodies.size(), 0);
+  std::deque<int> todo{BodyIndex(drive_body)};
+  ratio[static_cast<std::size_t>(todo.front())] = 1.0;
+  seen[static_cast<std::size_t>(todo.front())] = 1;
+  auto visit = [&](int from, int to, double factor) {
+    if (seen[static_cast<std::size_t>(to)]) return;
+    seen[static_cast<std::size_t>(to)] = 1;
+    ratio[static_cast<std::size_t>(to)] = ratio[static_cast<std::size_t>(from)] * factor;
+    todo.push_back(to);
+  };
+  while (!todo.empty()) {
+    const int b = todo.front();
+    todo.pop_front();
+    for (const auto& s : shafts) {
+      const int f = BodyIndex(s.from), t = BodyIndex(s.to);
+      if (f == b) visit(b, t, 1.0);
+      if (t == b) visit(b, f, 1.0);
+    }
+    for (const auto& m : meshes) {
+      const int p = BodyIndex(m.pinion), g = BodyIndex(m.gear);
+      const double zr = static_cast<double>(m.params.teeth_pinion) / m.params.teeth_gear;
+      if (p == b) visit(b, g, zr);
+      if (g == b) visit(b, p, 1.0 / zr);
+    }
+  }
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    if (!seen[i])
+      return Invalid{item("bodies", i, "name"), "'" + bodies[i].name + "' is joined to the drive by no shaft or mesh: "
+                                                 "a drivetrain is one kinematic chain"};
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const double rp = ratio[static_cast<std::size_t>(BodyIndex(meshes[i].pinion))];
+    const double rg = ratio[static_cast<std::size_t>(BodyIndex(meshes[i].gear))];
+    const double zr = static_cast<double>(meshes[i].params.teeth_pinion) / meshes[i].params.teeth_gear;
+    if (std::fabs(rg - rp * zr) > 1e-9 * std::fabs(rp))
+      return Invalid{item("meshes", i, "gear"), "this mesh closes a loop whose tooth ratios disagree: the train would lock"};
+  }
+  for (std::size_t i = 0; i < shafts.size(); ++i)
+    if (std::fabs(ratio[static_cast<std::size_t>(BodyIndex(shafts[i].from))] -
+                  ratio[static_cast<std::size_t>(BodyIndex(shafts[i].to))]) > 1e-9)
+      return Invalid{item("shafts", i, "to"), "this shaft closes a loop between bodies at different speeds: the train would lock"};
+  return std::nullopt;
+}
+
+Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
+    : p_(params), task_(task), segments_(task_.Segments()), no_disturbance_(std::vector<DisturbanceTerm>{}) {
+  for (const auto& s : segments_) stage_accel_.push_back(s.accel_rad_per_s2);
+  const std::size_t nb = p_.bodies.size();
+  // the generalised coordinates: each body's angle, then x and y on a bearing
+  theta_dof_.assign(nb, -1);
+  x_dof_.assign(nb, -1);
+  std::vector<double> mass;
+  for (std::size_t i = 0; i < nb; ++i) {
+    theta_dof_[i] = static_cast<int>(mass.size());
+    mass.push_back(p_.bodies[i].inertia_kg_m2);
+    linear_.dof_names.push_back(p_.bodies[i].name + ".theta");
+    if (p_.bodies[i].mass_kg > 0.0) {
+      x_dof_[i] = static_cast<int>(mass.size());
+      mass.push_back(p_.bodies[i].mass_kg);
+      mass.push_back(p_.bodies[i].mass_kg);
+      linear_.dof_names.push_back(p_.bodies[i].name + ".x");
+      linear_.dof_names.push_back(p_.bodies[i].name + ".y");
+    }
+  }
+  n_q_ = mass.size();
+  linear_.mass = mass;
+  // the rigid mode: angles by the tooth ratios from the drive body, translations still
+  rigid_.assign(n_q_, 0.0);
+  {
+    std::vector<char> seen(nb, 0);
+    std::deque<int> todo{p_.BodyIndex(p_.drive_body)};
+    std::vector<double> ratio(nb, 0.0);
+    ratio[static_cast<std::size_t>(todo.front())] = 1.0;
+    seen[static_cast<std::size_t>(todo.front())] = 1;
+    while (!todo.empty()) {
+      const int b = todo.front();
+      todo.pop_front();
+      auto visit = [&](int to, double r) {
+        if (seen[static_cast<std::size_t>(to)]) return;
+        seen[static_cast<std::size_t>(to)] = 1;
+        ratio[static_cast<std::size_t>(to)] = r;
+        todo.push_back(to);
+      };
+      for (const auto& s : p_.shafts) {
+        const int f = p_.BodyIndex(s.from), t = p_.BodyIndex(s.to);
+        if (f == b) visit(t, ratio[static_cast<std::size_t>(b)]);
+        if (t == b) visit(f, ratio[static_cast<std::size_t>(b)]);
+      }
+      for (const auto& m : p_.meshes) {
+        const int pi = p_.BodyIndex(m.pinion), gi = p_.BodyIndex(m.gear);
+        const double zp = m.params.teeth_pinion, zg = m.params.teeth_gear;
+        if (pi == b) visit(gi, ratio[static_cast<std::size_t>(b)] * zp / zg);
+        if (gi == b) visit(pi, ratio[static_cast<std::size_t>(b)] * zg / zp);
+      }
+    }
+    for (std::size_t i = 0; i < nb; ++i) rigid_[static_cast<std::size_t>(theta_dof_[i])] = ratio[i];
+  }
+  linear_.rigid_mode = rigid_;
+
+  // every connection's row of D, its kind and its stiffness
+  struct Row {
+    std::vector<double> d;
+    CoordinateKind kind;
+    int mesh = -1, shaft = -1, bearing = -1;
+  };
+  std::vector<Row> rows;
+  for (std::size_t m = 0; m < p_.meshes.size(); ++m) {
+    const auto& dm = p_.meshes[m];
+    MeshSlot slot{MeshModel(dm.params), p_.BodyIndex(dm.pinion), p_.BodyIndex(dm.gear), 0, 0, 0, {}, {}, {}};
+    slot.r_p = slot.model.derived().base_radius_pinion_m;
+    slot.r_g = slot.model.derived().base_radius_gear_m;
+    Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kLength, static_cast<int>(m)};
+    r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.pinion)])] += slot.r_p;
+    r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.gear)])] -= slot.r_g;
+    const double nx = std::cos(dm.line_of_action_rad), ny = std::sin(dm.line_of_action_rad);
+    if (int xp = x_dof_[static_cast<std::size_t>(slot.pinion)]; xp >= 0) {
+      r.d[static_cast<std::size_t>(xp)] += nx;
+      r.d[static_cast<std::size_t>(xp + 1)] += ny;
+    }
+    if (int xg = x_dof_[static_cast<std::size_t>(slot.gear)]; xg >= 0) {
+      r.d[static_cast<std::size_t>(xg)] -= nx;
+      r.d[static_cast<std::size_t>(xg + 1)] -= ny;
+    }
+    rows.push_back(r);
+    meshes_.push_back(std::move(slot));
+    linear_.elements.push_back({dm.name, "mesh", dm.params.mesh_stiffness_N_per_m, dm.params.contact_damping_N_s_per_m, r.d});
+  }
+  for (std::size_t s = 0; s < p_.shafts.size(); ++s) {
+    const auto& ds = p_.shafts[s];
+    Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kAngle, -1, static_cast<int>(s)};
+    r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(p_.BodyIndex(ds.from))])] += 1.0;
+    r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(p_.BodyIndex(ds.to))])] -= 1.0;
+    rows.push_back(r);
+    shafts_.push_back({ds.stiffness_N_m_per_rad, ds.damping_N_m_s_per_rad, {}, {}});
+    linear_.elements.push_back({ds.name, "shaft", ds.stiffness_N_m_per_rad, ds.damping_N_m_s_per_rad, r.d});
+  }
+  for (std::size_t b = 0; b < p_.bearings.size(); ++b) {
+    const auto& db = p_.bearings[b];
+    const int x = x_dof_[static_cast<std::size_t>(p_.BodyIndex(db.body))];
+    for (int axis = 0; axis < 2; ++axis) {
+      Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kLength, -1, -1, static_cast<int>(2 * b) + axis};
+      r.d[static_cast<std::size_t>(x + axis)] = 1.0;
+      rows.push_back(r);
+      bearings_.push_back({db.stiffness_N_per_m, db.damping_N_s_per_m, {}, {}});
+      linear_.elements.push_back({db.body + (axis ? ".y" : ".x"), "bearing", db.stiffness_N_per_m, db.damping_N_s_per_m, r.d});
+    }
+  }
+
+  // the elastic coordinates: independent rows in order (meshes, shafts, bearings)
+  std::vector<std::size_t> chosen;
+  std::vector<Vector> basis;  // orthonormalised chosen rows
+  for (std::size_t i = 0; i < rows.size() && chosen.size() + 1 < n_q_; ++i) {
+    Vector v = Eigen::Map<const Vector>(rows[i].d.data(), static_cast<Eigen::Index>(n_q_));
+    const double norm0 = v.norm();
+    for (const auto& b : basis) v -= b.dot(v) * b;
+    if (v.norm() <= 1e-9 * norm0) continue;
+    basis.push_back(v / v.norm());
+    chosen.push_back(i);
+  }
+  n_eta_ = chosen.size();
+  Matrix E(static_cast<Eigen::Index>(n_eta_), static_cast<Eigen::Index>(n_q_));
+  for (std::size_t i = 0; i < n_eta_; ++i)
+    for (std::size_t j = 0; j < n_q_; ++j) E(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[chosen[i]].d[j];
+  Vector Minv(static_cast<Eigen::Index>(n_q_));
+  for (std::size_t j = 0; j < n_q_; ++j) Minv(static_cast<Eigen::Index>(j)) = 1.0 / mass[j];
+  Matrix A = E * Minv.asDiagonal();  // eta'' = A F (the mean drive)
+  Matrix B = A.transpose() * (A * E.transpose()).inverse();  // q = r s + B eta
+  const Eigen::Map<const Vector> r_vec(rigid_.data(), static_cast<Eigen::Index>(n_q_));
+  a_rigid_.assign(n_eta_, 0.0);
+  if (p_.drive == DrivetrainParams::Drive::kBody) {
+    // the drive body's angle is the task's: B without its row, E B = I on the other columns
+    const auto d = static_cast<Eigen::Index>(theta_dof_[static_cast<std::size_t>(p_.BodyIndex(p_.drive_body))]);
+    Matrix Ehat(static_cast<Eigen::Index>(n_eta_), static_cast<Eigen::Index>(n_q_ - 1));
+    for (Eigen::Index j = 0, col = 0; j < static_cast<Eigen::Index>(n_q_); ++j)
+      if (j != d) Ehat.col(col++) = E.col(j);
+    const Matrix Binv = Ehat.inverse();
+    B = Matrix::Zero(static_cast<Eigen::Index>(n_q_), static_cast<Eigen::Index>(n_eta_));
+    for (Eigen::Index j = 0, row = 0; j < static_cast<Eigen::Index>(n_q_); ++j)
+      if (j != d) B.row(j) = Binv.row(row++);
+    const Matrix Mq = Vector(Minv.cwiseInverse()).asDiagonal();
+    const Matrix Meta_inv = (B.transpose() * Mq * B).inverse();
+    A = Meta_inv * B.transpose();
+    a_rigid_ = ToStd(-(A * (Mq * r_vec)));
+  }
+  B_.assign(n_q_, std::vector<double>(n_eta_, 0.0));
+  for (std::size_t i = 0; i < n_q_; ++i)
+    for (std::size_t j = 0; j < n_eta_; ++j) B_[i][j] = B(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+  for (std::size_t i = 0; i < n_eta_; ++i) kinds_.push_back(rows[chosen[i]].kind);
+  kinds_.push_back(CoordinateKind::kAngle);  // the task angle and speed
+
+  // per connection: its deflection's weights in eta (exactly one for a chosen row) and the
+  // eta'' its force makes
+  auto weights = [&](std::size_t row) {
+    Weights w;
+    for (std::size_t i = 0; i < n_eta_; ++i)
+      if (chosen[i] == row) {
+        w.w.push_back({i, 1.0});
+        return w;
+      }
+    const Vector d = Eigen::Map<const Vector>(rows[row].d.data(), static_cast<Eigen::Index>(n_q_));
+    const Vector wv = B.transpose() * d;
+    const double scale = wv.cwiseAbs().maxCoeff();
+    for (std::size_t i = 0; i < n_eta_; ++i)
+      if (std::fabs(wv(static_cast<Eigen::Index>(i))) > 1e-14 * scale) w.w.push_back({i, wv(static_cast<Eigen::Index>(i))});
+    return w;
+  };
+  auto response = [&](const std::vector<double>& generalised) {  // eta'' of a generalised force
+    return ToStd(A * Eigen::Map<const Vector>(generalised.data(), static_cast<Eigen::Index>(n_q_)));
+  };
+  auto negated = [](std::vector<double> v) {
+    for (double& x : v) x = -x;
+    return v;
+  };
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    if (r.mesh >= 0) {
+      MeshSlot& slot = meshes_[static_cast<std::size_t>(r.mesh)];
+      slot.delta = weights(i);
+      slot.a_force = negated(response(r.d));
+      std::vector<double> pair(n_q_, 0.0);
+      pair[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.pinion)])] = slot.r_p;
+      pair[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.gear)])] = -slot.r_g;
+      slot.a_pair = response(pair);
+      double dMd = 0.0;
+      for (std::size_t j = 0; j < n_q_; ++j) dMd += r.d[j] * r.d[j] / mass[j];
+      slot.m_eq_kg = 1.0 / dMd;
+      // on two torsional bodies, in the article's own spelling (Eq. 2)
+      if (x_dof_[static_cast<std::size_t>(slot.pinion)] < 0 && x_dof_[static_cast<std::size_t>(slot.gear)] < 0) {
+        const double Jp = mass[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.pinion)])];
+        const double Jg = mass[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.gear)])];
+        slot.m_eq_kg = Jp * Jg / (Jp * slot.r_g * slot.r_g + Jg * slot.r_p * slot.r_p);
+      }
+    } else {
+      Spring& s = r.shaft >= 0 ? shafts_[static_cast<std::size_t>(r.shaft)] : bearings_[static_cast<std::size_t>(r.bearing)];
+      s.phi = weights(i);
+      s.a_force = negated(response(r.d));
+    }
+  }
+  for (const auto& l : p_.loads) {
+    if (!l.body.empty()) {
+      const int b = p_.BodyIndex(l.body);
+      std::vector<double> unit(n_q_, 0.0);
+      unit[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(b)])] = 1.0;
+      torque_loads_.push_back({b, l.torque_N_m, l.speed_linear_N_m_s_per_rad, l.speed_quadratic_N_m_s2_per_rad2,
+                               rigid_[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(b)])], response(unit)});
+    } else {
+      force_loads_.push_back({p_.MeshIndex(l.mesh), l.force_N, l.speed_linear_N_s_per_rad, l.speed_quadratic_N_s2_per_rad2});
+    }
+  }
+  controlled_ = p_.controlled_mesh.empty() ? 0 : p_.MeshIndex(p_.controlled_mesh);
+  single_ = n_eta_ == 1 && meshes_.size() == 1 && shafts_.empty() && bearings_.empty() &&
+            p_.drive == DrivetrainParams::Drive::kMean;
+
+  // the linear matrices in q, every mesh at k_m, c_m (modes and the tests)
+  linear_.K.assign(n_q_, std::vector<double>(n_q_, 0.0));
+  linear_.C = linear_.K;
+  for (const auto& e : linear_.elements)
+    for (std::size_t i = 0; i < n_q_; ++i)
+      for (std::size_t j = 0; j < n_q_; ++j) {
+        linear_.K[i][j] += e.k * e.row[i] * e.row[j];
+        linear_.C[i][j] += e.c * e.row[i] * e.row[j];
+      }
+
+  // the initial state: the static equilibrium at the task's start (Eq. 16 at every mesh)
+  const double s0 = segments_.front().angle0_rad, w0 = segments_.front().speed0_rad_per_s;
+  x0_ = Equilibrium(s0, w0);
+  // x_bias: the controlled mesh's deflection at rest, the TE taken out (Eq. 16-17)
+  {
+    const StateVector rest = Equilibrium(s0, 0.0);
+    const MeshState k = Kin(rest, controlled_);
+    double e, e_rate;
+    mesh(controlled_).Te(k.theta_avg_rad, 0.0, &e, &e_rate);
+    x_bias_m_ = k.x_rel_m - e;
+  }
+  if (single_) {
+    // the paper's pair: Eq. 16 as the article writes it, so both spellings start on the same bits
+    const MeshSlot& m = meshes_[0];
+    const GearParams& g = m.model.gear();
+    const double ratio = Ratio(m.pinion);
+    auto force = [&](double w) {
+      double F = LoadForce(0, ratio * w);
+      for (const auto& l : torque_loads_) F += m.m_eq_kg * -WithSpeed(l.T0, l.Cv, l.Ca, l.ratio * w) * l.a_torque[0];
+      return F;
+    };
+    auto pressed = [&](double F) { return (F > 0 ? 1.0 : -1.0) * (g.half_backlash_m + std::fabs(F) / g.mesh_stiffness_N_per_m); };
+    x_bias_m_ = pressed(force(0.0));
+    double e, e_rate;
+    m.model.Te(ratio * s0, ratio * w0, &e, &e_rate);
+    if (w0 == 0.0 && m.model.single_te()) {
+      x0_[0] = x_bias_m_;
+      x0_[1] = 0.0;
+    } else {
+      const double F0 = force(w0);
+      x0_[0] = e + (F0 > 0 ? 1.0 : -1.0) * (g.half_backlash_m + std::fabs(F0) / g.mesh_stiffness_N_per_m);
+      x0_[1] = e_rate;
+    }
+  }
+}
+
+// the static equilibrium at task angle s0 and speed w0 with every mesh at k_m on the flank
+// its load presses, moving with its TE's rate
+StateVector Drivetrain::Equilibrium(double s0, double w0) const {
+  Vector g_ext = Vector::Zero(static_cast<Eigen::Index>(n_eta_));
+  for (const auto& l : torque_loads_)
+    g_ext -= WithSpeed(l.T0, l.Cv, l.Ca, l.ratio * w0) * Eigen::Map<const Vector>(l.a_torque.data(), static_cast<Eigen::Index>(n_eta_));
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    const double F = LoadForce(static_cast<int>(m), Ratio(meshes_[m].pinion) * w0);
+    g_ext += F * Eigen::Map<const Vector>(meshes_[m].a_pair.data(), static_cast<Eigen::Index>(n_eta_));
+  }
+  std::vector<double> flank(meshes_.size(), 1.0);
+  Vector eta, eta_rate;
+  for (int pass = 0; pass < 8; ++pass) {
+    Matrix K = Matrix::Zero(static_cast<Eigen::Index>(n_eta_), static_cast<Eigen::Index>(n_eta_));
+    Vector rhs = g_ext, rhs_rate = Vector::Zero(static_cast<Eigen::Index>(n_eta_));
+    auto add = [&](const Weights& w, const std::vector<double>& a, double k, double offset, double offset_rate) {
+      const Vector av = Eigen::Map<const Vector>(a.data(), static_cast<Eigen::Index>(n_eta_));
+      for (const auto& [i, c] : w.w) K.col(static_cast<Eigen::Index>(i)) -= k * c * av;
+      rhs -= k * offset * av;
+      rhs_rate -= k * offset_rate * av;
+    };
+    std::vector<double> e(meshes_.size()), e_rate(meshes_.size());
+    for (std::size_t m = 0; m < meshes_.size(); ++m) {
+      const MeshSlot& s = meshes_[m];
+      s.model.Te(Ratio(s.pinion) * s0, Ratio(s.pinion) * w0, &e[m], &e_rate[m]);
+      add(s.delta, s.a_force, s.model.gear().mesh_stiffness_N_per_m, e[m] + flank[m] * s.model.gear().half_backlash_m,
+          e_rate[m]);
+    }
+    for (const auto& s : shafts_) add(s.phi, s.a_force, s.k, 0.0, 0.0);
+    for (const auto& s : bearings_) add(s.phi, s.a_force, s.k, 0.0, 0.0);
+    const auto lu = K.fullPivLu();
+    eta = lu.solve(rhs);
+    eta_rate = lu.solve(rhs_rate);
+    bool flipped = false;
+    for (std::size_t m = 0; m < meshes_.size(); ++m) {
+      const MeshSlot& s = meshes_[m];
+      double delta = 0.0;
+      for (const auto& [i, c] : s.delta.w) delta += c * eta(static_cast<Eigen::Index>(i));
+      if (flank[m] * (delta - e[m]) - s.model.gear().half_backlash_m < 0.0) {
+        flank[m] = -flank[m];
+        flipped = true;
+      }
+    }
+    if (!flipped) break;
+  }
+  StateVector x(size(), 0.0);
+  for (std::size_t i = 0; i < n_eta_; ++i) {
+    x[2 * i] = eta(static_cast<Eigen::Index>(i));
+    x[2 * i + 1] = eta_rate(static_cast<Eigen::Index>(i));
+  }
+  x[size() - 2] = s0;
+  x[size() - 1] = w0;
+  return x;
+}
+
+double Drivetrain::LoadForce(int m, double omega_pinion) const {
+  double F = 0.0;
+  for (const auto& l : force_loads_)
+    if (l.mesh == m) F += WithSpeed(l.F0, l.Cv, l.Ca, omega_pinion);
+  return F;
+}
+
+MeshState Drivetrain::Kin(std::span<const double> x, int m) const {
+  const MeshSlot& s = meshes_[static_cast<std::size_t>(m)];
+  const double ratio = Ratio(s.pinion);
+  const std::size_t n = size();
+  return {s.delta.Of(x, 0), s.delta.Of(x, 1), ratio * x[n - 2], ratio * x[n - 1]};
+}
+
+StateVector Drivetrain::InitialState() const { return x0_; }
+
+Modes Drivetrain::ClassifyModes(std::span<const double> x) const {
+  Modes modes;
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    const MeshState k = Kin(x, static_cast<int>(m));
+    modes.push_back(meshes_[m].model.Classify(k));
+  }
+  return modes;
+}
+
+void Drivetrain::Rhs(double, std::span<const double> x, const Modes& modes, const Piece& piece, const HeldInput& held,
+                     std::span<double> dx) const {
+  const std::size_t n = size();
+  for (std::size_t i = 0; i < n_eta_; ++i) {
+    dx[2 * i] = x[2 * i + 1];
+    dx[2 * i + 1] = 0.0;
+  }
+  auto push = [&](const std::vector<double>& a, double f) {
+    for (std::size_t i = 0; i < n_eta_; ++i) dx[2 * i + 1] += f * a[i];
+  };
+  const double w = x[n - 1];
+  if (single_) {
+    // one mesh deflection and nothing else: Eq. 4 as the article writes it,
+    // (F_load + F_c - F_mesh) / m_eq, so the two spellings of the pair agree bit for bit
+    const MeshSlot& s = meshes_[0];
+    const MeshState k = Kin(x, 0);
+    double k_t, x_gap, x_gap_rate, trial;
+    const double F_mesh = s.model.Force(k, modes[0], &k_t, &x_gap, &x_gap_rate, &trial);
+    dx[1] = (LoadForce(0, k.omega_avg_rad_per_s) + held.F_c_N - F_mesh) / s.m_eq_kg;
+    for (const auto& l : torque_loads_) dx[1] += -WithSpeed(l.T0, l.Cv, l.Ca, l.ratio * w) * l.a_torque[0];
+    dx[n - 2] = x[n - 1];
+    dx[n - 1] = stage_accel_[static_cast<std::size_t>(piece.stage)] + held.a_extra_rad_per_s2;
+    return;
+  }
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    const MeshSlot& s = meshes_[m];
+    const MeshState k = Kin(x, static_cast<int>(m));
+    double k_t, x_gap, x_gap_rate, trial;
+    const double F_mesh = s.model.Force(k,
+                                        modes[m], &k_t, &x_gap, &x_gap_rate, &trial);
+    double F_pair = LoadForce(static_cast<int>(m), k.omega_avg_rad_per_s);
+    if (static_cast<int>(m) == controlled_) F_pair += held.F_c_N;
+    // the mesh force and the line-of-action loads act on the same two bodies
+    for (std::size_t i = 0; i < n_eta_; ++i) dx[2 * i + 1] += F_mesh * s.a_force[i] + F_pair * s.a_pair[i];
+  }
+  for (const auto* springs : {&shafts_, &bearings_})
+    for (const Spring& s : *springs) push(s.a_force, s.k * s.phi.Of(x, 0) + s.c * s.phi.Of(x, 1));
+  for (const auto& l : torque_loads_) push(l.a_torque, -WithSpeed(l.T0, l.Cv, l.Ca, l.ratio * w));
+  const double a = stage_accel_[static_cast<std::size_t>(piece.stage)] + held.a_extra_rad_per_s2;
+  if (p_.drive == DrivetrainParams::Drive::kBody) push(a_rigid_, a);
+  dx[n - 2] = x[n - 1];
+  dx[n - 1] = a;
+}
+
+void Drivetrain::EvalWitnesses(std::span<const double> x, const Modes& modes, std::span<double> g) const {
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    const MeshState k = Kin(x, static_cast<int>(m));
+    PerSurface<double> w;
+    meshes_[m].model.Witnesses(k, modes[m], &w);
+    for (Surface s : kSurfaces) g[WitnessIndex(static_cast<int>(m), s)] = w[s];
+  }
+}
+
+void Drivetrain::Directions(const Modes& modes, std::span<Direction> dir) const {
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    const auto d = meshes_[m].model.Directions(modes[m]);
+    for (Surface s : kSurfaces) dir[WitnessIndex(static_cast<int>(m), s)] = d[s];
+  }
+}
+
+Impact Drivetrain::ImpactAt(std::span<const double> x, int m, Flank flank) const {
+  const MeshState k = Kin(x, m);
+  Impact i;
+  i.approach_velocity_m_per_s =
+      mesh(m).ApproachVelocity(k, flank);
+  i.impact_energy_J = 0.5 * EquivalentMass(m) * i.approach_velocity_m_per_s * i.approach_velocity_m_per_s;
+  return i;
+}
+
+// the held force's direction in eta, scaled so its own mesh's coordinate moves by x_c
+SplitReference Drivetrain::Reference() const {
+  const MeshSlot& s = meshes_[static_cast<std::size_t>(controlled_)];
+  double own = 0.0;  // delta'' per unit held force
+  for (const auto& [i, c] : s.delta.w) own += c * s.a_pair[i];
+  if (single_) return {s.m_eq_kg, s.model.gear().mesh_stiffness_N_per_m, s.model.gear().contact_damping_N_s_per_m, {{0, 1.0}}};
+  SplitReference r{1.0 / own, s.model.gear().mesh_stiffness_N_per_m, s.model.gear().contact_damping_N_s_per_m, {}};
+  for (std::size_t i = 0; i < n_eta_; ++i)
+    if (s.a_pair[i] != 0.0) r.direction.push_back({i, s.a_pair[i] / own});
+  return r;
+}
+
+double Drivetrain::G_yu_kN_per_um() const { return mesh(controlled_).derived().G_yu_kN_per_um; }
+
+std::pair<double, double> Drivetrain::ControlledRadii() const {
+  const MeshSlot& s = meshes_[static_cast<std::size_t>(controlled_)];
+  return {s.r_p, s.r_g};
+}
+
+void Drivetrain::Generalised(std::span<const double> x, std::vector<double>* q, std::vector<double>* qdot) const {
+  const std::size_t n = size();
+  q->assign(n_q_, 0.0);
+  qdot->assign(n_q_, 0.0);
+  for (std::size_t i = 0; i < n_q_; ++i) {
+    double a = rigid_[i] * x[n - 2], b = rigid_[i] * x[n - 1];
+    for (std::size_t j = 0; j < n_eta_; ++j) {
+      a += B_[i][j] * x[2 * j];
+      b += B_[i][j] * x[2 * j + 1];
+    }
+    (*q)[i] = a;
+    (*qdot)[i] = b;
+  }
+}
+
+void Drivetrain::ReserveRecord(std::size_t n, Trace* trace) const {
+  trace->Reserve(n);
+  trace->meshes.resize(meshes_.size());
+  for (auto& m : trace->meshes) m.Reserve(n);
+  trace->bodies.resize(p_.bodies.size());
+  trace->shafts.resize(shafts_.size());
+}
+
+void Drivetrain::Record(double t, std::span<const double> x, const Modes& modes, double F_c_N, Trace* trace) const {
+  if (trace->meshes.size() != meshes_.size()) ReserveRecord(0, trace);
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    const MeshState k = Kin(x, static_cast<int>(m));
+    Observation o{};
+    meshes_[m].model.Observe(k, modes[m], &o);
+    MeshTrace& mt = trace->meshes[m];
+    mt.x_rel_m.push_back(k.x_rel_m);
+    mt.v_rel_m_per_s.push_back(k.v_rel_m_per_s);
+    mt.x_gap_m.push_back(o.x_gap_m);
+    mt.e_m.push_back(o.e_m);
+    mt.k_t_N_per_m.push_back(o.k_t_N_per_m);
+    mt.F_n_N.push_back(o.F_n_N);
+    mt.F_mesh_N.push_back(o.F_mesh_N);
+    mt.I_c.push_back(o.I_c);
+    mt.s_c.push_back(o.s_c);
+    mt.theta_avg_rad.push_back(k.theta_avg_rad);
+    mt.omega_avg_rad_per_s.push_back(k.omega_avg_rad_per_s);
+    if (static_cast<int>(m) == controlled_) {
+      o.F_load_N = LoadForce(controlled_, k.omega_avg_rad_per_s);
+      o.F_c_N = F_c_N;
+      trace->Append(t, k.x_rel_m, k.v_rel_m_per_s, k.theta_avg_rad, k.omega_avg_rad_per_s, o);
+    }
+  }
+  std::vector<double> q, qdot;
+  Generalised(x, &q, &qdot);
+  for (std::size_t b = 0; b < p_.bodies.size(); ++b) {
+    BodyTrace& bt = trace->bodies[b];
+    bt.theta_rad.push_back(q[static_cast<std::size_t>(theta_dof_[b])]);
+    bt.omega_rad_per_s.push_back(qdot[static_cast<std::size_t>(theta_dof_[b])]);
+    if (x_dof_[b] >= 0) {
+      bt.x_m.push_back(q[static_cast<std::size_t>(x_dof_[b])]);
+      bt.y_m.push_back(q[static_cast<std::size_t>(x_dof_[b] + 1)]);
+    }
+  }
+  for (std::size_t s = 0; s < shafts_.size(); ++s)
+    trace->shafts[s].torque_N_m.push_back(shafts_[s].k * shafts_[s].phi.Of(x, 0) + shafts_[s].c * shafts_[s].phi.Of(x, 1));
+}
+
+std::string Drivetrain::Describe(std::span<const double> x, const Modes& modes) const {
+  std::ostringstream o;
+  o.precision(9);
+  o << "state";
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    const MeshState k = Kin(x, static_cast<int>(m));
+    o << (m ? ", " : " ") << p_.meshes[m].name << " x_rel = " << k.x_rel_m * 1e6 << " um (v_rel " << k.v_rel_m_per_s
+      << " m/s, flank " << (m < modes.size() ? static_cast<int>(modes[m].flank) : 0)
+      << (m < modes.size() && modes[m].clipped ? " clipped" : "") << ")";
+  }
+  o << "; task angle " << x[size() - 2] << " rad, speed " << x[size() - 1] << " rad/s";
+  return o.str();
+}
+
+}  // namespace gearilc

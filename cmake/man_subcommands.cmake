@@ -1,6 +1,6 @@
 # the man page's section per subcommand: `gearsim SUB --help` of each, as help2man include
 # material (run at build time: cmake -DGEARSIM=... -DOUT=... -P man_subcommands.cmake)
-set(_subs run ablate perturb compare sweep calibrate merge keys config)
+set(_subs run ablate perturb compare modes sweep calibrate merge keys config)
 set(_text "")
 foreach(_sub ${_subs})
   execute_process(COMMAND ${GEARSIM} ${_sub} --help OUTPUT_VARIABLE _help RESULT_VARIABLE _rc)

@@ -7,11 +7,11 @@ _gearsim() {
   local cur prev sub i
   cur="${COMP_WORDS[COMP_CWORD]}"
   prev="${COMP_WORDS[COMP_CWORD-1]}"
-  local subcommands="run ablate compare perturb sweep calibrate merge keys config"
+  local subcommands="run ablate compare modes perturb sweep calibrate merge keys config"
   sub=""
   for ((i = 1; i < COMP_CWORD; i++)); do
     case "${COMP_WORDS[i]}" in
-      run|ablate|compare|perturb|sweep|calibrate|merge|keys|config) sub="${COMP_WORDS[i]}"; break ;;
+      run|ablate|compare|modes|perturb|sweep|calibrate|merge|keys|config) sub="${COMP_WORDS[i]}"; break ;;
     esac
   done
   if [[ -z "$sub" ]]; then
@@ -46,6 +46,7 @@ _gearsim() {
     run) flags="--set --strict --out --format --save-trials --trials --check --no-rollback --force" ;;
     ablate) flags="--set --strict --out --check --force" ;;
     compare) flags="--set --strict --out --force" ;;
+    modes) flags="--set --strict --out --force" ;;
     perturb) flags="--set --strict --cases --seed --jobs -j --shard --out --trials --save-traces --force" ;;
     sweep) flags="--set --strict --param --values --learning --continuation --jobs -j --shard --out --force" ;;
     calibrate) flags="--set --strict --targets --out --jobs -j --allow-unconverged --force" ;;

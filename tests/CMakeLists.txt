@@ -18,6 +18,7 @@ add_executable(gearsim_tests
   model/hybrid_system_test.cpp
   model/mesh_model_test.cpp
   model/plant_test.cpp
+  model/drivetrain_test.cpp
   model/periodic_curve_test.cpp
   model/mesh_stiffness_test.cpp
   model/iso6336_test.cpp
@@ -48,6 +49,7 @@ add_executable(gearsim_tests
   experiments/batch_test.cpp
   experiments/pid_test.cpp
   experiments/compare_test.cpp
+  experiments/modes_test.cpp
   experiments/own_gear_test.cpp
   experiments/control_test.cpp
   experiments/sweep_test.cpp

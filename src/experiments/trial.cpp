@@ -52,7 +52,25 @@ TrialResult SimulateTightened(const HybridSystem& plant, const Config& config, c
 }
 
 TrialMetrics MetricsOf(const TrialResult& result, const Config& config) {
-  return ComputeMetrics(result, config.windows.Effective(config.task), config.sampling, ExcitedOrdersOf(config.gear));
+  const Windows w = config.windows.Effective(config.task);
+  const auto& d = config.drivetrain;
+  if (d.empty() || result.trace.meshes.empty())
+    return ComputeMetrics(result, w, config.sampling, ExcitedOrdersOf(config.gear));
+  // a drivetrain: each mesh on its own signals and events, the controlled one's as the flat figures
+  TrialMetrics flat;
+  std::vector<MeshMetrics> meshes;
+  const int controlled = d.controlled_mesh.empty() ? 0 : d.MeshIndex(d.controlled_mesh);
+  for (std::size_t m = 0; m < d.meshes.size(); ++m) {
+    const TrialMetrics mm = ComputeMetrics(MeshView(result, static_cast<int>(m)), w, config.sampling,
+                                           ExcitedOrdersOf(ApplyTerms(d.meshes[m].params, config.terms)));
+    if (static_cast<int>(m) == controlled) flat = mm;
+    meshes.push_back({d.meshes[m].name, mm});
+  }
+  flat.meshes = std::move(meshes);
+  const SampleRange win = SamplesBetween(w.mid_start_s, w.mid_end_s, config.sampling, static_cast<long>(result.trace.size()));
+  for (std::size_t s = 0; s < d.shafts.size() && s < result.trace.shafts.size(); ++s)
+    flat.shafts.push_back(ShaftMetricsOf(d.shafts[s].name, result.trace.shafts[s].torque_N_m, win));
+  return flat;
 }
 
 TrialOutcome RunTrial(const Config& config, const std::string& name, bool check,

@@ -139,6 +139,22 @@ Json MetricsJson(const TrialMetrics& m) {
   j["order_amplitudes"] = Json{{"mesh_orders", {1, 2, 3}},
                                {"dte_um", std::vector<double>(m.dte_order_um.begin(), m.dte_order_um.end())},
                                {"mesh_force_kN", std::vector<double>(m.force_order_kN.begin(), m.force_order_kN.end())}};
+  if (!m.meshes.empty()) {
+    // a drivetrain: every mesh in config order (the flat fields are the controlled mesh's)
+    Json meshes = Json::array();
+    for (const auto& mm : m.meshes) {
+      Json one{{"name", mm.name}};
+      const Json figures = MetricsJson(mm.metrics);
+      for (const auto& [k, v] : figures.items()) one[k] = v;
+      meshes.push_back(one);
+    }
+    j["meshes"] = meshes;
+    Json shafts = Json::array();
+    for (const auto& s : m.shafts)
+      shafts.push_back({{"name", s.name}, {"torque_mean_N_m", s.torque_mean_N_m},
+                        {"torque_ac_rms_N_m", s.torque_ac_rms_N_m}, {"torque_peak_N_m", s.torque_peak_N_m}});
+    j["shafts"] = shafts;
+  }
   return j;
 }
 

@@ -140,6 +140,39 @@ TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows, co
   return m;
 }
 
+TrialResult MeshView(const TrialResult& trial, int mesh) {
+  TrialResult v;
+  const MeshTrace& m = trial.trace.meshes.at(static_cast<std::size_t>(mesh));
+  Trace& t = v.trace;
+  t.t_s = trial.trace.t_s;
+  t.x_rel_m = m.x_rel_m;
+  t.v_rel_m_per_s = m.v_rel_m_per_s;
+  t.theta_avg_rad = m.theta_avg_rad;
+  t.omega_avg_rad_per_s = m.omega_avg_rad_per_s;
+  t.x_gap_m = m.x_gap_m;
+  t.e_m = m.e_m;
+  t.k_t_N_per_m = m.k_t_N_per_m;
+  t.F_n_N = m.F_n_N;
+  t.F_mesh_N = m.F_mesh_N;
+  t.I_c = m.I_c;
+  t.s_c = m.s_c;
+  for (const Event& e : trial.events)
+    if (e.mesh == mesh || e.kind == EventKind::kStageSwitch) v.events.push_back(e);
+  v.stats = trial.stats;
+  return v;
+}
+
+ShaftMetrics ShaftMetricsOf(const std::string& name, const std::vector<double>& torque, const SampleRange& w) {
+  ShaftMetrics s;
+  s.name = name;
+  if (torque.empty() || w.count() <= 0) return s;
+  const std::span<const double> win(torque.data() + w.begin, static_cast<std::size_t>(w.count()));
+  s.torque_mean_N_m = Mean(win);
+  s.torque_ac_rms_N_m = AcRms(win);
+  s.torque_peak_N_m = PeakAbs(win);
+  return s;
+}
+
 std::vector<std::pair<const char*, double>> MetricValues(const TrialMetrics& m) {
   return {{"dte_ac_rms_um", m.dte_ac_rms_um},
           {"mesh_force_ac_rms_kN", m.mesh_force_ac_rms_kN},

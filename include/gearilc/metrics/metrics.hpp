@@ -5,6 +5,7 @@
 
 #include <array>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "gearilc/integrate/trace.hpp"
@@ -27,6 +28,13 @@ double AcRms(std::span<const double> s);      // Eq. 21
 double PeakToPeak(std::span<const double> s);  // max - min
 double PeakAbs(std::span<const double> s);
 
+struct MeshMetrics;
+// a shaft's twist torque in the mid window
+struct ShaftMetrics {
+  std::string name;
+  double torque_mean_N_m = 0, torque_ac_rms_N_m = 0, torque_peak_N_m = 0;  // peak: max |T|
+};
+
 // the per-trial figures reported in the summary
 struct TrialMetrics {
   double dte_ac_rms_um = 0, mesh_force_ac_rms_kN = 0;
@@ -44,7 +52,20 @@ struct TrialMetrics {
   // amplitudes of mesh orders 1, 2, 3 (Z_p, 2 Z_p, 3 Z_p of the pinion) of DTE and mesh
   // force in the mid window, fitted on the phase theta_avg (orders.hpp); 0 without teeth
   std::array<double, 3> dte_order_um{}, force_order_kN{};
+  // a drivetrain: every mesh's figures in config order (the flat ones are the controlled
+  // mesh's) and every shaft's torque; empty for the paper's pair
+  std::vector<MeshMetrics> meshes;
+  std::vector<ShaftMetrics> shafts;
 };
+struct MeshMetrics {
+  std::string name;
+  TrialMetrics metrics;
+};
+
+// one mesh of a drivetrain's trial as a trial of its own: its signals in the flat columns,
+// its events alone (stage switches kept)
+TrialResult MeshView(const TrialResult& trial, int mesh);
+ShaftMetrics ShaftMetricsOf(const std::string& name, const std::vector<double>& torque_N_m, const SampleRange& window);
 
 // orders: the excited orders (metrics/orders.hpp), all fitted together, the mesh ones
 // reported (none: no order amplitudes). A metric that is not finite throws SolverFailure

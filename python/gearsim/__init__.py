@@ -180,16 +180,22 @@ def load_config(source=None, **overrides):
 class Result:
     """One trial: trace (dict of NumPy arrays, SI units in the names, on the sampling grid;
     units: the unit of each), events (list of dicts: t_s, kind, flank,
-    approach_velocity_m_per_s, impact_energy_J), metrics (dict, summary.json's names) and
+    approach_velocity_m_per_s, impact_energy_J; mesh in a drivetrain), metrics (dict, summary.json's names) and
     solver (dict of the integrator's counters)."""
 
     units = {"t_s": "s", "x_rel_m": "m", "v_rel_m_per_s": "m/s", "theta_avg_rad": "rad",
              "omega_avg_rad_per_s": "rad/s", "x_gap_m": "m", "e_m": "m", "k_t_N_per_m": "N/m", "F_n_N": "N",
              "F_mesh_N": "N", "F_load_N": "N", "F_c_N": "N", "F_cmd_N": "N", "T_pinion_N_m": "N m",
-             "T_gear_N_m": "N m", "I_c": "1", "s_c": "1"}
+             "T_gear_N_m": "N m", "I_c": "1", "s_c": "1", "a_ctrl_rad_per_s2": "rad/s2"}
+    # a drivetrain's trace adds these: dicts by name, each signal's unit in its name's suffix
+    drivetrain_units = {"meshes": "mesh name -> its signals (x_rel_m, F_mesh_N, I_c, ...)",
+                        "bodies": "body name -> theta_rad, omega_rad_per_s (x_m, y_m on a bearing)",
+                        "shafts": "shaft name -> torque_N_m"}
 
     def __init__(self, raw):
         self.trace = raw["trace"]
+        if "meshes" in self.trace:
+            self.units = {**Result.units, **Result.drivetrain_units}
         self.events = raw["events"]
         self.metrics = json.loads(raw["metrics_json"])
         self.solver = json.loads(raw["solver_json"])

@@ -138,11 +138,48 @@ py::dict Simulate(const Config& c, const std::optional<py::array_t<double, py::a
   trace["T_gear_N_m"] = Owned(std::move(t.T_gear_N_m));
   trace["I_c"] = Owned(std::move(t.I_c));
   trace["s_c"] = Owned(std::move(t.s_c));
+  trace["a_ctrl_rad_per_s2"] = Owned(std::move(t.a_ctrl_rad_per_s2));
+  // a drivetrain: every mesh's, body's and shaft's signals by name (the flat ones: the controlled mesh)
+  if (!t.meshes.empty()) {
+    py::dict meshes, bodies, shafts;
+    for (auto& m : t.meshes) {
+      py::dict d;
+      d["x_rel_m"] = Owned(std::move(m.x_rel_m));
+      d["v_rel_m_per_s"] = Owned(std::move(m.v_rel_m_per_s));
+      d["theta_avg_rad"] = Owned(std::move(m.theta_avg_rad));
+      d["omega_avg_rad_per_s"] = Owned(std::move(m.omega_avg_rad_per_s));
+      d["x_gap_m"] = Owned(std::move(m.x_gap_m));
+      d["e_m"] = Owned(std::move(m.e_m));
+      d["k_t_N_per_m"] = Owned(std::move(m.k_t_N_per_m));
+      d["F_n_N"] = Owned(std::move(m.F_n_N));
+      d["F_mesh_N"] = Owned(std::move(m.F_mesh_N));
+      d["I_c"] = Owned(std::move(m.I_c));
+      d["s_c"] = Owned(std::move(m.s_c));
+      meshes[py::str(m.name)] = d;
+    }
+    for (auto& b : t.bodies) {
+      py::dict d;
+      d["theta_rad"] = Owned(std::move(b.theta_rad));
+      d["omega_rad_per_s"] = Owned(std::move(b.omega_rad_per_s));
+      if (!b.x_m.empty()) {
+        d["x_m"] = Owned(std::move(b.x_m));
+        d["y_m"] = Owned(std::move(b.y_m));
+      }
+      bodies[py::str(b.name)] = d;
+    }
+    for (auto& sh : t.shafts) shafts[py::str(sh.name)] = py::dict(py::arg("torque_N_m") = Owned(std::move(sh.torque_N_m)));
+    trace["meshes"] = meshes;
+    trace["bodies"] = bodies;
+    trace["shafts"] = shafts;
+  }
   py::list events;
-  for (const auto& e : o.result.events)
-    events.append(py::dict(py::arg("t_s") = e.t_s, py::arg("kind") = EventKindName(e.kind), py::arg("flank") = e.flank,
-                           py::arg("approach_velocity_m_per_s") = e.approach_velocity_m_per_s,
-                           py::arg("impact_energy_J") = e.impact_energy_J));
+  for (const auto& e : o.result.events) {
+    py::dict d(py::arg("t_s") = e.t_s, py::arg("kind") = EventKindName(e.kind), py::arg("flank") = e.flank,
+               py::arg("approach_velocity_m_per_s") = e.approach_velocity_m_per_s,
+               py::arg("impact_energy_J") = e.impact_energy_J);
+    if (!t.meshes.empty()) d["mesh"] = t.meshes.at(static_cast<std::size_t>(e.mesh)).name;
+    events.append(d);
+  }
   py::dict out;
   out["trace"] = trace;
   out["events"] = events;

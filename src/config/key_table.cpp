@@ -1068,10 +1068,36 @@ const Key* FindKey(std::string_view path) {
     return m;
   }();
   const auto it = index.find(path);
-  return it == index.end() ? nullptr : it->second;
+  if (it != index.end()) return it->second;
+  // a drivetrain mesh's key: the key of the section it holds
+  if (const auto inner = MeshSectionPath(path)) return FindKey(*inner);
+  return nullptr;
+}
+
+std::optional<std::string> MeshSectionPath(std::string_view path) {
+  constexpr std::string_view list = "drivetrain.meshes[";
+  if (path.substr(0, list.size()) != list) return std::nullopt;
+  const auto close = path.find("].", list.size());
+  if (close == std::string_view::npos) return std::nullopt;
+  std::string rest(path.substr(close + 2));
+  for (const char* s : {"stiffness.", "transmission_error.", "contact."})
+    if (rest.rfind(s, 0) == 0) return rest;
+  if (rest.rfind("geometry.", 0) == 0 && rest.find("inertia") == std::string::npos) return "gear." + rest.substr(9);
+  return std::nullopt;
 }
 
 std::optional<double> FileValue(const Config& c, std::string_view path) {
+  // a drivetrain mesh's key: read on a config whose gear is that mesh's
+  if (const auto inner = MeshSectionPath(path)) {
+    const std::string_view list = "drivetrain.meshes[";
+    const std::string index(path.substr(list.size(), path.find(']') - list.size()));
+    if (index.empty() || index.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+    const std::size_t i = static_cast<std::size_t>(std::strtoul(index.c_str(), nullptr, 10));
+    if (i >= c.drivetrain.meshes.size()) return std::nullopt;
+    Config mesh;
+    mesh.gear = c.drivetrain.meshes[i].params;
+    return FileValue(mesh, *inner);
+  }
   std::string lookup;
   std::size_t element = 0;
   for (std::size_t i = 0; i < path.size(); ++i) {

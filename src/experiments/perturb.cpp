@@ -49,24 +49,46 @@ CaseDraw DrawCase(const PerturbOptions& o, std::uint64_t seed, long case_index) 
 Config ApplyDraw(const Config& base, const CaseDraw& d, std::uint64_t seed, long case_index) {
   Config c = base;
   auto f = [&](FactorGroup g) { return d.factor[static_cast<std::size_t>(g)]; };
-  auto& g = c.gear;
-  g.mesh_stiffness_N_per_m *= f(FactorGroup::kStiffness);
-  for (auto& h : g.harmonics) h.amplitude_N_per_m *= f(FactorGroup::kStiffness);  // same TVMS shape
-  for (auto& p : g.stiffness_table) p.y *= f(FactorGroup::kStiffness);             // same table shape
-  g.iso.youngs_modulus_pinion_Pa *= f(FactorGroup::kStiffness);  // ISO 6336's c' is linear in E
-  g.iso.youngs_modulus_gear_Pa *= f(FactorGroup::kStiffness);
+  // one mesh's groups: the pair's gear, or every mesh of a drivetrain
+  auto mesh = [&](GearParams& g) {
+    g.mesh_stiffness_N_per_m *= f(FactorGroup::kStiffness);
+    for (auto& h : g.harmonics) h.amplitude_N_per_m *= f(FactorGroup::kStiffness);  // same TVMS shape
+    for (auto& p : g.stiffness_table) p.y *= f(FactorGroup::kStiffness);             // same table shape
+    g.iso.youngs_modulus_pinion_Pa *= f(FactorGroup::kStiffness);  // ISO 6336's c' is linear in E
+    g.iso.youngs_modulus_gear_Pa *= f(FactorGroup::kStiffness);
+    g.speed_linear_N_s_per_rad *= f(FactorGroup::kResistance);
+    g.speed_quadratic_N_s2_per_rad2 *= f(FactorGroup::kResistance);
+    g.half_backlash_m *= f(FactorGroup::kBacklash);
+    g.contact_damping_N_s_per_m *= f(FactorGroup::kDamping);
+    g.static_load_N *= f(FactorGroup::kLoad);
+    g.te_amplitude_m *= f(FactorGroup::kTe);
+    for (auto& h : g.te_harmonics) h.amplitude_m *= f(FactorGroup::kTe);
+    for (auto& h : g.te_long_period) h.amplitude_m *= f(FactorGroup::kTe);
+    for (auto& p : g.te_table) p.y *= f(FactorGroup::kTe);
+    g.inertia_pinion_kg_m2 *= f(FactorGroup::kInertiaPinion);
+    g.inertia_gear_kg_m2 *= f(FactorGroup::kInertiaGear);
+  };
   c.task.ScaleSpeeds(f(FactorGroup::kSpeed));  // same profile shape
-  g.speed_linear_N_s_per_rad *= f(FactorGroup::kResistance);
-  g.speed_quadratic_N_s2_per_rad2 *= f(FactorGroup::kResistance);
-  g.half_backlash_m *= f(FactorGroup::kBacklash);
-  g.contact_damping_N_s_per_m *= f(FactorGroup::kDamping);
-  g.static_load_N *= f(FactorGroup::kLoad);
-  g.te_amplitude_m *= f(FactorGroup::kTe);
-  for (auto& h : g.te_harmonics) h.amplitude_m *= f(FactorGroup::kTe);
-  for (auto& h : g.te_long_period) h.amplitude_m *= f(FactorGroup::kTe);
-  for (auto& p : g.te_table) p.y *= f(FactorGroup::kTe);
-  g.inertia_pinion_kg_m2 *= f(FactorGroup::kInertiaPinion);
-  g.inertia_gear_kg_m2 *= f(FactorGroup::kInertiaGear);
+  if (c.drivetrain.empty()) {
+    mesh(c.gear);
+  } else {
+    // a drivetrain: every mesh, every load (its magnitude and its speed terms), and the body
+    // inertias, a mesh's pinion (or the drive body) by the pinion group and the rest by the gear's
+    auto& d = c.drivetrain;
+    for (auto& m : d.meshes) mesh(m.params);
+    for (auto& l : d.loads) {
+      l.torque_N_m *= f(FactorGroup::kLoad);
+      l.force_N *= f(FactorGroup::kLoad);
+      for (double* v : {&l.speed_linear_N_m_s_per_rad, &l.speed_quadratic_N_m_s2_per_rad2, &l.speed_linear_N_s_per_rad,
+                        &l.speed_quadratic_N_s2_per_rad2})
+        *v *= f(FactorGroup::kResistance);
+    }
+    for (auto& b : d.bodies) {
+      bool pinion = b.name == d.drive_body;
+      for (const auto& m : d.meshes) pinion = pinion || m.pinion == b.name;
+      b.inertia_kg_m2 *= f(pinion ? FactorGroup::kInertiaPinion : FactorGroup::kInertiaGear);
+    }
+  }
   // the control groups: the learner's settings of this case
   auto& l = c.learning;
   l.gamma0 *= f(FactorGroup::kGain);

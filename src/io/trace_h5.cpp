@@ -226,8 +226,9 @@ void WriteOrderSpectrum(H5::Group& g, const Trace& tr, const Config& config, Set
     te[k] = tr.e_m[k] * 1e6;
   }
   const auto k0 = static_cast<std::size_t>(range.begin), k1 = static_cast<std::size_t>(range.end);
-  const double max_order = 4.0 * config.gear.teeth_pinion;  // four mesh orders
-  const long period = ExcitedOrdersOf(config.gear).period_revs;
+  const GearParams& gear = config.ControlledGear();
+  const double max_order = 4.0 * gear.teeth_pinion;  // four mesh orders
+  const long period = ExcitedOrdersOf(gear).period_revs;
   const OrderSpectrum a = ComputeOrderSpectrum(dte, tr.theta_avg_rad, k0, k1, 1024, max_order, period);
   const OrderSpectrum f = ComputeOrderSpectrum(force, tr.theta_avg_rad, k0, k1, 1024, max_order, period);
   const OrderSpectrum e = ComputeOrderSpectrum(te, tr.theta_avg_rad, k0, k1, 1024, max_order, period);
@@ -237,7 +238,7 @@ void WriteOrderSpectrum(H5::Group& g, const Trace& tr, const Config& config, Set
                   "amplitude spectra over the mid window in orders of the pinion rotation, resampled on theta_avg "
                   "over " + std::to_string(static_cast<long>(a.revolutions)) + " whole revolutions (resolution 1/" +
                       std::to_string(static_cast<long>(a.revolutions)) + " order); mesh orders at multiples of Z_p = " +
-                      std::to_string(config.gear.teeth_pinion));
+                      std::to_string(gear.teeth_pinion));
   H5::DataSet order = sets.Double(os, "order", a.order, "1", "order of the pinion rotation");
   MakeScale(order, "order");
   H5::DataSet d = sets.Double(os, "dte", a.amplitude, "um", "DTE amplitude spectrum (mean removed)");
@@ -246,6 +247,56 @@ void WriteOrderSpectrum(H5::Group& g, const Trace& tr, const Config& config, Set
   Attach(d, order, 0);
   Attach(m, order, 0);
   Attach(s, order, 0);
+}
+
+// a drivetrain's trial: a group per mesh, body and shaft under meshes/, bodies/, shafts/,
+// in config order (the flat signals beside them are the controlled mesh's)
+void WriteDrivetrain(H5::Group& g, const Trace& tr, const Config& config, Sets& sets, H5::DataSet& t) {
+  const auto& d = config.drivetrain;
+  H5::Group meshes = g.createGroup("meshes");
+  for (std::size_t m = 0; m < tr.meshes.size() && m < d.meshes.size(); ++m) {
+    const MeshTrace& mt = tr.meshes[m];
+    H5::Group mg = meshes.createGroup(d.meshes[m].name);
+    StringAttribute(mg, "description", "mesh " + d.meshes[m].name + ": pinion " + d.meshes[m].pinion + ", gear " +
+                                           d.meshes[m].gear + " (drivetrain.meshes[" + std::to_string(m) + "])");
+    std::vector<double> dte(mt.x_rel_m.size());
+    for (std::size_t k = 0; k < dte.size(); ++k) dte[k] = mt.x_rel_m[k] * 1e6;
+    std::vector<H5::DataSet> s = {
+        sets.Double(mg, "x_rel", mt.x_rel_m, "m", "deflection along the mesh's line of action (its DTE coordinate)"),
+        sets.Double(mg, "dte_um", dte, "um", "dynamic transmission error: x_rel in micrometres"),
+        sets.Double(mg, "v_rel", mt.v_rel_m_per_s, "m s-1", "deflection rate"),
+        sets.Double(mg, "theta_avg", mt.theta_avg_rad, "rad", "rigid-motion angle of the mesh's pinion"),
+        sets.Double(mg, "omega_avg", mt.omega_avg_rad_per_s, "rad s-1", "rigid-motion speed of the mesh's pinion"),
+        sets.Double(mg, "x_gap", mt.x_gap_m, "m", "clearance coordinate x_rel - e (Eq. 9)"),
+        sets.Double(mg, "e", mt.e_m, "m", "static transmission error (Eq. 8)"),
+        sets.Double(mg, "k_t", mt.k_t_N_per_m, "N m-1", "bounded mesh stiffness k_t (Eq. 6-7)"),
+        sets.Double(mg, "F_n", mt.F_n_N, "N", "normal contact force (Eq. 14)"),
+        sets.Double(mg, "F_mesh", mt.F_mesh_N, "N", "signed mesh force s_c F_n (Eq. 14)"),
+        sets.Int(mg, "I_c", mt.I_c, "1", "contact flag (Eq. 11)"),
+        sets.Int(mg, "s_c", mt.s_c, "1", "active flank: +1, -1, 0 inside the dead zone"),
+    };
+    for (auto& ds : s) Attach(ds, t, 0);
+  }
+  H5::Group bodies = g.createGroup("bodies");
+  for (std::size_t b = 0; b < tr.bodies.size() && b < d.bodies.size(); ++b) {
+    const BodyTrace& bt = tr.bodies[b];
+    H5::Group bg = bodies.createGroup(d.bodies[b].name);
+    std::vector<H5::DataSet> s = {
+        sets.Double(bg, "theta", bt.theta_rad, "rad", "angle, in the sense the drive turns the body"),
+        sets.Double(bg, "omega", bt.omega_rad_per_s, "rad s-1", "angular speed")};
+    if (!bt.x_m.empty()) {
+      s.push_back(sets.Double(bg, "x", bt.x_m, "m", "centre's translation in x on its bearing"));
+      s.push_back(sets.Double(bg, "y", bt.y_m, "m", "centre's translation in y on its bearing"));
+    }
+    for (auto& ds : s) Attach(ds, t, 0);
+  }
+  H5::Group shafts = g.createGroup("shafts");
+  for (std::size_t s = 0; s < tr.shafts.size() && s < d.shafts.size(); ++s) {
+    H5::Group sg = shafts.createGroup(d.shafts[s].name);
+    H5::DataSet ds = sets.Double(sg, "torque", tr.shafts[s].torque_N_m, "N m",
+                                 "twist torque k phi + c phi_dot, phi = theta_" + d.shafts[s].from + " - theta_" + d.shafts[s].to);
+    Attach(ds, t, 0);
+  }
 }
 
 void WriteTrial(H5::H5File& file, const NamedTrial& nt, Sets& sets, const Config& config) {
@@ -312,6 +363,12 @@ void WriteTrial(H5::H5File& file, const NamedTrial& nt, Sets& sets, const Config
   if (!kind.empty()) ek.write(kind.data(), kinds);
   Describe(ek, "1", "kind of the event");
   sets.Int(ev, "flank", flank, "1", "flank in contact after the event: +1, -1, 0 none");
+  if (!tr.meshes.empty()) {
+    std::vector<int> mesh;
+    for (const auto& e : rec.events) mesh.push_back(e.mesh);
+    sets.Int(ev, "mesh", mesh, "1", "the mesh whose surface fired: its index in drivetrain.meshes (the groups of meshes/)");
+    WriteDrivetrain(g, tr, config, sets, t);
+  }
   WriteOrderSpectrum(g, tr, config, sets);
 }
 

@@ -583,9 +583,14 @@ void Drivetrain::Generalised(std::span<const double> x, std::vector<double>* q, 
 void Drivetrain::ReserveRecord(std::size_t n, Trace* trace) const {
   trace->Reserve(n);
   trace->meshes.resize(meshes_.size());
-  for (auto& m : trace->meshes) m.Reserve(n);
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    trace->meshes[m].name = p_.meshes[m].name;
+    trace->meshes[m].Reserve(n);
+  }
   trace->bodies.resize(p_.bodies.size());
+  for (std::size_t b = 0; b < p_.bodies.size(); ++b) trace->bodies[b].name = p_.bodies[b].name;
   trace->shafts.resize(shafts_.size());
+  for (std::size_t s = 0; s < shafts_.size(); ++s) trace->shafts[s].name = p_.shafts[s].name;
 }
 
 void Drivetrain::Record(double t, std::span<const double> x, const Modes& modes, double F_c_N, Trace* trace) const {

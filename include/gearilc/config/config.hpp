@@ -45,6 +45,13 @@ struct Config {
   // other; the key path and a sentence, or nullopt. The loader calls it, and so do the
   // library's entry points (RunTrial, RunLearning, ...) for a Config built in code.
   std::optional<Invalid> Check() const;
+  // the mesh the flat signals and the learner belong to: the pair's gear, or the
+  // drivetrain's controlled mesh (learning.mesh, default the first)
+  const GearParams& ControlledGear() const {
+    if (drivetrain.empty()) return gear;
+    const int m = drivetrain.controlled_mesh.empty() ? 0 : drivetrain.MeshIndex(drivetrain.controlled_mesh);
+    return drivetrain.meshes[static_cast<std::size_t>(m < 0 ? 0 : m)].params;
+  }
 };
 
 // a bad config: what() is the one-line `file:line:col: key.path: message`

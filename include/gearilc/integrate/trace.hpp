@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "gearilc/model/hybrid_system.hpp"
@@ -36,6 +37,7 @@ struct SolverStats {
 
 // one mesh's signals in a drivetrain, in SI units (x_rel: its line-of-action deflection)
 struct MeshTrace {
+  std::string name;
   std::vector<double> x_rel_m, v_rel_m_per_s, x_gap_m, e_m, k_t_N_per_m, F_n_N, F_mesh_N;
   std::vector<double> theta_avg_rad, omega_avg_rad_per_s;  // the rigid angle and speed of its pinion
   std::vector<int> I_c, s_c;
@@ -44,10 +46,12 @@ struct MeshTrace {
 // one body's motion: its angle and speed (rigid motion plus elastic), and its centre's
 // translation on a bearing (empty without one)
 struct BodyTrace {
+  std::string name;
   std::vector<double> theta_rad, omega_rad_per_s, x_m, y_m;
 };
 // one shaft's twist torque k phi + c phi_dot
 struct ShaftTrace {
+  std::string name;
   std::vector<double> torque_N_m;
 };
 

@@ -95,10 +95,11 @@ static Json SetupJson(const Config& c) {
   static const char* stiffness[] = {"harmonics", "table", "iso6336"};
   static const char* profile[] = {"three_stage", "constant", "table"};
   static const char* feedback[] = {"none", "pd", "pid"};
-  return Json{{"stiffness_model", stiffness[static_cast<int>(c.gear.stiffness_model)]},
+  const GearParams& g = c.ControlledGear();  // the pair's gear, or the drivetrain's learning mesh
+  Json j{{"stiffness_model", stiffness[static_cast<int>(g.stiffness_model)]},
               {"task_profile", profile[static_cast<int>(c.task.profile)]},
               {"horizon_s", c.task.horizon_s},
-              {"teeth_pinion", c.gear.teeth_pinion},
+              {"teeth_pinion", g.teeth_pinion},
               {"learning_window",
                {{"start_s", c.learning.window_start_s}, {"end_s", c.learning.window_end_s},
                 {"ramp_s", c.learning.window_ramp_s}}},
@@ -107,15 +108,35 @@ static Json SetupJson(const Config& c) {
                {{"mid_start_s", c.windows.Effective(c.task).mid_start_s},
                 {"mid_end_s", c.windows.Effective(c.task).mid_end_s},
                 {"steady_start_s", c.windows.Effective(c.task).steady_start_s}}},
-              {"te_terms", 1 + c.gear.te_harmonics.size() + c.gear.te_long_period.size() + (c.gear.te_table.empty() ? 0 : 1)},
+              {"te_terms", 1 + g.te_harmonics.size() + g.te_long_period.size() + (g.te_table.empty() ? 0 : 1)},
               {"disturbance_terms", c.gear.disturbance.size()},
               {"feedback", feedback[static_cast<int>(c.control.feedback.law)]},
               {"actuator_ideal", c.control.actuator.ideal()}};
+  if (!c.drivetrain.empty()) {
+    const auto& d = c.drivetrain;
+    Json meshes = Json::array(), bodies = Json::array(), shafts = Json::array();
+    for (const auto& m : d.meshes) meshes.push_back({{"name", m.name}, {"pinion", m.pinion}, {"gear", m.gear},
+                                                     {"teeth_pinion", m.params.teeth_pinion}, {"teeth_gear", m.params.teeth_gear}});
+    for (const auto& b : d.bodies) bodies.push_back(b.name);
+    for (const auto& s : d.shafts) shafts.push_back(s.name);
+    j["drivetrain"] = {{"bodies", bodies}, {"shafts", shafts}, {"meshes", meshes}, {"drive", d.drive_body},
+                       {"drive_kind", d.drive == DrivetrainParams::Drive::kMean ? "mean" : "body"}};
+    j["learning_mesh"] = d.controlled_mesh.empty() ? d.meshes.front().name : d.controlled_mesh;
+  }
+  return j;
 }
 
 Json SummaryHeader(const Invocation& inv, const Config& config) {
   Json j = SummaryHeader(inv, config.source, ConfigHash(config), config.overrides);
-  j["derived"] = DerivedJson(ComputeDerived(ApplyTerms(config.gear, config.terms)));
+  // the pair's derived quantities; a drivetrain's learning mesh between its two bodies
+  GearParams g = ApplyTerms(config.ControlledGear(), config.terms);
+  if (!config.drivetrain.empty()) {
+    const auto& d = config.drivetrain;
+    const auto& m = d.meshes[static_cast<std::size_t>(std::max(0, d.controlled_mesh.empty() ? 0 : d.MeshIndex(d.controlled_mesh)))];
+    g.inertia_pinion_kg_m2 = d.bodies[static_cast<std::size_t>(d.BodyIndex(m.pinion))].inertia_kg_m2;
+    g.inertia_gear_kg_m2 = d.bodies[static_cast<std::size_t>(d.BodyIndex(m.gear))].inertia_kg_m2;
+  }
+  j["derived"] = DerivedJson(ComputeDerived(g));
   j["setup"] = SetupJson(config);
   return j;
 }

@@ -21,6 +21,12 @@ def read_folders(dirs):
     found = {}
     for d in dirs:
         if not os.path.exists(os.path.join(d, "summary.json")):
+            if os.path.exists(os.path.join(d, "modes.json")):  # gearsim modes --out
+                import json
+                with open(os.path.join(d, "modes.json")) as f:
+                    s = json.load(f)
+                found.setdefault("modes", []).append(Folder(d, s, "modes"))
+                continue
             raise FolderError(f"{d}: no summary.json, not a gearsim output folder")
         s = load_summary(d)
         k = kind_of(s)
@@ -30,7 +36,7 @@ def read_folders(dirs):
 
 def render(dirs, out, report=False, reference=None, on_figure=None):
     """Draws every folder's figures into out (and report.md): returns the files written."""
-    from . import ablate, calibrate, common, compare, perturb, run, sweep
+    from . import ablate, calibrate, common, compare, modes, perturb, run, sweep
     from .common import MissingDependency, Output, say
     common.pyplot()
     found = read_folders(dirs)
@@ -91,10 +97,12 @@ def render(dirs, out, report=False, reference=None, on_figure=None):
         calibrate.draw(f, suffixed(sfx))
     for f, sfx in each("sweep"):
         sweep.draw(f, o, sfx)
+    for f, sfx in each("modes"):
+        modes.draw(f, suffixed(sfx))
     for f, _ in each("norollback"):
         say(f"{f.dir} (run --no-rollback): no figure of its own" + ("; report.md gives its terminal state"
                                                                   if report else "; --report gives its terminal state"))
-    for kind in set(found) - {"run", "ablate", "compare", "perturb", "calibrate", "sweep", "norollback"}:
+    for kind in set(found) - {"run", "ablate", "compare", "perturb", "calibrate", "sweep", "norollback", "modes"}:
         for f in found[kind]:
             say(f"{f.dir}: no figures for a '{kind}' folder")
     if report:
@@ -108,7 +116,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="gearsim-plot", description=doc,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("dirs", nargs="+", metavar="DIR",
-                    help="gearsim output folders (run, ablate, compare, perturb, sweep, calibrate)")
+                    help="gearsim output folders (run, ablate, compare, perturb, sweep, calibrate, modes)")
     ap.add_argument("--out", default=os.path.join("out", "figures"),
                     help="folder for the figures and the report (default out/figures)")
     ap.add_argument("--report", action="store_true", help="also write report.md")

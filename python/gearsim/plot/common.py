@@ -134,6 +134,7 @@ class Traces:
         self.u_exec = None
         self.groups = {}
         self.order_spectra = {}
+        self.meshes = {}  # a drivetrain's trace.h5: group -> mesh name -> x_rel, F_mesh, I_c
         if os.path.exists(self.h5):
             h5py = h5py_or_none()
             if h5py is None:
@@ -142,6 +143,9 @@ class Traces:
                 for name, g in f.items():
                     if isinstance(g, h5py.Group):
                         self.groups[name] = {k: np.asarray(g[k]) for k in self.COLUMNS if k in g}
+                        if "meshes" in g:
+                            self.meshes[name] = {m: {k: np.asarray(g["meshes"][m][k]) for k in ("x_rel", "F_mesh", "I_c")}
+                                                 for m in g["meshes"]}
                         if "order_spectrum" in g:
                             s = g["order_spectrum"]
                             self.order_spectra[name] = (np.asarray(s["order"]), np.asarray(s["dte"]),

@@ -351,10 +351,40 @@ def fig14_campbell(run, tr, out):
 
 # ---------------------------------------------------------------- the family
 
+def fig_meshes(run, tr, out):
+    """A drivetrain: every mesh's DTE, baseline and trade-off, one panel a mesh, in config order."""
+    base = tr.meshes["baseline"]
+    sel = tradeoff_trial(run)
+    trade = tr.meshes.get("tradeoff") if sel > 0 else None
+    names = [m["name"] for m in run["trials"][0].get("meshes", [])] or list(base)
+    t = tr.groups["baseline"]["t"]
+    fig, axes = new_figure(COLUMN_IN, 1.5 + 1.3 * len(names), len(names), 1, sharex=True, squeeze=False)
+    for ax, name in zip(axes[:, 0], names):
+        x0 = base[name]["x_rel"] * 1e6
+        ax.plot(t, x0 - np.median(x0), color=BASELINE, lw=0.8, label="baseline")
+        if trade is not None:
+            x1 = trade[name]["x_rel"] * 1e6
+            ax.plot(t, x1 - np.median(x0), color=CFILC, lw=0.5, label=f"CF-ILC trade-off (trial {sel})")
+        m = next((m for m in run["trials"][0].get("meshes", []) if m["name"] == name), None)
+        label = f"{name}" + (f": {m['dte_ac_rms_um']:.2f} µm AC RMS, {m['contact_loss_pct']:.1f} % loss (mid window)"
+                             if m else "")
+        ax.set_title(label, loc="left")
+        ax.set_ylabel("DTE − median [µm]")
+    axes[-1, 0].set_xlabel("time [s]")
+    legend_below(fig, axes[0, 0].get_legend_handles_labels()[0], ncol=2)
+    learning = run.get("setup", {}).get("learning_mesh") or names[0]
+    out.save(fig, "fig_meshes",
+             "Each mesh's dynamic transmission error (its deflection along its line of action, the baseline's median "
+             f"removed) over the task, baseline (grey) and the trade-off trial, one panel a mesh in config order; the "
+             f"learner acts on and measures {learning}; the figures in the titles are the baseline's, mid window.")
+
+
 def draw(folder, out):
     run, d = folder.summary, folder.dir
     tr = Traces(d)
     fig2_task(run, tr, out)
+    if "baseline" in tr.meshes:
+        fig_meshes(run, tr, out)
     rows = learning_rows(run)
     none = "the run has no learning trials (--trials 0)"
     if rows:

@@ -47,6 +47,8 @@ def main():
                          "--continuation", "both", "--shard", "1/2"],
         "sweep_shard2": ["sweep", "--param", "task.speed_rpm=900:1100:3", "--set", "task.profile=constant",
                          "--continuation", "both", "--shard", "2/2"],
+        # a drivetrain: per-mesh and per-shaft entries in every trial
+        "two_stage": ["run", os.path.join(src, "configs", "examples", "two_stage.yaml"), "--trials", "1"],
     }
     summaries = {}
     with tempfile.TemporaryDirectory() as work:
@@ -76,6 +78,8 @@ def main():
                         "--out", merged_sweep], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         with open(os.path.join(merged_sweep, "summary.json")) as f:
             summaries["merged_sweep"] = json.load(f)
+    assert [m["name"] for m in summaries["two_stage"]["trials"][0]["meshes"]] == ["stage1", "stage2"]
+    assert [x["name"] for x in summaries["two_stage"]["trials"][1]["shafts"]] == ["s1", "s2"]
     for name, s in summaries.items():
         errors = sorted(validator.iter_errors(s), key=lambda e: list(e.path))
         check(f"{name} summary is valid", not errors)

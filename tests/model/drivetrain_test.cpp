@@ -180,3 +180,28 @@ TEST_CASE("RK4 agrees with CVODE on the nonlinear two-stage trial", "[drivetrain
     CHECK(y.events == x.events);
   }
 }
+
+TEST_CASE("a motor-driven reducer's meshes carry the torque that accelerates the bodies after them", "[drivetrain]") {
+  // no load, no TVMS, no TE: on the run-up (a = omega_h / t_1) stage 2 carries, on average, the
+  // torque J_g2 a / 6 that accelerates g2, over R2; the mean drive would spread it instead
+  const std::vector<std::string> sets{"drivetrain.loads[0].torque_N_m=0", "drivetrain.loads[0].speed_linear_N_m_s_per_rad=0",
+                                      "terms.tvms=false", "terms.transmission_error=false", "task.horizon_s=0.6",
+                                      "task.accel_end_s=0.5", "task.brake_end_s=0.55", "learning.trials=0",
+                                      "windows.mid_start_s=0.2", "windows.mid_end_s=0.45", "windows.steady_start_s=0.45",
+                                      "learning.window_start_s=0.1", "learning.window_end_s=0.6"};
+  const Config c = Example("two_stage", sets);
+  const double a = c.task.high_speed_rad_per_s / c.task.accel_end_s;
+  const double R2 = BaseRadius(4, 60), r2 = BaseRadius(4, 20), R1 = BaseRadius(3, 50);
+  const TrialOutcome o = RunTrial(c, "t", false);
+  const Trace& tr = o.result.trace;
+  double F2 = 0.0, F1 = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < tr.size(); ++k)
+    if (tr.t_s[k] >= 0.2 && tr.t_s[k] <= 0.45) F2 += tr.meshes[1].F_mesh_N[k], F1 += tr.meshes[0].F_mesh_N[k], ++n;
+  F2 /= n;
+  F1 /= n;
+  const double a_g2 = a * (25.0 / 50.0) * (20.0 / 60.0), a_p2 = a * 0.5;
+  CHECK(F2 == Approx(0.6 * a_g2 / R2).epsilon(0.02));
+  // stage 1 drives g1, p2 and, through stage 2, g2
+  CHECK(F1 == Approx(((0.11225 + 0.03) * a_p2 + 0.6 * a_g2 / R2 * r2) / R1).epsilon(0.02));
+}

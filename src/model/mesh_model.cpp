@@ -1,9 +1,34 @@
 #include "gearilc/model/mesh_model.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 
 namespace gearilc {
+
+namespace {
+// sin and cos of the TE phase, remembered for the next call with the same phase: the
+// corrector's iterates at one time and the witnesses after the step mostly share theta, so
+// most calls are answered without libm; the same argument gives the same bits. One entry
+// per mesh slot, so the meshes of a drivetrain do not evict each other.
+constexpr int kTeSlots = 16;
+std::atomic<int> next_te_slot{0};
+
+void TeSinCos(int slot, double phi_e, double* s, double* c) {
+  struct Entry {
+    double phase = std::numeric_limits<double>::quiet_NaN(), s = 0.0, c = 1.0;
+  };
+  thread_local Entry cache[kTeSlots];
+  Entry& e = cache[slot];
+  if (!(phi_e == e.phase)) {
+    e.phase = phi_e;
+    e.s = std::sin(phi_e);
+    e.c = std::cos(phi_e);
+  }
+  *s = e.s;
+  *c = e.c;
+}
+}  // namespace
 
 MeshModel::MeshModel(const GearParams& gear)
     : gear_(gear), derived_(ComputeDerived(gear)), law_(MakeContactLaw(gear.contact_law)), stiffness_(gear_), te_(gear_) {
@@ -11,6 +36,7 @@ MeshModel::MeshModel(const GearParams& gear)
   dead_zone_ = law_->HasDeadZone(gear_.half_backlash_m);
   // the floor can only be reached if the model can pull k_raw down to k_min
   floor_possible_ = stiffness_.Min() <= k_floor_N_per_m_;
+  te_slot_ = next_te_slot.fetch_add(1, std::memory_order_relaxed) % kTeSlots;
 }
 
 void MeshModel::Te(double theta, double omega, double* e, double* e_rate) const {
@@ -50,21 +76,6 @@ Mode MeshModel::Classify(const MeshKinematics& k) const {
   return m;
 }
 
-namespace {
-// sin and cos of the TE phase, remembered for the next call with the same phase: the
-// corrector's iterates at one time and the witnesses after the step mostly share theta, so
-// most calls are answered without libm; the same argument gives the same bits
-void TeSinCos(double phi_e, double* s, double* c) {
-  thread_local double last = std::numeric_limits<double>::quiet_NaN(), last_s = 0.0, last_c = 1.0;
-  if (!(phi_e == last)) {
-    last = phi_e;
-    last_s = std::sin(phi_e);
-    last_c = std::cos(phi_e);
-  }
-  *s = last_s;
-  *c = last_c;
-}
-}  // namespace
 
 // the mesh force of a fixed mode, with no sign test on the state
 double MeshModel::Force(const MeshKinematics& k, const Mode& mode, double* k_t, double* x_gap, double* x_gap_rate,
@@ -72,7 +83,7 @@ double MeshModel::Force(const MeshKinematics& k, const Mode& mode, double* k_t, 
   const double theta = k.theta_avg_rad, omega = k.omega_avg_rad_per_s;
   const double phi_e = mesh::TePhase(gear_, theta);
   double sin_e, cos_e;
-  TeSinCos(phi_e, &sin_e, &cos_e);
+  TeSinCos(te_slot_, phi_e, &sin_e, &cos_e);
   *x_gap = k.x_rel_m - gear_.te_amplitude_m * sin_e;
   *x_gap_rate = k.v_rel_m_per_s - gear_.te_amplitude_m * gear_.teeth_pinion * omega * cos_e;
   if (!te_.single_term()) {

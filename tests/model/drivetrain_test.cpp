@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <complex>
 
 #include "gearilc/experiments/learning.hpp"
 #include "gearilc/experiments/modes.hpp"
@@ -204,4 +205,120 @@ TEST_CASE("a motor-driven reducer's meshes carry the torque that accelerates the
   CHECK(F2 == Approx(0.6 * a_g2 / R2).epsilon(0.02));
   // stage 1 drives g1, p2 and, through stage 2, g2
   CHECK(F1 == Approx(((0.11225 + 0.03) * a_p2 + 0.6 * a_g2 / R2 * r2) / R1).epsilon(0.02));
+}
+
+TEST_CASE("the linear two-stage response to TE at constant speed is its MDOF frequency response", "[drivetrain]") {
+  // no backlash, a two-sided linear contact, no TVMS: a linear time-invariant train at 600 rpm,
+  // each mesh excited by its TE e_m = e_a sin(Omega_m t); the motor holds its angle (body drive).
+  // The steady deflection of mesh m at Omega_m is |D_m (K - Omega^2 M + i Omega C)^-1 D_m' (k_m + i Omega c_m)| e_a
+  // over the four free bodies p1, g1, p2, g2, written here from the equations of motion
+  const std::vector<std::string> sets{
+      "task.profile=constant", "task.speed_rpm=600", "task.horizon_s=1.0", "learning.trials=0",
+      "terms.tvms=false", "drivetrain.meshes[0].contact.law=linear", "drivetrain.meshes[1].contact.law=linear",
+      "drivetrain.meshes[0].contact.half_backlash_um=0", "drivetrain.meshes[1].contact.half_backlash_um=0",
+      "windows.mid_start_s=0.6", "windows.mid_end_s=1.0", "windows.steady_start_s=0.6"};
+  const Config c = Example("two_stage", sets);
+  const TrialOutcome o = RunTrial(c, "t", false);
+  const Trace& tr = o.result.trace;
+  const double w = 600.0 * 2 * kPi / 60.0;
+  const double r1 = BaseRadius(3, 25), R1 = BaseRadius(3, 50), r2 = BaseRadius(4, 20), R2 = BaseRadius(4, 60);
+  const double Om[2] = {25 * w, 20 * w * 0.5}, ea[2] = {20e-6, 15e-6}, km[2] = {2.5e8, 4e8}, cm[2] = {4783.0, 8000.0};
+  Eigen::MatrixXd M = Eigen::Vector4d(0.0280625, 0.11225, 0.03, 0.6).asDiagonal();
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(4, 4), C = Eigen::MatrixXd::Zero(4, 4);
+  Eigen::Vector4d D[2];
+  D[0] << r1, -R1, 0, 0;
+  D[1] << 0, 0, r2, -R2;
+  Eigen::Vector4d s2(0, 1, -1, 0);
+  K(0, 0) += 2e5, C(0, 0) += 2.0;  // shaft s1 to the motor, whose angle is the task's
+  K += 5e5 * s2 * s2.transpose(), C += 5.0 * s2 * s2.transpose();
+  for (int m = 0; m < 2; ++m) K += km[m] * D[m] * D[m].transpose(), C += cm[m] * D[m] * D[m].transpose();
+  for (int m = 0; m < 2; ++m) {
+    const std::complex<double> i(0, 1);
+    const Eigen::MatrixXcd H = (K.cast<std::complex<double>>() - Om[m] * Om[m] * M.cast<std::complex<double>>() +
+                                i * Om[m] * C.cast<std::complex<double>>()).inverse();
+    const Eigen::VectorXcd q = H * (D[m].cast<std::complex<double>>() * (km[m] + i * Om[m] * cm[m]) * ea[m]);
+    const double expected = std::abs(D[m].cast<std::complex<double>>().dot(q));
+    // the simulated deflection's amplitude at Omega_m: least squares on 1, sin and cos of both
+    // mesh frequencies over [0.6, 1.0] s (whole periods of both)
+    Eigen::MatrixXd A(0, 5);
+    Eigen::VectorXd y(0);
+    std::vector<double> rows;
+    for (std::size_t k = 0; k < tr.size(); ++k) {
+      const double t = tr.t_s[k];
+      if (t < 0.6 - 1e-12) continue;
+      A.conservativeResize(A.rows() + 1, 5);
+      y.conservativeResize(y.size() + 1);
+      A.row(A.rows() - 1) << 1, std::sin(Om[0] * t), std::cos(Om[0] * t), std::sin(Om[1] * t), std::cos(Om[1] * t);
+      y(y.size() - 1) = tr.meshes[static_cast<std::size_t>(m)].x_rel_m[k];
+    }
+    const Eigen::VectorXd x = A.colPivHouseholderQr().solve(y);
+    const double got = std::hypot(x(1 + 2 * m), x(2 + 2 * m));
+    INFO("mesh " << m << ": simulated " << got * 1e6 << " um, frequency response " << expected * 1e6 << " um");
+    CHECK(got == Approx(expected).epsilon(1e-4));  // the issue asks 0.5 %; the integration gives far better
+  }
+}
+
+TEST_CASE("an undamped drivetrain with shafts and bearings keeps its energy", "[drivetrain]") {
+  // a pinion on a bearing meshing with a gear on a bearing, a shaft from the gear to a flywheel;
+  // the pinion held at rest (body drive, speed 0), every damping 0, no backlash, a two-sided
+  // law, no TE, no TVMS: free vibration from an initial velocity keeps
+  // E = q' M q' / 2 + sum k (D q)^2 / 2, with the rows written here from the geometry
+  const std::string yaml = R"(
+drivetrain:
+  bodies:
+    - {name: a, inertia_kg_m2: 0.03, mass_kg: 4.0}
+    - {name: b, inertia_kg_m2: 0.1, mass_kg: 8.0}
+    - {name: f, inertia_kg_m2: 0.2}
+  shafts: [{name: s, from: b, to: f, stiffness_N_m_per_rad: 3.0e5}]
+  bearings:
+    - {body: a, stiffness_N_per_m: 8.0e8}
+    - {body: b, stiffness_N_per_m: 6.0e8}
+  meshes:
+    - name: m
+      pinion: a
+      gear: b
+      line_of_action_deg: 70
+      geometry: {module_mm: 3, teeth_pinion: 25, teeth_gear: 50, pressure_angle_deg: 20}
+      stiffness: {mean_N_per_m: 2.5e8}
+      transmission_error: {amplitude_um: 0}
+      contact: {law: linear, half_backlash_um: 0, damping_N_s_per_m: 0}
+  drive: {body: a, kind: body}
+task: {profile: constant, speed_rpm: 0, horizon_s: 0.05}
+windows: {mid_start_s: 0, mid_end_s: 0.05, steady_start_s: 0}
+learning: {trials: 0}
+numerics: {rtol: 1.0e-10}
+)";
+  const Config c = LoadConfigFromString(yaml, "energy.yaml");
+  const auto sys = MakeSystem(c);
+  const auto& dt = dynamic_cast<const Drivetrain&>(*sys);
+  // q = [a.theta, a.x, a.y, b.theta, b.x, b.y, f.theta]
+  const double ra = BaseRadius(3, 25), rb = BaseRadius(3, 50), phi = 70.0 * kPi / 180.0;
+  Eigen::VectorXd mass(7);
+  mass << 0.03, 4, 4, 0.1, 8, 8, 0.2;
+  std::vector<std::pair<double, Eigen::VectorXd>> springs;
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(7);
+  d << ra, std::cos(phi), std::sin(phi), -rb, -std::cos(phi), -std::sin(phi), 0;
+  springs.push_back({2.5e8, d});
+  d.setZero(), d(3) = 1, d(6) = -1, springs.push_back({3e5, d});
+  for (int i : {1, 2}) d.setZero(), d(i) = 1, springs.push_back({8e8, d});
+  for (int i : {4, 5}) d.setZero(), d(i) = 1, springs.push_back({6e8, d});
+  auto energy = [&](const StateVector& x) {
+    std::vector<double> q, qd;
+    dt.Generalised(x, &q, &qd);
+    const Eigen::Map<const Eigen::VectorXd> Q(q.data(), 7), V(qd.data(), 7);
+    double e = 0.5 * V.dot(mass.asDiagonal() * V);
+    for (const auto& [k, row] : springs) e += 0.5 * k * row.dot(Q) * row.dot(Q);
+    return e;
+  };
+  StateVector x0 = sys->InitialState();
+  REQUIRE(x0.size() == 14);  // six deflections (mesh, shaft, four bearing axes) and the task pair
+  for (std::size_t i = 0; i + 2 < x0.size(); i += 2) x0[i + 1] = 0.01 * static_cast<double>(i / 2 + 1);
+  TrialInput in;
+  in.x0 = x0;
+  const TrialOutcome o = RunTrial(c, "t", false, in);
+  const double e0 = energy(x0), e1 = energy(o.result.final_state);
+  CHECK(e0 > 0.0);
+  CHECK(e1 == Approx(e0).epsilon(1e-6));
+  // the pinion held: its angle stays the task's (0)
+  CHECK(std::fabs(o.result.trace.bodies[0].theta_rad.back()) < 1e-15);
 }

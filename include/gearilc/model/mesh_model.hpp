@@ -60,6 +60,7 @@ class MeshModel {
   double k_floor_N_per_m_;
   bool dead_zone_;       // the law tracks a dead zone at this b_half
   bool floor_possible_;  // false when no harmonic mix can reach the floor
+  int te_slot_ = 0;      // its entry of the per-thread TE sin/cos cache
 };
 
 }  // namespace gearilc

@@ -13,31 +13,6 @@ namespace {
 constexpr double kPi = 3.141592653589793;
 }
 
-DrivetrainParams DrivetrainOf(const Config& c) {
-  if (!c.drivetrain.empty()) {
-    DrivetrainParams p = c.drivetrain;
-    for (auto& m : p.meshes) m.params = ApplyTerms(m.params, c.terms);
-    return p;
-  }
-  const GearParams g = ApplyTerms(c.gear, c.terms);
-  DrivetrainParams p;
-  p.bodies = {{"pinion", g.inertia_pinion_kg_m2, 0.0}, {"gear", g.inertia_gear_kg_m2, 0.0}};
-  DrivetrainMesh m;
-  m.name = "mesh";
-  m.pinion = "pinion";
-  m.gear = "gear";
-  m.params = g;
-  p.meshes = {m};
-  DrivetrainLoad l;
-  l.mesh = "mesh";
-  l.force_N = g.static_load_N;
-  l.speed_linear_N_s_per_rad = g.speed_linear_N_s_per_rad;
-  l.speed_quadratic_N_s2_per_rad2 = g.speed_quadratic_N_s2_per_rad2;
-  p.loads = {l};
-  p.drive_body = "pinion";
-  return p;
-}
-
 ModesResult ComputeModes(const LinearDrivetrain& lin) {
   const auto n = static_cast<Eigen::Index>(lin.mass.size());
   Eigen::MatrixXd K(n, n), C(n, n), M = Eigen::MatrixXd::Zero(n, n);

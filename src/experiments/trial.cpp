@@ -11,13 +11,37 @@ Plant MakePlant(const Config& c) { return Plant(ApplyTerms(c.gear, c.terms), c.t
 
 std::unique_ptr<const HybridSystem> MakeSystem(const Config& c) {
   if (c.drivetrain.empty()) return std::make_unique<Plant>(MakePlant(c));
-  DrivetrainParams p = c.drivetrain;
-  for (auto& m : p.meshes) m.params = ApplyTerms(m.params, c.terms);
-  if (!c.terms.speed_resistance)
-    for (auto& l : p.loads)
-      l.speed_linear_N_m_s_per_rad = l.speed_quadratic_N_m_s2_per_rad2 = l.speed_linear_N_s_per_rad =
-          l.speed_quadratic_N_s2_per_rad2 = 0.0;
-  return std::make_unique<Drivetrain>(p, c.task);
+  return std::make_unique<Drivetrain>(DrivetrainOf(c), c.task);
+}
+
+DrivetrainParams DrivetrainOf(const Config& c) {
+  if (!c.drivetrain.empty()) {
+    DrivetrainParams p = c.drivetrain;
+    for (auto& m : p.meshes) m.params = ApplyTerms(m.params, c.terms);
+    if (!c.terms.speed_resistance)
+      for (auto& l : p.loads)
+        l.speed_linear_N_m_s_per_rad = l.speed_quadratic_N_m_s2_per_rad2 = l.speed_linear_N_s_per_rad =
+            l.speed_quadratic_N_s2_per_rad2 = 0.0;
+    return p;
+  }
+  // the paper's pair: two bodies, one mesh, its load on the line of action
+  const GearParams g = ApplyTerms(c.gear, c.terms);
+  DrivetrainParams p;
+  p.bodies = {{"pinion", g.inertia_pinion_kg_m2, 0.0}, {"gear", g.inertia_gear_kg_m2, 0.0}};
+  DrivetrainMesh m;
+  m.name = "mesh";
+  m.pinion = "pinion";
+  m.gear = "gear";
+  m.params = g;
+  p.meshes = {m};
+  DrivetrainLoad l;
+  l.mesh = "mesh";
+  l.force_N = g.static_load_N;
+  l.speed_linear_N_s_per_rad = g.speed_linear_N_s_per_rad;
+  l.speed_quadratic_N_s2_per_rad2 = g.speed_quadratic_N_s2_per_rad2;
+  p.loads = {l};
+  p.drive_body = "pinion";
+  return p;
 }
 
 double RelativeChange(double a, double b) {
@@ -30,13 +54,19 @@ ConvergenceReport CompareMetrics(const TrialMetrics& nominal, const TrialMetrics
   ConvergenceReport r;
   r.tighten_factor = options.tighten_factor;
   r.rel_threshold = options.rel_threshold;
-  const auto a = MetricValues(nominal), b = MetricValues(tight);
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    MetricCheck m{a[i].first, a[i].second, b[i].second, RelativeChange(a[i].second, b[i].second), false};
-    m.converged = m.rel_change <= options.rel_threshold;
-    r.all_converged = r.all_converged && m.converged;
-    r.metrics.push_back(m);
-  }
+  // the flat figures, then every drivetrain mesh's, named "<mesh>.<metric>"
+  auto compare = [&](const TrialMetrics& x, const TrialMetrics& y, const std::string& prefix) {
+    const auto a = MetricValues(x), b = MetricValues(y);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      MetricCheck m{prefix + a[i].first, a[i].second, b[i].second, RelativeChange(a[i].second, b[i].second), false};
+      m.converged = m.rel_change <= options.rel_threshold;
+      r.all_converged = r.all_converged && m.converged;
+      r.metrics.push_back(m);
+    }
+  };
+  compare(nominal, tight, "");
+  for (std::size_t i = 0; i < nominal.meshes.size() && i < tight.meshes.size(); ++i)
+    compare(nominal.meshes[i].metrics, tight.meshes[i].metrics, nominal.meshes[i].name + ".");
   return r;
 }
 

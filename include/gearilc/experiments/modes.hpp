@@ -33,10 +33,6 @@ struct ModesResult {
   double task_min_rpm = 0.0, task_max_rpm = 0.0;
 };
 
-// the drivetrain a config describes: its drivetrain section, or the paper's pair as two
-// bodies (pinion, gear), one mesh and its load on the line of action
-DrivetrainParams DrivetrainOf(const Config& config);
-
 // the modes of a linear drivetrain (frequencies below 1e-6 Hz are reported as 0)
 ModesResult ComputeModes(const LinearDrivetrain& linear);
 ModesResult RunModes(const Config& config);

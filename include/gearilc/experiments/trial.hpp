@@ -20,6 +20,9 @@ namespace gearilc {
 std::unique_ptr<const HybridSystem> MakeSystem(const Config& config);
 // the paper's pair of a config (its gear, task and terms)
 Plant MakePlant(const Config& config);
+// the drivetrain a config describes, its switched-off terms applied: its drivetrain section,
+// or the paper's pair as two bodies (pinion, gear), one mesh and its load on the line of action
+DrivetrainParams DrivetrainOf(const Config& config);
 
 // one metric repeated at tightened tolerances
 struct MetricCheck {

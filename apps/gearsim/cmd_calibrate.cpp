@@ -89,6 +89,11 @@ void Calibrate(const CalibrateCmdOptions& opt) {
       for (const auto& a : AblationCases())
         if (a.key == name) a.apply(&c);
       const TrialOutcome o = RunTrial(c, name, true);
+      // a mesh's metric names a mesh of this drivetrain
+      for (const auto& t : spec.targets)
+        if (t.case_name == name && !t.is_trace() && !MetricByName(o.metrics, t.metric))
+          throw CommandError{kExitBadInput, opt.targets + ":" + std::to_string(t.line) + ": metric '" + t.metric +
+                                                "' names no mesh of the config's drivetrain"};
       if (o.check && !o.check->all_converged) {
         std::string bad;
         for (const auto& m : o.check->metrics)

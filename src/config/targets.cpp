@@ -259,11 +259,16 @@ CalibrationSpec LoadCalibrationSpecFromString(const std::string& text, const std
                "column and loss belong to a trace target (one with trace:)");
       if (!t["metric"] || !t["value"]) r.Fail(t, path, "a target needs metric and value (or trace and column)");
       g.metric = r.Word(t["metric"], path + ".metric");
-      if (std::find(metrics.begin(), metrics.end(), g.metric) == metrics.end())
-        r.Fail(t["metric"], path + ".metric", "'" + Shorten(g.metric) + "' is not a per-trial metric" + Suggest(g.metric, metrics));
+      // a drivetrain mesh's metric is "<mesh>.<metric>" (the mesh is checked against the config)
+      const auto dot = g.metric.find('.');
+      const std::string bare = dot == std::string::npos ? g.metric : g.metric.substr(dot + 1);
+      if (dot != std::string::npos && !config::IsKeyName(g.metric.substr(0, dot)))
+        r.Fail(t["metric"], path + ".metric", "'" + Shorten(g.metric) + "': a mesh's metric is <mesh name>.<metric>");
+      if (std::find(metrics.begin(), metrics.end(), bare) == metrics.end())
+        r.Fail(t["metric"], path + ".metric", "'" + Shorten(g.metric) + "' is not a per-trial metric" + Suggest(bare, metrics));
       g.value = r.Number(t["value"], path + ".value");
       for (const auto& rule : kMetricRules)
-        if (g.metric == rule.name && !Range{0.0, rule.max}.Contains(g.value))
+        if (bare == rule.name && !Range{0.0, rule.max}.Contains(g.value))
           r.Fail(t["value"], path + ".value",
                  Range{0.0, rule.max}.Describe() + " (" + g.metric + " is " + rule.nature + ")");
       if (g.relative && g.value == 0)

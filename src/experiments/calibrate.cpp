@@ -36,6 +36,12 @@ std::vector<std::string> MetricNames() {
 }
 
 std::optional<double> MetricByName(const TrialMetrics& m, const std::string& n) {
+  // "<mesh>.<metric>": a drivetrain mesh's
+  if (const auto dot = n.find('.'); dot != std::string::npos) {
+    for (const auto& mm : m.meshes)
+      if (mm.name == n.substr(0, dot)) return MetricByName(mm.metrics, n.substr(dot + 1));
+    return std::nullopt;
+  }
   if (n == "dte_ac_rms_um") return m.dte_ac_rms_um;
   if (n == "mesh_force_ac_rms_kN") return m.mesh_force_ac_rms_kN;
   if (n == "dte_p2p_um") return m.dte_p2p_um;

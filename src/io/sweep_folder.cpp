@@ -33,33 +33,66 @@ Continuation ContinuationFrom(const std::string& s) {
   return Continuation::kNone;
 }
 
-// the window figures a sweep keeps of a trial, under their summary.json names
+// the window figures a sweep keeps of a trial, under their summary.json names, in the
+// order of sweep.csv: the one list the journal, the summary and the CSV are written from
+struct Figure {
+  const char* name;
+  double TrialMetrics::*number;  // or
+  long TrialMetrics::*count;
+};
+const Figure kFigures[] = {
+    {"dte_ac_rms_um", &TrialMetrics::dte_ac_rms_um, nullptr},
+    {"mesh_force_ac_rms_kN", &TrialMetrics::mesh_force_ac_rms_kN, nullptr},
+    {"dte_p2p_um", &TrialMetrics::dte_p2p_um, nullptr},
+    {"mesh_force_p2p_kN", &TrialMetrics::mesh_force_p2p_kN, nullptr},
+    {"mesh_force_peak_kN", &TrialMetrics::mesh_force_peak_kN, nullptr},
+    {"contact_loss_pct", &TrialMetrics::contact_loss_pct, nullptr},
+    {"reengagements", nullptr, &TrialMetrics::reengagements},
+    {"impacts_in_window", nullptr, &TrialMetrics::impacts_in_window},
+    {"impact_velocity_max_m_per_s", &TrialMetrics::impact_velocity_max_m_per_s, nullptr},
+    {"impact_energy_max_J", &TrialMetrics::impact_energy_max_J, nullptr},
+};
+
+// the figures of a trial; a drivetrain's meshes as "meshes": [{name, figures...}]
 Json FiguresJson(const TrialMetrics& m) {
-  return Json{{"dte_ac_rms_um", m.dte_ac_rms_um},
-              {"mesh_force_ac_rms_kN", m.mesh_force_ac_rms_kN},
-              {"dte_p2p_um", m.dte_p2p_um},
-              {"mesh_force_p2p_kN", m.mesh_force_p2p_kN},
-              {"mesh_force_peak_kN", m.mesh_force_peak_kN},
-              {"contact_loss_pct", m.contact_loss_pct},
-              {"reengagements", m.reengagements},
-              {"impacts_in_window", m.impacts_in_window},
-              {"impact_velocity_max_m_per_s", m.impact_velocity_max_m_per_s},
-              {"impact_energy_max_J", m.impact_energy_max_J}};
+  Json j = Json::object();
+  for (const Figure& f : kFigures) {
+    if (f.number) j[f.name] = m.*f.number;
+    else j[f.name] = m.*f.count;
+  }
+  if (!m.meshes.empty()) {
+    Json meshes = Json::array();
+    for (const auto& mm : m.meshes) {
+      Json one = FiguresJson(mm.metrics);
+      one["name"] = mm.name;
+      meshes.push_back(one);
+    }
+    j["meshes"] = meshes;
+  }
+  return j;
 }
 
 TrialMetrics FiguresFrom(const Json& j) {
   TrialMetrics m;
-  j.at("dte_ac_rms_um").get_to(m.dte_ac_rms_um);
-  j.at("mesh_force_ac_rms_kN").get_to(m.mesh_force_ac_rms_kN);
-  j.at("dte_p2p_um").get_to(m.dte_p2p_um);
-  j.at("mesh_force_p2p_kN").get_to(m.mesh_force_p2p_kN);
-  j.at("mesh_force_peak_kN").get_to(m.mesh_force_peak_kN);
-  j.at("contact_loss_pct").get_to(m.contact_loss_pct);
-  j.at("reengagements").get_to(m.reengagements);
-  j.at("impacts_in_window").get_to(m.impacts_in_window);
-  j.at("impact_velocity_max_m_per_s").get_to(m.impact_velocity_max_m_per_s);
-  j.at("impact_energy_max_J").get_to(m.impact_energy_max_J);
+  for (const Figure& f : kFigures) {
+    if (f.number) j.at(f.name).get_to(m.*f.number);
+    else j.at(f.name).get_to(m.*f.count);
+  }
+  if (j.contains("meshes"))
+    for (const auto& one : j.at("meshes")) m.meshes.push_back({one.at("name").get<std::string>(), FiguresFrom(one)});
   return m;
+}
+
+// the figures' CSV cells
+std::string FigureCells(const TrialMetrics& m) {
+  std::string row;
+  char buf[64];
+  for (const Figure& f : kFigures) {
+    if (f.number) std::snprintf(buf, sizeof buf, ",%.17g", m.*f.number);
+    else std::snprintf(buf, sizeof buf, ",%ld", m.*f.count);
+    row += buf;
+  }
+  return row;
 }
 
 Json PointJson(const SweepPoint& p, const SweepSpec& spec, bool for_summary) {
@@ -164,8 +197,16 @@ std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepPoint>& point
   std::string csv = "point";
   if (branches) csv += ",branch";
   for (const auto& a : spec.axes) csv += "," + a.key;
-  csv += ",dte_ac_rms_um,mesh_force_ac_rms_kN,dte_p2p_um,mesh_force_p2p_kN,mesh_force_peak_kN,contact_loss_pct,"
-         "reengagements,impacts_in_window,impact_velocity_max_m_per_s,impact_energy_max_J";
+  for (const Figure& f : kFigures) csv += std::string(",") + f.name;
+  // a drivetrain: every mesh's figures after them, "<mesh>.<figure>" (the mesh names of a point that ran)
+  std::vector<std::string> meshes;
+  for (const auto& p : points)
+    if (!p.failed && !p.metrics.meshes.empty()) {
+      for (const auto& mm : p.metrics.meshes) meshes.push_back(mm.name);
+      break;
+    }
+  for (const auto& name : meshes)
+    for (const Figure& f : kFigures) csv += "," + name + "." + f.name;
   for (int k = 1; k <= kSweepOrders; ++k) csv += ",dte_order_" + std::to_string(k) + "_um";
   for (int k = 1; k <= kSweepOrders; ++k) csv += ",force_order_" + std::to_string(k) + "_kN";
   if (spec.learning)
@@ -182,9 +223,9 @@ std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepPoint>& point
     if (branches) row += p.branch == 1 ? ",up" : ",down";
     for (double v : p.values) row += num(v);
     const auto& m = p.metrics;
-    row += num(m.dte_ac_rms_um) + num(m.mesh_force_ac_rms_kN) + num(m.dte_p2p_um) + num(m.mesh_force_p2p_kN) +
-           num(m.mesh_force_peak_kN) + num(m.contact_loss_pct) + "," + std::to_string(m.reengagements) + "," +
-           std::to_string(m.impacts_in_window) + num(m.impact_velocity_max_m_per_s) + num(m.impact_energy_max_J);
+    row += FigureCells(m);
+    for (std::size_t i = 0; i < meshes.size(); ++i)
+      row += i < m.meshes.size() ? FigureCells(m.meshes[i].metrics) : FigureCells(TrialMetrics{});
     for (double v : p.dte_order_um) row += num(v);
     for (double v : p.force_order_kN) row += num(v);
     if (spec.learning) {

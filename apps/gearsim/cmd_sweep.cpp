@@ -51,18 +51,9 @@ gearilc::SweepAxis Axis(const std::string& flag, const std::string& text) {
   if (eq == std::string::npos || eq == 0) Bad(flag, text, "expected KEY=...");
   gearilc::SweepAxis a;
   a.key = text.substr(0, eq);
-  std::string lookup;
-  for (std::size_t i = 0; i < a.key.size(); ++i) {
-    if (a.key[i] == '[') {
-      const auto close = a.key.find(']', i);
-      if (close == std::string::npos) Bad(flag, text, "unclosed '[' in the key");
-      lookup += "[]";
-      i = close;
-    } else {
-      lookup += a.key[i];
-    }
-  }
-  const auto* key = gearilc::config::FindKey(lookup);
+  const auto path = gearilc::config::ParseKeyPath(a.key);
+  if (!path) Bad(flag, text, "'" + a.key + "' is not a key path (an unclosed '[' or an index that is not a number)");
+  const auto* key = gearilc::config::FindKey(path->table_path);
   if (!key) Bad(flag, text, "'" + a.key + "' is not a config key (gearsim keys lists them)");
   if (key->kind != Kind::kNumber && key->kind != Kind::kInteger)
     Bad(flag, text, "'" + a.key + "' is not a numeric key");

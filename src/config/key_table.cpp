@@ -1086,31 +1086,46 @@ std::optional<std::string> MeshSectionPath(std::string_view path) {
   return std::nullopt;
 }
 
+std::optional<KeyPath> ParseKeyPath(std::string_view path) {
+  KeyPath p;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (path[i] != '[') {
+      p.table_path += path[i];
+      continue;
+    }
+    const auto close = path.find(']', i);
+    if (close == std::string_view::npos) return std::nullopt;
+    const std::string digits(path.substr(i + 1, close - i - 1));
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+      return std::nullopt;
+    p.indices.push_back(static_cast<std::size_t>(std::strtoul(digits.c_str(), nullptr, 10)));
+    p.table_path += "[]";
+    i = close;
+  }
+  return p;
+}
+
+const Key* NumericKeyAt(std::string_view path) {
+  const auto p = ParseKeyPath(path);
+  if (!p) return nullptr;
+  const Key* k = FindKey(p->table_path);
+  return k && (k->kind == Kind::kNumber || k->kind == Kind::kInteger) ? k : nullptr;
+}
+
 std::optional<double> FileValue(const Config& c, std::string_view path) {
+  const auto parsed = ParseKeyPath(path);
+  if (!parsed) return std::nullopt;
   // a drivetrain mesh's key: read on a config whose gear is that mesh's
   if (const auto inner = MeshSectionPath(path)) {
-    const std::string_view list = "drivetrain.meshes[";
-    const std::string index(path.substr(list.size(), path.find(']') - list.size()));
-    if (index.empty() || index.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
-    const std::size_t i = static_cast<std::size_t>(std::strtoul(index.c_str(), nullptr, 10));
+    const std::size_t i = parsed->indices.front();
     if (i >= c.drivetrain.meshes.size()) return std::nullopt;
     Config mesh;
     mesh.gear = c.drivetrain.meshes[i].params;
     return FileValue(mesh, *inner);
   }
-  std::string lookup;
-  std::size_t element = 0;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    if (path[i] == '[') {
-      const auto close = path.find(']', i);
-      if (close == std::string_view::npos) return std::nullopt;
-      element = static_cast<std::size_t>(std::strtoul(std::string(path.substr(i + 1, close - i - 1)).c_str(), nullptr, 10));
-      lookup += "[]";
-      i = close;
-    } else {
-      lookup += path[i];
-    }
-  }
+  const std::string& lookup = parsed->table_path;
+  if (parsed->indices.size() > 1) return std::nullopt;  // nested lists are a drivetrain mesh's only
+  const std::size_t element = parsed->indices.empty() ? 0 : parsed->indices.front();
   const Key* k = FindKey(lookup);
   if (!k || (k->kind != Kind::kNumber && k->kind != Kind::kInteger)) return std::nullopt;
   if (lookup.find("[]") != std::string::npos) {

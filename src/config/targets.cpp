@@ -138,18 +138,7 @@ class Reader {
 // the key a parameter fits: a numeric key path the table knows ("stiffness.harmonics[1].phase_rad"
 // included), or nullptr
 const config::Key* NumericKey(const std::string& key) {
-  if (!config::IsKeyPath(key)) return nullptr;
-  std::string lookup;
-  for (std::size_t i = 0; i < key.size(); ++i) {
-    if (key[i] == '[') {
-      i = key.find(']', i);
-      lookup += "[]";
-    } else {
-      lookup += key[i];
-    }
-  }
-  const auto* k = config::FindKey(lookup);
-  return k && (k->kind == config::Kind::kNumber || k->kind == config::Kind::kInteger) ? k : nullptr;
+  return config::IsKeyPath(key) ? config::NumericKeyAt(key) : nullptr;
 }
 
 // the one document of a targets file

@@ -94,3 +94,23 @@ TEST_CASE("ranges describe themselves the way the messages say", "[keys]") {
   CHECK(Range{0, 1}.Contains(1.0));
   CHECK_FALSE(Range{0, 1, false, true}.Contains(1.0));
 }
+
+TEST_CASE("one key-path parser: list indices, a drivetrain mesh's nested keys, and refusals", "[keys]") {
+  const auto p = ParseKeyPath("drivetrain.meshes[1].stiffness.harmonics[0].phase_rad");
+  REQUIRE(p);
+  CHECK(p->table_path == "drivetrain.meshes[].stiffness.harmonics[].phase_rad");
+  CHECK(p->indices == std::vector<std::size_t>{1, 0});
+  CHECK_FALSE(ParseKeyPath("stiffness.harmonics[1.phase_rad"));
+  CHECK_FALSE(ParseKeyPath("stiffness.harmonics[x].phase_rad"));
+  CHECK_FALSE(ParseKeyPath("stiffness.harmonics[].phase_rad"));
+  // the nested key is the section's key, and its value the mesh's
+  REQUIRE(NumericKeyAt("drivetrain.meshes[1].stiffness.harmonics[0].phase_rad") != nullptr);
+  CHECK(NumericKeyAt("drivetrain.meshes[1].stiffness.harmonics[0].phase_rad")->path == "stiffness.harmonics[].phase_rad");
+  CHECK(NumericKeyAt("drivetrain.meshes[0].geometry.inertia_pinion_kg_m2") == nullptr);
+  const Config c = LoadConfig(testing::SourcePath("configs/examples/two_stage.yaml"));
+  CHECK(FileValue(c, "drivetrain.meshes[1].stiffness.harmonics[0].phase_rad") == Approx(0.5));
+  CHECK(FileValue(c, "drivetrain.meshes[1].geometry.module_mm") == Approx(4.0));
+  CHECK(FileValue(c, "drivetrain.bodies[4].inertia_kg_m2") == Approx(0.6));
+  CHECK_FALSE(FileValue(c, "drivetrain.meshes[2].geometry.module_mm"));
+  CHECK(FileValue(testing::Nominal(), "stiffness.harmonics[1].phase_rad") == Approx(-0.025));
+}

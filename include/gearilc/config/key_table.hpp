@@ -108,4 +108,16 @@ std::optional<double> FileValue(const Config& config, std::string_view path);
 // the path of the section key it is read by ("gear.module_mm"); nullopt for any other path
 std::optional<std::string> MeshSectionPath(std::string_view path);
 
+// the one key-path parser: "stiffness.harmonics[1].phase_rad" is the table path
+// "stiffness.harmonics[].phase_rad" with the indices {1}; a drivetrain mesh's nested path
+// "drivetrain.meshes[1].stiffness.harmonics[0].order" has {1, 0}. nullopt: an unclosed '[' or
+// an index that is not a whole number
+struct KeyPath {
+  std::string table_path;
+  std::vector<std::size_t> indices;
+};
+std::optional<KeyPath> ParseKeyPath(std::string_view path);
+// the numeric (number or integer) key at a path with its indices, or nullptr
+const Key* NumericKeyAt(std::string_view path);
+
 }  // namespace gearilc::config

@@ -86,7 +86,6 @@ add_library(gearilc
   src/config/docs.cpp
   src/config/nominal.cpp
   src/config/table_file.cpp
-  src/config/targets.cpp
   src/model/params.cpp
   src/model/hybrid_system.cpp
   src/model/mesh_model.cpp
@@ -124,6 +123,7 @@ add_library(gearilc
   src/io/calibration_files.cpp
   src/io/summary_json.cpp
   src/io/reference.cpp
+  src/io/targets.cpp
 )
 add_library(gearilc::gearilc ALIAS gearilc)
 include(GNUInstallDirs)

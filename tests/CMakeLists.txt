@@ -10,7 +10,6 @@ add_executable(gearsim_tests
   config/nominal_test.cpp
   config/fuzz_test.cpp
   config/table_file_test.cpp
-  config/targets_test.cpp
   model/mesh_test.cpp
   model/params_test.cpp
   model/plausibility_test.cpp
@@ -62,6 +61,7 @@ add_executable(gearsim_tests
   io/summary_json_test.cpp
   io/trace_csv_test.cpp
   io/trace_h5_test.cpp
+  io/targets_test.cpp
 )
 target_link_libraries(gearsim_tests PRIVATE gearilc::gearilc Catch2::Catch2 ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(gearsim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

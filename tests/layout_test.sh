@@ -18,5 +18,13 @@ for h in $(find include/gearilc/learner -name '*.hpp' | sort); do
     echo "FAIL: $h includes gearilc outside learner/"; fail=$((fail + 1))
   else passed=$((passed + 1)); fi
 done
+# the config comes before the stages that run: of experiments/ and io/ it includes only
+# option structs (an *options.hpp), never an experiment, the integrator or a writer
+for f in $(find include/gearilc/config src/config -name '*.hpp' -o -name '*.cpp' | sort); do
+  if grep '#include "gearilc/' "$f" | grep -E '"gearilc/(experiments|io|integrate|metrics)/' | grep -vq 'options\.hpp"'; then
+    echo "FAIL: $f includes a later stage: $(grep '#include "gearilc/' "$f" | grep -E '"gearilc/(experiments|io|integrate|metrics)/' | grep -v 'options\.hpp"' | tr '\n' ' ')"
+    fail=$((fail + 1))
+  else passed=$((passed + 1)); fi
+done
 echo "layout: $passed passed, $fail failed"
 [ "$fail" -eq 0 ]

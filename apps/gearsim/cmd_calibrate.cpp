@@ -12,7 +12,7 @@
 #include "common.hpp"
 #include "gearilc/config/key_table.hpp"
 #include "gearilc/config/nominal.hpp"
-#include "gearilc/config/targets.hpp"
+#include "gearilc/io/targets.hpp"
 #include "gearilc/experiments/ablate.hpp"
 #include "gearilc/experiments/batch.hpp"
 #include "gearilc/io/batch_folder.hpp"

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/experiments/control.hpp"
+#include "gearilc/experiments/control_options.hpp"  // options only: config needs no experiment
 #include "gearilc/experiments/options.hpp"
 #include "gearilc/io/options.hpp"
 #include "gearilc/learner/options.hpp"

@@ -8,43 +8,11 @@
 #include <optional>
 #include <vector>
 
+#include "gearilc/experiments/control_options.hpp"
 #include "gearilc/integrate/integrator.hpp"
 #include "gearilc/model/params.hpp"
 
 namespace gearilc {
-
-enum class FeedbackLaw { kNone, kPd, kPid };
-
-// u_fb = -(kp e + ki sum(e) / fs + kd (e_k - e_k-1) fs), e = DTE - x_bias in um, bounded
-struct FeedbackOptions {
-  FeedbackLaw law = FeedbackLaw::kNone;
-  double kp_kN_per_um = 0.0;
-  double ki_kN_per_um_s = 0.0;   // pid only
-  double kd_kN_s_per_um = 0.0;
-  double bound_kN = 1.0;         // |u_fb| <= bound; the integral stops growing at the bound
-};
-
-// what the held applied force of a sample is, of the lag's continuous output over it
-enum class LagDiscretisation {
-  kEndValue,      // its value at the end of the interval (leads the continuous lag by ~T/2)
-  kIntervalMean,  // its mean over the interval (the impulse the plant receives is the lag's)
-};
-
-// commanded -> applied force, sample by sample: delay, then lag, then rate limit
-struct ActuatorOptions {
-  long delay_samples = 0;           // pure delay, in samples of the grid
-  double bandwidth_Hz = 0.0;        // first-order lag corner; 0: none
-  double rate_limit_kN_per_s = 0.0;  // |dF/dt| bound; 0: none
-  LagDiscretisation discretisation = LagDiscretisation::kEndValue;
-
-  bool ideal() const { return delay_samples == 0 && bandwidth_Hz == 0.0 && rate_limit_kN_per_s == 0.0; }
-};
-
-struct ControlOptions {
-  FeedbackOptions feedback;
-  ActuatorOptions actuator;
-  bool active() const { return feedback.law != FeedbackLaw::kNone || !actuator.ideal(); }
-};
 
 // the actuator as a discrete filter. The lag 1 / (1 + s / a), a = 2 pi f_b, driven by the held
 // command u_k over [t_k, t_k + T): its continuous state runs s_k+1 = s_k + alpha (u_k - s_k),
@@ -92,8 +60,5 @@ class ForceChannel : public OnlineController {
 // commanded one; the result's trace carries the commanded force beside the applied one
 TrialResult SimulateWithChannel(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics,
                                 const ControlOptions& control, const TrialInput& input);
-
-// the options' consistency (ranges are in the key table); the key and a sentence
-std::optional<Invalid> CheckControl(const ControlOptions& control);
 
 }  // namespace gearilc

@@ -10,7 +10,7 @@
 
 #include "gearilc/config/config.hpp"
 #include "gearilc/config/nominal.hpp"
-#include "gearilc/config/targets.hpp"
+#include "gearilc/io/targets.hpp"
 #include "test_support.hpp"
 
 using namespace gearilc;

@@ -1,4 +1,4 @@
-#include "gearilc/config/targets.hpp"
+#include "gearilc/io/targets.hpp"
 
 #include <yaml-cpp/yaml.h>
 

@@ -131,6 +131,15 @@ TEST_CASE("a reducer driven at its motor carries its load through both meshes (s
   CHECK(tr.shafts[0].torque_N_m[0] == Approx(T * r2 / R2 * r1 / R1).epsilon(1e-9));
   for (std::size_t k = 0; k < tr.size(); k += 37)
     CHECK(tr.bodies[0].theta_rad[k] == Approx(c.task.AngleAt(tr.t_s[k])).margin(1e-12));
+  // held at rest the train stays in that equilibrium: the load and the meshes balance in the
+  // right-hand side as they do in the statics
+  Config rest = c;
+  rest.task.profile = SpeedProfile::kConstant;
+  rest.task.speed_rad_per_s = 0.0;
+  rest.terms.tvms = false;  // the equilibrium is at k_m
+  const TrialOutcome still = RunTrial(rest, "rest", false);
+  for (std::size_t m = 0; m < 2; ++m)
+    CHECK(still.result.trace.meshes[m].F_mesh_N.back() == Approx(m == 1 ? T / R2 : T * r2 / R2 / R1).epsilon(1e-6));
   // the mean drive instead spreads the drive torque by inertia: stage 2 carries less than T / R2
   c.drivetrain.drive = DrivetrainParams::Drive::kMean;
   const TrialOutcome mean = RunTrial(c, "t", false);
@@ -147,6 +156,11 @@ TEST_CASE("every mesh's contact changes on the grid are bracketed by that mesh's
     int own = 0;
     for (const Event& e : o.result.events) own += e.mesh == m && e.kind != EventKind::kStageSwitch;
     CHECK(own > 10);
+    // each mesh's metrics count its own events alone (and the task's stage switches)
+    long counted = 0, stages = 0;
+    for (long n : o.metrics.meshes[static_cast<std::size_t>(m)].metrics.events) counted += n;
+    for (const Event& e : o.result.events) stages += e.kind == EventKind::kStageSwitch;
+    CHECK(counted == own + stages);
     const auto& ic = tr.meshes[static_cast<std::size_t>(m)].I_c;
     for (std::size_t k = 1; k < ic.size(); ++k) {
       if (ic[k] == ic[k - 1]) continue;

@@ -27,37 +27,9 @@ constexpr double kFailedCost = 1e6;  // an evaluation whose solver failed: far w
 }  // namespace
 
 std::vector<std::string> MetricNames() {
-  return {"dte_ac_rms_um",          "mesh_force_ac_rms_kN",        "dte_p2p_um",
-          "mesh_force_p2p_kN",      "mesh_force_peak_kN",          "contact_loss_pct",
-          "reengagements",          "impacts_in_window",           "impact_velocity_max_m_per_s",
-          "impact_velocity_mean_m_per_s", "impact_energy_max_J",   "dte_order_1_um",
-          "dte_order_2_um",         "dte_order_3_um",              "force_order_1_kN",
-          "force_order_2_kN",       "force_order_3_kN"};
-}
-
-std::optional<double> MetricByName(const TrialMetrics& m, const std::string& n) {
-  // "<mesh>.<metric>": a drivetrain mesh's
-  if (const auto dot = n.find('.'); dot != std::string::npos) {
-    for (const auto& mm : m.meshes)
-      if (mm.name == n.substr(0, dot)) return MetricByName(mm.metrics, n.substr(dot + 1));
-    return std::nullopt;
-  }
-  if (n == "dte_ac_rms_um") return m.dte_ac_rms_um;
-  if (n == "mesh_force_ac_rms_kN") return m.mesh_force_ac_rms_kN;
-  if (n == "dte_p2p_um") return m.dte_p2p_um;
-  if (n == "mesh_force_p2p_kN") return m.mesh_force_p2p_kN;
-  if (n == "mesh_force_peak_kN") return m.mesh_force_peak_kN;
-  if (n == "contact_loss_pct") return m.contact_loss_pct;
-  if (n == "reengagements") return static_cast<double>(m.reengagements);
-  if (n == "impacts_in_window") return static_cast<double>(m.impacts_in_window);
-  if (n == "impact_velocity_max_m_per_s") return m.impact_velocity_max_m_per_s;
-  if (n == "impact_velocity_mean_m_per_s") return m.impact_velocity_mean_m_per_s;
-  if (n == "impact_energy_max_J") return m.impact_energy_max_J;
-  for (int k = 1; k <= 3; ++k) {
-    if (n == "dte_order_" + std::to_string(k) + "_um") return m.dte_order_um[static_cast<std::size_t>(k - 1)];
-    if (n == "force_order_" + std::to_string(k) + "_kN") return m.force_order_kN[static_cast<std::size_t>(k - 1)];
-  }
-  return std::nullopt;
+  std::vector<std::string> names;
+  for (const auto& d : MetricDescriptors()) names.push_back(d.name);
+  return names;
 }
 
 std::string CalibrationTarget::Describe() const {

@@ -37,34 +37,6 @@ const char* const kEvaluationsNote =
     "0: the default, 30 global and 60 local per parameter; a sanity bound: a million evaluations of at least "
     "one trial each is days of computing, and NLopt counts them in an int";
 
-// what a metric is by nature, where that bounds its value: every per-trial metric is an RMS,
-// a peak-to-peak, a peak, an amplitude, a percentage, a count, a speed or an energy, so none
-// is negative; a metric without an entry has no rule but finite
-struct MetricRule {
-  const char* name;
-  const char* nature;  // "an RMS", for the message
-  double max;          // kInf, or 100 for a percentage
-};
-const MetricRule kMetricRules[] = {
-    {"dte_ac_rms_um", "an RMS", kInf},
-    {"mesh_force_ac_rms_kN", "an RMS", kInf},
-    {"dte_p2p_um", "a peak-to-peak", kInf},
-    {"mesh_force_p2p_kN", "a peak-to-peak", kInf},
-    {"mesh_force_peak_kN", "a peak of |F_mesh|", kInf},
-    {"contact_loss_pct", "a percentage of the window", 100.0},
-    {"reengagements", "a count", kInf},
-    {"impacts_in_window", "a count", kInf},
-    {"impact_velocity_max_m_per_s", "an approach speed (the largest, 0 without impacts)", kInf},
-    {"impact_velocity_mean_m_per_s", "an approach speed (the mean, 0 without impacts)", kInf},
-    {"impact_energy_max_J", "an impact energy, m v^2 / 2", kInf},
-    {"dte_order_1_um", "an order amplitude", kInf},
-    {"dte_order_2_um", "an order amplitude", kInf},
-    {"dte_order_3_um", "an order amplitude", kInf},
-    {"force_order_1_kN", "an order amplitude", kInf},
-    {"force_order_2_kN", "an order amplitude", kInf},
-    {"force_order_3_kN", "an order amplitude", kInf},
-};
-
 std::string List(const std::vector<std::string>& words) {
   std::string list;
   for (const auto& w : words) list += (list.empty() ? "" : ", ") + w;
@@ -256,10 +228,9 @@ CalibrationSpec LoadCalibrationSpecFromString(const std::string& text, const std
       if (std::find(metrics.begin(), metrics.end(), bare) == metrics.end())
         r.Fail(t["metric"], path + ".metric", "'" + Shorten(g.metric) + "' is not a per-trial metric" + Suggest(bare, metrics));
       g.value = r.Number(t["value"], path + ".value");
-      for (const auto& rule : kMetricRules)
-        if (bare == rule.name && !Range{0.0, rule.max}.Contains(g.value))
-          r.Fail(t["value"], path + ".value",
-                 Range{0.0, rule.max}.Describe() + " (" + g.metric + " is " + rule.nature + ")");
+      // what a metric is by nature bounds its value: none is negative, a percentage is at most 100
+      if (const MetricDescriptor* d = FindMetric(bare); d && !Range{0.0, d->max}.Contains(g.value))
+        r.Fail(t["value"], path + ".value", Range{0.0, d->max}.Describe() + " (" + g.metric + " is " + d->nature + ")");
       if (g.relative && g.value == 0)
         r.Fail(t["value"], path + ".value",
                std::string(kNoScale) + "a relative residual divides by |value| (give a non-zero value, or "

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace gearilc {
 
@@ -171,6 +172,53 @@ ShaftMetrics ShaftMetricsOf(const std::string& name, const std::vector<double>& 
   s.torque_ac_rms_N_m = AcRms(win);
   s.torque_peak_N_m = PeakAbs(win);
   return s;
+}
+
+const std::vector<MetricDescriptor>& MetricDescriptors() {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  static const std::vector<MetricDescriptor> table = {
+      {"dte_ac_rms_um", "um", "an RMS", kInf, [](const TrialMetrics& m) { return m.dte_ac_rms_um; }},
+      {"mesh_force_ac_rms_kN", "kN", "an RMS", kInf, [](const TrialMetrics& m) { return m.mesh_force_ac_rms_kN; }},
+      {"dte_p2p_um", "um", "a peak-to-peak", kInf, [](const TrialMetrics& m) { return m.dte_p2p_um; }},
+      {"mesh_force_p2p_kN", "kN", "a peak-to-peak", kInf, [](const TrialMetrics& m) { return m.mesh_force_p2p_kN; }},
+      {"mesh_force_peak_kN", "kN", "a peak of |F_mesh|", kInf, [](const TrialMetrics& m) { return m.mesh_force_peak_kN; }},
+      {"contact_loss_pct", "%", "a percentage of the window", 100.0,
+       [](const TrialMetrics& m) { return m.contact_loss_pct; }},
+      {"reengagements", "1", "a count", kInf, [](const TrialMetrics& m) { return static_cast<double>(m.reengagements); }},
+      {"impacts_in_window", "1", "a count", kInf,
+       [](const TrialMetrics& m) { return static_cast<double>(m.impacts_in_window); }},
+      {"impact_velocity_max_m_per_s", "m/s", "an approach speed (the largest, 0 without impacts)", kInf,
+       [](const TrialMetrics& m) { return m.impact_velocity_max_m_per_s; }},
+      {"impact_velocity_mean_m_per_s", "m/s", "an approach speed (the mean, 0 without impacts)", kInf,
+       [](const TrialMetrics& m) { return m.impact_velocity_mean_m_per_s; }},
+      {"impact_energy_max_J", "J", "an impact energy, m v^2 / 2", kInf,
+       [](const TrialMetrics& m) { return m.impact_energy_max_J; }},
+      {"dte_order_1_um", "um", "an order amplitude", kInf, [](const TrialMetrics& m) { return m.dte_order_um[0]; }},
+      {"dte_order_2_um", "um", "an order amplitude", kInf, [](const TrialMetrics& m) { return m.dte_order_um[1]; }},
+      {"dte_order_3_um", "um", "an order amplitude", kInf, [](const TrialMetrics& m) { return m.dte_order_um[2]; }},
+      {"force_order_1_kN", "kN", "an order amplitude", kInf, [](const TrialMetrics& m) { return m.force_order_kN[0]; }},
+      {"force_order_2_kN", "kN", "an order amplitude", kInf, [](const TrialMetrics& m) { return m.force_order_kN[1]; }},
+      {"force_order_3_kN", "kN", "an order amplitude", kInf, [](const TrialMetrics& m) { return m.force_order_kN[2]; }},
+  };
+  return table;
+}
+
+const MetricDescriptor* FindMetric(std::string_view name) {
+  for (const auto& d : MetricDescriptors())
+    if (name == d.name) return &d;
+  return nullptr;
+}
+
+std::optional<double> MetricByName(const TrialMetrics& m, const std::string& n) {
+  // "<mesh>.<metric>": a drivetrain mesh's
+  if (const auto dot = n.find('.'); dot != std::string::npos) {
+    for (const auto& mm : m.meshes)
+      if (mm.name == n.substr(0, dot)) return MetricByName(mm.metrics, n.substr(dot + 1));
+    return std::nullopt;
+  }
+  const MetricDescriptor* d = FindMetric(n);
+  if (!d) return std::nullopt;
+  return d->get(m);
 }
 
 std::vector<std::pair<const char*, double>> MetricValues(const TrialMetrics& m) {

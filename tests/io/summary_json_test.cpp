@@ -4,7 +4,9 @@
 #include <catch2/catch.hpp>
 
 #include <regex>
+#include <set>
 
+#include "gearilc/experiments/calibrate.hpp"
 #include "gearilc/io/summary_json.hpp"
 #include "gearilc/version.hpp"
 #include "test_support.hpp"
@@ -53,4 +55,30 @@ TEST_CASE("batch statistics serialise every field by name", "[io][summary]") {
   CHECK(j["dte_suppression_pct"]["median"] == 11.5);
   CHECK(j["selected_trial_histogram"]["2"] == 1);
   CHECK(j["audit"]["norollback_unsafe_executed"] == 4);
+}
+
+TEST_CASE("every per-trial metric of the descriptor table is in the summary, with its value", "[summary_json]") {
+  // distinct values in every field, so a metric written from the wrong member fails too
+  TrialMetrics m;
+  m.dte_ac_rms_um = 1.5, m.mesh_force_ac_rms_kN = 2.5, m.dte_p2p_um = 3.5, m.mesh_force_p2p_kN = 4.5;
+  m.mesh_force_peak_kN = 5.5, m.contact_loss_pct = 6.5, m.reengagements = 7, m.impacts_in_window = 8;
+  m.impact_velocity_max_m_per_s = 9.5, m.impact_velocity_mean_m_per_s = 10.5, m.impact_energy_max_J = 11.5;
+  m.dte_order_um = {12.5, 13.5, 14.5};
+  m.force_order_kN = {15.5, 16.5, 17.5};
+  const io::Json j = io::MetricsJson(m);
+  std::set<double> seen;
+  for (const auto& d : MetricDescriptors()) {
+    INFO(d.name);
+    const std::string name = d.name;
+    double written = -1;
+    // the order amplitudes are arrays under order_amplitudes: dte_order_k_um is dte_um[k - 1]
+    if (name.rfind("dte_order_", 0) == 0) written = j["order_amplitudes"]["dte_um"][name[10] - '1'].get<double>();
+    else if (name.rfind("force_order_", 0) == 0) written = j["order_amplitudes"]["mesh_force_kN"][name[12] - '1'].get<double>();
+    else if (j.contains(name)) written = j[name].get<double>();
+    CHECK(written == d.get(m));
+    seen.insert(d.get(m));
+  }
+  CHECK(seen.size() == MetricDescriptors().size());  // the table reads every field once
+  // and calibrate's targets may name every one of them
+  CHECK(MetricNames().size() == MetricDescriptors().size());
 }

@@ -84,8 +84,8 @@ struct CalibrationResult {
   std::string global_result, local_result;  // NLopt's return codes
 };
 
-// a metric of a trial by its summary.json name
-std::optional<double> MetricByName(const TrialMetrics& m, const std::string& name);
+// the metrics a target may name: every per-trial metric (MetricDescriptors, metrics.hpp);
+// MetricByName reads one
 std::vector<std::string> MetricNames();
 
 // the targets' cases, each one uncontrolled trial, on up to jobs threads

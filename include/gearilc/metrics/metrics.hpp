@@ -4,8 +4,10 @@
 // located events counted by kind.
 
 #include <array>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gearilc/integrate/trace.hpp"
@@ -75,6 +77,23 @@ TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows, co
 // teeth_pinion: Z_p for the mesh-order amplitudes, fitted alone (0: none)
 TrialMetrics ComputeMetrics(const TrialResult& trial, const Windows& windows,
                             const Sampling& sampling, int teeth_pinion = 0);
+
+// every per-trial metric, once: its name in summary.json (and in calibrate's targets, sweep's
+// columns and --check), its unit, what it is by nature (a bound on its value: none is
+// negative, a percentage is at most 100) and how it is read; a drivetrain mesh's is
+// "<mesh>.<name>"
+struct MetricDescriptor {
+  const char* name;
+  const char* unit;
+  const char* nature;  // "an RMS", for messages
+  double max;          // infinity, or 100 for a percentage
+  double (*get)(const TrialMetrics&);
+};
+const std::vector<MetricDescriptor>& MetricDescriptors();
+// the descriptor of a bare name, or nullptr
+const MetricDescriptor* FindMetric(std::string_view name);
+// a metric of m by name, "<mesh>.<name>" for a drivetrain mesh's; nullopt when there is none
+std::optional<double> MetricByName(const TrialMetrics& m, const std::string& name);
 
 // the metrics as (name, value) pairs in report order: what --check compares
 std::vector<std::pair<const char*, double>> MetricValues(const TrialMetrics& m);

@@ -588,9 +588,21 @@ void Drivetrain::ReserveRecord(std::size_t n, Trace* trace) const {
     trace->meshes[m].Reserve(n);
   }
   trace->bodies.resize(p_.bodies.size());
-  for (std::size_t b = 0; b < p_.bodies.size(); ++b) trace->bodies[b].name = p_.bodies[b].name;
+  for (std::size_t b = 0; b < p_.bodies.size(); ++b) {
+    BodyTrace& bt = trace->bodies[b];
+    bt.name = p_.bodies[b].name;
+    bt.theta_rad.reserve(n);
+    bt.omega_rad_per_s.reserve(n);
+    if (x_dof_[b] >= 0) {
+      bt.x_m.reserve(n);
+      bt.y_m.reserve(n);
+    }
+  }
   trace->shafts.resize(shafts_.size());
-  for (std::size_t s = 0; s < shafts_.size(); ++s) trace->shafts[s].name = p_.shafts[s].name;
+  for (std::size_t s = 0; s < shafts_.size(); ++s) {
+    trace->shafts[s].name = p_.shafts[s].name;
+    trace->shafts[s].torque_N_m.reserve(n);
+  }
 }
 
 void Drivetrain::Record(double t, std::span<const double> x, const Modes& modes, double F_c_N, Trace* trace) const {

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "common.hpp"
+#include "gearilc/config/key_table.hpp"
 
 #include "gearilc/config/lexical.hpp"
 #include "gearilc/config/nominal.hpp"
@@ -84,7 +85,7 @@ gearilc::Config LoadOrFail(const ConfigArgs& args, const std::vector<std::string
     for (const auto& w : p.warnings) {
       if (!prefix.empty() && w.key.rfind("load.", 0) == 0) continue;  // the pair's load: not a drivetrain's
       std::string key = w.key;
-      if (!prefix.empty()) key = prefix + (key.rfind("gear.", 0) == 0 ? ".geometry" + key.substr(4) : "." + key);
+      if (!prefix.empty()) key = gearilc::config::MeshKeyPath(r, key);
       std::fprintf(stderr, "gearsim: %s: %s: %s\n", args.strict ? "error" : "warning", key.c_str(), w.message.c_str());
       ++warned;
     }

@@ -155,12 +155,11 @@ class Context {
   void Remember(const std::string& path, const Origin& o) { origins_[path] = o; }
   // a drivetrain mesh's sections are read as the top-level sections they hold: its paths
   // are shown under the mesh ("gear.module_mm" as "drivetrain.meshes[1].geometry.module_mm")
-  void ShowUnder(std::string prefix) { prefix_ = std::move(prefix); }
+  void ShowUnder(std::size_t mesh) { mesh_ = mesh; }
   std::string Shown(const std::string& key) const {
-    if (prefix_.empty()) return key;
-    if (key == "(top level)" || key.empty()) return prefix_;
-    if (key == "gear" || key.rfind("gear.", 0) == 0) return prefix_ + ".geometry" + key.substr(4);
-    return prefix_ + "." + key;
+    if (!mesh_) return key;
+    if (key == "(top level)" || key.empty()) return "drivetrain.meshes[" + std::to_string(*mesh_) + "]";
+    return config::MeshKeyPath(*mesh_, key);
   }
   const Origin& OriginOf(const std::string& path) const {
     static const Origin none;
@@ -176,7 +175,7 @@ class Context {
   std::string file_;
   bool located_ = true;
   std::map<std::string, Origin> origins_;
-  std::string prefix_;
+  std::optional<std::size_t> mesh_;  // reading this drivetrain mesh's sections
 };
 
 // a deprecated spelling warns once per process
@@ -525,11 +524,7 @@ void DefaultSteadyWindows(const Context& ctx, Config* c) {
 }
 
 // the sections a drivetrain mesh holds, and the keys of them it reads (a geometry has no inertias)
-bool MeshSectionKey(const Key& key) {
-  for (const char* s : {"stiffness.", "transmission_error.", "contact."})
-    if (key.path.rfind(s, 0) == 0) return true;
-  return key.path.rfind("gear.", 0) == 0 && key.path.find("inertia") == std::string::npos;
-}
+bool MeshSectionKey(const Key& key) { return config::IsMeshSectionKey(key.path); }
 
 // after every value is read: what is required under the chosen models, what is given but
 // does not matter, then the tables; only: the keys to complete (a mesh's sections), all when null
@@ -591,7 +586,7 @@ void ReadMeshModels(Context* ctx, const std::string& source, const std::map<std:
                                         {"transmission_error", "transmission_error"}, {"contact", "contact"}})
       if (auto it = ctx->values.find(prefix + "." + name); it != ctx->values.end()) root[section] = it->second;
     Context sub(source);
-    sub.ShowUnder(prefix);
+    sub.ShowUnder(i);
     Config mesh;
     mesh.source = source;
     Scan(&sub, source, root, "", "", "", inside);
@@ -857,10 +852,8 @@ std::optional<Invalid> Config::Check() const {
     for (std::size_t i = 0; i < drivetrain.meshes.size(); ++i) {
       Config mesh;
       mesh.gear = drivetrain.meshes[i].params;
-      const std::string prefix = "drivetrain.meshes[" + std::to_string(i) + "]";
       auto shown = [&](Invalid bad) {
-        const bool geometry = bad.key.rfind("gear.", 0) == 0;
-        bad.key = prefix + (geometry ? ".geometry" + bad.key.substr(4) : "." + bad.key);
+        bad.key = config::MeshKeyPath(i, bad.key);
         return bad;
       };
       for (const auto& key : Keys())

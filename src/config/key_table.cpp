@@ -1074,16 +1074,28 @@ const Key* FindKey(std::string_view path) {
   return nullptr;
 }
 
+bool IsMeshSectionKey(std::string_view path) {
+  for (std::string_view s : {"stiffness.", "transmission_error.", "contact."})
+    if (path.substr(0, s.size()) == s) return true;
+  return path.substr(0, 5) == "gear." && path.find("inertia") == std::string_view::npos;
+}
+
 std::optional<std::string> MeshSectionPath(std::string_view path) {
   constexpr std::string_view list = "drivetrain.meshes[";
   if (path.substr(0, list.size()) != list) return std::nullopt;
   const auto close = path.find("].", list.size());
   if (close == std::string_view::npos) return std::nullopt;
   std::string rest(path.substr(close + 2));
-  for (const char* s : {"stiffness.", "transmission_error.", "contact."})
-    if (rest.rfind(s, 0) == 0) return rest;
-  if (rest.rfind("geometry.", 0) == 0 && rest.find("inertia") == std::string::npos) return "gear." + rest.substr(9);
-  return std::nullopt;
+  if (rest.rfind("gear.", 0) == 0) return std::nullopt;  // a mesh's gear keys are its geometry
+  if (rest.rfind("geometry.", 0) == 0) rest = "gear." + rest.substr(9);
+  return IsMeshSectionKey(rest) ? std::optional<std::string>(rest) : std::nullopt;
+}
+
+std::string MeshKeyPath(std::size_t mesh, std::string_view section_path) {
+  const std::string prefix = "drivetrain.meshes[" + std::to_string(mesh) + "]";
+  if (section_path == "gear" || section_path.substr(0, 5) == "gear.")
+    return prefix + ".geometry" + std::string(section_path.substr(4));
+  return prefix + "." + std::string(section_path);
 }
 
 std::optional<KeyPath> ParseKeyPath(std::string_view path) {

@@ -27,6 +27,41 @@ double WithSpeed(double base, double Cv, double Ca, double w) { return base + Cv
 
 }  // namespace
 
+// each body's rigid-motion speed per unit drive speed, by the tooth ratios along shafts and
+// meshes from the drive body (breadth first); seen: which bodies the drive reaches (0: not)
+std::vector<double> RigidRatios(const DrivetrainParams& p, std::vector<char>* seen_out) {
+  const std::size_t nb = p.bodies.size();
+  std::vector<double> ratio(nb, 0.0);
+  std::vector<char> seen(nb, 0);
+  std::deque<int> todo{p.BodyIndex(p.drive_body)};
+  ratio[static_cast<std::size_t>(todo.front())] = 1.0;
+  seen[static_cast<std::size_t>(todo.front())] = 1;
+  auto visit = [&](int to, double r) {
+    if (seen[static_cast<std::size_t>(to)]) return;
+    seen[static_cast<std::size_t>(to)] = 1;
+    ratio[static_cast<std::size_t>(to)] = r;
+    todo.push_back(to);
+  };
+  while (!todo.empty()) {
+    const int b = todo.front();
+    todo.pop_front();
+    const double rb = ratio[static_cast<std::size_t>(b)];
+    for (const auto& s : p.shafts) {
+      const int f = p.BodyIndex(s.from), t = p.BodyIndex(s.to);
+      if (f == b) visit(t, rb);
+      if (t == b) visit(f, rb);
+    }
+    for (const auto& m : p.meshes) {
+      const int pi = p.BodyIndex(m.pinion), gi = p.BodyIndex(m.gear);
+      const double zp = m.params.teeth_pinion, zg = m.params.teeth_gear;
+      if (pi == b) visit(gi, rb * zp / zg);
+      if (gi == b) visit(pi, rb * zg / zp);
+    }
+  }
+  if (seen_out) *seen_out = std::move(seen);
+  return ratio;
+}
+
 int DrivetrainParams::BodyIndex(const std::string& name) const {
   for (std::size_t i = 0; i < bodies.size(); ++i)
     if (bodies[i].name == name) return static_cast<int>(i);
@@ -98,32 +133,8 @@ std::optional<Invalid> DrivetrainParams::Check() const {
   if (!controlled_mesh.empty() && MeshIndex(controlled_mesh) < 0)
     return Invalid{"learning.mesh", "'" + controlled_mesh + "' is not a mesh of drivetrain.meshes"};
   // one kinematic chain: every body turns with the drive, and every loop agrees
-  std::vector<double> ratio(bodies.size(), 0.0);
-  std::vector<char> seen(bodies.size(), 0);
-  std::deque<int> todo{BodyIndex(drive_body)};
-  ratio[static_cast<std::size_t>(todo.front())] = 1.0;
-  seen[static_cast<std::size_t>(todo.front())] = 1;
-  auto visit = [&](int from, int to, double factor) {
-    if (seen[static_cast<std::size_t>(to)]) return;
-    seen[static_cast<std::size_t>(to)] = 1;
-    ratio[static_cast<std::size_t>(to)] = ratio[static_cast<std::size_t>(from)] * factor;
-    todo.push_back(to);
-  };
-  while (!todo.empty()) {
-    const int b = todo.front();
-    todo.pop_front();
-    for (const auto& s : shafts) {
-      const int f = BodyIndex(s.from), t = BodyIndex(s.to);
-      if (f == b) visit(b, t, 1.0);
-      if (t == b) visit(b, f, 1.0);
-    }
-    for (const auto& m : meshes) {
-      const int p = BodyIndex(m.pinion), g = BodyIndex(m.gear);
-      const double zr = static_cast<double>(m.params.teeth_pinion) / m.params.teeth_gear;
-      if (p == b) visit(b, g, zr);
-      if (g == b) visit(b, p, 1.0 / zr);
-    }
-  }
+  std::vector<char> seen;
+  const std::vector<double> ratio = RigidRatios(*this, &seen);
   for (std::size_t i = 0; i < bodies.size(); ++i)
     if (!seen[i])
       return Invalid{item("bodies", i, "name"), "'" + bodies[i].name + "' is joined to the drive by no shaft or mesh: "
@@ -166,35 +177,8 @@ Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
   linear_.mass = mass;
   // the rigid mode: angles by the tooth ratios from the drive body, translations still
   rigid_.assign(n_q_, 0.0);
-  {
-    std::vector<char> seen(nb, 0);
-    std::deque<int> todo{p_.BodyIndex(p_.drive_body)};
-    std::vector<double> ratio(nb, 0.0);
-    ratio[static_cast<std::size_t>(todo.front())] = 1.0;
-    seen[static_cast<std::size_t>(todo.front())] = 1;
-    while (!todo.empty()) {
-      const int b = todo.front();
-      todo.pop_front();
-      auto visit = [&](int to, double r) {
-        if (seen[static_cast<std::size_t>(to)]) return;
-        seen[static_cast<std::size_t>(to)] = 1;
-        ratio[static_cast<std::size_t>(to)] = r;
-        todo.push_back(to);
-      };
-      for (const auto& s : p_.shafts) {
-        const int f = p_.BodyIndex(s.from), t = p_.BodyIndex(s.to);
-        if (f == b) visit(t, ratio[static_cast<std::size_t>(b)]);
-        if (t == b) visit(f, ratio[static_cast<std::size_t>(b)]);
-      }
-      for (const auto& m : p_.meshes) {
-        const int pi = p_.BodyIndex(m.pinion), gi = p_.BodyIndex(m.gear);
-        const double zp = m.params.teeth_pinion, zg = m.params.teeth_gear;
-        if (pi == b) visit(gi, ratio[static_cast<std::size_t>(b)] * zp / zg);
-        if (gi == b) visit(pi, ratio[static_cast<std::size_t>(b)] * zg / zp);
-      }
-    }
-    for (std::size_t i = 0; i < nb; ++i) rigid_[static_cast<std::size_t>(theta_dof_[i])] = ratio[i];
-  }
+  const std::vector<double> ratio = RigidRatios(p_);
+  for (std::size_t i = 0; i < nb; ++i) rigid_[static_cast<std::size_t>(theta_dof_[i])] = ratio[i];
   linear_.rigid_mode = rigid_;
 
   // every connection's row of D, its kind and its stiffness
@@ -496,21 +480,17 @@ void Drivetrain::Rhs(double, std::span<const double> x, const Modes& modes, cons
     double k_t, x_gap, x_gap_rate, trial;
     const double F_mesh = s.model.Force(k, modes[0], &k_t, &x_gap, &x_gap_rate, &trial);
     dx[1] = (LoadForce(0, k.omega_avg_rad_per_s) + held.F_c_N - F_mesh) / s.m_eq_kg;
-    for (const auto& l : torque_loads_) dx[1] += -WithSpeed(l.T0, l.Cv, l.Ca, l.ratio * w) * l.a_torque[0];
-    dx[n - 2] = x[n - 1];
-    dx[n - 1] = stage_accel_[static_cast<std::size_t>(piece.stage)] + held.a_extra_rad_per_s2;
-    return;
-  }
-  for (std::size_t m = 0; m < meshes_.size(); ++m) {
-    const MeshSlot& s = meshes_[m];
-    const MeshState k = Kin(x, static_cast<int>(m));
-    double k_t, x_gap, x_gap_rate, trial;
-    const double F_mesh = s.model.Force(k,
-                                        modes[m], &k_t, &x_gap, &x_gap_rate, &trial);
-    double F_pair = LoadForce(static_cast<int>(m), k.omega_avg_rad_per_s);
-    if (static_cast<int>(m) == controlled_) F_pair += held.F_c_N;
-    // the mesh force and the line-of-action loads act on the same two bodies
-    for (std::size_t i = 0; i < n_eta_; ++i) dx[2 * i + 1] += F_mesh * s.a_force[i] + F_pair * s.a_pair[i];
+  } else {
+    for (std::size_t m = 0; m < meshes_.size(); ++m) {
+      const MeshSlot& s = meshes_[m];
+      const MeshState k = Kin(x, static_cast<int>(m));
+      double k_t, x_gap, x_gap_rate, trial;
+      const double F_mesh = s.model.Force(k, modes[m], &k_t, &x_gap, &x_gap_rate, &trial);
+      double F_pair = LoadForce(static_cast<int>(m), k.omega_avg_rad_per_s);
+      if (static_cast<int>(m) == controlled_) F_pair += held.F_c_N;
+      // the mesh force and the line-of-action loads act on the same two bodies
+      for (std::size_t i = 0; i < n_eta_; ++i) dx[2 * i + 1] += F_mesh * s.a_force[i] + F_pair * s.a_pair[i];
+    }
   }
   for (const auto* springs : {&shafts_, &bearings_})
     for (const Spring& s : *springs) push(s.a_force, s.k * s.phi.Of(x, 0) + s.c * s.phi.Of(x, 1));

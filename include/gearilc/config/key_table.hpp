@@ -107,6 +107,12 @@ std::optional<double> FileValue(const Config& config, std::string_view path);
 // a drivetrain mesh's key path ("drivetrain.meshes[1].geometry.module_mm", or with "[]") as
 // the path of the section key it is read by ("gear.module_mm"); nullopt for any other path
 std::optional<std::string> MeshSectionPath(std::string_view path);
+// the other way: a section key's path ("gear.module_mm", "stiffness.mean_N_per_m") as the
+// path of mesh i ("drivetrain.meshes[1].geometry.module_mm")
+std::string MeshKeyPath(std::size_t mesh, std::string_view section_path);
+// a key of the sections a drivetrain mesh holds (gear's geometry keys, stiffness,
+// transmission_error, contact); a table path
+bool IsMeshSectionKey(std::string_view table_path);
 
 // the one key-path parser: "stiffness.harmonics[1].phase_rad" is the table path
 // "stiffness.harmonics[].phase_rad" with the indices {1}; a drivetrain mesh's nested path

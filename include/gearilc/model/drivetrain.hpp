@@ -82,6 +82,10 @@ struct DrivetrainParams {
   int MeshIndex(const std::string& name) const;
 };
 
+// each body's rigid-motion speed per unit drive speed, by the tooth ratios from the drive body
+// along shafts and meshes; seen (optional): which bodies the drive reaches
+std::vector<double> RigidRatios(const DrivetrainParams& params, std::vector<char>* seen = nullptr);
+
 // the linear part of a drivetrain, with every mesh at its mean stiffness in contact: what
 // `gearsim modes` solves and what the tests check against their own eigen-solutions
 struct LinearDrivetrain {

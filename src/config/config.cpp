@@ -978,12 +978,18 @@ void EmitField(YAML::Emitter& e, const Key& f, const Config& c, std::size_t i, b
   e << YAML::EndMap;
 }
 
+// a name left empty (a load's mesh when it names a body, the default learning mesh) is not
+// given: it is left out, so the resolved YAML reads back (an empty name is not a name)
+bool Unnamed(const Key& key, const Config& c, std::size_t element) {
+  return key.kind == Kind::kName && std::get<std::string>(key.get(c, element)).empty();
+}
+
 void EmitKeys(YAML::Emitter& e, const Config& c, bool for_hash, const std::string& prefix) {
   Writer w(&e);
   // a key that does not matter under the chosen models is left out (and so out of the hash)
   for (const auto& key : Keys()) {
     if (!prefix.empty() && (key.path.rfind(prefix, 0) != 0 || !MeshSectionKey(key))) continue;
-    if (!key.Applies(c, 0)) continue;
+    if (!key.Applies(c, 0) || Unnamed(key, c, 0)) continue;
     std::vector<std::string> parts;
     std::stringstream ss(key.path.substr(prefix.size()));
     for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
@@ -999,7 +1005,7 @@ void EmitKeys(YAML::Emitter& e, const Config& c, bool for_hash, const std::strin
     for (std::size_t i = 0; i < key.size(c); ++i) {
       e << YAML::Flow << YAML::BeginMap;
       for (const auto& f : key.fields) {
-        if (!f.Applies(c, i)) continue;
+        if (!f.Applies(c, i) || Unnamed(f, c, i)) continue;
         e << YAML::Key << f.Name() << YAML::Value;
         EmitField(e, f, c, i, for_hash);
       }

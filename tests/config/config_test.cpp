@@ -530,3 +530,47 @@ TEST_CASE("the speed-dependent load terms default to none", "[config]") {
   // and the paper's values where the file gives them
   CHECK(testing::Nominal().gear.speed_linear_N_s_per_rad == 2.040);
 }
+
+TEST_CASE("a drivetrain's bad values are located errors under the mesh's or element's path", "[config]") {
+  auto error_of = [](const std::string& text, const std::vector<std::string>& sets = {}) {
+    try {
+      (void)LoadConfigFromString(text, "dt.yaml", sets);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string good = gearilc::testing::ReadSource("configs/examples/drivetrain_nominal.yaml");
+  REQUIRE(error_of(good).empty());
+  auto edited = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const auto at = t.find(from);
+    REQUIRE(at != std::string::npos);
+    return t.replace(at, from.size(), to);
+  };
+  // a typo inside a mesh's section: its line and column, the mesh's path, the nearest key
+  const std::string typo = edited("damping_N_s_per_m: 4783.0", "dampng_N_s_per_m: 4783.0");
+  CHECK_THAT(error_of(typo), Catch::Matches("dt\\.yaml:\\d+:\\d+: drivetrain\\.meshes\\[0\\]\\.contact\\.dampng_N_s_per_m: "
+                                            "unknown key \\(did you mean 'damping_N_s_per_m'\\?\\)"));
+  // a mesh's value out of its section key's range, and a geometry key that is missing
+  CHECK_THAT(error_of(edited("mean_N_per_m: 2.5e8", "mean_N_per_m: -2.5e8")),
+             Catch::Contains("drivetrain.meshes[0].stiffness.mean_N_per_m: k_m must be positive"));
+  CHECK_THAT(error_of(edited("module_mm: 3.0, ", "")),
+             Catch::Matches("dt\\.yaml:\\d+:\\d+: drivetrain\\.meshes\\[0\\]\\.geometry\\.module_mm: missing required key"));
+  // a body's inertia belongs to the body, not the geometry
+  CHECK_THAT(error_of(edited("module_mm: 3.0,", "module_mm: 3.0, inertia_pinion_kg_m2: 0.1,")),
+             Catch::Contains("drivetrain.meshes[0].geometry.inertia_pinion_kg_m2: unknown key"));
+  // names: a mesh naming no body, a name that is no name, a body the drive does not reach
+  CHECK_THAT(error_of(good, {"drivetrain.meshes[0].gear=nobody"}),
+             Catch::Contains("drivetrain.meshes[0].gear=nobody: 'nobody' is not a body of drivetrain.bodies"));
+  CHECK_THAT(error_of(good, {"drivetrain.bodies[1].name=2x"}), Catch::Contains("expected a name"));
+  CHECK_THAT(error_of(good, {"drivetrain.bodies=[{name: pinion, inertia_kg_m2: 0.03}, {name: wheel, inertia_kg_m2: 0.1}, "
+                             "{name: loose, inertia_kg_m2: 0.1}]"}),
+             Catch::Contains("'loose' is joined to the drive by no shaft or mesh"));
+  // a body that translates needs a bearing
+  CHECK_THAT(error_of(good, {"drivetrain.bodies[0].mass_kg=3"}), Catch::Contains("no bearing holds it"));
+  // the pair's sections beside a drivetrain do not apply: they warn, and are left out of the resolved YAML
+  const Config c = LoadConfigFromString(good, "dt.yaml");
+  CHECK(ToYaml(c).find("inertia_pinion_kg_m2") == std::string::npos);
+  CHECK(ToYaml(LoadConfigFromString(ToYaml(c), "resolved.yaml")) == ToYaml(c));  // it round-trips
+}

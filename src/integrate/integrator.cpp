@@ -28,12 +28,19 @@ SolverFailure::SolverFailure(const std::string& what, double t_s, StateVector x,
 std::vector<double> AbsoluteTolerances(const std::vector<CoordinateKind>& kinds, const Numerics& numerics) {
   std::vector<double> atol;
   for (CoordinateKind k : kinds) {
-    if (k == CoordinateKind::kLength) {
-      atol.push_back(numerics.atol_x_m);
-      atol.push_back(numerics.atol_v_m_per_s);
-    } else {
-      atol.push_back(numerics.atol_theta_rad);
-      atol.push_back(numerics.atol_omega_rad_per_s);
+    switch (k) {
+      case CoordinateKind::kLength:
+        atol.push_back(numerics.atol_x_m);
+        atol.push_back(numerics.atol_v_m_per_s);
+        break;
+      case CoordinateKind::kAngle:
+        atol.push_back(numerics.atol_theta_rad);
+        atol.push_back(numerics.atol_omega_rad_per_s);
+        break;
+      case CoordinateKind::kTwist:
+        atol.push_back(numerics.atol_twist_rad);
+        atol.push_back(numerics.atol_twist_rate_rad_per_s);
+        break;
     }
   }
   return atol;

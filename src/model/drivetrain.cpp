@@ -211,7 +211,7 @@ Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
   }
   for (std::size_t s = 0; s < p_.shafts.size(); ++s) {
     const auto& ds = p_.shafts[s];
-    Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kAngle, -1, static_cast<int>(s)};
+    Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kTwist, -1, static_cast<int>(s)};
     r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(p_.BodyIndex(ds.from))])] += 1.0;
     r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(p_.BodyIndex(ds.to))])] -= 1.0;
     rows.push_back(r);

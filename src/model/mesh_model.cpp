@@ -77,9 +77,7 @@ Mode MeshModel::Classify(const MeshKinematics& k) const {
 }
 
 
-// the mesh force of a fixed mode, with no sign test on the state
-double MeshModel::Force(const MeshKinematics& k, const Mode& mode, double* k_t, double* x_gap, double* x_gap_rate,
-                        double* trial) const {
+void MeshModel::Gap(const MeshKinematics& k, double* x_gap, double* x_gap_rate) const {
   const double theta = k.theta_avg_rad, omega = k.omega_avg_rad_per_s;
   const double phi_e = mesh::TePhase(gear_, theta);
   double sin_e, cos_e;
@@ -92,6 +90,13 @@ double MeshModel::Force(const MeshKinematics& k, const Mode& mode, double* k_t, 
     *x_gap -= e;
     *x_gap_rate -= de * omega;
   }
+}
+
+// the mesh force of a fixed mode, with no sign test on the state
+double MeshModel::Force(const MeshKinematics& k, const Mode& mode, double* k_t, double* x_gap, double* x_gap_rate,
+                        double* trial) const {
+  Gap(k, x_gap, x_gap_rate);
+  const double theta = k.theta_avg_rad;
   const double phi_k = mesh::StiffnessPhase(gear_, derived_, theta, k.x_rel_m);
   *k_t = mode.floored ? k_floor_N_per_m_ : stiffness_.Raw(phi_k);
   *trial = 0.0;
@@ -106,13 +111,15 @@ double MeshModel::ApproachVelocity(const MeshKinematics& k, Flank flank) const {
   return static_cast<double>(flank) * (k.v_rel_m_per_s - e_rate);
 }
 
-// witness values: active surfaces give their function, inactive ones a constant
+// witness values: active surfaces give their function, inactive ones a constant; the
+// stiffness is evaluated only where a surface needs it (the trial force, the floor)
 void MeshModel::Witnesses(const MeshKinematics& k, const Mode& mode, PerSurface<double>* g) const {
-  double k_t, x_gap, x_gap_rate, trial;
-  Force(k, mode, &k_t, &x_gap, &x_gap_rate, &trial);
-  const double b = gear_.half_backlash_m;
   const auto dir = Directions(mode);
   auto on = [&](Surface s) { return dir[s] != Direction::kInactive; };
+  double k_t, x_gap, x_gap_rate, trial = 0.0;
+  if (on(Surface::kTrialForce)) Force(k, mode, &k_t, &x_gap, &x_gap_rate, &trial);
+  else Gap(k, &x_gap, &x_gap_rate);
+  const double b = gear_.half_backlash_m;
   (*g)[Surface::kUpperGap] = on(Surface::kUpperGap) ? x_gap - b : 1.0;
   (*g)[Surface::kLowerGap] = on(Surface::kLowerGap) ? x_gap + b : 1.0;
   (*g)[Surface::kTrialForce] = on(Surface::kTrialForce) ? trial : 1.0;

@@ -189,6 +189,8 @@ Numerics Numerics::Tightened(double factor) const {
   n.atol_v_m_per_s /= factor;
   n.atol_theta_rad /= factor;
   n.atol_omega_rad_per_s /= factor;
+  n.atol_twist_rad /= factor;
+  n.atol_twist_rate_rad_per_s /= factor;
   n.rk4_step_s /= factor;
   n.event_time_tol_s /= factor;
   // smaller steps need a larger budget, or the repeat fails for want of steps

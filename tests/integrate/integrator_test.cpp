@@ -272,3 +272,24 @@ TEST_CASE("zero-order hold: the held input acts between samples and moves the eq
     CHECK(mean == Approx(160e-6 + 500.0 / 2.5e8).margin(0.05e-6));  // +2 um: the input pushes x_rel up
   }
 }
+
+TEST_CASE("absolute tolerances follow each pair's coordinate kind", "[integrator]") {
+  Numerics n;
+  n.atol_x_m = 1, n.atol_v_m_per_s = 2, n.atol_theta_rad = 3, n.atol_omega_rad_per_s = 4;
+  n.atol_twist_rad = 5, n.atol_twist_rate_rad_per_s = 6;
+  const auto atol = AbsoluteTolerances({CoordinateKind::kTwist, CoordinateKind::kLength, CoordinateKind::kAngle}, n);
+  CHECK(atol == std::vector<double>{5, 6, 1, 2, 3, 4});
+  // a shaft's twist is a twist pair in a drivetrain; the task pair an angle pair; meshes lengths
+  const Config c = LoadConfig(testing::SourcePath("configs/examples/two_stage.yaml"));
+  const auto kinds = MakeSystem(c)->Kinds();
+  REQUIRE(kinds.size() == 5);  // stage1, stage2, s1, s2, the task
+  CHECK(kinds[0] == CoordinateKind::kLength);
+  CHECK(kinds[1] == CoordinateKind::kLength);
+  CHECK(kinds[2] == CoordinateKind::kTwist);
+  CHECK(kinds[3] == CoordinateKind::kTwist);
+  CHECK(kinds[4] == CoordinateKind::kAngle);
+  // tightened for --check with the rest
+  const Numerics t = n.Tightened(10);
+  CHECK(t.atol_twist_rad == Approx(0.5));
+  CHECK(t.atol_twist_rate_rad_per_s == Approx(0.6));
+}

@@ -300,8 +300,10 @@ drivetrain:
 task: {profile: constant, speed_rpm: 0, horizon_s: 0.05}
 windows: {mid_start_s: 0, mid_end_s: 0.05, steady_start_s: 0}
 learning: {trials: 0}
-numerics: {rtol: 1.0e-10}
+numerics: {rtol: 1.0e-10, atol_twist_rate_rad_per_s: 1.0e-10, atol_v_m_per_s: 1.0e-10}
 )";
+  // tight tolerances on every pair: this checks the equations, not the default tolerances (at
+  // the defaults a free vibration like this one drifts by about 1e-4 in 0.05 s)
   const Config c = LoadConfigFromString(yaml, "energy.yaml");
   const auto sys = MakeSystem(c);
   const auto& dt = dynamic_cast<const Drivetrain&>(*sys);

@@ -115,7 +115,8 @@ inline std::size_t WitnessIndex(int mesh, Surface s) {
 // the unit of a (position, velocity) pair: picks the absolute tolerances of its two entries
 enum class CoordinateKind : int {
   kLength = 0,  // m and m/s: atol_x, atol_v (a mesh deflection, a bearing translation)
-  kAngle = 1,   // rad and rad/s: atol_theta, atol_omega (a shaft twist, the task angle)
+  kAngle = 1,   // rad and rad/s: atol_theta, atol_omega (the task angle and speed)
+  kTwist = 2,   // rad and rad/s: atol_twist, atol_twist_rate (a shaft's twist: small, like a deflection)
 };
 
 // the linear reference the held line-of-action force is split off with (input_response.hpp):

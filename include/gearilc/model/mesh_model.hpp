@@ -38,6 +38,8 @@ class MeshModel {
   void Te(double theta_avg, double omega_avg, double* e, double* e_rate) const;
   // the mode of a state from the reference law (used once at t = 0)
   Mode Classify(const MeshKinematics& k) const;
+  // the gap delta + e's rates: x_gap = x_rel - e and its rate (Eq. 12 before the flank sign)
+  void Gap(const MeshKinematics& k, double* x_gap, double* x_gap_rate) const;
   // the mesh force and its pieces in a fixed mode, with no sign test on the state
   double Force(const MeshKinematics& k, const Mode& mode, double* k_t, double* x_gap, double* x_gap_rate,
                double* trial) const;

@@ -203,6 +203,10 @@ struct Numerics {
   double atol_v_m_per_s = 1.0e-8;       // on v_rel
   double atol_theta_rad = 1.0e-10;      // on theta_avg
   double atol_omega_rad_per_s = 1.0e-10;  // on omega_avg
+  // on a shaft's twist and twist rate: at the paper pinion's 35.2 mm base radius 3.5e-12 m
+  // and 3.5e-10 m/s, at least as tight as atol_x and atol_v hold the mesh the shaft drives
+  double atol_twist_rad = 1.0e-10;
+  double atol_twist_rate_rad_per_s = 1.0e-8;
   double max_step_s = 1.0e-4;           // one sample: a step never spans two unseen switches
   bool zoh_split = true;                // CVODE integrates x_rel - x_c (input_response.hpp): no
                                         // restart at each input sample; false: stop and ReInit there

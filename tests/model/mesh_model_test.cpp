@@ -51,6 +51,12 @@ TEST_CASE("a mesh's force in its classified mode equals the reference law", "[me
       if (dir[s] == Direction::kFalling) CHECK(w4[s] > 0.0);
       if (dir[s] == Direction::kRising) CHECK(w4[s] < 0.0);
     }
+    // in contact the clip's witness is the reference law's trial force, and its sign the mode's
+    if (m.flank != Flank::kNone) {
+      REQUIRE(dir[Surface::kTrialForce] != Direction::kInactive);
+      CHECK(w4[Surface::kTrialForce] == Approx(ref.trial_force_N).margin(1e-6));
+      CHECK((w4[Surface::kTrialForce] < 0.0) == m.clipped);
+    }
     (m.flank == Flank::kNone ? free : in_contact) += 1;
   }
   CHECK(free > 100);

@@ -102,7 +102,7 @@ MUTANTS = [
      "[integrator]"),
     ("witnesses without the trial force in contact", "src/model/mesh_model.cpp",
      "if (on(Surface::kTrialForce)) Force(k, mode, &k_t, &x_gap, &x_gap_rate, &trial);",
-     "if (false) Force(k, mode, &k_t, &x_gap, &x_gap_rate, &trial);", "[plant],[integrator],[closed_form]"),
+     "if (false) Force(k, mode, &k_t, &x_gap, &x_gap_rate, &trial);", "[mesh_model],[plant],[integrator]"),
     ("events of every mesh counted for each", "src/metrics/metrics.cpp",
      "if (e.mesh == mesh || e.kind == EventKind::kStageSwitch) v.events.push_back(e);", "v.events.push_back(e);",
      "[drivetrain]"),

@@ -99,6 +99,7 @@ add_library(gearilc
   src/model/disturbance.cpp
   src/model/contact_law.cpp
   src/integrate/trace.cpp
+  src/integrate/signals.cpp
   src/integrate/integrator.cpp
   src/integrate/segment_driver.cpp
   src/integrate/cvode_stepper.cpp

@@ -29,6 +29,7 @@ add_executable(gearsim_tests
   integrate/cvode_stepper_test.cpp
   integrate/rk4_stepper_test.cpp
   integrate/trace_test.cpp
+  integrate/signals_test.cpp
   integrate/closed_form_test.cpp
   metrics/metrics_test.cpp
   metrics/orders_test.cpp

@@ -12,6 +12,7 @@
 #include "common.hpp"
 #include "gearilc/config/key_table.hpp"
 #include "gearilc/config/nominal.hpp"
+#include "gearilc/integrate/signals.hpp"
 #include "gearilc/io/targets.hpp"
 #include "gearilc/experiments/ablate.hpp"
 #include "gearilc/experiments/batch.hpp"
@@ -93,6 +94,10 @@ void Calibrate(const CalibrateCmdOptions& opt) {
       for (const auto& t : spec.targets)
         if (t.case_name == name && !t.is_trace() && !MetricByName(o.metrics, t.metric))
           throw CommandError{kExitBadInput, opt.targets + ":" + std::to_string(t.line) + ": metric '" + t.metric +
+                                                "' names no mesh of the config's drivetrain"};
+      for (const auto& t : spec.targets)
+        if (t.case_name == name && t.is_trace() && !ColumnValues(o.result.trace, t.column))
+          throw CommandError{kExitBadInput, opt.targets + ":" + std::to_string(t.line) + ": column '" + t.column +
                                                 "' names no mesh of the config's drivetrain"};
       if (o.check && !o.check->all_converged) {
         std::string bad;

@@ -183,10 +183,8 @@ class Result:
     approach_velocity_m_per_s, impact_energy_J; mesh in a drivetrain), metrics (dict, summary.json's names) and
     solver (dict of the integrator's counters)."""
 
-    units = {"t_s": "s", "x_rel_m": "m", "v_rel_m_per_s": "m/s", "theta_avg_rad": "rad",
-             "omega_avg_rad_per_s": "rad/s", "x_gap_m": "m", "e_m": "m", "k_t_N_per_m": "N/m", "F_n_N": "N",
-             "F_mesh_N": "N", "F_load_N": "N", "F_c_N": "N", "F_cmd_N": "N", "T_pinion_N_m": "N m",
-             "T_gear_N_m": "N m", "I_c": "1", "s_c": "1", "a_ctrl_rad_per_s2": "rad/s2"}
+    # the unit of every flat signal, from the C++ signal table (UDUNITS: "m s-1")
+    units = {row["key"]: row["unit"] for row in _core.signals() if row["scope"] == "trace"}
     # a drivetrain's trace adds these: dicts by name, each signal's unit in its name's suffix
     drivetrain_units = {"meshes": "mesh name -> its signals (x_rel_m, F_mesh_N, I_c, ...)",
                         "bodies": "body name -> theta_rad, omega_rad_per_s (x_m, y_m on a bearing)",
@@ -203,6 +201,14 @@ class Result:
     def __repr__(self):
         return (f"gearsim.Result({len(self.trace['t_s'])} samples, {len(self.events)} events, "
                 f"dte_ac_rms_um={self.metrics['dte_ac_rms_um']:.4f})")
+
+
+def signals():
+    """Every trace signal gearsim writes, from its one C++ table: a list of dicts with scope
+    ("trace", "mesh", "body", "shaft"), name (the HDF5 dataset), key (the CSV column and the
+    key of Result.trace, its unit as a suffix), unit (UDUNITS), long_name and optional (absent
+    when the model has no such DOF: a body's x, y without a bearing)."""
+    return _core.signals()
 
 
 def _as_config(cfg):

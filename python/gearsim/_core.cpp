@@ -20,6 +20,7 @@
 #include "gearilc/experiments/learning.hpp"
 #include "gearilc/experiments/perturb.hpp"
 #include "gearilc/experiments/trial.hpp"
+#include "gearilc/integrate/signals.hpp"
 #include "gearilc/io/batch_folder.hpp"
 #include "gearilc/io/summary_json.hpp"
 #include "gearilc/learner.hpp"
@@ -90,6 +91,35 @@ class PythonController : public OnlineController {
   std::vector<double> u_;
 };
 
+// one owner's signals as NumPy arrays in the table's order; the plain ones hand over their
+// memory, so the derived views (a scale, a stand-in) are made first
+template <class Owner>
+py::dict SignalDict(Owner& o, const std::vector<Signal<Owner>>& table, std::size_t n) {
+  std::vector<py::object> values(table.size());
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const auto& s = table[i];
+    if (s.Present(o) && s.real && (s.scale != 1.0 || (o.*s.real).size() != n)) values[i] = Owned(s.Values(o, n));
+  }
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const auto& s = table[i];
+    if (!s.Present(o) || values[i]) continue;
+    values[i] = s.flag ? py::object(Owned(std::move(o.*s.flag))) : py::object(Owned(std::move(o.*s.real)));
+  }
+  py::dict d;
+  for (std::size_t i = 0; i < table.size(); ++i)
+    if (values[i]) d[py::str(table[i].Column())] = values[i];
+  return d;
+}
+
+// the signal table for Python: scope, HDF5 name, key, unit and long name of each
+template <class Owner>
+void AddSignalRows(const char* scope, const std::vector<Signal<Owner>>& table, py::list* rows) {
+  for (const auto& s : table)
+    rows->append(py::dict(py::arg("scope") = scope, py::arg("name") = s.name, py::arg("key") = s.Column(),
+                          py::arg("unit") = s.unit, py::arg("long_name") = s.long_name,
+                          py::arg("optional") = s.optional));
+}
+
 py::dict Simulate(const Config& c, const std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>>& u,
                   const std::string& integrator, const std::optional<py::function>& controller) {
   Config cfg = c;
@@ -120,54 +150,15 @@ py::dict Simulate(const Config& c, const std::optional<py::array_t<double, py::a
     o = RunTrial(cfg, "python", false, in);
   }
   Trace& t = o.result.trace;
-  py::dict trace;
-  trace["t_s"] = Owned(std::move(t.t_s));
-  trace["x_rel_m"] = Owned(std::move(t.x_rel_m));
-  trace["v_rel_m_per_s"] = Owned(std::move(t.v_rel_m_per_s));
-  trace["theta_avg_rad"] = Owned(std::move(t.theta_avg_rad));
-  trace["omega_avg_rad_per_s"] = Owned(std::move(t.omega_avg_rad_per_s));
-  trace["x_gap_m"] = Owned(std::move(t.x_gap_m));
-  trace["e_m"] = Owned(std::move(t.e_m));
-  trace["k_t_N_per_m"] = Owned(std::move(t.k_t_N_per_m));
-  trace["F_n_N"] = Owned(std::move(t.F_n_N));
-  trace["F_mesh_N"] = Owned(std::move(t.F_mesh_N));
-  trace["F_load_N"] = Owned(std::move(t.F_load_N));
-  trace["F_c_N"] = Owned(std::move(t.F_c_N));
-  trace["F_cmd_N"] = Owned(std::move(t.F_cmd_N));
-  trace["T_pinion_N_m"] = Owned(std::move(t.T_pinion_N_m));
-  trace["T_gear_N_m"] = Owned(std::move(t.T_gear_N_m));
-  trace["I_c"] = Owned(std::move(t.I_c));
-  trace["s_c"] = Owned(std::move(t.s_c));
-  trace["a_ctrl_rad_per_s2"] = Owned(std::move(t.a_ctrl_rad_per_s2));
-  // a drivetrain: every mesh's, body's and shaft's signals by name (the flat ones: the controlled mesh)
+  const std::size_t n = t.size();
+  // every signal of integrate/signals.hpp, keyed by its CSV column (the unit in the name); a
+  // drivetrain adds every mesh's, body's and shaft's by name (the flat ones: the controlled mesh)
+  py::dict trace = SignalDict(t, TraceSignals(), n);
   if (!t.meshes.empty()) {
     py::dict meshes, bodies, shafts;
-    for (auto& m : t.meshes) {
-      py::dict d;
-      d["x_rel_m"] = Owned(std::move(m.x_rel_m));
-      d["v_rel_m_per_s"] = Owned(std::move(m.v_rel_m_per_s));
-      d["theta_avg_rad"] = Owned(std::move(m.theta_avg_rad));
-      d["omega_avg_rad_per_s"] = Owned(std::move(m.omega_avg_rad_per_s));
-      d["x_gap_m"] = Owned(std::move(m.x_gap_m));
-      d["e_m"] = Owned(std::move(m.e_m));
-      d["k_t_N_per_m"] = Owned(std::move(m.k_t_N_per_m));
-      d["F_n_N"] = Owned(std::move(m.F_n_N));
-      d["F_mesh_N"] = Owned(std::move(m.F_mesh_N));
-      d["I_c"] = Owned(std::move(m.I_c));
-      d["s_c"] = Owned(std::move(m.s_c));
-      meshes[py::str(m.name)] = d;
-    }
-    for (auto& b : t.bodies) {
-      py::dict d;
-      d["theta_rad"] = Owned(std::move(b.theta_rad));
-      d["omega_rad_per_s"] = Owned(std::move(b.omega_rad_per_s));
-      if (!b.x_m.empty()) {
-        d["x_m"] = Owned(std::move(b.x_m));
-        d["y_m"] = Owned(std::move(b.y_m));
-      }
-      bodies[py::str(b.name)] = d;
-    }
-    for (auto& sh : t.shafts) shafts[py::str(sh.name)] = py::dict(py::arg("torque_N_m") = Owned(std::move(sh.torque_N_m)));
+    for (auto& m : t.meshes) meshes[py::str(m.name)] = SignalDict(m, MeshSignals(), n);
+    for (auto& b : t.bodies) bodies[py::str(b.name)] = SignalDict(b, BodySignals(), n);
+    for (auto& sh : t.shafts) shafts[py::str(sh.name)] = SignalDict(sh, ShaftSignals(), n);
     trace["meshes"] = meshes;
     trace["bodies"] = bodies;
     trace["shafts"] = shafts;
@@ -193,6 +184,14 @@ py::dict Simulate(const Config& c, const std::optional<py::array_t<double, py::a
 PYBIND11_MODULE(_core, m) {
   m.doc() = "gearsim's C++ core; use the gearsim package";
   m.attr("version") = kVersion;
+  m.def("signals", [] {
+    py::list rows;
+    AddSignalRows("trace", TraceSignals(), &rows);
+    AddSignalRows("mesh", MeshSignals(), &rows);
+    AddSignalRows("body", BodySignals(), &rows);
+    AddSignalRows("shaft", ShaftSignals(), &rows);
+    return rows;
+  }, "every trace signal (integrate/signals.hpp): scope, HDF5 name, key, unit, long name");
   static py::exception<ConfigError> config_error(m, "ConfigErrorBase", PyExc_ValueError);
   // the rest is pybind11's: std::invalid_argument (a bad value: the learner's feedback,
   // measures, operators) is ValueError, std::logic_error (a call out of order) RuntimeError

@@ -19,6 +19,7 @@
 
 #include "gearilc/experiments/ablate.hpp"
 #include "gearilc/experiments/trial.hpp"
+#include "gearilc/integrate/signals.hpp"
 
 namespace gearilc {
 
@@ -51,25 +52,10 @@ std::vector<std::string> CalibrationOverrides(const CalibrationSpec& spec, const
 
 namespace {
 
-// a trace column in the units the targets file names
-std::vector<double> Column(const Trace& tr, const std::string& c) {
-  std::vector<double> v(tr.size());
-  for (std::size_t k = 0; k < tr.size(); ++k) {
-    if (c == "dte_um") v[k] = tr.x_rel_m[k] * 1e6;
-    else if (c == "x_rel_m") v[k] = tr.x_rel_m[k];
-    else if (c == "F_mesh_N") v[k] = tr.F_mesh_N[k];
-    else if (c == "mesh_force_kN") v[k] = tr.F_mesh_N[k] * 1e-3;
-    else if (c == "F_n_N") v[k] = tr.F_n_N[k];
-    else if (c == "omega_avg_rad_per_s") v[k] = tr.omega_avg_rad_per_s[k];
-    else v[k] = tr.v_rel_m_per_s[k];  // v_rel_m_per_s
-  }
-  return v;
-}
-
 // the RMS difference of a series against the simulated one at its times (linear between
 // samples), relative to the measured RMS
 double SeriesResidual(const Trace& tr, const CalibrationTarget& t) {
-  const std::vector<double> sim = Column(tr, t.column);
+  const std::vector<double> sim = *ColumnValues(tr, t.column);  // checked by calibrate before any search
   const double dt = tr.t_s[1] - tr.t_s[0];
   double sq = 0, ref = 0;
   long n = 0;

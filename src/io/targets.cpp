@@ -17,6 +17,7 @@
 #include "gearilc/config/table_file.hpp"
 #include "gearilc/config/yaml_scalars.hpp"
 #include "gearilc/experiments/ablate.hpp"
+#include "gearilc/integrate/signals.hpp"
 
 namespace gearilc {
 
@@ -174,8 +175,8 @@ CalibrationSpec LoadCalibrationSpecFromString(const std::string& text, const std
   const auto metrics = MetricNames();
   std::vector<std::string> case_names;
   for (const auto& c : AblationCases()) case_names.push_back(c.key);
-  const std::vector<std::string> columns = {"dte_um", "x_rel_m", "v_rel_m_per_s", "F_mesh_N",
-                                            "mesh_force_kN", "F_n_N", "omega_avg_rad_per_s"};
+  // any real trace column (integrate/signals.hpp), a drivetrain mesh's as "<mesh>.<column>"
+  const std::vector<std::string> columns = TargetColumns();
   for (std::size_t i = 0; i < ts.size(); ++i) {
     const std::string path = "targets[" + std::to_string(i) + "]";
     const YAML::Node t = ts[i];
@@ -193,7 +194,7 @@ CalibrationSpec LoadCalibrationSpecFromString(const std::string& text, const std
       if (t["metric"] || t["value"]) r.Fail(t, path, "a trace target has trace, column and loss, not metric or value");
       if (!t["column"]) r.Fail(t, path, "a trace target needs its column");
       g.column = r.Word(t["column"], path + ".column");
-      if (std::find(columns.begin(), columns.end(), g.column) == columns.end())
+      if (!IsTargetColumn(g.column))
         r.Fail(t["column"], path + ".column", "'" + Shorten(g.column) + "' is not a trace column" + Suggest(g.column, columns));
       if (t["loss"] && r.Word(t["loss"], path + ".loss") != "rms")
         r.Fail(t["loss"], path + ".loss", "expected rms, got " + DescribeYamlNode(t["loss"]));

@@ -2,6 +2,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "gearilc/integrate/signals.hpp"
 #include "gearilc/io/trace_csv.hpp"
 
 namespace gearilc::io {
@@ -19,42 +20,49 @@ File Open(const std::string& path) {
 }
 }  // namespace
 
-// one row per grid sample, SI units named in the header; %.17g round-trips doubles
+// one column's samples: a member read in place, or values made for it (a stand-in, a scale)
+struct Column {
+  const double* real = nullptr;
+  const int* flag = nullptr;
+  std::vector<double> made;
+};
+
+template <class Owner>
+void AddColumns(const Owner& o, const std::vector<Signal<Owner>>& table, std::size_t n, std::vector<Column>* cols) {
+  for (const auto& s : table) {
+    if (!s.Present(o)) continue;
+    Column c;
+    if (s.flag && (o.*s.flag).size() == n) c.flag = (o.*s.flag).data();
+    else if (s.real && s.scale == 1.0 && (o.*s.real).size() == n) c.real = (o.*s.real).data();
+    else c.made = s.Values(o, n), c.real = c.made.data();
+    cols->push_back(std::move(c));
+  }
+}
+
+// one row per grid sample, SI units named in the header (integrate/signals.hpp: the flat
+// signals, then every mesh's, body's and shaft's prefixed by its name); %.17g round-trips doubles
 void WriteTraceCsv(const std::string& path, const TrialResult& trial) {
   File f = Open(path);
-  std::fputs("t_s,x_rel_m,v_rel_m_per_s,theta_avg_rad,omega_avg_rad_per_s,x_gap_m,e_m,k_t_N_per_m,"
-             "F_n_N,F_mesh_N,F_load_N,F_c_N,a_ctrl_rad_per_s2,I_c,s_c,F_cmd_N,T_pinion_N_m,T_gear_N_m\n", f.get());
   const Trace& t = trial.trace;
-  // a trace built without the driver may lack the commanded force and the torques
-  const bool full = t.F_cmd_N.size() == t.size() && t.T_pinion_N_m.size() == t.size() && t.T_gear_N_m.size() == t.size();
-  // a drivetrain: then every mesh's, body's and shaft's columns, prefixed by its name
-  if (!t.meshes.empty()) {
-    std::fseek(f.get(), -1, SEEK_CUR);  // the header's newline
-    for (const auto& m : t.meshes)
-      for (const char* c : {"x_rel_m", "v_rel_m_per_s", "x_gap_m", "e_m", "k_t_N_per_m", "F_n_N", "F_mesh_N", "I_c", "s_c"})
-        std::fprintf(f.get(), ",%s.%s", m.name.c_str(), c);
-    for (const auto& b : t.bodies) {
-      std::fprintf(f.get(), ",%s.theta_rad,%s.omega_rad_per_s", b.name.c_str(), b.name.c_str());
-      if (!b.x_m.empty()) std::fprintf(f.get(), ",%s.x_m,%s.y_m", b.name.c_str(), b.name.c_str());
-    }
-    for (const auto& s : t.shafts) std::fprintf(f.get(), ",%s.torque_N_m", s.name.c_str());
-    std::fputc('\n', f.get());
+  const std::size_t n = t.size();
+  const std::vector<std::string> names = TraceColumns(t);
+  std::vector<Column> cols;
+  AddColumns(t, TraceSignals(), n, &cols);
+  for (const auto& m : t.meshes) AddColumns(m, MeshSignals(), n, &cols);
+  for (const auto& b : t.bodies) AddColumns(b, BodySignals(), n, &cols);
+  for (const auto& s : t.shafts) AddColumns(s, ShaftSignals(), n, &cols);
+  if (cols.size() != names.size()) throw std::logic_error("trace CSV: the columns and their names disagree");
+  for (std::size_t j = 0; j < names.size(); ++j) {
+    if (j) std::fputc(',', f.get());
+    std::fputs(names[j].c_str(), f.get());
   }
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    std::fprintf(f.get(),
-                 "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g,%.17g,%.17g",
-                 t.t_s[i], t.x_rel_m[i], t.v_rel_m_per_s[i], t.theta_avg_rad[i], t.omega_avg_rad_per_s[i],
-                 t.x_gap_m[i], t.e_m[i], t.k_t_N_per_m[i], t.F_n_N[i], t.F_mesh_N[i], t.F_load_N[i],
-                 t.F_c_N[i], t.a_ctrl_rad_per_s2[i], t.I_c[i], t.s_c[i], full ? t.F_cmd_N[i] : t.F_c_N[i],
-                 full ? t.T_pinion_N_m[i] : 0.0, full ? t.T_gear_N_m[i] : 0.0);
-    for (const auto& m : t.meshes)
-      std::fprintf(f.get(), ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d", m.x_rel_m[i], m.v_rel_m_per_s[i],
-                   m.x_gap_m[i], m.e_m[i], m.k_t_N_per_m[i], m.F_n_N[i], m.F_mesh_N[i], m.I_c[i], m.s_c[i]);
-    for (const auto& b : t.bodies) {
-      std::fprintf(f.get(), ",%.17g,%.17g", b.theta_rad[i], b.omega_rad_per_s[i]);
-      if (!b.x_m.empty()) std::fprintf(f.get(), ",%.17g,%.17g", b.x_m[i], b.y_m[i]);
+  std::fputc('\n', f.get());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < cols.size(); ++j) {
+      if (j) std::fputc(',', f.get());
+      if (cols[j].flag) std::fprintf(f.get(), "%d", cols[j].flag[i]);
+      else std::fprintf(f.get(), "%.17g", cols[j].real[i]);
     }
-    for (const auto& s : t.shafts) std::fprintf(f.get(), ",%.17g", s.torque_N_m[i]);
     std::fputc('\n', f.get());
   }
   if (std::ferror(f.get())) throw std::runtime_error("error writing " + path);

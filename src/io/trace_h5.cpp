@@ -2,6 +2,7 @@
 #include <hdf5_hl.h>
 #include <libdeflate.h>
 
+#include "gearilc/integrate/signals.hpp"
 #include "gearilc/io/trace_h5.hpp"
 
 #include "gearilc/metrics/metrics.hpp"
@@ -249,6 +250,21 @@ void WriteOrderSpectrum(H5::Group& g, const Trace& tr, const Config& config, Set
   Attach(s, order, 0);
 }
 
+// the signals of one owner (the flat trace, a mesh, a body, a shaft) from integrate/signals.hpp,
+// each on the time scale t
+template <class Owner>
+void WriteSignals(H5::Group& g, const Owner& o, const std::vector<Signal<Owner>>& table, Sets& sets, H5::DataSet& t) {
+  const std::size_t n = t.getSpace().getSimpleExtentNpoints();
+  for (const auto& s : table) {
+    if (!s.Present(o) || std::string_view(s.name) == "t") continue;  // the time: the scale itself
+    H5::DataSet ds = s.flag ? sets.Int(g, s.name, o.*s.flag, s.unit, s.long_name)
+                     : s.scale == 1.0 && (o.*s.real).size() == n
+                         ? sets.Double(g, s.name, o.*s.real, s.unit, s.long_name)
+                         : sets.Double(g, s.name, s.Values(o, n), s.unit, s.long_name);
+    Attach(ds, t, 0);
+  }
+}
+
 // a drivetrain's trial: a group per mesh, body and shaft under meshes/, bodies/, shafts/,
 // in config order (the flat signals beside them are the controlled mesh's)
 void WriteDrivetrain(H5::Group& g, const Trace& tr, const Config& config, Sets& sets, H5::DataSet& t) {
@@ -259,43 +275,20 @@ void WriteDrivetrain(H5::Group& g, const Trace& tr, const Config& config, Sets& 
     H5::Group mg = meshes.createGroup(d.meshes[m].name);
     StringAttribute(mg, "description", "mesh " + d.meshes[m].name + ": pinion " + d.meshes[m].pinion + ", gear " +
                                            d.meshes[m].gear + " (drivetrain.meshes[" + std::to_string(m) + "])");
-    std::vector<double> dte(mt.x_rel_m.size());
-    for (std::size_t k = 0; k < dte.size(); ++k) dte[k] = mt.x_rel_m[k] * 1e6;
-    std::vector<H5::DataSet> s = {
-        sets.Double(mg, "x_rel", mt.x_rel_m, "m", "deflection along the mesh's line of action (its DTE coordinate)"),
-        sets.Double(mg, "dte_um", dte, "um", "dynamic transmission error: x_rel in micrometres"),
-        sets.Double(mg, "v_rel", mt.v_rel_m_per_s, "m s-1", "deflection rate"),
-        sets.Double(mg, "theta_avg", mt.theta_avg_rad, "rad", "rigid-motion angle of the mesh's pinion"),
-        sets.Double(mg, "omega_avg", mt.omega_avg_rad_per_s, "rad s-1", "rigid-motion speed of the mesh's pinion"),
-        sets.Double(mg, "x_gap", mt.x_gap_m, "m", "clearance coordinate x_rel - e (Eq. 9)"),
-        sets.Double(mg, "e", mt.e_m, "m", "static transmission error (Eq. 8)"),
-        sets.Double(mg, "k_t", mt.k_t_N_per_m, "N m-1", "bounded mesh stiffness k_t (Eq. 6-7)"),
-        sets.Double(mg, "F_n", mt.F_n_N, "N", "normal contact force (Eq. 14)"),
-        sets.Double(mg, "F_mesh", mt.F_mesh_N, "N", "signed mesh force s_c F_n (Eq. 14)"),
-        sets.Int(mg, "I_c", mt.I_c, "1", "contact flag (Eq. 11)"),
-        sets.Int(mg, "s_c", mt.s_c, "1", "active flank: +1, -1, 0 inside the dead zone"),
-    };
-    for (auto& ds : s) Attach(ds, t, 0);
+    WriteSignals(mg, mt, MeshSignals(), sets, t);
   }
   H5::Group bodies = g.createGroup("bodies");
   for (std::size_t b = 0; b < tr.bodies.size() && b < d.bodies.size(); ++b) {
     const BodyTrace& bt = tr.bodies[b];
     H5::Group bg = bodies.createGroup(d.bodies[b].name);
-    std::vector<H5::DataSet> s = {
-        sets.Double(bg, "theta", bt.theta_rad, "rad", "angle, in the sense the drive turns the body"),
-        sets.Double(bg, "omega", bt.omega_rad_per_s, "rad s-1", "angular speed")};
-    if (!bt.x_m.empty()) {
-      s.push_back(sets.Double(bg, "x", bt.x_m, "m", "centre's translation in x on its bearing"));
-      s.push_back(sets.Double(bg, "y", bt.y_m, "m", "centre's translation in y on its bearing"));
-    }
-    for (auto& ds : s) Attach(ds, t, 0);
+    WriteSignals(bg, bt, BodySignals(), sets, t);
   }
   H5::Group shafts = g.createGroup("shafts");
   for (std::size_t s = 0; s < tr.shafts.size() && s < d.shafts.size(); ++s) {
     H5::Group sg = shafts.createGroup(d.shafts[s].name);
-    H5::DataSet ds = sets.Double(sg, "torque", tr.shafts[s].torque_N_m, "N m",
-                                 "twist torque k phi + c phi_dot, phi = theta_" + d.shafts[s].from + " - theta_" + d.shafts[s].to);
-    Attach(ds, t, 0);
+    StringAttribute(sg, "description", "shaft " + d.shafts[s].name + ": phi = theta_" + d.shafts[s].from + " - theta_" +
+                                           d.shafts[s].to + " (drivetrain.shafts[" + std::to_string(s) + "])");
+    WriteSignals(sg, tr.shafts[s], ShaftSignals(), sets, t);
   }
 }
 
@@ -309,37 +302,7 @@ void WriteTrial(H5::H5File& file, const NamedTrial& nt, Sets& sets, const Config
   const Trace& tr = rec.trace;
   H5::DataSet t = sets.Double(g, "t", tr.t_s, "s", "time");
   MakeScale(t, "t");
-  // a trace built without the driver may lack the commanded force and the torques
-  const std::vector<double> zeros(tr.size(), 0.0);
-  auto or_else = [&](const std::vector<double>& v, const std::vector<double>& other) -> const std::vector<double>& {
-    return v.size() == tr.size() ? v : other;
-  };
-  std::vector<double> dte(tr.x_rel_m.size());
-  for (std::size_t k = 0; k < dte.size(); ++k) dte[k] = tr.x_rel_m[k] * 1e6;
-  std::vector<H5::DataSet> signals = {
-      sets.Double(g, "x_rel", tr.x_rel_m, "m", "relative displacement along the line of action (the DTE coordinate)"),
-      sets.Double(g, "dte_um", dte, "um", "dynamic transmission error: x_rel in micrometres"),
-      sets.Double(g, "v_rel", tr.v_rel_m_per_s, "m s-1", "relative velocity along the line of action"),
-      sets.Double(g, "theta_avg", tr.theta_avg_rad, "rad", "mean angle of the pinion"),
-      sets.Double(g, "omega_avg", tr.omega_avg_rad_per_s, "rad s-1", "mean angular speed of the pinion"),
-      sets.Double(g, "x_gap", tr.x_gap_m, "m", "clearance coordinate x_rel - e (Eq. 9)"),
-      sets.Double(g, "e", tr.e_m, "m", "static transmission error e(theta_avg), every term (Eq. 8)"),
-      sets.Double(g, "k_t", tr.k_t_N_per_m, "N m-1", "bounded mesh stiffness k_t (Eq. 6-7)"),
-      sets.Double(g, "F_n", tr.F_n_N, "N", "normal contact force (Eq. 14)"),
-      sets.Double(g, "F_mesh", tr.F_mesh_N, "N", "signed mesh force s_c F_n (Eq. 14)"),
-      sets.Double(g, "F_load", tr.F_load_N, "N",
-                  "equivalent load F_static + C_v omega + C_a omega |omega| + F_dist (Eq. 3)"),
-      sets.Double(g, "F_c", tr.F_c_N, "N", "applied line-of-action force (Eq. 18), held over each sample"),
-      sets.Double(g, "F_cmd", or_else(tr.F_cmd_N, tr.F_c_N), "N",
-                  "commanded line-of-action force 1000 (u + u_fb); F_c unless an actuator stands between"),
-      sets.Double(g, "T_pinion", or_else(tr.T_pinion_N_m, zeros), "N m", "pinion shaft torque equivalent to the applied force, r_p F_c"),
-      sets.Double(g, "T_gear", or_else(tr.T_gear_N_m, zeros), "N m", "gear shaft torque equivalent to the applied force, r_g F_c"),
-      sets.Double(g, "a_ctrl", tr.a_ctrl_rad_per_s2, "rad s-2",
-                "speed-channel controller acceleration (compare's PIDs; 0 otherwise)"),
-      sets.Int(g, "I_c", tr.I_c, "1", "contact flag: 1 when |x_gap| > b_half (Eq. 11)"),
-      sets.Int(g, "s_c", tr.s_c, "1", "active flank sign(f_b): +1, -1, 0 inside the dead zone (Eq. 11)"),
-  };
-  for (auto& s : signals) Attach(s, t, 0);
+  WriteSignals(g, tr, TraceSignals(), sets, t);
 
   // the located events: time, kind, flank after the event
   H5::Group ev = g.createGroup("events");

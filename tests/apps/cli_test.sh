@@ -18,7 +18,7 @@ check "no temp files" "[ -z \"\$(ls -A '$work/ok' | grep '^\.' | grep -vx '.gear
 # csv format: one file per trial
 "$gearsim" run "$src/configs/nominal.yaml" --out "$work/csv" --format csv > /dev/null 2>&1
 check "csv exit 0" "[ $? -eq 0 ]"
-check "csv trace" "[ \$(head -1 '$work/csv/baseline.csv' | tr ',' '\n' | wc -l) -eq 18 ]"
+check "csv trace" "[ \$(head -1 '$work/csv/baseline.csv' | tr ',' '\n' | wc -l) -eq 20 ]"
 
 # a non-physical value: exit 2, one line file:line:col: key: message, nothing written
 sed 's/half_backlash_um: 150.0/half_backlash_um: -3/' "$src/configs/nominal.yaml" > "$work/bad.yaml"

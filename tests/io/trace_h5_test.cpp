@@ -10,7 +10,10 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <set>
 
+#include "gearilc/experiments/trial.hpp"
+#include "gearilc/integrate/signals.hpp"
 #include "gearilc/io/trace_h5.hpp"
 #include "test_support.hpp"
 
@@ -185,4 +188,50 @@ TEST_CASE("a record made as its group is written is the record itself (NamedTria
   b.close();
   std::filesystem::remove(direct);
   std::filesystem::remove(made);
+}
+
+namespace {
+// the datasets (not groups) directly under a group
+std::set<std::string> Datasets(const H5::Group& g) {
+  std::set<std::string> names;
+  for (hsize_t i = 0; i < g.getNumObjs(); ++i)
+    if (g.getObjTypeByIdx(i) == H5G_DATASET) names.insert(g.getObjnameByIdx(i));
+  return names;
+}
+
+// every table entry present in owner is a dataset of g with its unit and its values, and g
+// holds no other signal
+template <class Owner>
+void CheckGroup(const H5::Group& g, const Owner& owner, const std::vector<Signal<Owner>>& table, std::size_t n) {
+  std::set<std::string> expected;
+  for (const auto& s : table) {
+    if (!s.Present(owner)) continue;
+    expected.insert(s.name);
+    H5::DataSet ds = g.openDataSet(s.name);
+    CHECK(StringAttr(ds, "units") == s.unit);
+    CHECK(StringAttr(ds, "long_name") == s.long_name);
+    std::vector<double> v(n);
+    ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+    CHECK(v == s.Values(owner, n));
+  }
+  CHECK(Datasets(g) == expected);
+}
+}  // namespace
+
+TEST_CASE("a drivetrain's trace.h5 has every signal of the table, per mesh, body and shaft", "[io][h5]") {
+  const Config cfg = testing::SmallDrivetrain();
+  const TrialOutcome o = RunTrial(cfg, "t", false);
+  const Trace& t = o.result.trace;
+  const std::string path = (std::filesystem::temp_directory_path() / "gearsim_trace_dt_test.h5").string();
+  io::WriteTraceH5(path, {{"baseline", &o.result, "the baseline"}}, {}, nullptr, cfg);
+  H5::H5File f(path, H5F_ACC_RDONLY);
+  CheckGroup(f.openGroup("/baseline"), t, TraceSignals(), t.size());
+  REQUIRE(t.meshes.size() == 2);
+  for (const auto& m : t.meshes) CheckGroup(f.openGroup("/baseline/meshes/" + m.name), m, MeshSignals(), t.size());
+  for (const auto& b : t.bodies) CheckGroup(f.openGroup("/baseline/bodies/" + b.name), b, BodySignals(), t.size());
+  for (const auto& s : t.shafts) CheckGroup(f.openGroup("/baseline/shafts/" + s.name), s, ShaftSignals(), t.size());
+  CHECK(f.nameExists("/baseline/bodies/p1/x"));
+  CHECK(!f.nameExists("/baseline/bodies/motor/x"));
+  f.close();
+  std::filesystem::remove(path);
 }

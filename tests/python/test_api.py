@@ -75,6 +75,32 @@ def test_simulate_gives_arrays_and_the_baseline_metrics():
     assert sel >= 1
 
 
+def test_every_trace_signal_of_the_table_reaches_python():
+    # the binding builds the trace from the C++ signal table: every row's key is there, flat
+    # and per mesh, body and shaft of a drivetrain (a body's x, y only on a bearing)
+    rows = gearsim.signals()
+    short = {"task.accel_end_s": 0.002, "task.brake_end_s": 0.005, "task.horizon_s": 0.01,
+             "windows.mid_start_s": 0.0, "windows.mid_end_s": 0.01, "windows.steady_start_s": 0.0,
+             "learning.window_start_s": 0.0, "learning.window_end_s": 0.01, "learning.window_ramp_s": 0.001}
+    flat = [r["key"] for r in rows if r["scope"] == "trace"]
+    r = gearsim.simulate(gearsim.load_config(os.path.join(SRC, "configs", "examples", "lateral_torsional.yaml"),
+                                             **short))
+    assert [k for k in r.trace if k not in ("meshes", "bodies", "shafts")] == flat
+    assert set(flat) <= set(r.units) and r.units["v_rel_m_per_s"] == "m s-1"
+    np.testing.assert_array_equal(r.trace["dte_um"], r.trace["x_rel_m"] * 1e6)
+    for scope, group in (("mesh", "meshes"), ("body", "bodies"), ("shaft", "shafts")):
+        keys = [x["key"] for x in rows if x["scope"] == scope]
+        for name, d in r.trace[group].items():
+            optional = {x["key"] for x in rows if x["scope"] == scope and x["optional"]}
+            assert set(keys) - optional <= set(d) <= set(keys), (name, sorted(d))
+            assert list(d) == [k for k in keys if k in d]
+    assert all("x_m" in d for d in r.trace["bodies"].values())  # both bodies on bearings
+    two = gearsim.simulate(gearsim.load_config(os.path.join(SRC, "configs", "examples", "two_stage.yaml"),
+                                               **short))
+    assert set(two.trace["shafts"]) == {"s1", "s2"} and list(two.trace["shafts"]["s1"]) == ["torque_N_m"]
+    assert all("x_m" not in d for d in two.trace["bodies"].values())
+
+
 def test_config_access_and_overrides():
     cfg = gearsim.load_config(NOMINAL)
     assert cfg["contact.half_backlash_um"] == 150.0

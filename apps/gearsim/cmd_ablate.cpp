@@ -31,7 +31,7 @@ void Ablate(const AblateOptions& opt) {
     for (const auto& t : traces) io::WriteTraceCsv(stage.Path(t.group + ".csv"), *t.trial);
   }
   stage.WriteText("summary.json", io::AblationSummary(Invoked("ablate"), cfg, rows).dump(2) + "\n");
-  stage.WriteText("table2.md", io::AblationMarkdown(rows));
+  stage.WriteText("table2.md", io::AblationMarkdown(cfg, rows));
   stage.Commit();
 
   std::printf("gearsim ablate %s -> %s\n", ConfigLabel(opt.config).c_str(), opt.out.c_str());
@@ -44,7 +44,7 @@ void Ablate(const AblateOptions& opt) {
 
 void SetupAblate(CLI::App& app) {
   auto opt = std::make_shared<AblateOptions>();
-  auto* cmd = app.add_subcommand("ablate", "Run the full model and the six uncontrolled ablations of Table 2");
+  auto* cmd = app.add_subcommand("ablate", "Run the full model and the six uncontrolled ablations of Table 2 (on a drivetrain: also on each mesh alone)");
   AddConfigOptions(cmd, &opt->config);
   cmd->add_option("--out", opt->out, "output folder")->capture_default_str();
   AddForceFlag(cmd, &opt->force);

@@ -88,7 +88,7 @@ void Calibrate(const CalibrateCmdOptions& opt) {
     for (const auto& name : cases) {
       Config c = start;
       for (const auto& a : AblationCases())
-        if (a.key == name) a.apply(&c);
+        if (a.key == name) a.Apply(&c);
       const TrialOutcome o = RunTrial(c, name, true);
       // a mesh's metric names a mesh of this drivetrain
       for (const auto& t : spec.targets)

@@ -63,7 +63,7 @@ gearilc::Config LoadOrFail(const ConfigArgs& args, const std::vector<std::string
   } else {
     const auto& d = cfg.drivetrain;
     for (std::size_t i = 0; i < d.meshes.size(); ++i) {
-      gearilc::GearParams g = gearilc::ApplyTerms(d.meshes[i].params, cfg.terms);
+      gearilc::GearParams g = gearilc::ApplyTerms(d.meshes[i].params, gearilc::BothTerms(cfg.terms, d.meshes[i].terms));
       g.inertia_pinion_kg_m2 = d.bodies[static_cast<std::size_t>(d.BodyIndex(d.meshes[i].pinion))].inertia_kg_m2;
       g.inertia_gear_kg_m2 = d.bodies[static_cast<std::size_t>(d.BodyIndex(d.meshes[i].gear))].inertia_kg_m2;
       reports.push_back({"drivetrain.meshes[" + std::to_string(i) + "]", gearilc::CheckPlausibility(g, cfg.task)});
@@ -98,7 +98,9 @@ gearilc::Config LoadOrFail(const ConfigArgs& args, const std::vector<std::string
 }
 
 void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials, const char* first) {
-  std::printf("%-26s %11s %11s %10s %10s %9s %6s %8s %s\n", first, "DTE_AC_um", "Fmesh_AC_kN",
+  int w = 26;  // the first column fits the longest name ("stage1.no_contact_nonlinearity")
+  for (const auto* t : trials) w = std::max(w, static_cast<int>(t->name.size()));
+  std::printf("%-*s %11s %11s %10s %10s %9s %6s %8s %s\n", w, first, "DTE_AC_um", "Fmesh_AC_kN",
               "DTE_p2p_um", "F_p2p_kN", "loss_%", "reeng", "impacts", "check");
   for (const auto* t : trials) {
     const auto& m = t->metrics;
@@ -111,7 +113,7 @@ void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials, 
                     t->check->all_converged ? "converged" : "NOT CONVERGED", worst);
       verdict = buf;
     }
-    std::printf("%-26s %11.4f %11.4f %10.3f %10.4f %9.3f %6ld %8ld %s\n", t->name.c_str(), m.dte_ac_rms_um,
+    std::printf("%-*s %11.4f %11.4f %10.3f %10.4f %9.3f %6ld %8ld %s\n", w, t->name.c_str(), m.dte_ac_rms_um,
                 m.mesh_force_ac_rms_kN, m.dte_p2p_um, m.mesh_force_p2p_kN, m.contact_loss_pct,
                 m.reengagements, m.impacts_in_window, verdict.c_str());
   }

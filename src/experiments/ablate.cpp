@@ -1,36 +1,86 @@
 #include "gearilc/experiments/ablate.hpp"
 
+#include <algorithm>
+
 namespace gearilc {
 
 const std::vector<AblationCase>& AblationCases() {
   // the published figures of each case are in data/reference.json under its key
   static const std::vector<AblationCase> cases = {
-      {"full", "Full model, no control", [](Config*) {}, false},
-      {"no_backlash", "No backlash", [](Config* c) { c->terms.backlash = false; }, false},
+      {"full", "Full model, no control", [](ModelTerms*, std::string*) {}, false},
+      {"no_backlash", "No backlash", [](ModelTerms* t, std::string*) { t->backlash = false; }, false},
       {"no_contact_nonlinearity", "No contact nonlinearity",
-       [](Config* c) {
-         c->terms.backlash = false;
-         c->gear.contact_law = "linear";
+       [](ModelTerms* t, std::string* law) {
+         t->backlash = false;
+         *law = "linear";
        }, false},
-      {"no_tvms", "No TVMS", [](Config* c) { c->terms.tvms = false; }, false},
-      {"no_contact_damping", "No contact damping", [](Config* c) { c->terms.contact_damping = false; }, true},
+      {"no_tvms", "No TVMS", [](ModelTerms* t, std::string*) { t->tvms = false; }, false},
+      {"no_contact_damping", "No contact damping", [](ModelTerms* t, std::string*) { t->contact_damping = false; },
+       true},
       {"no_speed_resistance", "No speed-dependent resistance",
-       [](Config* c) { c->terms.speed_resistance = false; }, false},
+       [](ModelTerms* t, std::string*) { t->speed_resistance = false; }, false},
       {"combined_removal", "Combined removal",
-       [](Config* c) {
-         c->terms.contact_damping = false;
-         c->terms.speed_resistance = false;
+       [](ModelTerms* t, std::string*) {
+         t->contact_damping = false;
+         t->speed_resistance = false;
        }, true},
   };
   return cases;
 }
 
+void AblationCase::Apply(Config* c) const {
+  std::string law = c->gear.contact_law;
+  change(&c->terms, &law);
+  if (law == c->gear.contact_law) return;
+  c->gear.contact_law = law;
+  for (auto& m : c->drivetrain.meshes) m.params.contact_law = law;  // every mesh's law
+}
+
+void AblationCase::ApplyToMesh(Config* c, std::size_t m) const {
+  DrivetrainMesh& mesh = c->drivetrain.meshes.at(m);
+  change(&mesh.terms, &mesh.params.contact_law);
+}
+
+std::vector<AblationRun> AblationPlan(const Config& config) {
+  std::vector<AblationRun> plan;
+  for (const auto& c : AblationCases()) plan.push_back({c.key, c.label, "", &c});
+  const auto& meshes = config.drivetrain.meshes;
+  if (meshes.size() < 2) return plan;  // one mesh: its cases are the whole model's
+  for (const auto& m : meshes) {
+    // a mesh's speed resistance is its line-of-action loads' (a torque load is a body's)
+    bool loaded = false;
+    for (const auto& l : config.drivetrain.loads) loaded = loaded || l.mesh == m.name;
+    // a case that changes nothing on this mesh, or what an earlier case changed, is left out
+    std::vector<std::pair<ModelTerms, std::string>> seen = {{ModelTerms{}, m.params.contact_law}};
+    for (const auto& c : AblationCases()) {
+      ModelTerms t;
+      std::string law = m.params.contact_law;
+      c.change(&t, &law);
+      if (!loaded) t.speed_resistance = true;
+      const auto same = [&](const auto& s) {
+        const ModelTerms& u = s.first;
+        return u.tvms == t.tvms && u.stiffness_floor == t.stiffness_floor && u.transmission_error == t.transmission_error &&
+               u.backlash == t.backlash && u.contact_damping == t.contact_damping &&
+               u.speed_resistance == t.speed_resistance && s.second == law;
+      };
+      if (std::any_of(seen.begin(), seen.end(), same)) continue;
+      seen.push_back({t, law});
+      plan.push_back({m.name + "." + c.key, c.label + ", " + m.name + " only", m.name, &c});
+    }
+  }
+  return plan;
+}
+
 std::vector<TrialOutcome> RunAblation(const Config& config, bool check) {
   std::vector<TrialOutcome> out;
-  for (const auto& c : AblationCases()) {
+  for (const auto& run : AblationPlan(config)) {
     Config cfg = config;
-    c.apply(&cfg);
-    out.push_back(RunTrial(cfg, c.key, check));
+    if (run.mesh.empty()) {
+      run.base->Apply(&cfg);
+    } else {
+      run.base->ApplyToMesh(&cfg, static_cast<std::size_t>(cfg.drivetrain.MeshIndex(run.mesh)));
+    }
+    out.push_back(RunTrial(cfg, run.key, check));
   }
   return out;
 }

@@ -93,7 +93,7 @@ Evaluation Evaluate(const ConfigMaker& make, const CalibrationSpec& spec, const 
       for (std::size_t i = next++; i < cases.size(); i = next++) {
         Config c = base;
         for (const auto& a : AblationCases())
-          if (a.key == cases[i]) a.apply(&c);
+          if (a.key == cases[i]) a.Apply(&c);
         try {
           results[i] = RunTrial(c, cases[i], false);
         } catch (const SolverFailure& f) {

@@ -17,11 +17,16 @@ std::unique_ptr<const HybridSystem> MakeSystem(const Config& c) {
 DrivetrainParams DrivetrainOf(const Config& c) {
   if (!c.drivetrain.empty()) {
     DrivetrainParams p = c.drivetrain;
-    for (auto& m : p.meshes) m.params = ApplyTerms(m.params, c.terms);
-    if (!c.terms.speed_resistance)
-      for (auto& l : p.loads)
+    for (auto& m : p.meshes) m.params = ApplyTerms(m.params, BothTerms(c.terms, m.terms));
+    // speed resistance off: every load's speed terms, or a mesh's line-of-action loads' alone
+    for (auto& l : p.loads) {
+      bool off = !c.terms.speed_resistance;
+      for (const auto& m : p.meshes)
+        if (!l.mesh.empty() && m.name == l.mesh && !m.terms.speed_resistance) off = true;
+      if (off)
         l.speed_linear_N_m_s_per_rad = l.speed_quadratic_N_m_s2_per_rad2 = l.speed_linear_N_s_per_rad =
             l.speed_quadratic_N_s2_per_rad2 = 0.0;
+    }
     return p;
   }
   // the paper's pair: two bodies, one mesh, its load on the line of action
@@ -92,7 +97,7 @@ TrialMetrics MetricsOf(const TrialResult& result, const Config& config) {
   const int controlled = d.controlled_mesh.empty() ? 0 : d.MeshIndex(d.controlled_mesh);
   for (std::size_t m = 0; m < d.meshes.size(); ++m) {
     const TrialMetrics mm = ComputeMetrics(MeshView(result, static_cast<int>(m)), w, config.sampling,
-                                           ExcitedOrdersOf(ApplyTerms(d.meshes[m].params, config.terms)));
+                                           ExcitedOrdersOf(ApplyTerms(d.meshes[m].params, BothTerms(config.terms, d.meshes[m].terms))));
     if (static_cast<int>(m) == controlled) flat = mm;
     meshes.push_back({d.meshes[m].name, mm});
   }

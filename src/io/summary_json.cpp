@@ -254,20 +254,23 @@ Json RunSummary(const Invocation& inv, const Config& cfg, const LearningRun& run
 Json AblationSummary(const Invocation& inv, const Config& cfg, const std::vector<TrialOutcome>& rows) {
   Json summary = SummaryHeader(inv, cfg);
   Json cases;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
+  const auto plan = AblationPlan(cfg);
+  for (std::size_t i = 0; i < rows.size() && i < plan.size(); ++i) {
     Json j = TrialJson(rows[i]);
-    const auto& c = AblationCases()[i];
+    const AblationRun& c = plan[i];
     j["label"] = c.label;
-    j["vibro_impact"] = c.vibro_impact;
-    j["paper"] = PaperTable2(c.key);
+    j["vibro_impact"] = c.base->vibro_impact;
+    // the paper's figures are the whole pair's: a case on one mesh of a drivetrain has none
+    if (c.mesh.empty()) j["paper"] = PaperTable2(c.key);
+    else j["mesh"] = c.mesh;
     cases[c.key] = j;
   }
   summary["cases"] = cases;
   return summary;
 }
 
-std::string AblationMarkdown(const std::vector<TrialOutcome>& rows) {
-  const auto& cases = AblationCases();
+std::string AblationMarkdown(const Config& cfg, const std::vector<TrialOutcome>& rows) {
+  const auto plan = AblationPlan(cfg);
   std::ostringstream md;
   md << "# Table 2: uncontrolled ablation cases\n\n"
      << "Window 0.40-0.60 s. `paper` is Table 2 of the paper; `reference` is the conventions "
@@ -276,12 +279,19 @@ std::string AblationMarkdown(const std::vector<TrialOutcome>& rows) {
         "re-engagements (paper) | reference | converged |\n"
      << "|---|---|---|---|---|---|---|\n";
   char buf[512];
-  for (std::size_t i = 0; i < rows.size(); ++i) {
+  for (std::size_t i = 0; i < rows.size() && i < plan.size(); ++i) {
     const auto& m = rows[i].metrics;
-    const auto& c = cases[i];
-    const auto& p = PaperTable2(c.key);
+    const AblationRun& c = plan[i];
     std::string conv = "not checked";
     if (rows[i].check) conv = rows[i].check->all_converged ? "yes" : "**no** (vibro-impact: regime only)";
+    if (!c.mesh.empty()) {
+      // one mesh's case: no published figures to set beside it
+      std::snprintf(buf, sizeof buf, "| %s | %.2f | %.3f | %.2f | %ld | - | %s |\n", c.label.c_str(), m.dte_ac_rms_um,
+                    m.mesh_force_ac_rms_kN, m.contact_loss_pct, m.reengagements, conv.c_str());
+      md << buf;
+      continue;
+    }
+    const auto& p = PaperTable2(c.key);
     std::snprintf(buf, sizeof buf, "| %s | %.2f (%.2f) | %.3f (%.3f) | %.2f (%.2f) | %ld (%.0f) | %s | %s |\n",
                   c.label.c_str(), m.dte_ac_rms_um, p["dte_ac_rms_um"].get<double>(), m.mesh_force_ac_rms_kN,
                   p["mesh_force_ac_rms_kN"].get<double>(), m.contact_loss_pct, p["contact_loss_pct"].get<double>(),

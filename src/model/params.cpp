@@ -232,6 +232,15 @@ GearParams ApplyTerms(const GearParams& gear, const ModelTerms& terms) {
   return g;
 }
 
+ModelTerms BothTerms(const ModelTerms& a, const ModelTerms& b) {
+  return {a.tvms && b.tvms,
+          a.stiffness_floor && b.stiffness_floor,
+          a.transmission_error && b.transmission_error,
+          a.backlash && b.backlash,
+          a.contact_damping && b.contact_damping,
+          a.speed_resistance && b.speed_resistance};
+}
+
 Derived ComputeDerived(const GearParams& g) {
   Derived d;
   d.base_radius_pinion_m = g.module_m * g.teeth_pinion / 2.0 * std::cos(g.pressure_angle_rad);

@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "gearilc/experiments/ablate.hpp"
 #include "test_support.hpp"
 
@@ -39,4 +41,49 @@ TEST_CASE("ablation: converged rows match docs/model.md, undamped rows are flagg
   CHECK(nd.metrics.contact_loss_pct < 20.0);
   CHECK(cr.metrics.dte_ac_rms_um > 40.0);
   CHECK(cr.metrics.contact_loss_pct > 20.0);
+}
+
+TEST_CASE("a drivetrain's ablation runs each case on the whole train, then on each mesh alone", "[experiment][ablation]") {
+  Config c = LoadConfig(testing::SourcePath("configs/examples/two_stage.yaml"));
+  c.task.horizon_s = 0.3, c.task.accel_end_s = 0.1, c.task.brake_end_s = 0.2;
+  c.windows.mid_start_s = 0.05, c.windows.mid_end_s = 0.3, c.windows.steady_start_s = 0.2;
+  c.learning.window_start_s = 0.05, c.learning.window_end_s = 0.3, c.learning.window_ramp_s = 0.01;
+  // the paper's pair: the seven cases of Table 2 and nothing else
+  CHECK(AblationPlan(testing::Nominal()).size() == 7);
+  // two meshes, a torque load: a mesh's speed resistance has no load to act on, so its
+  // no_speed_resistance and combined_removal (= no_contact_damping) cases are left out
+  std::vector<std::string> keys;
+  for (const auto& r : AblationPlan(c)) keys.push_back(r.key);
+  CHECK(keys == std::vector<std::string>{"full", "no_backlash", "no_contact_nonlinearity", "no_tvms",
+                                         "no_contact_damping", "no_speed_resistance", "combined_removal",
+                                         "stage1.no_backlash", "stage1.no_contact_nonlinearity", "stage1.no_tvms",
+                                         "stage1.no_contact_damping", "stage2.no_backlash",
+                                         "stage2.no_contact_nonlinearity", "stage2.no_tvms",
+                                         "stage2.no_contact_damping"});
+  const auto rows = RunAblation(c, false);
+  REQUIRE(rows.size() == keys.size());
+  auto row = [&](const std::string& key) -> const TrialOutcome& {
+    return rows[static_cast<std::size_t>(std::find(keys.begin(), keys.end(), key) - keys.begin())];
+  };
+  // stage2.no_tvms is the train with stage 2's harmonics removed from its config, bit for bit
+  Config by_hand = c;
+  by_hand.drivetrain.meshes[1].params.harmonics.clear();
+  const TrialOutcome ref = RunTrial(by_hand, "ref", false);
+  CHECK(row("stage2.no_tvms").result.trace.meshes[1].x_rel_m == ref.result.trace.meshes[1].x_rel_m);
+  // stage 1 keeps its TVMS, stage 2's is constant in contact
+  const auto& kt = row("stage2.no_tvms").result.trace.meshes;
+  CHECK(*std::max_element(kt[0].k_t_N_per_m.begin(), kt[0].k_t_N_per_m.end()) >
+        *std::min_element(kt[0].k_t_N_per_m.begin(), kt[0].k_t_N_per_m.end()));
+  CHECK(*std::max_element(kt[1].k_t_N_per_m.begin(), kt[1].k_t_N_per_m.end()) ==
+        *std::min_element(kt[1].k_t_N_per_m.begin(), kt[1].k_t_N_per_m.end()));
+  // the whole train's no_contact_nonlinearity makes every mesh linear: no impacts on either
+  for (const auto& e : row("no_contact_nonlinearity").result.events)
+    CHECK((e.kind != EventKind::kReengagement && e.kind != EventKind::kFlankSwitch));
+  // stage1.no_contact_nonlinearity leaves stage 2's backlash: stage 2 still loses contact
+  long lost2 = 0;
+  for (const auto& e : row("stage1.no_contact_nonlinearity").result.events)
+    lost2 += e.mesh == 1 && e.kind == EventKind::kContactLoss;
+  long lost2_full = 0;
+  for (const auto& e : row("full").result.events) lost2_full += e.mesh == 1 && e.kind == EventKind::kContactLoss;
+  CHECK((lost2 > 0) == (lost2_full > 0));
 }

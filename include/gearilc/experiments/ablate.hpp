@@ -1,6 +1,8 @@
 #pragma once
-// The Table 2 ablation: the full model and six uncontrolled cases, each a change to the
-// config. The published figures of each case live in data/reference.json under its key.
+// The Table 2 ablation: the full model and six uncontrolled cases, each a change of the model
+// terms (and the contact law). The published figures of each case live in
+// data/reference.json under its key. On a drivetrain of several meshes each case also runs
+// on one mesh at a time ("stage2.no_tvms"), the other meshes whole.
 
 #include <functional>
 #include <string>
@@ -13,11 +15,27 @@ namespace gearilc {
 struct AblationCase {
   std::string key;    // summary key, e.g. "no_tvms"
   std::string label;  // table label
-  std::function<void(Config*)> apply;
+  // the change: terms switched off, and the contact law replaced where it asks
+  std::function<void(ModelTerms*, std::string* contact_law)> change;
   bool vibro_impact;  // undamped rows: only the regime is meaningful
+  // the case on the whole model: the config's terms, every mesh's contact law
+  void Apply(Config* c) const;
+  // the case on drivetrain mesh m alone
+  void ApplyToMesh(Config* c, std::size_t m) const;
 };
 const std::vector<AblationCase>& AblationCases();
-// the trials in AblationCases() order, each named by its key
+
+// one trial of an ablation: a case on the whole model (mesh empty) or on one mesh
+struct AblationRun {
+  std::string key;    // the case's key, or "<mesh>.<key>"
+  std::string label;  // the case's label, with the mesh's name
+  std::string mesh;   // the drivetrain mesh it changes alone; empty: every mesh
+  const AblationCase* base = nullptr;
+};
+// the trials of config's ablation: every case on the whole model, then, on a drivetrain of
+// several meshes, every case but the full model on each mesh in config order
+std::vector<AblationRun> AblationPlan(const Config& config);
+// the trials in AblationPlan order, each named by its key
 std::vector<TrialOutcome> RunAblation(const Config& config, bool check);
 
 }  // namespace gearilc

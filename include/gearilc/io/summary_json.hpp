@@ -50,7 +50,7 @@ Json CompareSummary(const Invocation& inv, const Config& config, const CompareRe
 // strain_energy: {element: fraction}}], "meshes": [...], "task_speed_rpm": [min, max]}
 Json ModesSummary(const Invocation& inv, const Config& config, const ModesResult& result);
 // table2.md: the ablation beside the paper's Table 2 and the independent implementation's figures (docs/model.md)
-std::string AblationMarkdown(const std::vector<TrialOutcome>& rows);
+std::string AblationMarkdown(const Config& cfg, const std::vector<TrialOutcome>& rows);
 
 // the perturbation batch: what identifies it, and its statistics
 struct BatchHeader {

@@ -47,6 +47,8 @@ struct DrivetrainMesh {
   // moves as it turns forward): the bodies' translations project onto it
   double line_of_action_rad = 1.5707963267948966;  // 90 deg: along y (Kahraman 1994)
   GearParams params;  // geometry, stiffness, TE, backlash, contact law and damping (inertias unused)
+  // this mesh's model terms, in with the config's terms (every mesh's): ablate's per-mesh cases
+  ModelTerms terms;
 };
 // a load: a torque at a body that resists its forward turning, T = T0 + C_v w + C_a w |w|,
 // or a force along a mesh's line of action with the paper's sign and speed terms (Eq. 3),

@@ -237,6 +237,8 @@ struct Derived {
 
 // gear params with the switched-off terms applied, so the plant reads plain numbers
 GearParams ApplyTerms(const GearParams& gear, const ModelTerms& terms);
+// a term is in when both sets keep it (the config's terms and one mesh's)
+ModelTerms BothTerms(const ModelTerms& a, const ModelTerms& b);
 Derived ComputeDerived(const GearParams& effective_gear);
 
 }  // namespace gearilc

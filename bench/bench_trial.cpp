@@ -1,5 +1,7 @@
-// Cost of one uncontrolled nominal 2-s trial by integrator, method and tolerance, and the
-// cost of one CF-ILC learning update (filtering, windowing, projections) beside it.
+// Cost of one uncontrolled nominal 2-s trial by integrator, method and tolerance, the cost of
+// one CF-ILC learning update (filtering, windowing, projections) beside it, and the example
+// drivetrains' trials against the paper's pair (the drivetrain issue's target: a two-stage
+// trial at most 2.5x the single-mesh one on the same horizon and grid).
 // Prints a table: median wall time over repeats (one thread), steps, right-hand-side
 // evaluations, and the DTE AC RMS so accuracy can be read beside cost.
 //   build/release/bench_trial [configs/nominal.yaml] [repeats]
@@ -102,5 +104,32 @@ int main(int argc, char** argv) {
   std::printf("%-52s %10.3f\n", "update: Eq. 19-20 + Algorithm 1 lines 3-4", Median(update_ms));
   std::printf("%-52s %10.3f\n", "input quality for selection (u_HF, jerk)", Median(quality_ms));
   std::printf("%-52s %10.3f\n", "trial with that input (CVODE, default tolerances)", Median(trial_ms));
+
+  // the drivetrains, interleaved with the pair so a busy machine slows all alike
+  const std::string dir = path.substr(0, path.rfind('/') + 1);
+  const std::vector<std::string> trains = {path, dir + "examples/drivetrain_nominal.yaml",
+                                           dir + "examples/two_stage.yaml", dir + "examples/lateral_torsional.yaml"};
+  std::vector<Config> cfgs;
+  std::vector<std::unique_ptr<const HybridSystem>> systems;
+  for (const auto& t : trains) {
+    cfgs.push_back(LoadConfig(t));
+    systems.push_back(MakeSystem(cfgs.back()));
+  }
+  std::vector<std::vector<double>> wall(trains.size());
+  std::vector<TrialResult> last(trains.size());
+  for (int i = 0; i < repeats; ++i)
+    for (std::size_t j = 0; j < trains.size(); ++j) {
+      const auto t0 = std::chrono::steady_clock::now();
+      last[j] = SimulateTrial(*systems[j], cfgs[j].sampling, cfgs[j].numerics);
+      wall[j].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+  std::printf("\ndrivetrain trials against the pair's (uncontrolled, 2 s, 10 kHz grid), median of %d interleaved runs\n",
+              repeats);
+  std::printf("%-44s %6s %10s %9s %10s %8s %9s\n", "config", "states", "wall_ms", "steps", "rhs_evals", "events",
+              "x_pair");
+  const double pair = Median(wall[0]);
+  for (std::size_t j = 0; j < trains.size(); ++j)
+    std::printf("%-44s %6zu %10.2f %9ld %10ld %8ld %9.2f\n", trains[j].c_str(), systems[j]->size(), Median(wall[j]),
+                last[j].stats.steps, last[j].stats.rhs_evals, last[j].stats.root_returns, Median(wall[j]) / pair);
   return 0;
 }

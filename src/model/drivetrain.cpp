@@ -188,9 +188,13 @@ Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
     int mesh = -1, shaft = -1, bearing = -1;
   };
   std::vector<Row> rows;
+  // several meshes: each mesh's harmonics by angle sums from its TE phase (a libm call less
+  // per harmonic and evaluation; equal to Eq. 6 term by term within round-off); one mesh keeps
+  // the paper's arithmetic, so drivetrain_nominal.yaml is nominal.yaml bit for bit
+  const bool angle_sums = p_.meshes.size() > 1;
   for (std::size_t m = 0; m < p_.meshes.size(); ++m) {
     const auto& dm = p_.meshes[m];
-    MeshSlot slot{MeshModel(dm.params), p_.BodyIndex(dm.pinion), p_.BodyIndex(dm.gear), 0, 0, 0, {}, {}, {}};
+    MeshSlot slot{MeshModel(dm.params, angle_sums), p_.BodyIndex(dm.pinion), p_.BodyIndex(dm.gear), 0, 0, 0, {}, {}, {}};
     slot.r_p = slot.model.derived().base_radius_pinion_m;
     slot.r_g = slot.model.derived().base_radius_gear_m;
     Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kLength, static_cast<int>(m)};
@@ -609,7 +613,7 @@ void Drivetrain::Record(double t, std::span<const double> x, const Modes& modes,
       trace->Append(t, k.x_rel_m, k.v_rel_m_per_s, k.theta_avg_rad, k.omega_avg_rad_per_s, o);
     }
   }
-  std::vector<double> q, qdot;
+  thread_local std::vector<double> q, qdot;  // kept between samples: no allocation per sample
   Generalised(x, &q, &qdot);
   for (std::size_t b = 0; b < p_.bodies.size(); ++b) {
     BodyTrace& bt = trace->bodies[b];

@@ -30,13 +30,39 @@ void TeSinCos(int slot, double phi_e, double* s, double* c) {
 }
 }  // namespace
 
-MeshModel::MeshModel(const GearParams& gear)
-    : gear_(gear), derived_(ComputeDerived(gear)), law_(MakeContactLaw(gear.contact_law)), stiffness_(gear_), te_(gear_) {
+MeshModel::MeshModel(const GearParams& gear, bool angle_sums)
+    : gear_(gear), derived_(ComputeDerived(gear)), law_(MakeContactLaw(gear.contact_law)), stiffness_(gear_), te_(gear_),
+      angle_sums_(angle_sums) {
   k_floor_N_per_m_ = mesh::StiffnessFloor(gear_);
   dead_zone_ = law_->HasDeadZone(gear_.half_backlash_m);
   // the floor can only be reached if the model can pull k_raw down to k_min
   floor_possible_ = stiffness_.Min() <= k_floor_N_per_m_;
   te_slot_ = next_te_slot.fetch_add(1, std::memory_order_relaxed) % kTeSlots;
+}
+
+double MeshModel::RawStiffness(const MeshKinematics& k) const {
+  const double phi_k = mesh::StiffnessPhase(gear_, derived_, k.theta_avg_rad, k.x_rel_m);
+  if (!angle_sums_) return stiffness_.Raw(phi_k);
+  // phi_k = phi_e + d, d = Z_p x_rel / (r_p + r_g) (Eq. 5): the rotation of the TE phase's
+  // remembered sin and cos by d, then the harmonics by angle sums
+  double s_e, c_e;
+  TeSinCos(te_slot_, mesh::TePhase(gear_, k.theta_avg_rad), &s_e, &c_e);
+  const double d = gear_.teeth_pinion * (k.x_rel_m / (derived_.base_radius_pinion_m + derived_.base_radius_gear_m));
+  double cd, sd;
+  if (std::fabs(d) < 0.125) {
+    // Taylor to d^11 and d^12 in Horner form: the first term left out is below 3e-22 at |d| = 0.125
+    constexpr double s3 = -1.0 / 6, s5 = 1.0 / 120, s7 = -1.0 / 5040, s9 = 1.0 / 362880, s11 = -1.0 / 39916800;
+    constexpr double c2 = -1.0 / 2, c4 = 1.0 / 24, c6 = -1.0 / 720, c8 = 1.0 / 40320, c10 = -1.0 / 3628800,
+                     c12 = 1.0 / 479001600;
+    const double d2 = d * d;
+    sd = d * (1 + d2 * (s3 + d2 * (s5 + d2 * (s7 + d2 * (s9 + d2 * s11)))));
+    cd = 1 + d2 * (c2 + d2 * (c4 + d2 * (c6 + d2 * (c8 + d2 * (c10 + d2 * c12)))));
+  } else {
+    sd = std::sin(d), cd = std::cos(d);
+  }
+  double raw;
+  if (stiffness_.RawFromUnit(c_e * cd - s_e * sd, s_e * cd + c_e * sd, &raw)) return raw;
+  return stiffness_.Raw(phi_k);
 }
 
 void MeshModel::Te(double theta, double omega, double* e, double* e_rate) const {
@@ -58,8 +84,8 @@ Mode MeshModel::Classify(const MeshKinematics& k) const {
   const double x_gap = k.x_rel_m - e;
   const double x_gap_rate = k.v_rel_m_per_s - e_rate;
   const double b = gear_.half_backlash_m;
-  const double phi = mesh::StiffnessPhase(gear_, derived_, k.theta_avg_rad, k.x_rel_m);
-  m.floored = floor_possible_ && stiffness_.Raw(phi) < k_floor_N_per_m_;
+  const double k_raw = RawStiffness(k);
+  m.floored = floor_possible_ && k_raw < k_floor_N_per_m_;
   if (!dead_zone_) {
     m.flank = Flank::kPositive;  // one smooth two-sided law: no dead zone to track
     return m;
@@ -67,7 +93,7 @@ Mode MeshModel::Classify(const MeshKinematics& k) const {
   if (x_gap > b) m.flank = Flank::kPositive;
   else if (x_gap < -b) m.flank = Flank::kNegative;
   if (m.flank != Flank::kNone && law_->Clips()) {
-    const double k_t = m.floored ? k_floor_N_per_m_ : stiffness_.Raw(phi);
+    const double k_t = m.floored ? k_floor_N_per_m_ : k_raw;
     double trial = 0.0;
     law_->Force(static_cast<double>(m.flank), false, x_gap, x_gap_rate, k_t, b, gear_.contact_damping_N_s_per_m,
                 &trial);
@@ -96,9 +122,7 @@ void MeshModel::Gap(const MeshKinematics& k, double* x_gap, double* x_gap_rate) 
 double MeshModel::Force(const MeshKinematics& k, const Mode& mode, double* k_t, double* x_gap, double* x_gap_rate,
                         double* trial) const {
   Gap(k, x_gap, x_gap_rate);
-  const double theta = k.theta_avg_rad;
-  const double phi_k = mesh::StiffnessPhase(gear_, derived_, theta, k.x_rel_m);
-  *k_t = mode.floored ? k_floor_N_per_m_ : stiffness_.Raw(phi_k);
+  *k_t = mode.floored ? k_floor_N_per_m_ : RawStiffness(k);
   *trial = 0.0;
   if (mode.flank == Flank::kNone) return 0.0;
   return law_->Force(static_cast<double>(mode.flank), mode.clipped, *x_gap, *x_gap_rate, *k_t,
@@ -124,8 +148,7 @@ void MeshModel::Witnesses(const MeshKinematics& k, const Mode& mode, PerSurface<
   (*g)[Surface::kLowerGap] = on(Surface::kLowerGap) ? x_gap + b : 1.0;
   (*g)[Surface::kTrialForce] = on(Surface::kTrialForce) ? trial : 1.0;
   if (on(Surface::kFloor)) {
-    const double phi_k = mesh::StiffnessPhase(gear_, derived_, k.theta_avg_rad, k.x_rel_m);
-    (*g)[Surface::kFloor] = stiffness_.Raw(phi_k) - k_floor_N_per_m_;
+    (*g)[Surface::kFloor] = RawStiffness(k) - k_floor_N_per_m_;
   } else {
     (*g)[Surface::kFloor] = 1.0;
   }

@@ -1,6 +1,8 @@
 #include "gearilc/model/mesh_stiffness.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "gearilc/model/iso6336.hpp"
 
@@ -38,6 +40,11 @@ MeshStiffness::MeshStiffness(const GearParams& g) : model_(g.stiffness_model) {
     case StiffnessModel::kHarmonics: {
       k_mean_ = g.mesh_stiffness_N_per_m;
       harmonics_ = g.harmonics;
+      for (const auto& h : g.harmonics) {
+        cos_phase_.push_back(std::cos(h.phase_rad));
+        sin_phase_.push_back(std::sin(h.phase_rad));
+        max_order_ = std::max(max_order_, std::abs(h.order));
+      }
       double swing = 0.0;
       for (const auto& h : g.harmonics) swing += std::fabs(h.amplitude_N_per_m);
       min_ = g.mesh_stiffness_N_per_m - swing;
@@ -68,6 +75,26 @@ double MeshStiffness::Raw(double phi) const {
     case StiffnessModel::kIso6336: return (*iso_)(phi);
   }
   return 0.0;
+}
+
+bool MeshStiffness::RawFromUnit(double c, double s, double* k) const {
+  if (model_ != StiffnessModel::kHarmonics || max_order_ > kMaxSumOrder) return false;
+  // cos and sin of n phi for n = 0 .. max order: powers of (c + i s)
+  double cn[kMaxSumOrder + 1], sn[kMaxSumOrder + 1];
+  cn[0] = 1.0, sn[0] = 0.0;
+  for (int n = 1; n <= max_order_; ++n) {
+    cn[n] = cn[n - 1] * c - sn[n - 1] * s;
+    sn[n] = sn[n - 1] * c + cn[n - 1] * s;
+  }
+  double sum = k_mean_;
+  for (std::size_t i = 0; i < harmonics_.size(); ++i) {
+    const int n = std::abs(harmonics_[i].order);
+    const double sin_n = harmonics_[i].order < 0 ? -sn[n] : sn[n];
+    // cos(n phi + psi) = cos(n phi) cos psi - sin(n phi) sin psi
+    sum += harmonics_[i].amplitude_N_per_m * (cn[n] * cos_phase_[i] - sin_n * sin_phase_[i]);
+  }
+  *k = sum;
+  return true;
 }
 
 double ModelMeanStiffness(const GearParams& g) {

@@ -74,3 +74,33 @@ TEST_CASE("a mesh's transitions: into contact on the flank crossed, out through 
   CHECK(mesh.Transition(clipped, up).flank == Flank::kNone);
   CHECK_FALSE(mesh.Transition(clipped, up).clipped);
 }
+
+TEST_CASE("a drivetrain mesh's harmonics by angle sums equal Eq. 6 term by term", "[mesh_model]") {
+  // orders 1, 2, 5 and a negative one, phases of every sign; deflections small (the Taylor
+  // rotation) and far past the backlash (the libm one)
+  GearParams g = OtherMesh();
+  g.harmonics = {{1, 0.08 * 3.1e8, 0.4}, {2, 0.05 * 3.1e8, -2.9}, {5, 0.02 * 3.1e8, 1.7}, {-3, 0.01 * 3.1e8, 0.2}};
+  const MeshModel exact(g), sums(g, true);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> small(-200e-6, 200e-6), large(-5e-3, 5e-3), v(-1.0, 1.0), th(0.0, 500.0),
+      w(0.0, 150.0);
+  for (int i = 0; i < 20000; ++i) {
+    const MeshKinematics k{i % 2 ? small(rng) : large(rng), v(rng), th(rng), w(rng)};
+    const Mode m{Flank::kPositive, false, false};
+    double kt_a, kt_b, a, b, c;
+    exact.Force(k, m, &kt_a, &a, &b, &c);
+    sums.Force(k, m, &kt_b, &a, &b, &c);
+    // round-off of a 2.5e8 sum with angles near 500 * 31 rad: a few ulps of the phase
+    REQUIRE(kt_b == Approx(kt_a).epsilon(1e-11));
+  }
+  // a table or ISO model has no harmonics to sum: the same numbers, bit for bit
+  GearParams t = OtherMesh();
+  t.stiffness_model = StiffnessModel::kTable;
+  t.stiffness_table = {{0.0, 3.0e8}, {3.0, 3.4e8}, {6.0, 2.9e8}};
+  const MeshModel table_exact(t), table_sums(t, true);
+  const MeshKinematics k{20e-6, 0.1, 3.3, 100.0};
+  double ka, kb, a, b, c;
+  table_exact.Force(k, {Flank::kPositive, false, false}, &ka, &a, &b, &c);
+  table_sums.Force(k, {Flank::kPositive, false, false}, &kb, &a, &b, &c);
+  CHECK(ka == kb);
+}

@@ -26,7 +26,9 @@ class MeshModel {
  public:
   // gear: the mesh's parameters with the switched-off terms applied (ApplyTerms); only its
   // geometry, stiffness, TE, backlash, contact law and damping are read
-  explicit MeshModel(const GearParams& gear);
+  // angle_sums: the harmonic stiffness from the TE phase's sin and cos by angle sums, no libm
+  // call per harmonic (a drivetrain's meshes); false: Eq. 6 term by term, the paper's bits
+  explicit MeshModel(const GearParams& gear, bool angle_sums = false);
 
   const GearParams& gear() const { return gear_; }
   const Derived& derived() const { return derived_; }
@@ -63,6 +65,9 @@ class MeshModel {
   bool dead_zone_;       // the law tracks a dead zone at this b_half
   bool floor_possible_;  // false when no harmonic mix can reach the floor
   int te_slot_ = 0;      // its entry of the per-thread TE sin/cos cache
+  bool angle_sums_ = false;
+  // k_raw at a state (Eq. 6 at the phase of Eq. 5)
+  double RawStiffness(const MeshKinematics& k) const;
 };
 
 }  // namespace gearilc

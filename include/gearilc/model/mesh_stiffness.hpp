@@ -21,12 +21,18 @@ class MeshStiffness {
   explicit MeshStiffness(const GearParams& gear);
 
   double Raw(double phi_k) const;
+  // the harmonics' sum from cos and sin of phi_k by angle sums (no libm call); true when the
+  // model is harmonics of orders up to kMaxSumOrder, otherwise false and *k untouched
+  static constexpr int kMaxSumOrder = 16;
+  bool RawFromUnit(double cos_phi, double sin_phi, double* k) const;
   // the smallest value over a period (the floor of Eq. 7 can only be reached below it)
   double Min() const { return min_; }
 
  private:
   double k_mean_ = 0.0;  // harmonics model: k_m and the terms of Eq. 6
   std::vector<StiffnessHarmonic> harmonics_;
+  std::vector<double> cos_phase_, sin_phase_;  // of each harmonic's phase, for RawFromUnit
+  int max_order_ = 0;                          // the highest |order| (RawFromUnit: up to kMaxSumOrder)
   StiffnessModel model_;
   PeriodicCurve table_;
   std::optional<iso6336::PeriodShape> iso_;

@@ -153,41 +153,63 @@ std::optional<Invalid> DrivetrainParams::Check() const {
   return std::nullopt;
 }
 
-Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
-    : p_(params), task_(task), segments_(task_.Segments()), no_disturbance_(std::vector<DisturbanceTerm>{}) {
-  for (const auto& s : segments_) stage_accel_.push_back(s.accel_rad_per_s2);
-  const std::size_t nb = p_.bodies.size();
-  // the generalised coordinates: each body's angle, then x and y on a bearing
-  theta_dof_.assign(nb, -1);
-  x_dof_.assign(nb, -1);
-  std::vector<double> mass;
-  for (std::size_t i = 0; i < nb; ++i) {
-    theta_dof_[i] = static_cast<int>(mass.size());
-    mass.push_back(p_.bodies[i].inertia_kg_m2);
-    linear_.dof_names.push_back(p_.bodies[i].name + ".theta");
-    if (p_.bodies[i].mass_kg > 0.0) {
-      x_dof_[i] = static_cast<int>(mass.size());
-      mass.push_back(p_.bodies[i].mass_kg);
-      mass.push_back(p_.bodies[i].mass_kg);
-      linear_.dof_names.push_back(p_.bodies[i].name + ".x");
-      linear_.dof_names.push_back(p_.bodies[i].name + ".y");
-    }
-  }
-  n_q_ = mass.size();
-  linear_.mass = mass;
-  // the rigid mode: angles by the tooth ratios from the drive body, translations still
-  rigid_.assign(n_q_, 0.0);
-  const std::vector<double> ratio = RigidRatios(p_);
-  for (std::size_t i = 0; i < nb; ++i) rigid_[static_cast<std::size_t>(theta_dof_[i])] = ratio[i];
-  linear_.rigid_mode = rigid_;
-
-  // every connection's row of D, its kind and its stiffness
+// what the constructor's stages hand on: the masses in q, every connection's row of D, the
+// rows chosen as eta, eta'' = A F and q = r s + B eta
+struct Drivetrain::Build {
   struct Row {
     std::vector<double> d;
     CoordinateKind kind;
     int mesh = -1, shaft = -1, bearing = -1;
   };
+  std::vector<double> mass;
   std::vector<Row> rows;
+  std::vector<std::size_t> chosen;
+  Matrix A, B;
+};
+
+Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
+    : p_(params), task_(task), segments_(task_.Segments()), no_disturbance_(std::vector<DisturbanceTerm>{}) {
+  for (const auto& s : segments_) stage_accel_.push_back(s.accel_rad_per_s2);
+  Build bd;
+  PlaceCoordinates(bd);
+  Connect(bd);
+  ChooseCoordinates(bd);
+  Couple(bd);
+  controlled_ = p_.controlled_mesh.empty() ? 0 : p_.MeshIndex(p_.controlled_mesh);
+  single_ = n_eta_ == 1 && meshes_.size() == 1 && shafts_.empty() && bearings_.empty() &&
+            p_.drive == DrivetrainParams::Drive::kMean;
+  Linearise();
+  SetInitialState();
+}
+
+void Drivetrain::PlaceCoordinates(Build& bd) {
+  const std::size_t nb = p_.bodies.size();
+  // the generalised coordinates: each body's angle, then x and y on a bearing
+  theta_dof_.assign(nb, -1);
+  x_dof_.assign(nb, -1);
+  for (std::size_t i = 0; i < nb; ++i) {
+    theta_dof_[i] = static_cast<int>(bd.mass.size());
+    bd.mass.push_back(p_.bodies[i].inertia_kg_m2);
+    linear_.dof_names.push_back(p_.bodies[i].name + ".theta");
+    if (p_.bodies[i].mass_kg > 0.0) {
+      x_dof_[i] = static_cast<int>(bd.mass.size());
+      bd.mass.push_back(p_.bodies[i].mass_kg);
+      bd.mass.push_back(p_.bodies[i].mass_kg);
+      linear_.dof_names.push_back(p_.bodies[i].name + ".x");
+      linear_.dof_names.push_back(p_.bodies[i].name + ".y");
+    }
+  }
+  n_q_ = bd.mass.size();
+  linear_.mass = bd.mass;
+  // the rigid mode: angles by the tooth ratios from the drive body, translations still
+  rigid_.assign(n_q_, 0.0);
+  const std::vector<double> ratio = RigidRatios(p_);
+  for (std::size_t i = 0; i < nb; ++i) rigid_[static_cast<std::size_t>(theta_dof_[i])] = ratio[i];
+  linear_.rigid_mode = rigid_;
+}
+
+void Drivetrain::Connect(Build& bd) {
+  // every connection's row of D, its kind and its stiffness
   // several meshes: each mesh's harmonics by angle sums from its TE phase (a libm call less
   // per harmonic and evaluation; equal to Eq. 6 term by term within round-off); one mesh keeps
   // the paper's arithmetic, so drivetrain_nominal.yaml is nominal.yaml bit for bit
@@ -197,7 +219,7 @@ Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
     MeshSlot slot{MeshModel(dm.params, angle_sums), p_.BodyIndex(dm.pinion), p_.BodyIndex(dm.gear), 0, 0, 0, {}, {}, {}};
     slot.r_p = slot.model.derived().base_radius_pinion_m;
     slot.r_g = slot.model.derived().base_radius_gear_m;
-    Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kLength, static_cast<int>(m)};
+    Build::Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kLength, static_cast<int>(m)};
     r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.pinion)])] += slot.r_p;
     r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.gear)])] -= slot.r_g;
     const double nx = std::cos(dm.line_of_action_rad), ny = std::sin(dm.line_of_action_rad);
@@ -209,16 +231,16 @@ Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
       r.d[static_cast<std::size_t>(xg)] -= nx;
       r.d[static_cast<std::size_t>(xg + 1)] -= ny;
     }
-    rows.push_back(r);
+    bd.rows.push_back(r);
     meshes_.push_back(std::move(slot));
     linear_.elements.push_back({dm.name, "mesh", dm.params.mesh_stiffness_N_per_m, dm.params.contact_damping_N_s_per_m, r.d});
   }
   for (std::size_t s = 0; s < p_.shafts.size(); ++s) {
     const auto& ds = p_.shafts[s];
-    Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kTwist, -1, static_cast<int>(s)};
+    Build::Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kTwist, -1, static_cast<int>(s)};
     r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(p_.BodyIndex(ds.from))])] += 1.0;
     r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(p_.BodyIndex(ds.to))])] -= 1.0;
-    rows.push_back(r);
+    bd.rows.push_back(r);
     shafts_.push_back({ds.stiffness_N_m_per_rad, ds.damping_N_m_s_per_rad, {}, {}});
     linear_.elements.push_back({ds.name, "shaft", ds.stiffness_N_m_per_rad, ds.damping_N_m_s_per_rad, r.d});
   }
@@ -226,33 +248,34 @@ Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
     const auto& db = p_.bearings[b];
     const int x = x_dof_[static_cast<std::size_t>(p_.BodyIndex(db.body))];
     for (int axis = 0; axis < 2; ++axis) {
-      Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kLength, -1, -1, static_cast<int>(2 * b) + axis};
+      Build::Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kLength, -1, -1, static_cast<int>(2 * b) + axis};
       r.d[static_cast<std::size_t>(x + axis)] = 1.0;
-      rows.push_back(r);
+      bd.rows.push_back(r);
       bearings_.push_back({db.stiffness_N_per_m, db.damping_N_s_per_m, {}, {}});
       linear_.elements.push_back({db.body + (axis ? ".y" : ".x"), "bearing", db.stiffness_N_per_m, db.damping_N_s_per_m, r.d});
     }
   }
+}
 
+void Drivetrain::ChooseCoordinates(Build& bd) {
   // the elastic coordinates: independent rows in order (meshes, shafts, bearings)
-  std::vector<std::size_t> chosen;
   std::vector<Vector> basis;  // orthonormalised chosen rows
-  for (std::size_t i = 0; i < rows.size() && chosen.size() + 1 < n_q_; ++i) {
-    Vector v = Eigen::Map<const Vector>(rows[i].d.data(), static_cast<Eigen::Index>(n_q_));
+  for (std::size_t i = 0; i < bd.rows.size() && bd.chosen.size() + 1 < n_q_; ++i) {
+    Vector v = Eigen::Map<const Vector>(bd.rows[i].d.data(), static_cast<Eigen::Index>(n_q_));
     const double norm0 = v.norm();
     for (const auto& b : basis) v -= b.dot(v) * b;
     if (v.norm() <= 1e-9 * norm0) continue;
     basis.push_back(v / v.norm());
-    chosen.push_back(i);
+    bd.chosen.push_back(i);
   }
-  n_eta_ = chosen.size();
+  n_eta_ = bd.chosen.size();
   Matrix E(static_cast<Eigen::Index>(n_eta_), static_cast<Eigen::Index>(n_q_));
   for (std::size_t i = 0; i < n_eta_; ++i)
-    for (std::size_t j = 0; j < n_q_; ++j) E(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[chosen[i]].d[j];
+    for (std::size_t j = 0; j < n_q_; ++j) E(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = bd.rows[bd.chosen[i]].d[j];
   Vector Minv(static_cast<Eigen::Index>(n_q_));
-  for (std::size_t j = 0; j < n_q_; ++j) Minv(static_cast<Eigen::Index>(j)) = 1.0 / mass[j];
-  Matrix A = E * Minv.asDiagonal();  // eta'' = A F (the mean drive)
-  Matrix B = A.transpose() * (A * E.transpose()).inverse();  // q = r s + B eta
+  for (std::size_t j = 0; j < n_q_; ++j) Minv(static_cast<Eigen::Index>(j)) = 1.0 / bd.mass[j];
+  bd.A = E * Minv.asDiagonal();  // eta'' = A F (the mean drive)
+  bd.B = bd.A.transpose() * (bd.A * E.transpose()).inverse();  // q = r s + B eta
   const Eigen::Map<const Vector> r_vec(rigid_.data(), static_cast<Eigen::Index>(n_q_));
   a_rigid_.assign(n_eta_, 0.0);
   if (p_.drive == DrivetrainParams::Drive::kBody) {
@@ -262,45 +285,47 @@ Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
     for (Eigen::Index j = 0, col = 0; j < static_cast<Eigen::Index>(n_q_); ++j)
       if (j != d) Ehat.col(col++) = E.col(j);
     const Matrix Binv = Ehat.inverse();
-    B = Matrix::Zero(static_cast<Eigen::Index>(n_q_), static_cast<Eigen::Index>(n_eta_));
+    bd.B = Matrix::Zero(static_cast<Eigen::Index>(n_q_), static_cast<Eigen::Index>(n_eta_));
     for (Eigen::Index j = 0, row = 0; j < static_cast<Eigen::Index>(n_q_); ++j)
-      if (j != d) B.row(j) = Binv.row(row++);
+      if (j != d) bd.B.row(j) = Binv.row(row++);
     const Matrix Mq = Vector(Minv.cwiseInverse()).asDiagonal();
-    const Matrix Meta_inv = (B.transpose() * Mq * B).inverse();
-    A = Meta_inv * B.transpose();
-    a_rigid_ = ToStd(-(A * (Mq * r_vec)));
+    const Matrix Meta_inv = (bd.B.transpose() * Mq * bd.B).inverse();
+    bd.A = Meta_inv * bd.B.transpose();
+    a_rigid_ = ToStd(-(bd.A * (Mq * r_vec)));
   }
   B_.assign(n_q_, std::vector<double>(n_eta_, 0.0));
   for (std::size_t i = 0; i < n_q_; ++i)
-    for (std::size_t j = 0; j < n_eta_; ++j) B_[i][j] = B(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-  for (std::size_t i = 0; i < n_eta_; ++i) kinds_.push_back(rows[chosen[i]].kind);
+    for (std::size_t j = 0; j < n_eta_; ++j) B_[i][j] = bd.B(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+  for (std::size_t i = 0; i < n_eta_; ++i) kinds_.push_back(bd.rows[bd.chosen[i]].kind);
   kinds_.push_back(CoordinateKind::kAngle);  // the task angle and speed
+}
 
+void Drivetrain::Couple(Build& bd) {
   // per connection: its deflection's weights in eta (exactly one for a chosen row) and the
   // eta'' its force makes
   auto weights = [&](std::size_t row) {
     Weights w;
     for (std::size_t i = 0; i < n_eta_; ++i)
-      if (chosen[i] == row) {
+      if (bd.chosen[i] == row) {
         w.w.push_back({i, 1.0});
         return w;
       }
-    const Vector d = Eigen::Map<const Vector>(rows[row].d.data(), static_cast<Eigen::Index>(n_q_));
-    const Vector wv = B.transpose() * d;
+    const Vector d = Eigen::Map<const Vector>(bd.rows[row].d.data(), static_cast<Eigen::Index>(n_q_));
+    const Vector wv = bd.B.transpose() * d;
     const double scale = wv.cwiseAbs().maxCoeff();
     for (std::size_t i = 0; i < n_eta_; ++i)
       if (std::fabs(wv(static_cast<Eigen::Index>(i))) > 1e-14 * scale) w.w.push_back({i, wv(static_cast<Eigen::Index>(i))});
     return w;
   };
   auto response = [&](const std::vector<double>& generalised) {  // eta'' of a generalised force
-    return ToStd(A * Eigen::Map<const Vector>(generalised.data(), static_cast<Eigen::Index>(n_q_)));
+    return ToStd(bd.A * Eigen::Map<const Vector>(generalised.data(), static_cast<Eigen::Index>(n_q_)));
   };
   auto negated = [](std::vector<double> v) {
     for (double& x : v) x = -x;
     return v;
   };
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const Row& r = rows[i];
+  for (std::size_t i = 0; i < bd.rows.size(); ++i) {
+    const Build::Row& r = bd.rows[i];
     if (r.mesh >= 0) {
       MeshSlot& slot = meshes_[static_cast<std::size_t>(r.mesh)];
       slot.delta = weights(i);
@@ -310,12 +335,12 @@ Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
       pair[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.gear)])] = -slot.r_g;
       slot.a_pair = response(pair);
       double dMd = 0.0;
-      for (std::size_t j = 0; j < n_q_; ++j) dMd += r.d[j] * r.d[j] / mass[j];
+      for (std::size_t j = 0; j < n_q_; ++j) dMd += r.d[j] * r.d[j] / bd.mass[j];
       slot.m_eq_kg = 1.0 / dMd;
       // on two torsional bodies, in the article's own spelling (Eq. 2)
       if (x_dof_[static_cast<std::size_t>(slot.pinion)] < 0 && x_dof_[static_cast<std::size_t>(slot.gear)] < 0) {
-        const double Jp = mass[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.pinion)])];
-        const double Jg = mass[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.gear)])];
+        const double Jp = bd.mass[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.pinion)])];
+        const double Jg = bd.mass[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.gear)])];
         slot.m_eq_kg = Jp * Jg / (Jp * slot.r_g * slot.r_g + Jg * slot.r_p * slot.r_p);
       }
     } else {
@@ -335,10 +360,9 @@ Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
       force_loads_.push_back({p_.MeshIndex(l.mesh), l.force_N, l.speed_linear_N_s_per_rad, l.speed_quadratic_N_s2_per_rad2});
     }
   }
-  controlled_ = p_.controlled_mesh.empty() ? 0 : p_.MeshIndex(p_.controlled_mesh);
-  single_ = n_eta_ == 1 && meshes_.size() == 1 && shafts_.empty() && bearings_.empty() &&
-            p_.drive == DrivetrainParams::Drive::kMean;
+}
 
+void Drivetrain::Linearise() {
   // the linear matrices in q, every mesh at k_m, c_m (modes and the tests)
   linear_.K.assign(n_q_, std::vector<double>(n_q_, 0.0));
   linear_.C = linear_.K;
@@ -348,7 +372,9 @@ Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
         linear_.K[i][j] += e.k * e.row[i] * e.row[j];
         linear_.C[i][j] += e.c * e.row[i] * e.row[j];
       }
+}
 
+void Drivetrain::SetInitialState() {
   // the initial state: the static equilibrium at the task's start (Eq. 16 at every mesh)
   const double s0 = segments_.front().angle0_rad, w0 = segments_.front().speed0_rad_per_s;
   x0_ = Equilibrium(s0, w0);

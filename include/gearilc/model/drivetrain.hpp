@@ -182,6 +182,15 @@ class Drivetrain final : public HybridSystem {
     double F0, Cv, Ca;
   };
 
+  // the constructor's stages, in order
+  struct Build;                       // what they hand on (drivetrain.cpp)
+  void PlaceCoordinates(Build& bd);   // q: each body's angle, x and y on a bearing; the rigid mode
+  void Connect(Build& bd);            // every connection's row of D: meshes, shafts, bearings
+  void ChooseCoordinates(Build& bd);  // eta: the independent rows; q = r s + B eta, eta'' = A F
+  void Couple(Build& bd);             // each connection's weights in eta, the eta'' of its force; the loads
+  void Linearise();                   // K and C in q, every mesh at k_m (modes, the tests)
+  void SetInitialState();             // the static equilibrium at the task's start; x_bias
+
   MeshState Kin(std::span<const double> x, int m) const;
   StateVector Equilibrium(double s0, double w0) const;
   double LoadForce(int m, double omega_pinion) const;  // the line-of-action loads on mesh m

@@ -38,6 +38,9 @@ void Ablate(const AblateOptions& opt) {
   std::vector<const TrialOutcome*> ptrs;
   for (const auto& r : rows) ptrs.push_back(&r);
   PrintMetricsTable(ptrs, "case");
+  std::vector<std::pair<std::string, const TrialMetrics*>> per_mesh;
+  for (const auto& r : rows) per_mesh.push_back({r.name, &r.metrics});
+  PrintMeshTable(per_mesh, "case");
 }
 
 }  // namespace

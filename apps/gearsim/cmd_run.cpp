@@ -177,6 +177,10 @@ void Run(const RunOptions& opt) {
               "%ld in the event table), %.3f s wall\n",
               s.steps, s.rhs_evals, s.root_returns, stages, s.root_returns + stages, s.wall_s);
   if (!run.trials.empty()) PrintLearning(run);
+  // a drivetrain: every mesh's figures, the learning mesh's and the others'
+  std::vector<std::pair<std::string, const TrialMetrics*>> per_mesh = {{"baseline", &run.baseline.metrics}};
+  if (tradeoff > 0) per_mesh.push_back({"trade-off trial " + std::to_string(tradeoff), &run.MetricsOf(tradeoff)});
+  PrintMeshTable(per_mesh, "trial");
 }
 
 }  // namespace

@@ -55,6 +55,8 @@ gearilc::io::Invocation Invoked(const std::string& command);
 
 // one row per trial: the window metrics, and the convergence verdict when checked
 void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials, const char* first = "trial");
+// a drivetrain of several meshes: each row's figures per mesh (nothing for one mesh)
+void PrintMeshTable(const std::vector<std::pair<std::string, const gearilc::TrialMetrics*>>& rows, const char* first);
 
 // progress on stderr: a bar on a terminal, a line every tenth (or 10 s) otherwise
 class Progress {

@@ -129,6 +129,26 @@ void PrintMetricsTable(const std::vector<const gearilc::TrialOutcome*>& trials, 
                 "flank switch\n", flank_only.c_str());
 }
 
+void PrintMeshTable(const std::vector<std::pair<std::string, const gearilc::TrialMetrics*>>& rows, const char* first) {
+  if (rows.empty() || rows.front().second->meshes.size() < 2) return;
+  int w = 26;
+  for (const auto& [name, m] : rows) w = std::max(w, static_cast<int>(name.size()));
+  std::printf("\nper mesh, mid window: DTE AC RMS [um] / mesh-force AC RMS [kN] / contact loss [%%] / re-engagements\n");
+  std::printf("%-*s", w, first);
+  for (const auto& mm : rows.front().second->meshes) std::printf("  %-30s", mm.name.c_str());
+  std::printf("\n");
+  for (const auto& [name, m] : rows) {
+    std::printf("%-*s", w, name.c_str());
+    for (const auto& mm : m->meshes) {
+      char cell[64];
+      std::snprintf(cell, sizeof cell, "%.3f / %.4f / %.2f / %ld", mm.metrics.dte_ac_rms_um,
+                    mm.metrics.mesh_force_ac_rms_kN, mm.metrics.contact_loss_pct, mm.metrics.reengagements);
+      std::printf("  %-30s", cell);
+    }
+    std::printf("\n");
+  }
+}
+
 // what was printed must have reached standard output: a full disk or /dev/full is exit 4
 int CheckStdout(int code) {
   std::cout.flush();

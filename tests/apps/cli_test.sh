@@ -20,6 +20,13 @@ check "no temp files" "[ -z \"\$(ls -A '$work/ok' | grep '^\.' | grep -vx '.gear
 check "csv exit 0" "[ $? -eq 0 ]"
 check "csv trace" "[ \$(head -1 '$work/csv/baseline.csv' | tr ',' '\n' | wc -l) -eq 20 ]"
 
+# a drivetrain's ablation: each case on the whole train and on each mesh alone, a table per mesh
+"$gearsim" ablate "$src/configs/examples/two_stage.yaml" --out "$work/ab2" --set task.horizon_s=0.9 \
+  --set windows.steady_start_s=0.85 --set learning.window_end_s=0.85 > "$work/ab2.txt" 2>&1
+check "drivetrain ablate exit 0" "[ $? -eq 0 ]"
+check "a mesh's case in the summary" "grep -q '\"stage2.no_tvms\"' '$work/ab2/summary.json'"
+check "per-mesh table" "grep -q '^stage2.no_tvms  *[0-9.]* / [0-9.]* / [0-9.]* / [0-9]*  *[0-9.]* / ' '$work/ab2.txt'"
+
 # a non-physical value: exit 2, one line file:line:col: key: message, nothing written
 sed 's/half_backlash_um: 150.0/half_backlash_um: -3/' "$src/configs/nominal.yaml" > "$work/bad.yaml"
 "$gearsim" run "$work/bad.yaml" --out "$work/bad" > "$work/bad.out" 2> "$work/bad.err"

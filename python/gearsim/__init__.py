@@ -288,5 +288,5 @@ def perturb_case(cfg, seed, i):
 
 
 __all__ = ["ConfigError", "Config", "Result", "Summary", "learner", "learner_options", "derived", "load_config",
-           "simulate", "run", "ablate", "compare", "perturb_case",
+           "simulate", "signals", "run", "ablate", "compare", "perturb_case",
            "__version__"]

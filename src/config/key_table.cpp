@@ -585,10 +585,12 @@ std::vector<Key> NumericsKeys() {
           .Doc("absolute tolerance on omega_avg").From("default"),
       Bind("numerics.atol_twist_rad", M(numerics.atol_twist_rad)).Unit("rad").Positive().AtLeastSane(1e-16, "a million times tighter than the default: past it CVODE works at round-off")
           .Doc("absolute tolerance on a shaft's twist (drivetrains)")
-          .From("A: 3.5e-12 m at the paper pinion's 35.2 mm base radius, at least as tight as atol_x"),
+          .From("A: 3.5e-12 m at the paper pinion's 35.2 mm base radius, the order of atol_x")
+          .When([](const Config& c, std::size_t) { return !c.drivetrain.shafts.empty(); }, "drivetrain.shafts is given"),
       Bind("numerics.atol_twist_rate_rad_per_s", M(numerics.atol_twist_rate_rad_per_s)).Unit("rad/s").Positive().AtLeastSane(1e-14, "a million times tighter than the default: past it CVODE works at round-off")
           .Doc("absolute tolerance on a shaft's twist rate (drivetrains)")
-          .From("A: 3.5e-10 m/s at the paper pinion's 35.2 mm base radius, tighter than atol_v; looser saves few steps"),
+          .From("A: 3.5e-10 m/s at the paper pinion's 35.2 mm base radius, tighter than atol_v; looser saves few steps")
+          .When([](const Config& c, std::size_t) { return !c.drivetrain.shafts.empty(); }, "drivetrain.shafts is given"),
       Bind("numerics.max_step_s", M(numerics.max_step_s)).Unit("s").Positive().AtLeastSane(1e-9, "a billion steps per second: the step budget runs out first").Doc("CVODE maximum step")
           .From("A: one sample period, so a step never spans two unseen switches"),
       Bind("numerics.max_steps", M(numerics.max_steps)).In(1, 1e12)

@@ -29,9 +29,9 @@ const std::vector<AblationCase>& AblationCases() {
 }
 
 void AblationCase::Apply(Config* c) const {
-  std::string law = c->gear.contact_law;
+  std::string law;  // set only by a case that replaces the law
   change(&c->terms, &law);
-  if (law == c->gear.contact_law) return;
+  if (law.empty()) return;
   c->gear.contact_law = law;
   for (auto& m : c->drivetrain.meshes) m.params.contact_law = law;  // every mesh's law
 }
@@ -50,13 +50,24 @@ std::vector<AblationRun> AblationPlan(const Config& config) {
     // a mesh's speed resistance is its line-of-action loads' (a torque load is a body's)
     bool loaded = false;
     for (const auto& l : config.drivetrain.loads) loaded = loaded || l.mesh == m.name;
+    // what is in effect on this mesh: a term switched off, or with nothing to act on (no
+    // harmonics, no backlash, no damping, no load), is off
+    const GearParams& g = m.params;
+    const auto effective = [&](ModelTerms t) {
+      t.tvms = t.tvms && (g.stiffness_model != StiffnessModel::kHarmonics || !g.harmonics.empty());
+      t.backlash = t.backlash && g.half_backlash_m > 0.0;
+      t.contact_damping = t.contact_damping && g.contact_damping_N_s_per_m > 0.0;
+      t.speed_resistance = t.speed_resistance && loaded;
+      return t;
+    };
+    const ModelTerms now = BothTerms(config.terms, m.terms);
     // a case that changes nothing on this mesh, or what an earlier case changed, is left out
-    std::vector<std::pair<ModelTerms, std::string>> seen = {{ModelTerms{}, m.params.contact_law}};
+    std::vector<std::pair<ModelTerms, std::string>> seen = {{effective(now), g.contact_law}};
     for (const auto& c : AblationCases()) {
-      ModelTerms t;
-      std::string law = m.params.contact_law;
+      ModelTerms t = now;
+      std::string law = g.contact_law;
       c.change(&t, &law);
-      if (!loaded) t.speed_resistance = true;
+      t = effective(t);
       const auto same = [&](const auto& s) {
         const ModelTerms& u = s.first;
         return u.tvms == t.tvms && u.stiffness_floor == t.stiffness_floor && u.transmission_error == t.transmission_error &&

@@ -55,7 +55,9 @@ namespace {
 // the RMS difference of a series against the simulated one at its times (linear between
 // samples), relative to the measured RMS
 double SeriesResidual(const Trace& tr, const CalibrationTarget& t) {
-  const std::vector<double> sim = *ColumnValues(tr, t.column);  // checked by calibrate before any search
+  const auto column = ColumnValues(tr, t.column);  // gearsim calibrate checks it before any search
+  if (!column) throw std::invalid_argument("trace target column '" + t.column + "': the trial has no such column");
+  const std::vector<double>& sim = *column;
   const double dt = tr.t_s[1] - tr.t_s[0];
   double sq = 0, ref = 0;
   long n = 0;

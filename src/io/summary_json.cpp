@@ -255,7 +255,8 @@ Json AblationSummary(const Invocation& inv, const Config& cfg, const std::vector
   Json summary = SummaryHeader(inv, cfg);
   Json cases;
   const auto plan = AblationPlan(cfg);
-  for (std::size_t i = 0; i < rows.size() && i < plan.size(); ++i) {
+  if (plan.size() != rows.size()) throw std::logic_error("ablation summary: the rows are not the config's plan");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
     Json j = TrialJson(rows[i]);
     const AblationRun& c = plan[i];
     j["label"] = c.label;
@@ -271,6 +272,7 @@ Json AblationSummary(const Invocation& inv, const Config& cfg, const std::vector
 
 std::string AblationMarkdown(const Config& cfg, const std::vector<TrialOutcome>& rows) {
   const auto plan = AblationPlan(cfg);
+  if (plan.size() != rows.size()) throw std::logic_error("ablation table: the rows are not the config's plan");
   std::ostringstream md;
   md << "# Table 2: uncontrolled ablation cases\n\n"
      << "Window 0.40-0.60 s. `paper` is Table 2 of the paper; `reference` is the conventions "
@@ -279,7 +281,7 @@ std::string AblationMarkdown(const Config& cfg, const std::vector<TrialOutcome>&
         "re-engagements (paper) | reference | converged |\n"
      << "|---|---|---|---|---|---|---|\n";
   char buf[512];
-  for (std::size_t i = 0; i < rows.size() && i < plan.size(); ++i) {
+  for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& m = rows[i].metrics;
     const AblationRun& c = plan[i];
     std::string conv = "not checked";

@@ -18,8 +18,6 @@ File Open(const std::string& path) {
   if (!f) throw std::runtime_error("cannot write " + path);
   return f;
 }
-}  // namespace
-
 // one column's samples: a member read in place, or values made for it (a stand-in, a scale)
 struct Column {
   const double* real = nullptr;
@@ -38,6 +36,7 @@ void AddColumns(const Owner& o, const std::vector<Signal<Owner>>& table, std::si
     cols->push_back(std::move(c));
   }
 }
+}  // namespace
 
 // one row per grid sample, SI units named in the header (integrate/signals.hpp: the flat
 // signals, then every mesh's, body's and shaft's prefixed by its name); %.17g round-trips doubles

@@ -32,7 +32,7 @@ void TeSinCos(int slot, double phi_e, double* s, double* c) {
 
 MeshModel::MeshModel(const GearParams& gear, bool angle_sums)
     : gear_(gear), derived_(ComputeDerived(gear)), law_(MakeContactLaw(gear.contact_law)), stiffness_(gear_), te_(gear_),
-      angle_sums_(angle_sums) {
+      angle_sums_(angle_sums && stiffness_.SumsByAngles()) {
   k_floor_N_per_m_ = mesh::StiffnessFloor(gear_);
   dead_zone_ = law_->HasDeadZone(gear_.half_backlash_m);
   // the floor can only be reached if the model can pull k_raw down to k_min

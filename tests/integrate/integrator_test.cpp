@@ -288,6 +288,10 @@ TEST_CASE("absolute tolerances follow each pair's coordinate kind", "[integrator
   CHECK(kinds[2] == CoordinateKind::kTwist);
   CHECK(kinds[3] == CoordinateKind::kTwist);
   CHECK(kinds[4] == CoordinateKind::kAngle);
+  // the twist keys belong to a drivetrain with shafts: a pair's resolved YAML, and so its
+  // config hash, does not carry them (a batch folder made before them still resumes)
+  CHECK(ToYaml(testing::Nominal()).find("atol_twist") == std::string::npos);
+  CHECK(ToYaml(c).find("atol_twist_rate_rad_per_s") != std::string::npos);
   // tightened for --check with the rest
   const Numerics t = n.Tightened(10);
   CHECK(t.atol_twist_rad == Approx(0.5));

@@ -25,6 +25,7 @@ class MeshStiffness {
   // model is harmonics of orders up to kMaxSumOrder, otherwise false and *k untouched
   static constexpr int kMaxSumOrder = 16;
   bool RawFromUnit(double cos_phi, double sin_phi, double* k) const;
+  bool SumsByAngles() const { return model_ == StiffnessModel::kHarmonics && max_order_ <= kMaxSumOrder; }
   // the smallest value over a period (the floor of Eq. 7 can only be reached below it)
   double Min() const { return min_; }
 

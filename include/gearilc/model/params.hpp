@@ -204,7 +204,7 @@ struct Numerics {
   double atol_theta_rad = 1.0e-10;      // on theta_avg
   double atol_omega_rad_per_s = 1.0e-10;  // on omega_avg
   // on a shaft's twist and twist rate: at the paper pinion's 35.2 mm base radius 3.5e-12 m
-  // and 3.5e-10 m/s, at least as tight as atol_x and atol_v hold the mesh the shaft drives
+  // (the order of atol_x) and 3.5e-10 m/s (30 times tighter than atol_v)
   double atol_twist_rad = 1.0e-10;
   double atol_twist_rate_rad_per_s = 1.0e-8;
   double max_step_s = 1.0e-4;           // one sample: a step never spans two unseen switches

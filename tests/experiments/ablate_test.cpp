@@ -87,3 +87,24 @@ TEST_CASE("a drivetrain's ablation runs each case on the whole train, then on ea
   for (const auto& e : row("full").result.events) lost2_full += e.mesh == 1 && e.kind == EventKind::kContactLoss;
   CHECK((lost2 > 0) == (lost2_full > 0));
 }
+
+TEST_CASE("a mesh's ablation case is left out when its term is already off or has nothing to act on", "[ablation]") {
+  Config c = LoadConfig(testing::SourcePath("configs/examples/two_stage.yaml"));
+  c.terms.tvms = false;                                 // every mesh's TVMS off already
+  c.drivetrain.meshes[1].params.half_backlash_m = 0.0;  // stage 2 has no dead zone
+  std::vector<std::string> keys;
+  for (const auto& r : AblationPlan(c)) keys.push_back(r.key);
+  auto has = [&](const char* k) { return std::find(keys.begin(), keys.end(), k) != keys.end(); };
+  CHECK(has("no_tvms"));  // the whole model's seven cases stay as Table 2 has them
+  CHECK(!has("stage1.no_tvms"));
+  CHECK(!has("stage2.no_tvms"));
+  CHECK(has("stage1.no_backlash"));
+  CHECK(!has("stage2.no_backlash"));
+  CHECK(has("stage2.no_contact_nonlinearity"));  // the law still changes
+  // the whole train's no_contact_nonlinearity makes every mesh linear, whatever the pair's law says
+  Config linear = c;
+  linear.gear.contact_law = "linear";
+  AblationCases()[2].Apply(&linear);
+  REQUIRE(AblationCases()[2].key == "no_contact_nonlinearity");
+  for (const auto& m : linear.drivetrain.meshes) CHECK(m.params.contact_law == "linear");
+}

@@ -91,14 +91,15 @@ void Calibrate(const CalibrateCmdOptions& opt) {
         if (a.key == name) a.Apply(&c);
       const TrialOutcome o = RunTrial(c, name, true);
       // a mesh's metric names a mesh of this drivetrain
-      for (const auto& t : spec.targets)
-        if (t.case_name == name && !t.is_trace() && !MetricByName(o.metrics, t.metric))
-          throw CommandError{kExitBadInput, opt.targets + ":" + std::to_string(t.line) + ": metric '" + t.metric +
+      for (const auto& t : spec.targets) {
+        if (t.case_name != name) continue;
+        const bool found = t.is_trace() ? ColumnValues(o.result.trace, t.column).has_value()
+                                        : MetricByName(o.metrics, t.metric).has_value();
+        if (!found)
+          throw CommandError{kExitBadInput, opt.targets + ":" + std::to_string(t.line) + ": " +
+                                                (t.is_trace() ? "column '" + t.column : "metric '" + t.metric) +
                                                 "' names no mesh of the config's drivetrain"};
-      for (const auto& t : spec.targets)
-        if (t.case_name == name && t.is_trace() && !ColumnValues(o.result.trace, t.column))
-          throw CommandError{kExitBadInput, opt.targets + ":" + std::to_string(t.line) + ": column '" + t.column +
-                                                "' names no mesh of the config's drivetrain"};
+      }
       if (o.check && !o.check->all_converged) {
         std::string bad;
         for (const auto& m : o.check->metrics)

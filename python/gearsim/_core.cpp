@@ -98,7 +98,7 @@ py::dict SignalDict(Owner& o, const std::vector<Signal<Owner>>& table, std::size
   std::vector<py::object> values(table.size());
   for (std::size_t i = 0; i < table.size(); ++i) {
     const auto& s = table[i];
-    if (s.Present(o) && s.real && (s.scale != 1.0 || (o.*s.real).size() != n)) values[i] = Owned(s.Values(o, n));
+    if (s.Present(o) && s.real && !s.Plain(o, n)) values[i] = Owned(s.Values(o, n));
   }
   for (std::size_t i = 0; i < table.size(); ++i) {
     const auto& s = table[i];

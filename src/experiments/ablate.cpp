@@ -68,13 +68,7 @@ std::vector<AblationRun> AblationPlan(const Config& config) {
       std::string law = g.contact_law;
       c.change(&t, &law);
       t = effective(t);
-      const auto same = [&](const auto& s) {
-        const ModelTerms& u = s.first;
-        return u.tvms == t.tvms && u.stiffness_floor == t.stiffness_floor && u.transmission_error == t.transmission_error &&
-               u.backlash == t.backlash && u.contact_damping == t.contact_damping &&
-               u.speed_resistance == t.speed_resistance && s.second == law;
-      };
-      if (std::any_of(seen.begin(), seen.end(), same)) continue;
+      if (std::find(seen.begin(), seen.end(), std::pair{t, law}) != seen.end()) continue;
       seen.push_back({t, law});
       plan.push_back({m.name + "." + c.key, c.label + ", " + m.name + " only", m.name, &c});
     }

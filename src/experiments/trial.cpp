@@ -20,9 +20,8 @@ DrivetrainParams DrivetrainOf(const Config& c) {
     for (auto& m : p.meshes) m.params = ApplyTerms(m.params, BothTerms(c.terms, m.terms));
     // speed resistance off: every load's speed terms, or a mesh's line-of-action loads' alone
     for (auto& l : p.loads) {
-      bool off = !c.terms.speed_resistance;
-      for (const auto& m : p.meshes)
-        if (!l.mesh.empty() && m.name == l.mesh && !m.terms.speed_resistance) off = true;
+      const int m = l.mesh.empty() ? -1 : p.MeshIndex(l.mesh);  // a line-of-action load's mesh
+      const bool off = !c.terms.speed_resistance || (m >= 0 && !p.meshes[static_cast<std::size_t>(m)].terms.speed_resistance);
       if (off)
         l.speed_linear_N_m_s_per_rad = l.speed_quadratic_N_m_s2_per_rad2 = l.speed_linear_N_s_per_rad =
             l.speed_quadratic_N_s2_per_rad2 = 0.0;

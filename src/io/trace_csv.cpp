@@ -31,7 +31,7 @@ void AddColumns(const Owner& o, const std::vector<Signal<Owner>>& table, std::si
     if (!s.Present(o)) continue;
     Column c;
     if (s.flag && (o.*s.flag).size() == n) c.flag = (o.*s.flag).data();
-    else if (s.real && s.scale == 1.0 && (o.*s.real).size() == n) c.real = (o.*s.real).data();
+    else if (s.Plain(o, n)) c.real = (o.*s.real).data();
     else c.made = s.Values(o, n), c.real = c.made.data();
     cols->push_back(std::move(c));
   }

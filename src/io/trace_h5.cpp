@@ -258,7 +258,7 @@ void WriteSignals(H5::Group& g, const Owner& o, const std::vector<Signal<Owner>>
   for (const auto& s : table) {
     if (!s.Present(o) || std::string_view(s.name) == "t") continue;  // the time: the scale itself
     H5::DataSet ds = s.flag ? sets.Int(g, s.name, o.*s.flag, s.unit, s.long_name)
-                     : s.scale == 1.0 && (o.*s.real).size() == n
+                     : s.Plain(o, n)
                          ? sets.Double(g, s.name, o.*s.real, s.unit, s.long_name)
                          : sets.Double(g, s.name, s.Values(o, n), s.unit, s.long_name);
     Attach(ds, t, 0);

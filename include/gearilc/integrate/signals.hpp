@@ -39,6 +39,8 @@ struct Signal {
   std::string Column() const { return *suffix ? std::string(name) + "_" + suffix : std::string(name); }
   // the values over n samples: the member scaled, its stand-in, or zeros (flags as doubles)
   std::vector<double> Values(const Owner& o, std::size_t n) const;
+  // a real signal its writers can take as it stands: unscaled, the trace's length
+  bool Plain(const Owner& o, std::size_t n) const { return real && scale == 1.0 && (o.*real).size() == n; }
   // present in o (an optional signal is absent when empty)
   bool Present(const Owner& o) const { return !optional || !(real ? (o.*real).empty() : (o.*flag).empty()); }
 };

@@ -103,6 +103,7 @@ struct ModelTerms {
   bool backlash = true;          // off: b_half = 0 (also in Eq. 16-17)
   bool contact_damping = true;   // off: c_m = 0
   bool speed_resistance = true;  // off: C_v = C_a = 0
+  bool operator==(const ModelTerms&) const = default;
 };
 
 // one breakpoint of a piecewise-linear speed profile

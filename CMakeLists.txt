@@ -106,6 +106,7 @@ add_library(gearilc
   src/integrate/rk4_stepper.cpp
   src/metrics/metrics.cpp
   src/metrics/orders.cpp
+  src/experiments/problem.cpp
   src/experiments/trial.cpp
   src/experiments/control.cpp
   src/experiments/ablate.cpp

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "gearilc/config/config.hpp"
 #include "gearilc/experiments/compare.hpp"
 #include "gearilc/experiments/learning.hpp"
 #include "gearilc/experiments/perturb.hpp"
@@ -85,13 +86,13 @@ int main(int argc, char** argv) {
 
   // one perturbation case (its own baseline, learning and no-rollback re-run)
   CaseRecord rec;
-  std::printf("perturb_case_cpu_ms %.3f\n", Time(std::max(1, repeats / 2), [&] { rec = RunCase(cfg, 1, 0); }));
+  std::printf("perturb_case_cpu_ms %.3f\n", Time(std::max(1, repeats / 2), [&] { rec = RunCase(cfg, cfg.perturb, 1, 0); }));
   Figure("perturb_case.dte_suppression_pct", rec.dte_suppression_pct);
   Figure("perturb_case.force_suppression_pct", rec.force_suppression_pct);
 
   // compare: no control, two PIDs, the learning run
   CompareResult cmp;
-  std::printf("compare_cpu_ms %.3f\n", Time(1, [&] { cmp = RunCompare(cfg); }));
+  std::printf("compare_cpu_ms %.3f\n", Time(1, [&] { cmp = RunCompare(cfg, cfg.compare); }));
   for (const auto& c : cmp.rows) {
     Figure(("compare." + c.key + ".dte_ac_rms_um").c_str(), c.trial.metrics.dte_ac_rms_um);
     Figure(("compare." + c.key + ".mesh_force_ac_rms_kN").c_str(), c.trial.metrics.mesh_force_ac_rms_kN);

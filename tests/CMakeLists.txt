@@ -41,6 +41,7 @@ add_executable(gearsim_tests
   learner/options_test.cpp
   learner/supervisor_test.cpp
   learner/selection_test.cpp
+  experiments/problem_test.cpp
   experiments/trial_test.cpp
   experiments/ablate_test.cpp
   experiments/learning_test.cpp

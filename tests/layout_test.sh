@@ -19,10 +19,11 @@ for h in $(find include/gearilc/learner -name '*.hpp' | sort); do
   else passed=$((passed + 1)); fi
 done
 # the config comes before the stages that run: of experiments/ and io/ it includes only
-# option structs (an *options.hpp), never an experiment, the integrator or a writer
+# option structs (an *options.hpp, the problems made of them), never an experiment, the
+# integrator or a writer
 for f in $(find include/gearilc/config src/config -name '*.hpp' -o -name '*.cpp' | sort); do
-  if grep '#include "gearilc/' "$f" | grep -E '"gearilc/(experiments|io|integrate|metrics)/' | grep -vq 'options\.hpp"'; then
-    echo "FAIL: $f includes a later stage: $(grep '#include "gearilc/' "$f" | grep -E '"gearilc/(experiments|io|integrate|metrics)/' | grep -v 'options\.hpp"' | tr '\n' ' ')"
+  if grep '#include "gearilc/' "$f" | grep -E '"gearilc/(experiments|io|integrate|metrics)/' | grep -vEq '(options|problem)\.hpp"'; then
+    echo "FAIL: $f includes a later stage: $(grep '#include "gearilc/' "$f" | grep -E '"gearilc/(experiments|io|integrate|metrics)/' | grep -vE '(options|problem)\.hpp"' | tr '\n' ' ')"
     fail=$((fail + 1))
   else passed=$((passed + 1)); fi
 done

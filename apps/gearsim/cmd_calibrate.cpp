@@ -53,11 +53,13 @@ void Calibrate(const CalibrateCmdOptions& opt) {
     ss << in.rdbuf();
     text = ss.str();
   }
-  const ConfigMaker make = [&](const std::vector<std::string>& o) {
+  // the config with a fit's assignments over the command line's; the fit sees its problem
+  const auto load = [&](const std::vector<std::string>& o) {
     std::vector<std::string> all = opt.config.sets;
     all.insert(all.end(), o.begin(), o.end());
     return opt.config.path.empty() ? LoadNominalConfig(all) : LoadConfigFromString(text, opt.config.path, all);
   };
+  const ProblemMaker make = [&](const std::vector<std::string>& o) -> LearningProblem { return load(o); };
   // the start: the config's own values, inside the bounds; the bounds inside the keys' ranges
   // (each refusal at the targets file's line and column)
   std::vector<double> x0;
@@ -84,9 +86,9 @@ void Calibrate(const CalibrateCmdOptions& opt) {
     std::vector<std::string> cases;
     for (const auto& t : spec.targets)
       if (std::find(cases.begin(), cases.end(), t.case_name) == cases.end()) cases.push_back(t.case_name);
-    const Config start = make(CalibrationOverrides(spec, x0));
+    const LearningProblem start = make(CalibrationOverrides(spec, x0));
     for (const auto& name : cases) {
-      Config c = start;
+      LearningProblem c = start;
       for (const auto& a : AblationCases())
         if (a.key == name) a.Apply(&c);
       const TrialOutcome o = RunTrial(c, name, true);
@@ -133,7 +135,7 @@ void Calibrate(const CalibrateCmdOptions& opt) {
     throw CommandError{kExitBadInput, e.what()};
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const Config fitted = make(CalibrationOverrides(spec, r.best.x));
+  const Config fitted = load(CalibrationOverrides(spec, r.best.x));
   stage.WriteText("calibrated.yaml", io::CalibratedYaml(fitted, spec, r));
   stage.WriteText("summary.json",
                   io::CalibrationSummary(io::SummaryHeader(Invoked("calibrate"), base), spec, r, wall).dump(2) + "\n");

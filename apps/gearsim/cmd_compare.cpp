@@ -21,7 +21,7 @@ void Compare(const CompareCmdOptions& opt) {
   using namespace gearilc;
   const Config cfg = LoadOrFail(opt.config);
   io::OutputStage stage(opt.out, "compare", io::OutputStage::Mode::kReplace, opt.force);  // checked before simulating
-  const CompareResult res = RunCompare(cfg);
+  const CompareResult res = RunCompare(cfg, cfg.compare);
 
   const io::Json summary = io::CompareSummary(Invoked("compare"), cfg, res);
 

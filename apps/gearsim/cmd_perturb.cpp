@@ -14,6 +14,7 @@
 #include "gearilc/io/batch_folder.hpp"
 #include "gearilc/io/output_stage.hpp"
 #include "gearilc/io/reference.hpp"
+#include "gearilc/version.hpp"
 #include "gearilc/io/trace_h5.hpp"
 
 namespace gearsim {
@@ -140,7 +141,7 @@ void Perturb(const PerturbCmdOptions& opt) {
   // the folder: writable, ours alone, its journal this batch's (or refused untouched), and
   // no completion mark of an earlier run left in it
   io::OutputStage stage(opt.out, "perturb", io::OutputStage::Mode::kInPlace, opt.force);
-  const std::string key = BatchKey(cfg, b.seed);
+  const std::string key = BatchKey(ConfigHash(cfg), b.seed, kVersion);
   try {
     (void)io::ReadJournal(opt.out, key);
   } catch (const BatchMismatch& e) {
@@ -156,13 +157,13 @@ void Perturb(const PerturbCmdOptions& opt) {
   Progress progress("perturb", "cases");
   b.on_progress = [&](long d, long t, long r) { progress(d, t, r); };
   if (opt.save_traces)
-    b.on_case = [&opt](const CaseRecord& r, const Config& c, LearningRun& run) {
-      WriteCaseTraces(opt.out, r, c, run);
+    b.on_case = [&opt, &cfg](const CaseRecord& r, const LearningProblem& p, LearningRun& run) {
+      WriteCaseTraces(opt.out, r, WithProblem(cfg, p), run);
     };
   BatchResult res;
   try {
     io::FolderJournal journal(opt.out, key);
-    res = RunBatch(cfg, b, &journal);
+    res = RunBatch(cfg, cfg.perturb, b, &journal);
   } catch (const BatchMismatch& e) {
     throw CommandError{kExitBadInput, e.what()};
   }

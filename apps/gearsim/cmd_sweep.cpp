@@ -184,7 +184,7 @@ void Sweep(const SweepCmdOptions& opt) {
   } else if (opt.config.path == "-") {
     throw CommandError{kExitBadInput, "sweep: the config cannot come from standard input (each point reads it)"};
   }
-  const ConfigMaker make = [&](const std::vector<std::string>& point) {
+  const ProblemMaker make = [&](const std::vector<std::string>& point) {
     std::vector<std::string> all = opt.config.sets;
     all.insert(all.end(), point.begin(), point.end());
     return opt.config.path.empty() ? LoadNominalConfig(all) : LoadConfigFromString(text, opt.config.path, all);

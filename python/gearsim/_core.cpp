@@ -319,7 +319,7 @@ PYBIND11_MODULE(_core, m) {
     CompareResult r;
     {
       py::gil_scoped_release free;
-      r = RunCompare(c);
+      r = RunCompare(c, c.compare);
     }
     return io::CompareSummary(Python("compare"), c, r).dump();
   });
@@ -327,7 +327,7 @@ PYBIND11_MODULE(_core, m) {
     CaseRecord r;
     {
       py::gil_scoped_release free;
-      r = RunCase(c, seed, i);
+      r = RunCase(c, c.perturb, seed, i);
     }
     return io::CaseToJson(r).dump();
   });

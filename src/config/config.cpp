@@ -28,9 +28,7 @@
 
 #include "gearilc/config/key_table.hpp"
 #include "gearilc/config/table_file.hpp"
-#include "gearilc/learner/window.hpp"
-#include "gearilc/model/mesh_stiffness.hpp"
-#include "gearilc/model/transmission_error.hpp"
+#include "gearilc/model/mesh_model.hpp"
 #include "gearilc/config/yaml_scalars.hpp"
 
 namespace gearilc {
@@ -546,27 +544,6 @@ void Complete(Context* ctx, const std::string& source, Config* c, bool (*only)(c
   }
 }
 
-// what relates a mesh model's keys to each other (the stiffness model's table or ISO data,
-// the TE table), with the paths of the sections it was read from
-std::optional<Invalid> CheckMeshModel(const GearParams& gear) {
-  switch (gear.stiffness_model) {
-    case StiffnessModel::kHarmonics: break;
-    case StiffnessModel::kTable:
-      if (gear.stiffness_table.empty())
-        return Invalid{"stiffness.table_file", "stiffness.model is table, but no table was read"};
-      if (auto bad = CheckStiffnessTable(gear.stiffness_table))
-        return Invalid{"stiffness.table_file", "row " + std::to_string(bad->row + 1) + ": " + bad->message};
-      break;
-    case StiffnessModel::kIso6336:
-      if (auto bad = CheckIsoModel(gear)) return Invalid{"stiffness.model", "ISO 6336: " + *bad};
-      break;
-  }
-  if (!gear.te_table.empty())
-    if (auto bad = CheckTeTable(gear.te_table))
-      return Invalid{"transmission_error.table_file", "row " + std::to_string(bad->row + 1) + ": " + bad->message};
-  return std::nullopt;
-}
-
 // a drivetrain mesh's geometry, stiffness, transmission_error and contact: read by the keys
 // of the sections gear, stiffness, transmission_error and contact, as a document of their
 // own whose paths are shown under the mesh, into the mesh's params
@@ -803,13 +780,6 @@ void EmitValue(YAML::Emitter& e, const Key& key, const Config& c, std::size_t el
   }
 }
 
-// "0.2 s": a time as a message shows it
-std::string Seconds(double t) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g s", t);
-  return buf;
-}
-
 std::optional<Invalid> CheckRange(const Key& key, const Config& c, std::size_t element, const std::string& path) {
   if (key.kind == Kind::kPath || key.kind == Kind::kName || key.kind == Kind::kSection) return std::nullopt;
   if (key.kind == Kind::kChoice) {
@@ -843,71 +813,23 @@ std::optional<Invalid> Config::Check() const {
       for (const auto& f : key.fields)
         if (auto bad = CheckRange(f, *this, i, key.path + "[" + std::to_string(i) + "]." + f.Name())) return bad;
   }
-  // then what relates keys to each other: the paper's pair, or the drivetrain and each mesh
-  if (drivetrain.empty()) {
-    if (auto bad = gear.Check()) return bad;
-    if (auto bad = CheckMeshModel(gear)) return bad;
-  } else {
-    if (auto bad = drivetrain.Check()) return bad;
-    for (std::size_t i = 0; i < drivetrain.meshes.size(); ++i) {
-      Config mesh;
-      mesh.gear = drivetrain.meshes[i].params;
-      auto shown = [&](Invalid bad) {
-        bad.key = config::MeshKeyPath(i, bad.key);
-        return bad;
-      };
-      for (const auto& key : Keys())
-        if (MeshSectionKey(key) && key.kind != Kind::kList)
-          if (auto bad = CheckRange(key, mesh, 0, key.path)) return shown(*bad);
-      if (auto bad = CheckMeshModel(mesh.gear)) return shown(*bad);
-    }
+  // a drivetrain mesh's sections, by the keys of the sections they hold
+  for (std::size_t i = 0; i < drivetrain.meshes.size(); ++i) {
+    Config mesh;
+    mesh.gear = drivetrain.meshes[i].params;
+    for (const auto& key : Keys())
+      if (MeshSectionKey(key) && key.kind != Kind::kList)
+        if (auto bad = CheckRange(key, mesh, 0, key.path))
+          return Invalid{config::MeshKeyPath(i, bad->key), bad->message};
   }
-  for (std::size_t i = 0; i < gear.disturbance.size(); ++i)
-    if (auto bad = LoadDisturbance::CheckTerm(gear.disturbance[i], "load.disturbance[" + std::to_string(i) + "]"))
-      return bad;
-  if (auto bad = task.Check()) return bad;
-  if (auto bad = sampling.Check(task)) return bad;
-  if (auto bad = windows.Check(task, sampling)) return bad;
-  if (auto bad = numerics.Check(sampling)) return bad;
-  if (auto bad = CheckControl(control)) return bad;
-  if (auto bad = learning.Check()) return Invalid{"learning." + bad->field, bad->message};
-  // the learning window matters only where learning runs (--trials 0 is a baseline study)
-  if (learning.trials > 0) {
-    char window[96];
-    std::snprintf(window, sizeof window, "the learning window [%g, %g] s", learning.window_start_s,
-                  learning.window_end_s);
-    if (!(learning.window_start_s < task.horizon_s))
-      return Invalid{"learning.window_start_s", window + (" starts past the horizon " + Seconds(task.horizon_s))};
-    if (!(learning.window_end_s <= task.horizon_s))
-      return Invalid{"learning.window_end_s", window + (" ends past the horizon " + Seconds(task.horizon_s))};
-    // the window must weigh at least one grid sample, or learning silently does nothing
-    const double fs = sampling.rate_Hz;
-    const long k0 = std::max(0L, static_cast<long>(std::floor(learning.window_start_s * fs)));
-    const long k1 = static_cast<long>(std::ceil(learning.window_end_s * fs));
-    long held = 0;
-    for (long k = k0; k <= k1 && held == 0; ++k)
-      if (learner::RaisedCosine(static_cast<double>(k) / fs, learning.window_start_s, learning.window_end_s,
-                                learning.window_ramp_s) > 0.0)
-        ++held;
-    if (held == 0) {
-      char msg[160];
-      std::snprintf(msg, sizeof msg, "the learning window (%.9g, %.9g) s holds no sample of the %g Hz grid with a "
-                    "nonzero weight: widen it", learning.window_start_s, learning.window_end_s, fs);
-      return Invalid{"learning.window_end_s", msg};
-    }
-  }
-  // a learning run keeps every trial's executed input (and at most 11 records: the memory
-  // rule of docs/architecture.md), 8 bytes a sample: at most 4 GiB of them
-  const double samples = sampling.SamplesOf(task);
-  constexpr double kMaxInputSamples = 536870912.0;  // 2^29 x 8 bytes = 4 GiB
-  if (samples * (learning.trials + 1) > kMaxInputSamples) {
-    char msg[200];
-    std::snprintf(msg, sizeof msg, "a run of %d trials of %lld samples keeps their executed inputs, %.1f GiB; at "
-                  "most 4 GiB (fewer trials, or a shorter horizon)", learning.trials + 1,
-                  static_cast<long long>(samples), samples * (learning.trials + 1) * 8.0 / 1073741824.0);
-    return Invalid{"learning.trials", msg};
-  }
-  return std::nullopt;
+  // then what relates keys to each other
+  return LearningProblem::Check();
+}
+
+Config WithProblem(const Config& config, const LearningProblem& problem) {
+  Config c = config;
+  static_cast<LearningProblem&>(c) = problem;
+  return c;
 }
 
 void Validate(const Config& config) {

@@ -28,7 +28,7 @@ const std::vector<AblationCase>& AblationCases() {
   return cases;
 }
 
-void AblationCase::Apply(Config* c) const {
+void AblationCase::Apply(TrialProblem* c) const {
   std::string law;  // set only by a case that replaces the law
   change(&c->terms, &law);
   if (law.empty()) return;
@@ -36,12 +36,12 @@ void AblationCase::Apply(Config* c) const {
   for (auto& m : c->drivetrain.meshes) m.params.contact_law = law;  // every mesh's law
 }
 
-void AblationCase::ApplyToMesh(Config* c, std::size_t m) const {
+void AblationCase::ApplyToMesh(TrialProblem* c, std::size_t m) const {
   DrivetrainMesh& mesh = c->drivetrain.meshes.at(m);
   change(&mesh.terms, &mesh.params.contact_law);
 }
 
-std::vector<AblationRun> AblationPlan(const Config& config) {
+std::vector<AblationRun> AblationPlan(const TrialProblem& config) {
   std::vector<AblationRun> plan;
   for (const auto& c : AblationCases()) plan.push_back({c.key, c.label, "", &c});
   const auto& meshes = config.drivetrain.meshes;
@@ -76,10 +76,10 @@ std::vector<AblationRun> AblationPlan(const Config& config) {
   return plan;
 }
 
-std::vector<TrialOutcome> RunAblation(const Config& config, bool check) {
+std::vector<TrialOutcome> RunAblation(const TrialProblem& config, bool check) {
   std::vector<TrialOutcome> out;
   for (const auto& run : AblationPlan(config)) {
-    Config cfg = config;
+    TrialProblem cfg = config;
     if (run.mesh.empty()) {
       run.base->Apply(&cfg);
     } else {

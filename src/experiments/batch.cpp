@@ -1,8 +1,6 @@
 #include "gearilc/experiments/batch.hpp"
 
 
-#include "gearilc/config/config.hpp"
-#include "gearilc/version.hpp"
 
 namespace gearilc {
 
@@ -14,17 +12,16 @@ std::string BatchKey(const std::string& config_hash, std::uint64_t seed, const s
   return config_hash + "-seed-" + std::to_string(seed) + "-gearsim-" + version;
 }
 
-std::string BatchKey(const Config& config, std::uint64_t seed) { return BatchKey(ConfigHash(config), seed, kVersion); }
-
-BatchResult RunBatch(const Config& config, const BatchOptions& o, CaseStore* store) {
-  Validate(config);
+BatchResult RunBatch(const LearningProblem& config, const PerturbOptions& perturb, const BatchOptions& o,
+                     CaseStore* store) {
+  RequireValid(config);
   EngineOptions e;
   e.items = o.cases;
   e.jobs = o.jobs;
   e.shard_index = o.shard_index;
   e.shard_count = o.shard_count;
   e.on_progress = o.on_progress;
-  auto run = RunItems<CaseRecord>(e, store, [&](long i) { return RunCase(config, o.seed, i, o.on_case); });
+  auto run = RunItems<CaseRecord>(e, store, [&](long i) { return RunCase(config, perturb, o.seed, i, o.on_case); });
   BatchResult result;
   result.records = std::move(run.records);
   result.resumed = run.resumed;

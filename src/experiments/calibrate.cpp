@@ -17,6 +17,7 @@
 #include <set>
 #include <thread>
 
+#include "gearilc/config/error.hpp"
 #include "gearilc/experiments/ablate.hpp"
 #include "gearilc/experiments/trial.hpp"
 #include "gearilc/integrate/signals.hpp"
@@ -78,7 +79,7 @@ double SeriesResidual(const Trace& tr, const CalibrationTarget& t) {
 
 }  // namespace
 
-Evaluation Evaluate(const ConfigMaker& make, const CalibrationSpec& spec, const std::vector<double>& x, int jobs) {
+Evaluation Evaluate(const ProblemMaker& make, const CalibrationSpec& spec, const std::vector<double>& x, int jobs) {
   Evaluation e;
   e.x = x;
   std::vector<std::string> cases;
@@ -88,12 +89,12 @@ Evaluation Evaluate(const ConfigMaker& make, const CalibrationSpec& spec, const 
   std::vector<std::string> failures(cases.size());
   std::vector<TrialOutcome> results(cases.size());
   try {
-    const Config base = make(CalibrationOverrides(spec, x));
+    const LearningProblem base = make(CalibrationOverrides(spec, x));
     std::vector<std::thread> pool;
     std::atomic<std::size_t> next{0};
     auto worker = [&]() {
       for (std::size_t i = next++; i < cases.size(); i = next++) {
-        Config c = base;
+        LearningProblem c = base;
         for (const auto& a : AblationCases())
           if (a.key == cases[i]) a.Apply(&c);
         try {
@@ -163,7 +164,7 @@ const char* NloptName(nlopt::result r) {
 }
 
 struct Search {
-  const ConfigMaker& make;
+  const ProblemMaker& make;
   const CalibrationSpec& spec;
   int jobs;
   EvaluationStore* store;
@@ -213,7 +214,7 @@ struct Search {
 
 }  // namespace
 
-CalibrationResult Calibrate(const ConfigMaker& make, const CalibrationSpec& spec, const std::vector<double>& x0,
+CalibrationResult Calibrate(const ProblemMaker& make, const CalibrationSpec& spec, const std::vector<double>& x0,
                             int jobs, EvaluationStore* store,
                             const std::function<void(const CalibrationProgress&)>& progress) {
   const std::size_t n = spec.parameters.size();

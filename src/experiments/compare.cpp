@@ -17,11 +17,10 @@ double MaxSpeedDeviation(const Trace& tr, const Task& task) {
 
 }  // namespace
 
-CompareResult RunCompare(const Config& config) {
-  Validate(config);
+CompareResult RunCompare(const LearningProblem& config, const CompareOptions& o) {
+  RequireValid(config);
   CompareResult out;
   const double x_bias = MakeSystem(config)->x_bias_m();
-  const auto& o = config.compare;
 
   // CF-ILC first: its baseline is the no-control row
   out.learning = RunLearning(config);

@@ -30,7 +30,7 @@ namespace {
 
 // scores against the baseline; the input cost is normalised over the retained trials,
 // then the representatives are picked among them
-void ScoreAndSelect(const Config& config, const learner::LowPass& lp, LearningRun* run_out) {
+void ScoreAndSelect(const LearningProblem& config, const learner::LowPass& lp, LearningRun* run_out) {
   LearningRun& run = *run_out;
   const auto& o = config.learning;
   const auto perf0 = PerformanceOf(run.baseline.metrics);
@@ -59,13 +59,13 @@ std::size_t RecordBytes(const TrialResult& r) {
 
 }  // namespace
 
-TrialResult SimulateRecord(const Config& config, const std::vector<double>& u_exec_kN) {
+TrialResult SimulateRecord(const TrialProblem& config, const std::vector<double>& u_exec_kN) {
   TrialInput in;
   in.u_kN = u_exec_kN;
   return SimulateWithChannel(*MakeSystem(config), config.sampling, config.numerics, config.control, in);
 }
 
-void RestoreRecords(const Config& config, const std::vector<int>& trials, LearningRun* run) {
+void RestoreRecords(const TrialProblem& config, const std::vector<int>& trials, LearningRun* run) {
   for (int j : trials) {
     if (j <= 0 || !run->Dropped(j)) continue;
     run->results[static_cast<std::size_t>(j)] = SimulateRecord(config, run->u_exec_kN[static_cast<std::size_t>(j)]);
@@ -73,8 +73,8 @@ void RestoreRecords(const Config& config, const std::vector<int>& trials, Learni
   }
 }
 
-LearningRun RunLearning(const Config& config, bool check, const LearningRun* replay) {
-  Validate(config);
+LearningRun RunLearning(const LearningProblem& config, bool check, const LearningRun* replay) {
+  RequireValid(config);
   const auto plant = MakeSystem(config);
   const auto& o = config.learning;
   const std::size_t n = static_cast<std::size_t>(std::lround(config.task.horizon_s * config.sampling.rate_Hz)) + 1;

@@ -56,8 +56,8 @@ ModesResult ComputeModes(const LinearDrivetrain& lin) {
   return r;
 }
 
-ModesResult RunModes(const Config& config) {
-  Validate(config);
+ModesResult RunModes(const TrialProblem& config) {
+  RequireValid(config);
   const DrivetrainParams p = DrivetrainOf(config);
   const Drivetrain d(p, config.task);
   ModesResult r = ComputeModes(d.linear());

@@ -46,8 +46,8 @@ CaseDraw DrawCase(const PerturbOptions& o, std::uint64_t seed, long case_index) 
   return d;
 }
 
-Config ApplyDraw(const Config& base, const CaseDraw& d, std::uint64_t seed, long case_index) {
-  Config c = base;
+LearningProblem ApplyDraw(const LearningProblem& base, const CaseDraw& d, std::uint64_t seed, long case_index) {
+  LearningProblem c = base;
   auto f = [&](FactorGroup g) { return d.factor[static_cast<std::size_t>(g)]; };
   // one mesh's groups: the pair's gear, or every mesh of a drivetrain
   auto mesh = [&](GearParams& g) {
@@ -104,18 +104,18 @@ Config ApplyDraw(const Config& base, const CaseDraw& d, std::uint64_t seed, long
   return c;
 }
 
-CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index, const CaseObserver& observe) {
+CaseRecord RunCase(const LearningProblem& base, const PerturbOptions& options, std::uint64_t seed, long case_index, const CaseObserver& observe) {
   const auto start = std::chrono::steady_clock::now();
   CaseRecord r;
   r.index = case_index;
-  r.draw = DrawCase(base.perturb, seed, case_index);
-  Config cfg = ApplyDraw(base, r.draw, seed, case_index);
+  r.draw = DrawCase(options, seed, case_index);
+  LearningProblem cfg = ApplyDraw(base, r.draw, seed, case_index);
   try {
     // the full CF-ILC learning (its trial 0 is the paired baseline) ...
     cfg.learning.rollback = true;
     LearningRun rb = RunLearning(cfg);
     // ... and the rollback-disabled audit on the same sampled plant
-    Config nr_cfg = cfg;
+    LearningProblem nr_cfg = cfg;
     nr_cfg.learning.rollback = false;
     const LearningRun nr = RunLearning(nr_cfg, false, &rb);
     const auto& b = rb.baseline.metrics;

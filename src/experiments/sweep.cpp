@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "gearilc/config/error.hpp"
 #include "gearilc/experiments/learning.hpp"
 #include "gearilc/experiments/trial.hpp"
 
@@ -65,7 +66,7 @@ void Orders(const TrialMetrics& m, SweepPoint* pt) {
 
 // one point; x0: the continuation's start (none: the nominal initial state); returns the
 // state the trial ended in
-std::optional<StateVector> RunPoint(const ConfigMaker& make, const SweepSpec& spec, long p, int branch,
+std::optional<StateVector> RunPoint(const ProblemMaker& make, const SweepSpec& spec, long p, int branch,
                                     const std::optional<StateVector>& x0, SweepPoint* pt) {
   const auto start = std::chrono::steady_clock::now();
   pt->point = p;
@@ -73,7 +74,7 @@ std::optional<StateVector> RunPoint(const ConfigMaker& make, const SweepSpec& sp
   pt->values = spec.ValuesAt(p);
   std::optional<StateVector> end;
   try {
-    const Config c = make(spec.OverridesAt(p));
+    const LearningProblem c = make(spec.OverridesAt(p));
     if (spec.learning) {
       const LearningRun run = RunLearning(c, false);
       pt->metrics = run.baseline.metrics;
@@ -112,7 +113,7 @@ std::optional<StateVector> RunPoint(const ConfigMaker& make, const SweepSpec& sp
 
 }  // namespace
 
-SweepItem RunSweepItem(const ConfigMaker& make, const SweepSpec& spec, long item) {
+SweepItem RunSweepItem(const ProblemMaker& make, const SweepSpec& spec, long item) {
   SweepItem out;
   out.index = item;
   if (spec.continuation == Continuation::kNone) {

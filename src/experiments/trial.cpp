@@ -7,14 +7,14 @@
 
 namespace gearilc {
 
-Plant MakePlant(const Config& c) { return Plant(ApplyTerms(c.gear, c.terms), c.task); }
+Plant MakePlant(const TrialProblem& c) { return Plant(ApplyTerms(c.gear, c.terms), c.task); }
 
-std::unique_ptr<const HybridSystem> MakeSystem(const Config& c) {
+std::unique_ptr<const HybridSystem> MakeSystem(const TrialProblem& c) {
   if (c.drivetrain.empty()) return std::make_unique<Plant>(MakePlant(c));
   return std::make_unique<Drivetrain>(DrivetrainOf(c), c.task);
 }
 
-DrivetrainParams DrivetrainOf(const Config& c) {
+DrivetrainParams DrivetrainOf(const TrialProblem& c) {
   if (!c.drivetrain.empty()) {
     DrivetrainParams p = c.drivetrain;
     for (auto& m : p.meshes) m.params = ApplyTerms(m.params, BothTerms(c.terms, m.terms));
@@ -74,7 +74,7 @@ ConvergenceReport CompareMetrics(const TrialMetrics& nominal, const TrialMetrics
   return r;
 }
 
-TrialResult SimulateTightened(const HybridSystem& plant, const Config& config, const TrialInput& input) {
+TrialResult SimulateTightened(const HybridSystem& plant, const TrialProblem& config, const TrialInput& input) {
   const Numerics tight = config.numerics.Tightened(config.check.tighten_factor);
   try {
     return SimulateWithChannel(plant, config.sampling, tight, config.control, input);
@@ -85,7 +85,7 @@ TrialResult SimulateTightened(const HybridSystem& plant, const Config& config, c
   }
 }
 
-TrialMetrics MetricsOf(const TrialResult& result, const Config& config) {
+TrialMetrics MetricsOf(const TrialResult& result, const TrialProblem& config) {
   const Windows w = config.windows.Effective(config.task);
   const auto& d = config.drivetrain;
   if (d.empty() || result.trace.meshes.empty())
@@ -107,9 +107,9 @@ TrialMetrics MetricsOf(const TrialResult& result, const Config& config) {
   return flat;
 }
 
-TrialOutcome RunTrial(const Config& config, const std::string& name, bool check,
+TrialOutcome RunTrial(const TrialProblem& config, const std::string& name, bool check,
                       const TrialInput& input) {
-  Validate(config);
+  RequireValid(config);
   const auto system = MakeSystem(config);
   const HybridSystem& plant = *system;
   TrialOutcome out;

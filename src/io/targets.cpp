@@ -263,7 +263,7 @@ CalibrationSpec LoadCalibrationSpec(const std::string& path) {
   return LoadCalibrationSpecFromString(ss.str(), path);
 }
 
-std::vector<double> CalibrationStartFromString(const CalibrationSpec& spec, const Config& base, const ConfigMaker& make,
+std::vector<double> CalibrationStartFromString(const CalibrationSpec& spec, const Config& base, const ProblemMaker& make,
                                                const std::string& text, const std::string& source) {
   const Reader r(source);
   // the parameters' nodes, for their positions (the file as loaded; 1:1 where a node is not there)
@@ -297,7 +297,7 @@ std::vector<double> CalibrationStartFromString(const CalibrationSpec& spec, cons
   return x0;
 }
 
-std::vector<double> CalibrationStart(const CalibrationSpec& spec, const Config& base, const ConfigMaker& make,
+std::vector<double> CalibrationStart(const CalibrationSpec& spec, const Config& base, const ProblemMaker& make,
                                      const std::string& path) {
   std::ifstream in(path);
   std::stringstream ss;

@@ -210,4 +210,23 @@ void MeshModel::Observe(const MeshKinematics& k, const Mode& mode, Observation* 
   }
 }
 
+std::optional<Invalid> CheckMeshModel(const GearParams& gear) {
+  switch (gear.stiffness_model) {
+    case StiffnessModel::kHarmonics: break;
+    case StiffnessModel::kTable:
+      if (gear.stiffness_table.empty())
+        return Invalid{"stiffness.table_file", "stiffness.model is table, but no table was read"};
+      if (auto bad = CheckStiffnessTable(gear.stiffness_table))
+        return Invalid{"stiffness.table_file", "row " + std::to_string(bad->row + 1) + ": " + bad->message};
+      break;
+    case StiffnessModel::kIso6336:
+      if (auto bad = CheckIsoModel(gear)) return Invalid{"stiffness.model", "ISO 6336: " + *bad};
+      break;
+  }
+  if (!gear.te_table.empty())
+    if (auto bad = CheckTeTable(gear.te_table))
+      return Invalid{"transmission_error.table_file", "row " + std::to_string(bad->row + 1) + ": " + bad->message};
+  return std::nullopt;
+}
+
 }  // namespace gearilc

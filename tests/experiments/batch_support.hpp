@@ -9,6 +9,7 @@
 
 #include "gearilc/experiments/batch.hpp"
 #include "gearilc/io/batch_folder.hpp"
+#include "gearilc/version.hpp"
 #include "test_support.hpp"
 
 namespace gearilc::testing {
@@ -40,8 +41,8 @@ inline BatchResult Run(const Config& c, const std::string& out, int jobs, int sh
   o.jobs = jobs;
   o.shard_index = shard;
   o.shard_count = shards;
-  io::FolderJournal journal(out, BatchKey(c, o.seed));
-  return RunBatch(c, o, &journal);
+  io::FolderJournal journal(out, BatchKey(ConfigHash(c), o.seed, kVersion));
+  return RunBatch(c, c.perturb, o, &journal);
 }
 
 // the summary of a set of cases without the invocation block (which names the time)

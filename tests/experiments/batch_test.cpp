@@ -68,7 +68,7 @@ TEST_CASE("batch: a failing case is recorded and the batch goes on", "[batch]") 
 
 TEST_CASE("the batch key names the config, the seed and the gearsim version", "[batch]") {
   const Config c = Small();
-  const std::string k = BatchKey(c, 7);
+  const std::string k = BatchKey(ConfigHash(c), 7, kVersion);
   CHECK(k == ConfigHash(c) + "-seed-7-gearsim-" + kVersion);
   CHECK(BatchKey(ConfigHash(c), 7, "0.1.0") != k);
 }

@@ -13,7 +13,7 @@
 using namespace gearilc;
 
 namespace {
-ConfigMaker Maker() {
+ProblemMaker Maker() {
   return [](const std::vector<std::string>& o) { return LoadConfig(testing::SourcePath("configs/nominal.yaml"), o); };
 }
 

@@ -11,7 +11,7 @@
 using namespace gearilc;
 
 TEST_CASE("compare: line-of-action learning beats the speed-channel PIDs on both metrics", "[pid][compare]") {
-  const CompareResult r = RunCompare(testing::Nominal());
+  const CompareResult r = RunCompare(testing::Nominal(), testing::Nominal().compare);
   REQUIRE(r.rows.size() == 4);
   const auto& pid = r.rows[1];
   const auto& ipid = r.rows[2];
@@ -28,7 +28,7 @@ TEST_CASE("compare: line-of-action learning beats the speed-channel PIDs on both
 TEST_CASE("compare: the no-control row is the learning run's baseline, suppression is against it", "[compare]") {
   Config c = testing::Nominal();
   c.learning.trials = 2;
-  const CompareResult r = RunCompare(c);
+  const CompareResult r = RunCompare(c, c.compare);
   CHECK(r.rows[0].trial.metrics.dte_ac_rms_um == r.learning.baseline.metrics.dte_ac_rms_um);
   const auto& pid = r.rows[1];
   const double expect = 100.0 * (r.rows[0].trial.metrics.dte_ac_rms_um - pid.trial.metrics.dte_ac_rms_um) /
@@ -36,5 +36,5 @@ TEST_CASE("compare: the no-control row is the learning run's baseline, suppressi
   CHECK(pid.dte_suppression_pct == Approx(expect).epsilon(1e-12));
   Config bad = c;
   bad.compare.accel_bound_rad_per_s2 = -1.0;
-  CHECK_THROWS_AS(RunCompare(bad), ConfigError);
+  CHECK_THROWS_AS(Validate(bad), ConfigError);  // the comparators' ranges are the config's keys
 }

@@ -27,36 +27,36 @@ TEST_CASE("every factor group scales exactly its members, and the floor binds", 
   // one group at a time at 1.5: its members scale by 1.5, everything else is untouched
   struct Member {
     FactorGroup group;
-    double (*get)(const Config&);
+    double (*get)(const LearningProblem&);
     double epsilon = 1e-15;
   };
   const Member members[] = {
-      {FactorGroup::kStiffness, [](const Config& c) { return c.gear.mesh_stiffness_N_per_m; }},
-      {FactorGroup::kStiffness, [](const Config& c) { return c.gear.harmonics[0].amplitude_N_per_m; }},
-      {FactorGroup::kSpeed, [](const Config& c) { return c.task.high_speed_rad_per_s; }},
-      {FactorGroup::kSpeed, [](const Config& c) { return c.task.low_speed_rad_per_s; }},
-      {FactorGroup::kResistance, [](const Config& c) { return c.gear.speed_linear_N_s_per_rad; }},
-      {FactorGroup::kResistance, [](const Config& c) { return c.gear.speed_quadratic_N_s2_per_rad2; }},
-      {FactorGroup::kBacklash, [](const Config& c) { return c.gear.half_backlash_m; }},
-      {FactorGroup::kDamping, [](const Config& c) { return c.gear.contact_damping_N_s_per_m; }},
-      {FactorGroup::kLoad, [](const Config& c) { return c.gear.static_load_N; }},
-      {FactorGroup::kTe, [](const Config& c) { return c.gear.te_amplitude_m; }},
-      {FactorGroup::kInertiaPinion, [](const Config& c) { return c.gear.inertia_pinion_kg_m2; }},
-      {FactorGroup::kInertiaGear, [](const Config& c) { return c.gear.inertia_gear_kg_m2; }},
+      {FactorGroup::kStiffness, [](const LearningProblem& c) { return c.gear.mesh_stiffness_N_per_m; }},
+      {FactorGroup::kStiffness, [](const LearningProblem& c) { return c.gear.harmonics[0].amplitude_N_per_m; }},
+      {FactorGroup::kSpeed, [](const LearningProblem& c) { return c.task.high_speed_rad_per_s; }},
+      {FactorGroup::kSpeed, [](const LearningProblem& c) { return c.task.low_speed_rad_per_s; }},
+      {FactorGroup::kResistance, [](const LearningProblem& c) { return c.gear.speed_linear_N_s_per_rad; }},
+      {FactorGroup::kResistance, [](const LearningProblem& c) { return c.gear.speed_quadratic_N_s2_per_rad2; }},
+      {FactorGroup::kBacklash, [](const LearningProblem& c) { return c.gear.half_backlash_m; }},
+      {FactorGroup::kDamping, [](const LearningProblem& c) { return c.gear.contact_damping_N_s_per_m; }},
+      {FactorGroup::kLoad, [](const LearningProblem& c) { return c.gear.static_load_N; }},
+      {FactorGroup::kTe, [](const LearningProblem& c) { return c.gear.te_amplitude_m; }},
+      {FactorGroup::kInertiaPinion, [](const LearningProblem& c) { return c.gear.inertia_pinion_kg_m2; }},
+      {FactorGroup::kInertiaGear, [](const LearningProblem& c) { return c.gear.inertia_gear_kg_m2; }},
       // the control groups scale the learner's settings (1 - q_f loses digits: 1e-12)
-      {FactorGroup::kGain, [](const Config& c) { return c.learning.gamma0; }},
-      {FactorGroup::kGain, [](const Config& c) { return c.learning.gamma_max; }},
-      {FactorGroup::kRetention, [](const Config& c) { return 1.0 - c.learning.q_f; }, 1e-12},
-      {FactorGroup::kCutoff, [](const Config& c) { return c.learning.cutoff_Hz; }},
-      {FactorGroup::kBounds, [](const Config& c) { return c.learning.u_min_kN; }},
-      {FactorGroup::kBounds, [](const Config& c) { return c.learning.u_max_kN; }},
-      {FactorGroup::kBounds, [](const Config& c) { return c.learning.du_max_kN; }},
+      {FactorGroup::kGain, [](const LearningProblem& c) { return c.learning.gamma0; }},
+      {FactorGroup::kGain, [](const LearningProblem& c) { return c.learning.gamma_max; }},
+      {FactorGroup::kRetention, [](const LearningProblem& c) { return 1.0 - c.learning.q_f; }, 1e-12},
+      {FactorGroup::kCutoff, [](const LearningProblem& c) { return c.learning.cutoff_Hz; }},
+      {FactorGroup::kBounds, [](const LearningProblem& c) { return c.learning.u_min_kN; }},
+      {FactorGroup::kBounds, [](const LearningProblem& c) { return c.learning.u_max_kN; }},
+      {FactorGroup::kBounds, [](const LearningProblem& c) { return c.learning.du_max_kN; }},
   };
   for (int g = 0; g < kNumFactorGroups; ++g) {
     CaseDraw d;
     d.factor.fill(1.0);
     d.factor[static_cast<std::size_t>(g)] = 1.5;
-    const Config c = ApplyDraw(base, d, 1, 0);
+    const LearningProblem c = ApplyDraw(base, d, 1, 0);
     for (const auto& m : members) {
       INFO("group " << FactorGroupName(static_cast<FactorGroup>(g)) << ", member of " << FactorGroupName(m.group));
       CHECK(m.get(c) == Approx(m.get(base) * (static_cast<int>(m.group) == g ? 1.5 : 1.0)).epsilon(m.epsilon));
@@ -81,7 +81,7 @@ TEST_CASE("a draw scales its groups together", "[perturb]") {
   d.factor[static_cast<int>(FactorGroup::kSpeed)] = 0.9;
   d.factor[static_cast<int>(FactorGroup::kResistance)] = 1.3;
   d.noise_um = 0.2;
-  const Config c = ApplyDraw(base, d, 1, 0);
+  const LearningProblem c = ApplyDraw(base, d, 1, 0);
   CHECK(c.gear.mesh_stiffness_N_per_m == Approx(1.1 * base.gear.mesh_stiffness_N_per_m));
   CHECK(c.gear.harmonics[1].amplitude_N_per_m / c.gear.mesh_stiffness_N_per_m ==
         Approx(base.gear.harmonics[1].amplitude_N_per_m / base.gear.mesh_stiffness_N_per_m));

@@ -26,7 +26,7 @@ TEST_CASE("the grid: the last axis fastest, assignments as a user types them", "
 }
 
 TEST_CASE("a point is the trial of its config; a branch runs its points in order, up or down", "[sweep]") {
-  const ConfigMaker make = [](const std::vector<std::string>& o) {
+  const ProblemMaker make = [](const std::vector<std::string>& o) {
     return LoadConfig(testing::SourcePath("configs/nominal.yaml"), o);
   };
   SweepSpec s;
@@ -48,7 +48,7 @@ TEST_CASE("a point is the trial of its config; a branch runs its points in order
 }
 
 TEST_CASE("a continuation point starts at the previous end, at its own speed", "[sweep]") {
-  const ConfigMaker make = [](const std::vector<std::string>& o) {
+  const ProblemMaker make = [](const std::vector<std::string>& o) {
     return LoadConfig(testing::SourcePath("configs/nominal.yaml"), o);
   };
   SweepSpec s;
@@ -58,7 +58,7 @@ TEST_CASE("a continuation point starts at the previous end, at its own speed", "
   REQUIRE(down.points.size() == 2);
   // the second point starts where the first ended, at its own initial speed
   const auto first = RunTrial(make({"contact.damping_N_s_per_m=5000"}), "x", false).result.trace;
-  const Config c0 = make({"contact.damping_N_s_per_m=3000"});
+  const LearningProblem c0 = make({"contact.damping_N_s_per_m=3000"});
   TrialInput in;
   in.x0 = StateVector{first.x_rel_m.back(), first.v_rel_m_per_s.back(), first.theta_avg_rad.back(),
                 MakePlant(c0).InitialState()[3]};

@@ -70,7 +70,7 @@ TEST_CASE("the shipped targets file reads under the config reader's rules", "[ta
   CHECK(s.parameters.size() == 7);
   CHECK(s.targets.size() == 18);
   const Config base = LoadNominalConfig();
-  const ConfigMaker make = [](const std::vector<std::string>& o) { return LoadNominalConfig(o); };
+  const ProblemMaker make = [](const std::vector<std::string>& o) { return LoadNominalConfig(o); };
   CHECK(CalibrationStart(s, base, make, testing::SourcePath("configs/calibration/paper.yaml")).size() == 7);
 }
 
@@ -190,7 +190,7 @@ TEST_CASE("every targets-file error names its line and column", "[targets]") {
                    "be >= 0"));
   // against the config: a list element it does not have, a bound a relation between keys refuses
   const Config base = LoadNominalConfig();
-  const ConfigMaker make = [](const std::vector<std::string>& o) { return LoadNominalConfig(o); };
+  const ProblemMaker make = [](const std::vector<std::string>& o) { return LoadNominalConfig(o); };
   auto start_error = [&](const std::string& text) -> std::string {
     try {
       CalibrationStartFromString(LoadCalibrationSpecFromString(text, "t.yaml"), base, make, text, "t.yaml");

@@ -13,51 +13,26 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/experiments/control_options.hpp"  // options only: config needs no experiment
+#include "gearilc/config/error.hpp"
 #include "gearilc/experiments/options.hpp"
+#include "gearilc/experiments/problem.hpp"
 #include "gearilc/io/options.hpp"
-#include "gearilc/learner/options.hpp"
-#include "gearilc/model/drivetrain.hpp"
-#include "gearilc/model/params.hpp"
 
 namespace gearilc {
 
-// everything one config file says
-struct Config {
+// everything one config file says: a learning problem (the plant, its task, grid and
+// numerics, the force channel, the learner), and the options of the experiments and writers
+struct Config : LearningProblem {
   std::string source;                  // file name, for messages ("-": standard input)
   std::vector<std::string> overrides;  // the --set key.path=value assignments applied, in order
-  GearParams gear;
-  ModelTerms terms;
-  Task task;
-  Sampling sampling;
-  Windows windows;
-  Numerics numerics;
-  CheckOptions check;
   OutputOptions output;
-  learner::Options learning;
-  NoiseOptions noise;
   PerturbOptions perturb;
   CompareOptions compare;
-  ControlOptions control;  // the force channel: feedback u_fb and the actuator
-  DrivetrainParams drivetrain;  // empty: the paper's pair of the sections gear ... load
 
   // the one validation: every key's range (key table), then what relates keys to each
-  // other; the key path and a sentence, or nullopt. The loader calls it, and so do the
-  // library's entry points (RunTrial, RunLearning, ...) for a Config built in code.
+  // other (LearningProblem::Check); the key path and a sentence, or nullopt. The loader calls
+  // it; a Config built or changed in code is checked by Validate.
   std::optional<Invalid> Check() const;
-  // the mesh the flat signals and the learner belong to: the pair's gear, or the
-  // drivetrain's controlled mesh (learning.mesh, default the first)
-  const GearParams& ControlledGear() const {
-    if (drivetrain.empty()) return gear;
-    const int m = drivetrain.controlled_mesh.empty() ? 0 : drivetrain.MeshIndex(drivetrain.controlled_mesh);
-    return drivetrain.meshes[static_cast<std::size_t>(m < 0 ? 0 : m)].params;
-  }
-};
-
-// a bad config: what() is the one-line `file:line:col: key.path: message`
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 // path "-" reads standard input; overrides are "key.path=value" (value is YAML), applied
@@ -65,6 +40,10 @@ class ConfigError : public std::runtime_error {
 Config LoadConfig(const std::string& path, const std::vector<std::string>& overrides = {});
 Config LoadConfigFromString(const std::string& yaml_text, const std::string& source_name,
                             const std::vector<std::string>& overrides = {});
+
+// the config with its learning problem replaced (a perturbation case's): its source, its
+// overrides and the options of the experiments and writers stay
+Config WithProblem(const Config& config, const LearningProblem& problem);
 
 // throws ConfigError ("key.path: message") when config.Check() fails
 void Validate(const Config& config);

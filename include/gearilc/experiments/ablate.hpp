@@ -19,9 +19,9 @@ struct AblationCase {
   std::function<void(ModelTerms*, std::string* contact_law)> change;
   bool vibro_impact;  // undamped rows: only the regime is meaningful
   // the case on the whole model: the config's terms, every mesh's contact law
-  void Apply(Config* c) const;
+  void Apply(TrialProblem* c) const;
   // the case on drivetrain mesh m alone
-  void ApplyToMesh(Config* c, std::size_t m) const;
+  void ApplyToMesh(TrialProblem* c, std::size_t m) const;
 };
 const std::vector<AblationCase>& AblationCases();
 
@@ -34,8 +34,8 @@ struct AblationRun {
 };
 // the trials of config's ablation: every case on the whole model, then, on a drivetrain of
 // several meshes, every case but the full model on each mesh in config order
-std::vector<AblationRun> AblationPlan(const Config& config);
+std::vector<AblationRun> AblationPlan(const TrialProblem& problem);
 // the trials in AblationPlan order, each named by its key
-std::vector<TrialOutcome> RunAblation(const Config& config, bool check);
+std::vector<TrialOutcome> RunAblation(const TrialProblem& problem, bool check);
 
 }  // namespace gearilc

@@ -48,8 +48,9 @@ std::vector<long> ShardCases(long cases, int shard_index, int shard_count);
 // the identity every stored case must match: a hash of the resolved config, the seed and
 // the gearsim version (builds that differ numerically never resume into one batch)
 std::string BatchKey(const std::string& config_hash, std::uint64_t seed, const std::string& version);
-std::string BatchKey(const Config& config, std::uint64_t seed);
 
-BatchResult RunBatch(const Config& config, const BatchOptions& options, CaseStore* store);
+// the batch of a learning problem under the perturbation options (its factor spreads)
+BatchResult RunBatch(const LearningProblem& problem, const PerturbOptions& perturb, const BatchOptions& options,
+                     CaseStore* store);
 
 }  // namespace gearilc

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/experiments/sweep.hpp"  // ConfigMaker
+#include "gearilc/experiments/sweep.hpp"  // ProblemMaker
 #include "gearilc/metrics/metrics.hpp"
 
 namespace gearilc {
@@ -89,13 +89,13 @@ struct CalibrationResult {
 std::vector<std::string> MetricNames();
 
 // the targets' cases, each one uncontrolled trial, on up to jobs threads
-Evaluation Evaluate(const ConfigMaker& make, const CalibrationSpec& spec, const std::vector<double>& x, int jobs);
+Evaluation Evaluate(const ProblemMaker& make, const CalibrationSpec& spec, const std::vector<double>& x, int jobs);
 
 // the --set assignments of a parameter vector
 std::vector<std::string> CalibrationOverrides(const CalibrationSpec& spec, const std::vector<double>& x);
 
 // the fit, from x0 (the base config's values, clamped into the bounds)
-CalibrationResult Calibrate(const ConfigMaker& make, const CalibrationSpec& spec, const std::vector<double>& x0,
+CalibrationResult Calibrate(const ProblemMaker& make, const CalibrationSpec& spec, const std::vector<double>& x0,
                             int jobs, EvaluationStore* store,
                             const std::function<void(const CalibrationProgress&)>& progress = {});
 

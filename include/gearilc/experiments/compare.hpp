@@ -24,6 +24,8 @@ struct CompareResult {
   LearningRun learning;  // the CF-ILC run behind the cf_ilc row
 };
 
-CompareResult RunCompare(const Config& config);
+// the comparators of section 3.5 on a learning problem: no control, the two speed-channel
+// PIDs (options) and the CF-ILC trade-off trial
+CompareResult RunCompare(const LearningProblem& problem, const CompareOptions& options);
 
 }  // namespace gearilc

@@ -56,9 +56,9 @@ struct LearningRun {
 };
 
 // a trial's record simulated again from its executed input (what the memory rule dropped)
-TrialResult SimulateRecord(const Config& config, const std::vector<double>& u_exec_kN);
+TrialResult SimulateRecord(const TrialProblem& problem, const std::vector<double>& u_exec_kN);
 // simulate the dropped records of the given trials again (the others are left as they are)
-void RestoreRecords(const Config& config, const std::vector<int>& trials, LearningRun* run);
+void RestoreRecords(const TrialProblem& problem, const std::vector<int>& trials, LearningRun* run);
 
 // the DTE feedback the learner sees for trial j: y = (x_rel - x_bias) 1e6 um, plus white
 // noise uniform in +-noise.amplitude_um drawn from the stream (noise.seed, j)
@@ -75,7 +75,7 @@ learner::TrialMeasures MeasuresOf(const TrialMetrics& m);
 // the two runs cannot differ: up to and including its first rejected trial (the executed
 // input of that trial is the same in both; only the verdict differs). The replayed inputs
 // are checked bit for bit against the recorded ones.
-LearningRun RunLearning(const Config& config, bool check = false,
+LearningRun RunLearning(const LearningProblem& problem, bool check = false,
                         const LearningRun* replay = nullptr);
 
 }  // namespace gearilc

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/experiments/problem.hpp"
 #include "gearilc/model/drivetrain.hpp"
 
 namespace gearilc {
@@ -35,6 +35,6 @@ struct ModesResult {
 
 // the modes of a linear drivetrain (frequencies below 1e-6 Hz are reported as 0)
 ModesResult ComputeModes(const LinearDrivetrain& linear);
-ModesResult RunModes(const Config& config);
+ModesResult RunModes(const TrialProblem& problem);
 
 }  // namespace gearilc

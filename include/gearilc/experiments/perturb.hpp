@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/config/config.hpp"
 #include "gearilc/experiments/learning.hpp"
 
 namespace gearilc {
@@ -45,8 +44,8 @@ struct CaseDraw {
 };
 
 CaseDraw DrawCase(const PerturbOptions& options, std::uint64_t seed, long case_index);
-// the case's config: the base config with the factors applied
-Config ApplyDraw(const Config& base, const CaseDraw& draw, std::uint64_t seed, long case_index);
+// the case's problem: the base problem with the factors applied
+LearningProblem ApplyDraw(const LearningProblem& base, const CaseDraw& draw, std::uint64_t seed, long case_index);
 
 // what one case produced
 struct CaseRecord {
@@ -70,12 +69,12 @@ struct CaseRecord {
 };
 
 // what a case's learning run leaves besides its record (e.g. its traces), given the case's
-// own config; called only for a case whose solver did not fail. The run is the observer's to
+// own problem; called only for a case whose solver did not fail. The run is the observer's to
 // change (RestoreRecords: a record the memory rule dropped)
-using CaseObserver = std::function<void(const CaseRecord&, const Config&, LearningRun&)>;
+using CaseObserver = std::function<void(const CaseRecord&, const LearningProblem&, LearningRun&)>;
 
 // run one case; a solver failure is recorded in the record, not thrown
-CaseRecord RunCase(const Config& base, std::uint64_t seed, long case_index, const CaseObserver& observe = {});
+CaseRecord RunCase(const LearningProblem& base, const PerturbOptions& options, std::uint64_t seed, long case_index, const CaseObserver& observe = {});
 
 // a distribution over the completed cases
 struct Distribution {

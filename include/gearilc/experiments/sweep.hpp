@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/experiments/problem.hpp"
 #include "gearilc/metrics/metrics.hpp"
 
 namespace gearilc {
@@ -61,11 +61,12 @@ struct SweepItem {
   std::vector<SweepPoint> points;
 };
 
-// a point's config from its --set assignments (the app reads the file once)
-using ConfigMaker = std::function<Config(const std::vector<std::string>& overrides)>;
+// a point's problem from its --set assignments (the app reads the file once and returns the
+// config they make, a LearningProblem; a bad assignment throws ConfigError)
+using ProblemMaker = std::function<LearningProblem(const std::vector<std::string>& overrides)>;
 
 // one item; a solver failure is recorded in its point, not thrown (a continuation branch
 // goes on from the nominal initial state after a failed point)
-SweepItem RunSweepItem(const ConfigMaker& make, const SweepSpec& spec, long item);
+SweepItem RunSweepItem(const ProblemMaker& make, const SweepSpec& spec, long item);
 
 }  // namespace gearilc

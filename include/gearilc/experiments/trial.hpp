@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/experiments/problem.hpp"
 #include "gearilc/integrate/integrator.hpp"
 #include "gearilc/metrics/metrics.hpp"
 #include "gearilc/model/plant.hpp"
@@ -17,12 +17,12 @@ namespace gearilc {
 
 // the model a config describes, with its switched-off terms applied: the paper's pair, or
 // the drivetrain of a config with a drivetrain section
-std::unique_ptr<const HybridSystem> MakeSystem(const Config& config);
+std::unique_ptr<const HybridSystem> MakeSystem(const TrialProblem& problem);
 // the paper's pair of a config (its gear, task and terms)
-Plant MakePlant(const Config& config);
+Plant MakePlant(const TrialProblem& problem);
 // the drivetrain a config describes, its switched-off terms applied: its drivetrain section,
 // or the paper's pair as two bodies (pinion, gear), one mesh and its load on the line of action
-DrivetrainParams DrivetrainOf(const Config& config);
+DrivetrainParams DrivetrainOf(const TrialProblem& problem);
 
 // one metric repeated at tightened tolerances
 struct MetricCheck {
@@ -41,7 +41,7 @@ ConvergenceReport CompareMetrics(const TrialMetrics& nominal, const TrialMetrics
                                  const CheckOptions& options);
 
 // a trial's metrics under its config: the effective windows, every excited order in the fit
-TrialMetrics MetricsOf(const TrialResult& result, const Config& config);
+TrialMetrics MetricsOf(const TrialResult& result, const TrialProblem& problem);
 
 // an executed trial and what was measured on it
 struct TrialOutcome {
@@ -53,10 +53,10 @@ struct TrialOutcome {
 
 // the same trial at the tolerances of --check (numerics tightened by check.tighten_factor);
 // a solver failure there says so
-TrialResult SimulateTightened(const HybridSystem& plant, const Config& config, const TrialInput& input);
+TrialResult SimulateTightened(const HybridSystem& plant, const TrialProblem& problem, const TrialInput& input);
 
 // one uncontrolled trial of config (u = 0 unless input is given); throws SolverFailure
-TrialOutcome RunTrial(const Config& config, const std::string& name, bool check,
+TrialOutcome RunTrial(const TrialProblem& problem, const std::string& name, bool check,
                       const TrialInput& input = {});
 
 }  // namespace gearilc

@@ -37,9 +37,9 @@ CalibrationSpec LoadCalibrationSpecFromString(const std::string& text, const std
 // A key the config does not have (a list element that is not there) or a bound the config
 // refuses (make({key=bound}) throws: a relation between keys) is a ConfigError at the
 // parameter's key or bound in the targets file (path, or text named source, as loaded)
-std::vector<double> CalibrationStart(const CalibrationSpec& spec, const Config& base, const ConfigMaker& make,
+std::vector<double> CalibrationStart(const CalibrationSpec& spec, const Config& base, const ProblemMaker& make,
                                      const std::string& path);
-std::vector<double> CalibrationStartFromString(const CalibrationSpec& spec, const Config& base, const ConfigMaker& make,
+std::vector<double> CalibrationStartFromString(const CalibrationSpec& spec, const Config& base, const ProblemMaker& make,
                                                const std::string& text, const std::string& source);
 
 }  // namespace gearilc

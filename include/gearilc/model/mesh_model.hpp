@@ -8,6 +8,7 @@
 // a drivetrain holds one per mesh.
 
 #include <memory>
+#include <optional>
 
 #include "gearilc/model/contact_law.hpp"
 #include "gearilc/model/hybrid_system.hpp"
@@ -21,6 +22,10 @@ namespace gearilc {
 // the kinematics a mesh sees: x_rel and v_rel along its line of action, the rigid angle
 // and speed of its pinion
 using MeshKinematics = MeshState;
+
+// what relates a mesh model's parameters to each other: the stiffness model's table or ISO
+// 6336 data, the TE table; the key path of the section it was read from, or nullopt
+std::optional<Invalid> CheckMeshModel(const GearParams& gear);
 
 class MeshModel {
  public:

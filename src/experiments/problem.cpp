@@ -1,0 +1,99 @@
+#include "gearilc/experiments/problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "gearilc/config/error.hpp"
+#include "gearilc/config/key_table.hpp"
+#include "gearilc/learner/window.hpp"
+#include "gearilc/model/disturbance.hpp"
+#include "gearilc/model/mesh_model.hpp"
+
+namespace gearilc {
+
+namespace {
+
+// "0.2 s": a time as a message shows it
+std::string Seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g s", t);
+  return buf;
+}
+
+}  // namespace
+
+std::optional<Invalid> TrialProblem::Check() const {
+  // the paper's pair, or the drivetrain and each mesh (a mesh's paths are its own)
+  if (drivetrain.empty()) {
+    if (auto bad = gear.Check()) return bad;
+    if (auto bad = CheckMeshModel(gear)) return bad;
+  } else {
+    if (auto bad = drivetrain.Check()) return bad;
+    for (std::size_t i = 0; i < drivetrain.meshes.size(); ++i)
+      if (auto bad = CheckMeshModel(drivetrain.meshes[i].params))
+        return Invalid{config::MeshKeyPath(i, bad->key), bad->message};
+  }
+  for (std::size_t i = 0; i < gear.disturbance.size(); ++i)
+    if (auto bad = LoadDisturbance::CheckTerm(gear.disturbance[i], "load.disturbance[" + std::to_string(i) + "]"))
+      return bad;
+  if (auto bad = task.Check()) return bad;
+  if (auto bad = sampling.Check(task)) return bad;
+  if (auto bad = windows.Check(task, sampling)) return bad;
+  if (auto bad = numerics.Check(sampling)) return bad;
+  if (auto bad = CheckControl(control)) return bad;
+  return std::nullopt;
+}
+
+std::optional<Invalid> LearningProblem::Check() const {
+  if (auto bad = TrialProblem::Check()) return bad;
+  if (auto bad = learning.Check()) return Invalid{"learning." + bad->field, bad->message};
+  // the learning window matters only where learning runs (--trials 0 is a baseline study)
+  if (learning.trials > 0) {
+    char window[96];
+    std::snprintf(window, sizeof window, "the learning window [%g, %g] s", learning.window_start_s,
+                  learning.window_end_s);
+    if (!(learning.window_start_s < task.horizon_s))
+      return Invalid{"learning.window_start_s", window + (" starts past the horizon " + Seconds(task.horizon_s))};
+    if (!(learning.window_end_s <= task.horizon_s))
+      return Invalid{"learning.window_end_s", window + (" ends past the horizon " + Seconds(task.horizon_s))};
+    // the window must weigh at least one grid sample, or learning silently does nothing
+    const double fs = sampling.rate_Hz;
+    const long k0 = std::max(0L, static_cast<long>(std::floor(learning.window_start_s * fs)));
+    const long k1 = static_cast<long>(std::ceil(learning.window_end_s * fs));
+    long held = 0;
+    for (long k = k0; k <= k1 && held == 0; ++k)
+      if (learner::RaisedCosine(static_cast<double>(k) / fs, learning.window_start_s, learning.window_end_s,
+                                learning.window_ramp_s) > 0.0)
+        ++held;
+    if (held == 0) {
+      char msg[160];
+      std::snprintf(msg, sizeof msg, "the learning window (%.9g, %.9g) s holds no sample of the %g Hz grid with a "
+                    "nonzero weight: widen it", learning.window_start_s, learning.window_end_s, fs);
+      return Invalid{"learning.window_end_s", msg};
+    }
+  }
+  // a learning run keeps every trial's executed input (and at most 11 records: the memory
+  // rule of docs/architecture.md), 8 bytes a sample: at most 4 GiB of them
+  const double samples = sampling.SamplesOf(task);
+  constexpr double kMaxInputSamples = 536870912.0;  // 2^29 x 8 bytes = 4 GiB
+  if (samples * (learning.trials + 1) > kMaxInputSamples) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "a run of %d trials of %lld samples keeps their executed inputs, %.1f GiB; at "
+                  "most 4 GiB (fewer trials, or a shorter horizon)", learning.trials + 1,
+                  static_cast<long long>(samples), samples * (learning.trials + 1) * 8.0 / 1073741824.0);
+    return Invalid{"learning.trials", msg};
+  }
+  return std::nullopt;
+}
+
+void RequireValid(const TrialProblem& problem) {
+  if (auto bad = problem.Check()) throw ConfigError(bad->key + ": " + bad->message);
+}
+
+void RequireValid(const LearningProblem& problem) {
+  if (auto bad = problem.Check()) throw ConfigError(bad->key + ": " + bad->message);
+}
+
+}  // namespace gearilc

@@ -371,8 +371,8 @@ MUTANTS = [
     ("a constant task's metric window not to the horizon", "src/config/config.cpp",
      "if (absent(\"windows.mid_end_s\")) c->windows.mid_end_s = std::round((horizon - settle) * 1e12) / 1e12;",
      "if (absent(\"windows.mid_end_s\")) c->windows.mid_end_s = horizon;", "[config]"),
-    ("the learning window checked without learning", "src/config/config.cpp",
-     "  if (learning.trials > 0) {\n    char window[96];", "  if (true) {\n    char window[96];", "[config]"),
+    ("the learning window checked without learning", "src/experiments/problem.cpp",
+     "  if (learning.trials > 0) {\n    char window[96];", "  if (true) {\n    char window[96];", "[config],[problem]"),
     # the memory rule (issue 26)
     ("a dropped record restored from the wrong trial's input", "src/experiments/learning.cpp",
      "run->results[static_cast<std::size_t>(j)] = SimulateRecord(config, run->u_exec_kN[static_cast<std::size_t>(j)]);",

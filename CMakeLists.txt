@@ -81,10 +81,8 @@ endif()
 
 # the library: plant, integrators, metrics, experiments, io
 add_library(gearilc
-  src/config/config.cpp
   src/config/key_table.cpp
-  src/config/docs.cpp
-  src/config/nominal.cpp
+  src/config/reader.cpp
   src/config/table_file.cpp
   src/model/params.cpp
   src/model/hybrid_system.cpp
@@ -117,6 +115,10 @@ add_library(gearilc
   src/experiments/modes.cpp
   src/experiments/sweep.cpp
   src/experiments/calibrate.cpp
+  src/io/keys.cpp
+  src/io/config.cpp
+  src/io/key_docs.cpp
+  src/io/nominal.cpp
   src/io/output_stage.cpp
   src/io/trace_h5.cpp
   src/io/trace_csv.cpp

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/io/config.hpp"
 #include "gearilc/experiments/compare.hpp"
 #include "gearilc/experiments/learning.hpp"
 #include "gearilc/experiments/perturb.hpp"

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/io/config.hpp"
 #include "gearilc/experiments/trial.hpp"
 #include "gearilc/experiments/learning.hpp"
 

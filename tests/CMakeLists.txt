@@ -4,11 +4,8 @@ include(Catch)
 # one test file per source file, named after it
 add_executable(gearsim_tests
   test_main.cpp
-  config/config_test.cpp
   config/key_table_test.cpp
-  config/docs_test.cpp
-  config/nominal_test.cpp
-  config/fuzz_test.cpp
+  config/reader_test.cpp
   config/table_file_test.cpp
   model/mesh_test.cpp
   model/params_test.cpp
@@ -55,6 +52,11 @@ add_executable(gearsim_tests
   experiments/control_test.cpp
   experiments/sweep_test.cpp
   experiments/calibrate_test.cpp
+  io/keys_test.cpp
+  io/config_test.cpp
+  io/config_fuzz_test.cpp
+  io/key_docs_test.cpp
+  io/nominal_test.cpp
   io/batch_folder_test.cpp
   io/sweep_folder_test.cpp
   io/calibration_files_test.cpp

@@ -18,12 +18,20 @@ for h in $(find include/gearilc/learner -name '*.hpp' | sort); do
     echo "FAIL: $h includes gearilc outside learner/"; fail=$((fail + 1))
   else passed=$((passed + 1)); fi
 done
-# the config comes before the stages that run: of experiments/ and io/ it includes only
-# option structs (an *options.hpp, the problems made of them), never an experiment, the
-# integrator or a writer
+# the config stage is the key vocabulary and the reader, before every stage: it includes
+# nothing of gearilc but itself and the model's Invalid (the config file's Config, which
+# composes every stage's options, is io's)
 for f in $(find include/gearilc/config src/config -name '*.hpp' -o -name '*.cpp' | sort); do
-  if grep '#include "gearilc/' "$f" | grep -E '"gearilc/(experiments|io|integrate|metrics)/' | grep -vEq '(options|problem)\.hpp"'; then
-    echo "FAIL: $f includes a later stage: $(grep '#include "gearilc/' "$f" | grep -E '"gearilc/(experiments|io|integrate|metrics)/' | grep -vE '(options|problem)\.hpp"' | tr '\n' ' ')"
+  later=$(grep '#include "gearilc/' "$f" | grep -vE '"gearilc/(config/[a-z_]+|model/invalid)\.hpp"' | tr '\n' ' ')
+  if [ -n "$later" ]; then
+    echo "FAIL: $f includes a later stage: $later"
+    fail=$((fail + 1))
+  else passed=$((passed + 1)); fi
+done
+# an experiment takes its problem and options: nothing of experiments/ includes the config file's Config
+for f in $(find include/gearilc/experiments src/experiments -name '*.hpp' -o -name '*.cpp' | sort); do
+  if grep -qE '#include "gearilc/io/' "$f"; then
+    echo "FAIL: $f includes io/ (an experiment takes its problem, not the config file)"
     fail=$((fail + 1))
   else passed=$((passed + 1)); fi
 done

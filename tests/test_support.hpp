@@ -5,7 +5,7 @@
 #include <iterator>
 #include <string>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/io/config.hpp"
 
 #ifndef GEARSIM_SOURCE_DIR
 #error "GEARSIM_SOURCE_DIR must be defined by the build"

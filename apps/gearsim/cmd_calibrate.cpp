@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "common.hpp"
-#include "gearilc/config/key_table.hpp"
-#include "gearilc/config/nominal.hpp"
+#include "gearilc/io/keys.hpp"
+#include "gearilc/io/nominal.hpp"
 #include "gearilc/integrate/signals.hpp"
 #include "gearilc/io/targets.hpp"
 #include "gearilc/experiments/ablate.hpp"

@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "common.hpp"
-#include "gearilc/config/nominal.hpp"
+#include "gearilc/io/nominal.hpp"
 
 namespace gearsim {
 

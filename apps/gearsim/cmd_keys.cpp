@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "common.hpp"
-#include "gearilc/config/docs.hpp"
+#include "gearilc/io/key_docs.hpp"
 
 namespace gearsim {
 

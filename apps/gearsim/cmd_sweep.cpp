@@ -10,8 +10,8 @@
 #include <limits>
 
 #include "common.hpp"
-#include "gearilc/config/key_table.hpp"
-#include "gearilc/config/nominal.hpp"
+#include "gearilc/io/keys.hpp"
+#include "gearilc/io/nominal.hpp"
 #include "gearilc/io/batch_folder.hpp"
 #include "gearilc/io/output_stage.hpp"
 #include "gearilc/io/sweep_folder.hpp"

@@ -14,7 +14,7 @@
 #include <thread>
 #include <utility>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/io/config.hpp"
 #include "gearilc/experiments/trial.hpp"
 #include "gearilc/io/summary_json.hpp"
 

@@ -7,10 +7,10 @@
 #include <iostream>
 
 #include "common.hpp"
-#include "gearilc/config/key_table.hpp"
+#include "gearilc/io/keys.hpp"
 
 #include "gearilc/config/lexical.hpp"
-#include "gearilc/config/nominal.hpp"
+#include "gearilc/io/nominal.hpp"
 #include "gearilc/integrate/integrator.hpp"
 #include "gearilc/io/output_stage.hpp"
 #include "gearilc/model/plausibility.hpp"
@@ -85,7 +85,7 @@ gearilc::Config LoadOrFail(const ConfigArgs& args, const std::vector<std::string
     for (const auto& w : p.warnings) {
       if (!prefix.empty() && w.key.rfind("load.", 0) == 0) continue;  // the pair's load: not a drivetrain's
       std::string key = w.key;
-      if (!prefix.empty()) key = gearilc::config::MeshKeyPath(r, key);
+      if (!prefix.empty()) key = gearilc::MeshKeyPath(r, key);
       std::fprintf(stderr, "gearsim: %s: %s: %s\n", args.strict ? "error" : "warning", key.c_str(), w.message.c_str());
       ++warned;
     }

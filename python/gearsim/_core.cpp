@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/config/config.hpp"
-#include "gearilc/config/key_table.hpp"
-#include "gearilc/config/nominal.hpp"
+#include "gearilc/io/config.hpp"
+#include "gearilc/io/keys.hpp"
+#include "gearilc/io/nominal.hpp"
 #include "gearilc/experiments/ablate.hpp"
 #include "gearilc/experiments/compare.hpp"
 #include "gearilc/experiments/learning.hpp"

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/config/error.hpp"
 #include "gearilc/config/lexical.hpp"
 
 namespace gearilc::config {

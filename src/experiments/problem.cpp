@@ -6,7 +6,7 @@
 #include <string>
 
 #include "gearilc/config/error.hpp"
-#include "gearilc/config/key_table.hpp"
+#include "gearilc/model/drivetrain.hpp"
 #include "gearilc/learner/window.hpp"
 #include "gearilc/model/disturbance.hpp"
 #include "gearilc/model/mesh_model.hpp"
@@ -33,7 +33,7 @@ std::optional<Invalid> TrialProblem::Check() const {
     if (auto bad = drivetrain.Check()) return bad;
     for (std::size_t i = 0; i < drivetrain.meshes.size(); ++i)
       if (auto bad = CheckMeshModel(drivetrain.meshes[i].params))
-        return Invalid{config::MeshKeyPath(i, bad->key), bad->message};
+        return Invalid{MeshKeyPath(i, bad->key), bad->message};
   }
   for (std::size_t i = 0; i < gear.disturbance.size(); ++i)
     if (auto bad = LoadDisturbance::CheckTerm(gear.disturbance[i], "load.disturbance[" + std::to_string(i) + "]"))

@@ -11,11 +11,11 @@
 #include <set>
 #include <sstream>
 
-#include "gearilc/config/config.hpp"
-#include "gearilc/config/key_table.hpp"
+#include "gearilc/io/config.hpp"
+#include "gearilc/io/keys.hpp"
 #include "gearilc/config/lexical.hpp"
 #include "gearilc/config/table_file.hpp"
-#include "gearilc/config/yaml_scalars.hpp"
+#include "gearilc/config/reader.hpp"
 #include "gearilc/experiments/ablate.hpp"
 #include "gearilc/integrate/signals.hpp"
 

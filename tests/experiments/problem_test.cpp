@@ -2,7 +2,7 @@
 // options of the experiments and writers, and its Check adds every key's range.
 #include <catch2/catch.hpp>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/io/config.hpp"
 #include "gearilc/experiments/problem.hpp"
 #include "gearilc/experiments/trial.hpp"
 #include "test_support.hpp"

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "gearilc/config/config.hpp"
-#include "gearilc/config/nominal.hpp"
+#include "gearilc/io/config.hpp"
+#include "gearilc/io/nominal.hpp"
 #include "gearilc/io/targets.hpp"
 #include "test_support.hpp"
 

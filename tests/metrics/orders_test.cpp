@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/io/config.hpp"
 #include "gearilc/experiments/trial.hpp"
 #include "gearilc/metrics/metrics.hpp"
 #include "gearilc/metrics/orders.hpp"

@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/io/config.hpp"
 #include "gearilc/model/contact_law.hpp"
 #include "gearilc/model/mesh.hpp"
 #include "test_support.hpp"

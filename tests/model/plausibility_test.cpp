@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "gearilc/config/nominal.hpp"
+#include "gearilc/io/nominal.hpp"
 #include "gearilc/model/plausibility.hpp"
 
 using namespace gearilc;

@@ -366,11 +366,20 @@ MUTANTS = [
      "shuffled[b * n + i] = p->raw[i * p->element + b];", "shuffled[i * p->element + b] = p->raw[i * p->element + b];",
      "[h5]"),
     # config defaults and messages (issue 22)
-    ("a key not in the file shown at a position", "src/config/config.cpp",
-     "} else if (at.mark.is_null() || !located_) {", "} else if (!located_) {", "[config]"),
-    ("a constant task's metric window not to the horizon", "src/config/config.cpp",
+    ("a key not in the file shown at a position", "src/config/reader.cpp",
+     "} else if (at.mark.is_null() || !located_) {", "} else if (!located_) {", "[config],[reader]"),
+    ("a constant task's metric window not to the horizon", "src/io/config.cpp",
      "if (absent(\"windows.mid_end_s\")) c->windows.mid_end_s = std::round((horizon - settle) * 1e12) / 1e12;",
      "if (absent(\"windows.mid_end_s\")) c->windows.mid_end_s = horizon;", "[config]"),
+    # the layering: a problem's own checks, the reader on a table of its own
+    ("a drivetrain mesh's model check named by the section's path", "src/experiments/problem.cpp",
+     "return Invalid{MeshKeyPath(i, bad->key), bad->message};", "return Invalid{bad->key, bad->message};",
+     "[problem],[config]"),
+    ("a list's fields not a section of their own", "src/config/reader.cpp",
+     "  sections_.insert(list.path + \"[]\");\n", "", "[reader],[config]"),
+    ("a read value's range unchecked", "src/config/reader.cpp",
+     "if (key.Ranged() && !key.range.Contains(AsNumber(v))) Fail(OriginOf(path), path, RangeMessage(key, AsNumber(v)));",
+     "", "[reader],[config],[targets]"),
     ("the learning window checked without learning", "src/experiments/problem.cpp",
      "  if (learning.trials > 0) {\n    char window[96];", "  if (true) {\n    char window[96];", "[config],[problem]"),
     # the memory rule (issue 26)

@@ -1,10 +1,10 @@
 #pragma once
-// The one table of config keys. Each entry is a key's YAML path, the struct member it sets
-// (a binding), its unit and conversion to the member's SI unit, its range, whether it is
-// required, one line of documentation and the nominal value's provenance; the default is
-// the struct member's own. The reader, the resolved-YAML writer, the range checks,
-// docs/config.md and docs/gearsim.schema.json all come from this table, so adding a key
-// is one entry here plus the struct member.
+// The vocabulary of a key table: what a key of a YAML file is (its path, kind, unit and the
+// conversion to its member's unit, its range, documentation and provenance), and key paths
+// with list indices. A file gearsim reads is described by a table of these and read by the
+// one reader (reader.hpp); the config file's own table, bound to its members, is
+// io/keys.hpp, and the targets file of gearsim calibrate has one too (io/targets.cpp).
+// Nothing here knows a stage.
 
 #include <cstddef>
 #include <cstdint>
@@ -15,19 +15,14 @@
 #include <variant>
 #include <vector>
 
-#include "gearilc/model/invalid.hpp"
-
-namespace gearilc {
-struct Config;
-}
-
 namespace gearilc::config {
 
-// kPath: a file the config names (a CSV table), relative to the config file's folder;
-// kName: a name the config gives (a body, a mesh), letters, digits, _ and -; kSection: a
-// mapping inside a list element that holds keys of top-level sections (a drivetrain mesh's
-// geometry, stiffness, transmission_error and contact), read by those sections' keys
-enum class Kind { kNumber, kInteger, kBoolean, kChoice, kList, kPath, kName, kSection };
+// kPath: a file the document names (a CSV table), relative to the document's folder;
+// kName: a name the document gives (a body, a mesh), letters, digits, _ and -; kWord: any
+// plain word (a key path, a metric's name); kSection: a mapping inside a list element that
+// holds keys of top-level sections (a drivetrain mesh's geometry, stiffness,
+// transmission_error and contact), read by those sections' keys
+enum class Kind { kNumber, kInteger, kBoolean, kChoice, kList, kPath, kName, kSection, kWord };
 
 // how a number in the file becomes the member: the file says mm, the member holds m
 enum class Conversion { kNone, kMilli, kMicro, kDegree, kRpm, kGiga };
@@ -48,13 +43,14 @@ struct Range {
   std::string Describe() const;  // "must be positive", "must lie in (0, 1]", ...
 };
 
-struct Key {
+// a key as the reader, the docs and the range checks see it (no binding)
+struct KeySpec {
   std::string path;          // YAML path: "contact.half_backlash_um"; list fields are "stiffness.harmonics[].order"
   Kind kind = Kind::kNumber;
   std::string unit;          // the file's unit (UDUNITS spelling, "1" for ratios), "" for words and booleans
   Conversion conversion = Conversion::kNone;
   std::string symbol;        // the paper's symbol, named in range messages
-  Range range;
+  Range range;               // a number's; a list's entry count
   std::string range_note;    // appended to a range message
   std::string sanity_note;   // the reason of an upper bound no real gear reaches (named when it is passed)
   std::string sanity_note_low;  // the reason of a lower bound no real gear goes below
@@ -63,56 +59,24 @@ struct Key {
   std::string doc;           // one line
   std::string provenance;    // where the nominal value comes from (P, D, C, A and why)
   std::vector<std::string> aliases;  // deprecated spellings of the whole path, warned once
-  // the key matters only when this holds (task.speed_rpm when task.profile is constant):
-  // required then, and a warning names it when it is given but does not matter
-  bool (*applies)(const Config&, std::size_t element) = nullptr;
-  std::string applies_when;  // "task.profile is constant", for messages and docs
-
-  // kPath: the CSV's columns, how its rows enter the config (fill converts to the member's
-  // units), the model's check of the rows, and the rows' bytes for the config hash
+  std::string applies_when;  // "task.profile is constant": when a conditional key matters, for messages and docs
+  // kPath: the CSV's columns; per column, the key whose range (and sanity bounds) its values
+  // obey ("" none): a table replaces those keys, so it is no looser than they are
   std::vector<std::string> csv_columns;
-  // per column, the key whose range (and sanity bounds) its values obey ("" none): a table
-  // replaces those keys, so it is no looser than they are
   std::vector<std::string> csv_bounds;
-  void (*fill)(Config&, std::size_t element, const std::vector<std::vector<double>>& rows) = nullptr;
-  std::optional<TableProblem> (*check_rows)(const Config&, std::size_t element) = nullptr;
-  std::string (*digest)(const Config&, std::size_t element) = nullptr;
-
-  // the binding; element is the list index for list fields, 0 otherwise
-  Value (*get)(const Config&, std::size_t element) = nullptr;
-  void (*set)(Config&, std::size_t element, const Value&) = nullptr;
-  // kList: the element count, resize, and the fields of one element
-  std::size_t (*size)(const Config&) = nullptr;
-  void (*resize)(Config&, std::size_t) = nullptr;
-  std::vector<Key> fields;
   // kSection: the top-level section whose keys it holds ("gear" for a mesh's geometry)
   std::string section_of;
 
   std::string Name() const;  // the last path component
-  // whether the key matters in c: its own condition, and the drivetrain's rule (with
-  // drivetrain bodies the sections gear, stiffness, transmission_error, contact and load do
-  // not apply; without them no drivetrain key does)
-  bool Applies(const Config& c, std::size_t element) const;
-  std::string AppliesWhen(const Config& c) const;  // when it would, for a message
+  bool Ranged() const { return kind == Kind::kNumber || kind == Kind::kInteger; }
 };
 
-// every key, in the order of the resolved YAML
-const std::vector<Key>& Keys();
-// the key at a path (a deprecated alias resolves to its key), or nullptr
-const Key* FindKey(std::string_view path);
-// a numeric key's value in a config, in the file's units; the path may index a list
-// ("stiffness.harmonics[1].phase_rad"); nullopt for a path that is not a numeric key or an
-// element that is not there
-std::optional<double> FileValue(const Config& config, std::string_view path);
-// a drivetrain mesh's key path ("drivetrain.meshes[1].geometry.module_mm", or with "[]") as
-// the path of the section key it is read by ("gear.module_mm"); nullopt for any other path
-std::optional<std::string> MeshSectionPath(std::string_view path);
-// the other way: a section key's path ("gear.module_mm", "stiffness.mean_N_per_m") as the
-// path of mesh i ("drivetrain.meshes[1].geometry.module_mm")
-std::string MeshKeyPath(std::size_t mesh, std::string_view section_path);
-// a key of the sections a drivetrain mesh holds (gear's geometry keys, stiffness,
-// transmission_error, contact); a table path
-bool IsMeshSectionKey(std::string_view table_path);
+// a range failure's sentence, for the side that failed: "b_half must be >= 0", or past a
+// sanity bound "b_half must be <= 10000 (a sanity bound: ...)"
+std::string RangeMessage(const KeySpec& key, double file_value);
+// a numeric key's value (in the file's units) against the key's own range, in those words;
+// nullopt inside it (or for a key that is not numeric)
+std::optional<std::string> RangeProblem(const KeySpec& key, double file_value);
 
 // the one key-path parser: "stiffness.harmonics[1].phase_rad" is the table path
 // "stiffness.harmonics[].phase_rad" with the indices {1}; a drivetrain mesh's nested path
@@ -123,7 +87,5 @@ struct KeyPath {
   std::vector<std::size_t> indices;
 };
 std::optional<KeyPath> ParseKeyPath(std::string_view path);
-// the numeric (number or integer) key at a path with its indices, or nullptr
-const Key* NumericKeyAt(std::string_view path);
 
 }  // namespace gearilc::config

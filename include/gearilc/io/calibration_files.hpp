@@ -7,7 +7,7 @@
 #include <map>
 #include <string>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/io/config.hpp"
 #include "gearilc/experiments/calibrate.hpp"
 #include "gearilc/io/summary_json.hpp"
 

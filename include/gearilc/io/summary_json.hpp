@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/io/config.hpp"
 #include "gearilc/experiments/compare.hpp"
 #include "gearilc/experiments/learning.hpp"
 #include "gearilc/experiments/modes.hpp"

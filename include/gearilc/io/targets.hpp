@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/io/config.hpp"
 #include "gearilc/experiments/calibrate.hpp"
 
 namespace gearilc {

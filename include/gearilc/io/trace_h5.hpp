@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/io/config.hpp"
 #include "gearilc/integrate/trace.hpp"
 
 namespace gearilc::io {

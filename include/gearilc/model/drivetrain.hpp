@@ -19,6 +19,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gearilc/model/hybrid_system.hpp"
@@ -83,6 +84,11 @@ struct DrivetrainParams {
   int BodyIndex(const std::string& name) const;  // -1 when absent
   int MeshIndex(const std::string& name) const;
 };
+
+// the key path of mesh i's key given by the path of the section key it is read by:
+// "gear.module_mm" is "drivetrain.meshes[1].geometry.module_mm" (a mesh's gear keys are its
+// geometry), "stiffness.mean_N_per_m" is "drivetrain.meshes[1].stiffness.mean_N_per_m"
+std::string MeshKeyPath(std::size_t mesh, std::string_view section_path);
 
 // each body's rigid-motion speed per unit drive speed, by the tooth ratios from the drive body
 // along shafts and meshes; seen (optional): which bodies the drive reaches

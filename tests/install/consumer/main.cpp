@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "gearilc/config/nominal.hpp"
+#include "gearilc/io/nominal.hpp"
 #include "gearilc/experiments/trial.hpp"
 #include "gearilc/learner/supervisor.hpp"
 #include "gearilc/version.hpp"

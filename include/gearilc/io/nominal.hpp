@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/io/config.hpp"
 
 namespace gearilc {
 

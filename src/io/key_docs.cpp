@@ -1,6 +1,6 @@
 // docs/config.md and docs/gearsim.schema.json from the key table.
 
-#include "gearilc/config/docs.hpp"
+#include "gearilc/io/key_docs.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -9,8 +9,8 @@
 #include <map>
 #include <sstream>
 
-#include "gearilc/config/config.hpp"
-#include "gearilc/config/key_table.hpp"
+#include "gearilc/io/config.hpp"
+#include "gearilc/io/keys.hpp"
 #include "gearilc/model/plausibility.hpp"
 
 namespace gearilc::config {
@@ -148,7 +148,8 @@ Json SchemaOf(const Key& k, const Config& defaults) {
       break;
     case Kind::kBoolean: s["type"] = "boolean"; break;
     case Kind::kChoice: s["enum"] = k.choices; break;
-    case Kind::kPath: s["type"] = "string"; break;
+    case Kind::kPath:
+    case Kind::kWord: s["type"] = "string"; break;
     case Kind::kName:
       s["type"] = "string";
       s["pattern"] = "^[A-Za-z_][A-Za-z0-9_]*$";

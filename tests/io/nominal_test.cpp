@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "gearilc/config/nominal.hpp"
+#include "gearilc/io/nominal.hpp"
 #include "test_support.hpp"
 
 using namespace gearilc;

@@ -6,7 +6,7 @@
 //   --set contact.half_backlash_um=-1: b_half must be >= 0
 // The resolved config (every key, defaults filled in) is echoed as YAML and hashed, so a
 // result can always be traced back to the exact inputs that made it. Every key is an entry
-// of the key table (key_table.hpp).
+// of the key table (keys.hpp), read by the one reader (config/reader.hpp).
 
 #include <optional>
 #include <stdexcept>

@@ -9,8 +9,8 @@
 #include <regex>
 #include <sstream>
 
-#include "gearilc/config/config.hpp"
-#include "gearilc/config/nominal.hpp"
+#include "gearilc/io/config.hpp"
+#include "gearilc/io/nominal.hpp"
 #include "test_support.hpp"
 
 using namespace gearilc;

@@ -18,7 +18,7 @@
 #include <regex>
 #include <sstream>
 
-#include "gearilc/config/config.hpp"
+#include "gearilc/io/config.hpp"
 #include "gearilc/experiments/trial.hpp"
 #include "gearilc/integrate/integrator.hpp"
 #include "gearilc/metrics/metrics.hpp"

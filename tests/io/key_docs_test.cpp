@@ -8,8 +8,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "gearilc/config/docs.hpp"
-#include "gearilc/config/key_table.hpp"
+#include "gearilc/io/key_docs.hpp"
+#include "gearilc/io/keys.hpp"
 #include "test_support.hpp"
 
 using namespace gearilc;

@@ -1,4 +1,4 @@
-#include "gearilc/config/nominal.hpp"
+#include "gearilc/io/nominal.hpp"
 
 #include "gearilc/nominal_config_data.hpp"
 

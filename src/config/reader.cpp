@@ -158,10 +158,10 @@ void Shape::Add(const KeySpec& key) {
   for (const auto& a : key.aliases) AddPath(a, &key);
 }
 
-// a list element is a section of its own: "stiffness.harmonics[]"
+// a list element is a section of its own, "stiffness.harmonics[]" (Scan walks into it from
+// its list): its fields are keys, and the names "did you mean" offers there
 void Shape::AddField(const KeySpec& list, const KeySpec& field) {
   keys_[field.path] = &field;
-  sections_.insert(list.path + "[]");
   children_[list.path + "[]"].insert(field.Name());
 }
 

@@ -210,3 +210,16 @@ TEST_CASE("every targets-file error names its line and column", "[targets]") {
   CHECK(x0[0] >= 1000);
   CHECK(x0[0] <= 2000);
 }
+
+TEST_CASE("a targets file is read by the config's reader: its table's ranges, choices and shapes", "[targets]") {
+  CHECK(StartsWith(ErrorOf(kParameters + "targets:\n  - {metric: dte_ac_rms_um, value: 1, weight: 0}\n"),
+                   "t.yaml:4:47: targets[0].weight: must be positive"));
+  CHECK(StartsWith(ErrorOf("parameters:\n  - {key: contact.damping_N_s_per_m, min: 1000, max: 20000, scale: lg}\n" + kTarget),
+                   "t.yaml:2:68: parameters[0].scale: expected one of linear, log, got 'lg'"));
+  CHECK(StartsWith(ErrorOf(kParameters + "targets:\n  - {trace: x.csv, column: dte_um, loss: mse}\n"),
+                   "t.yaml:4:42: targets[0].loss: expected one of rms, got 'mse'"));
+  CHECK(StartsWith(ErrorOf("parameters: {key: x}\n" + kTarget), "t.yaml:1:13: parameters: expected a sequence, got a mapping"));
+  CHECK(StartsWith(ErrorOf(kParameters + "targets:\n  - [1, 2]\n"), "t.yaml:4:5: targets[0]: expected a mapping, got a sequence"));
+  CHECK(StartsWith(ErrorOf(kParameters + kTarget + "options: {target_tolerance: 1, sede: 2}\n"),
+                   "t.yaml:5:32: options.sede: unknown key (did you mean 'seed'?)"));
+}

@@ -380,6 +380,11 @@ MUTANTS = [
     ("a read value's range unchecked", "src/config/reader.cpp",
      "if (key.Ranged() && !key.range.Contains(AsNumber(v))) Fail(OriginOf(path), path, RangeMessage(key, AsNumber(v)));",
      "", "[reader],[config],[targets]"),
+    ("a targets weight of zero accepted", "src/io/targets.cpp",
+     "\"the residual's weight\", Range{0.0, kInf, true, false});", "\"the residual's weight\", Range{0.0, kInf});",
+     "[targets]"),
+    ("a targets loss read without its words", "src/io/targets.cpp",
+     "      (void)r.Read(T.loss, path + \".loss\");  // rms, the one loss\n", "", "[targets]"),
     ("the learning window checked without learning", "src/experiments/problem.cpp",
      "  if (learning.trials > 0) {\n    char window[96];", "  if (true) {\n    char window[96];", "[config],[problem]"),
     # the memory rule (issue 26)

@@ -12,9 +12,10 @@
 //
 // (docs/calibrate.md is the users' page; 0 evaluations mean the defaults, 30 and 60 per parameter)
 //
-// Every problem is a ConfigError `file:line:col: path: message`, as for a config, and the
-// values follow the config reader's rules (yaml_scalars.hpp): plain decimal numbers and
-// integers (a quoted '3000' is refused), each key once, unknown keys with "did you mean".
+// The file is read by the config's reader (config/reader.hpp) over a key table of its own:
+// every problem is a ConfigError `file:line:col: path: message`, as for a config, with the
+// same rules: plain decimal numbers and integers (a quoted '3000' is refused), each key
+// once, unknown keys with "did you mean", a choice's words.
 // Each value has its range: bounds inside the key's own range, weight and target_tolerance
 // > 0, seed >= 0, global_evaluations and local_evaluations in [0, 1e6] (0: the default), a
 // metric's value by the metric's nature (an RMS, a peak-to-peak, a count ... is >= 0, a

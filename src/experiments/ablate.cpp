@@ -41,15 +41,15 @@ void AblationCase::ApplyToMesh(TrialProblem* c, std::size_t m) const {
   change(&mesh.terms, &mesh.params.contact_law);
 }
 
-std::vector<AblationRun> AblationPlan(const TrialProblem& config) {
+std::vector<AblationRun> AblationPlan(const TrialProblem& problem) {
   std::vector<AblationRun> plan;
   for (const auto& c : AblationCases()) plan.push_back({c.key, c.label, "", &c});
-  const auto& meshes = config.drivetrain.meshes;
+  const auto& meshes = problem.drivetrain.meshes;
   if (meshes.size() < 2) return plan;  // one mesh: its cases are the whole model's
   for (const auto& m : meshes) {
     // a mesh's speed resistance is its line-of-action loads' (a torque load is a body's)
     bool loaded = false;
-    for (const auto& l : config.drivetrain.loads) loaded = loaded || l.mesh == m.name;
+    for (const auto& l : problem.drivetrain.loads) loaded = loaded || l.mesh == m.name;
     // what is in effect on this mesh: a term switched off, or with nothing to act on (no
     // harmonics, no backlash, no damping, no load), is off
     const GearParams& g = m.params;
@@ -60,7 +60,7 @@ std::vector<AblationRun> AblationPlan(const TrialProblem& config) {
       t.speed_resistance = t.speed_resistance && loaded;
       return t;
     };
-    const ModelTerms now = BothTerms(config.terms, m.terms);
+    const ModelTerms now = BothTerms(problem.terms, m.terms);
     // a case that changes nothing on this mesh, or what an earlier case changed, is left out
     std::vector<std::pair<ModelTerms, std::string>> seen = {{effective(now), g.contact_law}};
     for (const auto& c : AblationCases()) {
@@ -76,10 +76,10 @@ std::vector<AblationRun> AblationPlan(const TrialProblem& config) {
   return plan;
 }
 
-std::vector<TrialOutcome> RunAblation(const TrialProblem& config, bool check) {
+std::vector<TrialOutcome> RunAblation(const TrialProblem& problem, bool check) {
   std::vector<TrialOutcome> out;
-  for (const auto& run : AblationPlan(config)) {
-    TrialProblem cfg = config;
+  for (const auto& run : AblationPlan(problem)) {
+    TrialProblem cfg = problem;
     if (run.mesh.empty()) {
       run.base->Apply(&cfg);
     } else {

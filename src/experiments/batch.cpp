@@ -12,16 +12,16 @@ std::string BatchKey(const std::string& config_hash, std::uint64_t seed, const s
   return config_hash + "-seed-" + std::to_string(seed) + "-gearsim-" + version;
 }
 
-BatchResult RunBatch(const LearningProblem& config, const PerturbOptions& perturb, const BatchOptions& o,
+BatchResult RunBatch(const LearningProblem& problem, const PerturbOptions& perturb, const BatchOptions& o,
                      CaseStore* store) {
-  RequireValid(config);
+  RequireValid(problem);
   EngineOptions e;
   e.items = o.cases;
   e.jobs = o.jobs;
   e.shard_index = o.shard_index;
   e.shard_count = o.shard_count;
   e.on_progress = o.on_progress;
-  auto run = RunItems<CaseRecord>(e, store, [&](long i) { return RunCase(config, perturb, o.seed, i, o.on_case); });
+  auto run = RunItems<CaseRecord>(e, store, [&](long i) { return RunCase(problem, perturb, o.seed, i, o.on_case); });
   BatchResult result;
   result.records = std::move(run.records);
   result.resumed = run.resumed;

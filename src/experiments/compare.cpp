@@ -17,20 +17,20 @@ double MaxSpeedDeviation(const Trace& tr, const Task& task) {
 
 }  // namespace
 
-CompareResult RunCompare(const LearningProblem& config, const CompareOptions& o) {
-  RequireValid(config);
+CompareResult RunCompare(const LearningProblem& problem, const CompareOptions& o) {
+  RequireValid(problem);
   CompareResult out;
-  const double x_bias = MakeSystem(config)->x_bias_m();
+  const double x_bias = MakeSystem(problem)->x_bias_m();
 
   // CF-ILC first: its baseline is the no-control row
-  out.learning = RunLearning(config);
+  out.learning = RunLearning(problem);
   const TrialOutcome& none = out.learning.baseline;
   const auto& m0 = none.metrics;
   auto suppression = [&](ControllerOutcome* c) {
     c->dte_suppression_pct = learner::Improvement(m0.dte_ac_rms_um, c->trial.metrics.dte_ac_rms_um, 1e-12);
     c->force_suppression_pct =
         learner::Improvement(m0.mesh_force_ac_rms_kN, c->trial.metrics.mesh_force_ac_rms_kN, 1e-12);
-    c->max_speed_deviation_rad_per_s = MaxSpeedDeviation(c->trial.result.trace, config.task);
+    c->max_speed_deviation_rad_per_s = MaxSpeedDeviation(c->trial.result.trace, problem.task);
   };
 
   ControllerOutcome nc{"no_control", "No control", none};
@@ -43,10 +43,10 @@ CompareResult RunCompare(const LearningProblem& config, const CompareOptions& o)
   const char* keys[] = {"pid", "incremental_pid"};
   const char* labels[] = {"Traditional PID", "Incremental PID"};
   for (int i = 0; i < 2; ++i) {
-    SpeedPid pid(forms[i], gains[i], o.accel_bound_rad_per_s2, x_bias, config.sampling.rate_Hz);
+    SpeedPid pid(forms[i], gains[i], o.accel_bound_rad_per_s2, x_bias, problem.sampling.rate_Hz);
     TrialInput in;
     in.controller = &pid;
-    ControllerOutcome c{keys[i], labels[i], RunTrial(config, keys[i], false, in)};
+    ControllerOutcome c{keys[i], labels[i], RunTrial(problem, keys[i], false, in)};
     suppression(&c);
     c.peak_ratio = pid.peak_accel() / pid.bound();
     out.rows.push_back(std::move(c));
@@ -56,11 +56,11 @@ CompareResult RunCompare(const LearningProblem& config, const CompareOptions& o)
   const int sel = out.learning.selection.tradeoff;
   ControllerOutcome cf{"cf_ilc", "CF-ILC (trade-off trial " + std::to_string(sel) + ")", none};
   cf.trial.name = "cf_ilc";
-  RestoreRecords(config, {sel}, &out.learning);  // a record the memory rule dropped
+  RestoreRecords(problem, {sel}, &out.learning);  // a record the memory rule dropped
   cf.trial.result = out.learning.results[static_cast<std::size_t>(sel)];
   cf.trial.metrics = out.learning.MetricsOf(sel);
   suppression(&cf);
-  const double u_bound = std::max(config.learning.u_max_kN, -config.learning.u_min_kN);
+  const double u_bound = std::max(problem.learning.u_max_kN, -problem.learning.u_min_kN);
   cf.peak_ratio = learner::MaxAbs(out.learning.u_exec_kN[static_cast<std::size_t>(sel)]) / u_bound;
   out.rows.push_back(std::move(cf));
   return out;

@@ -30,18 +30,18 @@ namespace {
 
 // scores against the baseline; the input cost is normalised over the retained trials,
 // then the representatives are picked among them
-void ScoreAndSelect(const LearningProblem& config, const learner::LowPass& lp, LearningRun* run_out) {
+void ScoreAndSelect(const LearningProblem& problem, const learner::LowPass& lp, LearningRun* run_out) {
   LearningRun& run = *run_out;
-  const auto& o = config.learning;
+  const auto& o = problem.learning;
   const auto perf0 = PerformanceOf(run.baseline.metrics);
-  const auto steady = SamplesBetween(config.windows.Effective(config.task).steady_start_s, config.task.horizon_s, config.sampling,
+  const auto steady = SamplesBetween(problem.windows.Effective(problem.task).steady_start_s, problem.task.horizon_s, problem.sampling,
                                      static_cast<long>(run.u_exec_kN[0].size()));
   std::vector<learner::Scores*> candidates, all;
   std::vector<int> ids;
   for (auto& t : run.trials) {
     t.scores = learner::Score(perf0, PerformanceOf(t.metrics), o.epsilon);
     learner::InputQuality(run.u_exec_kN[static_cast<std::size_t>(t.trial)], lp,
-                          static_cast<std::size_t>(steady.begin), config.sampling.rate_Hz, &t.scores);
+                          static_cast<std::size_t>(steady.begin), problem.sampling.rate_Hz, &t.scores);
     all.push_back(&t.scores);
     if (t.decision.retained) candidates.push_back(&t.scores), ids.push_back(t.trial);
   }
@@ -59,38 +59,38 @@ std::size_t RecordBytes(const TrialResult& r) {
 
 }  // namespace
 
-TrialResult SimulateRecord(const TrialProblem& config, const std::vector<double>& u_exec_kN) {
+TrialResult SimulateRecord(const TrialProblem& problem, const std::vector<double>& u_exec_kN) {
   TrialInput in;
   in.u_kN = u_exec_kN;
-  return SimulateWithChannel(*MakeSystem(config), config.sampling, config.numerics, config.control, in);
+  return SimulateWithChannel(*MakeSystem(problem), problem.sampling, problem.numerics, problem.control, in);
 }
 
-void RestoreRecords(const TrialProblem& config, const std::vector<int>& trials, LearningRun* run) {
+void RestoreRecords(const TrialProblem& problem, const std::vector<int>& trials, LearningRun* run) {
   for (int j : trials) {
     if (j <= 0 || !run->Dropped(j)) continue;
-    run->results[static_cast<std::size_t>(j)] = SimulateRecord(config, run->u_exec_kN[static_cast<std::size_t>(j)]);
+    run->results[static_cast<std::size_t>(j)] = SimulateRecord(problem, run->u_exec_kN[static_cast<std::size_t>(j)]);
     run->dropped[static_cast<std::size_t>(j)] = false;
   }
 }
 
-LearningRun RunLearning(const LearningProblem& config, bool check, const LearningRun* replay) {
-  RequireValid(config);
-  const auto plant = MakeSystem(config);
-  const auto& o = config.learning;
-  const std::size_t n = static_cast<std::size_t>(std::lround(config.task.horizon_s * config.sampling.rate_Hz)) + 1;
+LearningRun RunLearning(const LearningProblem& problem, bool check, const LearningRun* replay) {
+  RequireValid(problem);
+  const auto plant = MakeSystem(problem);
+  const auto& o = problem.learning;
+  const std::size_t n = static_cast<std::size_t>(std::lround(problem.task.horizon_s * problem.sampling.rate_Hz)) + 1;
   LearningRun run;
   run.rollback = o.rollback;
 
   // trial 0: the same-initial-condition baseline
-  run.baseline = replay ? replay->baseline : RunTrial(config, "baseline", check);
+  run.baseline = replay ? replay->baseline : RunTrial(problem, "baseline", check);
   std::size_t replay_upto = 0;
   if (replay) {
     replay_upto = replay->trials.size();
     if (!replay->rejected.empty()) replay_upto = static_cast<std::size_t>(replay->rejected.front());
   }
   const double x_bias = plant->x_bias_m();
-  learner::Supervisor sup(learner::UpdateOperators(o, n, config.sampling.rate_Hz, plant->G_yu_kN_per_um()));
-  sup.Start(MeasuredFeedback(run.baseline.result.trace, x_bias, config.noise, 0), MeasuresOf(run.baseline.metrics));
+  learner::Supervisor sup(learner::UpdateOperators(o, n, problem.sampling.rate_Hz, plant->G_yu_kN_per_um()));
+  sup.Start(MeasuredFeedback(run.baseline.result.trace, x_bias, problem.noise, 0), MeasuresOf(run.baseline.metrics));
   run.u_exec_kN.push_back(std::vector<double>(n, 0.0));
   run.results.push_back(run.baseline.result);
   run.dropped.push_back(false);
@@ -105,17 +105,17 @@ LearningRun RunLearning(const LearningProblem& config, bool check, const Learnin
     lt.trial = j;
     const auto ju = static_cast<std::size_t>(j);
     const bool replayed = ju <= replay_upto && !replay->Dropped(j) && replay->u_exec_kN[ju] == in.u_kN;
-    TrialResult r = replayed ? replay->results[ju] : SimulateWithChannel(*plant, config.sampling, config.numerics, config.control, in);
-    lt.metrics = MetricsOf(r, config);
+    TrialResult r = replayed ? replay->results[ju] : SimulateWithChannel(*plant, problem.sampling, problem.numerics, problem.control, in);
+    lt.metrics = MetricsOf(r, problem);
     lt.stats = r.stats;
     lt.input_peak_kN = learner::MaxAbs(in.u_kN);
     lt.input_max_step_kN = learner::MaxIncrement(in.u_kN);
     lt.bounds_ok = lt.input_peak_kN <= std::max(-o.u_min_kN, o.u_max_kN) + 1e-12 &&
                    lt.input_max_step_kN <= o.du_max_kN + 1e-12;
-    lt.decision = sup.Report(MeasuredFeedback(r.trace, x_bias, config.noise, j), MeasuresOf(lt.metrics));
+    lt.decision = sup.Report(MeasuredFeedback(r.trace, x_bias, problem.noise, j), MeasuresOf(lt.metrics));
     if (check) {
-      const TrialResult rt = SimulateTightened(*plant, config, in);
-      lt.check = CompareMetrics(lt.metrics, MetricsOf(rt, config), config.check);
+      const TrialResult rt = SimulateTightened(*plant, problem, in);
+      lt.check = CompareMetrics(lt.metrics, MetricsOf(rt, problem), problem.check);
     }
     if (!lt.decision.safe) ++run.unsafe_executed;
     if (!lt.decision.safe && lt.decision.retained) ++run.unsafe_retained;
@@ -138,7 +138,7 @@ LearningRun RunLearning(const LearningProblem& config, bool check, const Learnin
     run.trials.push_back(std::move(lt));
   }
 
-  ScoreAndSelect(config, sup.operators().lowpass, &run);
+  ScoreAndSelect(problem, sup.operators().lowpass, &run);
   return run;
 }
 

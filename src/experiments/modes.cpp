@@ -56,18 +56,18 @@ ModesResult ComputeModes(const LinearDrivetrain& lin) {
   return r;
 }
 
-ModesResult RunModes(const TrialProblem& config) {
-  RequireValid(config);
-  const DrivetrainParams p = DrivetrainOf(config);
-  const Drivetrain d(p, config.task);
+ModesResult RunModes(const TrialProblem& problem) {
+  RequireValid(problem);
+  const DrivetrainParams p = DrivetrainOf(problem);
+  const Drivetrain d(p, problem.task);
   ModesResult r = ComputeModes(d.linear());
   for (std::size_t m = 0; m < p.meshes.size(); ++m)
     r.meshes.push_back({p.meshes[m].name, p.meshes[m].params.teeth_pinion *
                                               d.Ratio(p.BodyIndex(p.meshes[m].pinion)) / 60.0});
   double lo = 1e300, hi = 0.0;
-  const double T = config.task.horizon_s;
+  const double T = problem.task.horizon_s;
   for (int k = 0; k <= 2000; ++k) {
-    const double w = std::fabs(config.task.SpeedAt(T * k / 2000.0)) * 60.0 / (2.0 * kPi);
+    const double w = std::fabs(problem.task.SpeedAt(T * k / 2000.0)) * 60.0 / (2.0 * kPi);
     lo = std::min(lo, w);
     hi = std::max(hi, w);
   }

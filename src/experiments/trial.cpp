@@ -74,52 +74,52 @@ ConvergenceReport CompareMetrics(const TrialMetrics& nominal, const TrialMetrics
   return r;
 }
 
-TrialResult SimulateTightened(const HybridSystem& plant, const TrialProblem& config, const TrialInput& input) {
-  const Numerics tight = config.numerics.Tightened(config.check.tighten_factor);
+TrialResult SimulateTightened(const HybridSystem& plant, const TrialProblem& problem, const TrialInput& input) {
+  const Numerics tight = problem.numerics.Tightened(problem.check.tighten_factor);
   try {
-    return SimulateWithChannel(plant, config.sampling, tight, config.control, input);
+    return SimulateWithChannel(plant, problem.sampling, tight, problem.control, input);
   } catch (const SolverFailure& e) {
     char ctx[96];
-    std::snprintf(ctx, sizeof ctx, "in the --check repeat (tolerances / %g)", config.check.tighten_factor);
+    std::snprintf(ctx, sizeof ctx, "in the --check repeat (tolerances / %g)", problem.check.tighten_factor);
     throw e.In(ctx);
   }
 }
 
-TrialMetrics MetricsOf(const TrialResult& result, const TrialProblem& config) {
-  const Windows w = config.windows.Effective(config.task);
-  const auto& d = config.drivetrain;
+TrialMetrics MetricsOf(const TrialResult& result, const TrialProblem& problem) {
+  const Windows w = problem.windows.Effective(problem.task);
+  const auto& d = problem.drivetrain;
   if (d.empty() || result.trace.meshes.empty())
-    return ComputeMetrics(result, w, config.sampling, ExcitedOrdersOf(config.gear));
+    return ComputeMetrics(result, w, problem.sampling, ExcitedOrdersOf(problem.gear));
   // a drivetrain: each mesh on its own signals and events, the controlled one's as the flat figures
   TrialMetrics flat;
   std::vector<MeshMetrics> meshes;
   const int controlled = d.controlled_mesh.empty() ? 0 : d.MeshIndex(d.controlled_mesh);
   for (std::size_t m = 0; m < d.meshes.size(); ++m) {
-    const TrialMetrics mm = ComputeMetrics(MeshView(result, static_cast<int>(m)), w, config.sampling,
-                                           ExcitedOrdersOf(ApplyTerms(d.meshes[m].params, BothTerms(config.terms, d.meshes[m].terms))));
+    const TrialMetrics mm = ComputeMetrics(MeshView(result, static_cast<int>(m)), w, problem.sampling,
+                                           ExcitedOrdersOf(ApplyTerms(d.meshes[m].params, BothTerms(problem.terms, d.meshes[m].terms))));
     if (static_cast<int>(m) == controlled) flat = mm;
     meshes.push_back({d.meshes[m].name, mm});
   }
   flat.meshes = std::move(meshes);
-  const SampleRange win = SamplesBetween(w.mid_start_s, w.mid_end_s, config.sampling, static_cast<long>(result.trace.size()));
+  const SampleRange win = SamplesBetween(w.mid_start_s, w.mid_end_s, problem.sampling, static_cast<long>(result.trace.size()));
   for (std::size_t s = 0; s < d.shafts.size() && s < result.trace.shafts.size(); ++s)
     flat.shafts.push_back(ShaftMetricsOf(d.shafts[s].name, result.trace.shafts[s].torque_N_m, win));
   return flat;
 }
 
-TrialOutcome RunTrial(const TrialProblem& config, const std::string& name, bool check,
+TrialOutcome RunTrial(const TrialProblem& problem, const std::string& name, bool check,
                       const TrialInput& input) {
-  RequireValid(config);
-  const auto system = MakeSystem(config);
+  RequireValid(problem);
+  const auto system = MakeSystem(problem);
   const HybridSystem& plant = *system;
   TrialOutcome out;
   out.name = name;
-  out.result = SimulateWithChannel(plant, config.sampling, config.numerics, config.control, input);
-  out.metrics = MetricsOf(out.result, config);
+  out.result = SimulateWithChannel(plant, problem.sampling, problem.numerics, problem.control, input);
+  out.metrics = MetricsOf(out.result, problem);
   if (check) {
     // the same trial at tolerances tightened by the configured factor
-    const TrialResult r = SimulateTightened(plant, config, input);
-    out.check = CompareMetrics(out.metrics, MetricsOf(r, config), config.check);
+    const TrialResult r = SimulateTightened(plant, problem, input);
+    out.check = CompareMetrics(out.metrics, MetricsOf(r, problem), problem.check);
   }
   return out;
 }

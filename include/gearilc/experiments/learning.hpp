@@ -70,7 +70,7 @@ learner::TrialMeasures MeasuresOf(const TrialMetrics& m);
 
 // run the learning; throws SolverFailure if any trial cannot be integrated. With check,
 // every trial (the baseline and each executed input) is repeated at tightened tolerances.
-// replay: a finished run of the same config (with rollback). Its baseline is reused, and
+// replay: a finished run of the same problem (with rollback). Its baseline is reused, and
 // its trials are replayed through the supervisor instead of simulated again for as long as
 // the two runs cannot differ: up to and including its first rejected trial (the executed
 // input of that trial is the same in both; only the verdict differs). The replayed inputs

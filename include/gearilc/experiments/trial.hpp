@@ -1,5 +1,5 @@
 #pragma once
-// An executed trial: the plant a config describes, one trial on it with an optional
+// An executed trial: the plant a problem describes, one trial on it with an optional
 // convergence check at tightened tolerances, and what was measured. Experiments return
 // plain data; src/io formats it and computes nothing.
 
@@ -15,12 +15,12 @@
 
 namespace gearilc {
 
-// the model a config describes, with its switched-off terms applied: the paper's pair, or
-// the drivetrain of a config with a drivetrain section
+// the model a problem describes, with its switched-off terms applied: the paper's pair, or
+// its drivetrain
 std::unique_ptr<const HybridSystem> MakeSystem(const TrialProblem& problem);
-// the paper's pair of a config (its gear, task and terms)
+// the paper's pair of a problem (its gear, task and terms)
 Plant MakePlant(const TrialProblem& problem);
-// the drivetrain a config describes, its switched-off terms applied: its drivetrain section,
+// the drivetrain a problem describes, its switched-off terms applied: its drivetrain section,
 // or the paper's pair as two bodies (pinion, gear), one mesh and its load on the line of action
 DrivetrainParams DrivetrainOf(const TrialProblem& problem);
 
@@ -40,7 +40,7 @@ double RelativeChange(double a, double b);
 ConvergenceReport CompareMetrics(const TrialMetrics& nominal, const TrialMetrics& tight,
                                  const CheckOptions& options);
 
-// a trial's metrics under its config: the effective windows, every excited order in the fit
+// a trial's metrics under its problem: the effective windows, every excited order in the fit
 TrialMetrics MetricsOf(const TrialResult& result, const TrialProblem& problem);
 
 // an executed trial and what was measured on it
@@ -55,7 +55,7 @@ struct TrialOutcome {
 // a solver failure there says so
 TrialResult SimulateTightened(const HybridSystem& plant, const TrialProblem& problem, const TrialInput& input);
 
-// one uncontrolled trial of config (u = 0 unless input is given); throws SolverFailure
+// one uncontrolled trial of the problem (u = 0 unless input is given); throws SolverFailure
 TrialOutcome RunTrial(const TrialProblem& problem, const std::string& name, bool check,
                       const TrialInput& input = {});
 

@@ -389,8 +389,8 @@ MUTANTS = [
      "  if (learning.trials > 0) {\n    char window[96];", "  if (true) {\n    char window[96];", "[config],[problem]"),
     # the memory rule (issue 26)
     ("a dropped record restored from the wrong trial's input", "src/experiments/learning.cpp",
-     "run->results[static_cast<std::size_t>(j)] = SimulateRecord(config, run->u_exec_kN[static_cast<std::size_t>(j)]);",
-     "run->results[static_cast<std::size_t>(j)] = SimulateRecord(config, run->u_exec_kN[static_cast<std::size_t>(j - 1)]);",
+     "run->results[static_cast<std::size_t>(j)] = SimulateRecord(problem, run->u_exec_kN[static_cast<std::size_t>(j)]);",
+     "run->results[static_cast<std::size_t>(j)] = SimulateRecord(problem, run->u_exec_kN[static_cast<std::size_t>(j - 1)]);",
      "[memory]"),
     ("every record kept past the rule", "src/experiments/learning.cpp",
      "const bool keep = kept < kKeptRecords && kept_bytes + bytes <= kKeptRecordBytes;", "const bool keep = true;",

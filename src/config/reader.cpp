@@ -172,6 +172,11 @@ const KeySpec* Shape::KeyAt(const std::string& table_path) const {
 
 bool Shape::IsSection(const std::string& table_path) const { return sections_.count(table_path) > 0; }
 
+std::vector<std::string> Shape::NamesIn(const std::string& section) const {
+  const auto it = children_.find(section);
+  return it == children_.end() ? std::vector<std::string>{} : std::vector<std::string>(it->second.begin(), it->second.end());
+}
+
 // the nearest name known at a level: a few edits, or a quarter of a long name (a dropped
 // unit suffix); empty when none is near
 std::string Shape::NearestName(const std::string& section, const std::string& name) const {
@@ -304,10 +309,16 @@ void Reading::Scan(const Shape& shape, const YAML::Node& node, const std::string
       Scan(shape, kv.second, table_child, child, why, assigned);
       continue;
     }
-    // unknown: suggest the nearest name known at this level
+    // unknown: suggest the nearest name known at this level, or (where the shape asks) list
+    // a small level's names
     const std::string best = shape.NearestName(section, name);
-    Fail(key_origin, child,
-              "unknown key" + (best.empty() ? std::string() : " (did you mean '" + best + "'?)"));
+    std::string hint = best.empty() ? std::string() : " (did you mean '" + best + "'?)";
+    const std::vector<std::string> names = shape.NamesIn(section);
+    if (best.empty() && shape.list_names_when_none_near && !names.empty() && names.size() <= 8) {
+      for (const auto& n : names) hint += (hint.empty() ? " (expected one of " : ", ") + n;
+      hint += ")";
+    }
+    Fail(key_origin, child, "unknown key" + hint);
   }
 }
 

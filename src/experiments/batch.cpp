@@ -1,5 +1,7 @@
 #include "gearilc/experiments/batch.hpp"
 
+#include "gearilc/config/error.hpp"
+
 
 
 namespace gearilc {
@@ -15,6 +17,7 @@ std::string BatchKey(const std::string& config_hash, std::uint64_t seed, const s
 BatchResult RunBatch(const LearningProblem& problem, const PerturbOptions& perturb, const BatchOptions& o,
                      CaseStore* store) {
   RequireValid(problem);
+  if (auto bad = perturb.Check()) throw ConfigError(bad->key + ": " + bad->message);
   EngineOptions e;
   e.items = o.cases;
   e.jobs = o.jobs;

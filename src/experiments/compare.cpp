@@ -1,5 +1,7 @@
 #include "gearilc/experiments/compare.hpp"
 
+#include "gearilc/config/error.hpp"
+
 #include <cmath>
 
 #include "gearilc/experiments/pid.hpp"
@@ -19,6 +21,7 @@ double MaxSpeedDeviation(const Trace& tr, const Task& task) {
 
 CompareResult RunCompare(const LearningProblem& problem, const CompareOptions& o) {
   RequireValid(problem);
+  if (auto bad = o.Check()) throw ConfigError(bad->key + ": " + bad->message);
   CompareResult out;
   const double x_bias = MakeSystem(problem)->x_bias_m();
 

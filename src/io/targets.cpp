@@ -94,6 +94,7 @@ struct TargetsTable {
     for (const KeySpec* f : {&key, &min, &max, &scale}) shape.AddField(parameters, *f);
     for (const KeySpec* f : {&target_case, &metric, &value, &weight, &relative, &trace, &column, &loss})
       shape.AddField(targets, *f);
+    shape.list_names_when_none_near = true;  // a few names a level: an unknown one lists them
   }
 };
 
@@ -151,7 +152,8 @@ CalibrationSpec LoadCalibrationSpecFromString(const std::string& text, const std
     CalibrationParameter q;
     q.key = WordAt(r, T.key, path + ".key");
     const config::Key* key = NumericKey(q.key);
-    if (!key) fail(path + ".key", "'" + Shorten(q.key) + "' is not a numeric config key (gearsim keys)");
+    if (!key)
+      r.Fail(r.OriginOf(path + ".key"), path + ".key", "'" + Shorten(q.key) + "' is not a numeric config key (gearsim keys)");
     if (key->kind == config::Kind::kInteger)
       fail(path + ".key", q.key + " takes integers, and calibrate fits continuous keys: compare its values with "
                                   "gearsim sweep --values " + q.key + "=...");

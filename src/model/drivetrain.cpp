@@ -27,8 +27,6 @@ double WithSpeed(double base, double Cv, double Ca, double w) { return base + Cv
 
 }  // namespace
 
-// each body's rigid-motion speed per unit drive speed, by the tooth ratios along shafts and
-// meshes from the drive body (breadth first); seen: which bodies the drive reaches (0: not)
 std::string MeshKeyPath(std::size_t mesh, std::string_view section_path) {
   const std::string prefix = "drivetrain.meshes[" + std::to_string(mesh) + "]";
   if (section_path == "gear" || section_path.substr(0, 5) == "gear.")
@@ -36,6 +34,8 @@ std::string MeshKeyPath(std::size_t mesh, std::string_view section_path) {
   return prefix + "." + std::string(section_path);
 }
 
+// each body's rigid-motion speed per unit drive speed, by the tooth ratios along shafts and
+// meshes from the drive body (breadth first); seen: which bodies the drive reaches (0: not)
 std::vector<double> RigidRatios(const DrivetrainParams& p, std::vector<char>* seen_out) {
   const std::size_t nb = p.bodies.size();
   std::vector<double> ratio(nb, 0.0);

@@ -36,5 +36,8 @@ TEST_CASE("compare: the no-control row is the learning run's baseline, suppressi
   CHECK(pid.dte_suppression_pct == Approx(expect).epsilon(1e-12));
   Config bad = c;
   bad.compare.accel_bound_rad_per_s2 = -1.0;
-  CHECK_THROWS_AS(Validate(bad), ConfigError);  // the comparators' ranges are the config's keys
+  CHECK_THROWS_AS(Validate(bad), ConfigError);  // the key's range
+  CHECK_THROWS_AS(RunCompare(bad, bad.compare), ConfigError);  // and the experiment's own guard
+  bad.compare.accel_bound_rad_per_s2 = 0.0;  // a zero bound: 0/0 in the peak ratio
+  CHECK_THROWS_AS(RunCompare(bad, bad.compare), ConfigError);
 }

@@ -171,3 +171,16 @@ TEST_CASE("perturb.spread_scale widens every physical spread and no control one"
   same.spread_scale = 1.0;
   CHECK(DrawCase(same, 7, 3).factor == DrawCase(PerturbOptions{}, 7, 3).factor);
 }
+
+TEST_CASE("a case refuses perturbation options that would make a factor zero or negative", "[perturb]") {
+  const Config base = testing::Nominal();
+  PerturbOptions o = base.perturb;
+  REQUIRE_FALSE(o.Check().has_value());
+  o.factor_floor = 0.0;  // a factor of 0: a massless pinion, a zero stiffness
+  CHECK_THROWS_AS(RunCase(base, o, 1, 0), ConfigError);
+  o = base.perturb;
+  o.sigma_damping = -0.1;
+  REQUIRE(o.Check().has_value());
+  CHECK(o.Check()->key == "perturb.sigma_damping");
+  CHECK_THROWS_AS(RunCase(base, o, 1, 0), ConfigError);
+}

@@ -222,4 +222,8 @@ TEST_CASE("a targets file is read by the config's reader: its table's ranges, ch
   CHECK(StartsWith(ErrorOf(kParameters + "targets:\n  - [1, 2]\n"), "t.yaml:4:5: targets[0]: expected a mapping, got a sequence"));
   CHECK(StartsWith(ErrorOf(kParameters + kTarget + "options: {target_tolerance: 1, sede: 2}\n"),
                    "t.yaml:5:32: options.sede: unknown key (did you mean 'seed'?)"));
+  // no near name: a targets level is small, so its names are listed
+  CHECK(StartsWith(ErrorOf(kParameters + "targets:\n  - {metric: dte_ac_rms_um, value: 1, qqqqqq: 2}\n"),
+                   "t.yaml:4:39: targets[0].qqqqqq: unknown key (expected one of case, column, loss, metric, relative, "
+                   "trace, value, weight)"));
 }

@@ -42,11 +42,15 @@ class Shape {
   // the nearest name known in a section: a few edits, or a quarter of a long name (a dropped
   // unit suffix); empty when none is near
   std::string NearestName(const std::string& section, const std::string& name) const;
+  // the names known in a section, in order (an unknown key's message lists them when the
+  // section is small and none is near, if the shape asks for it)
+  std::vector<std::string> NamesIn(const std::string& section) const;
+  bool list_names_when_none_near = false;  // the targets file's: a config's sections are large
 
  private:
   void AddPath(const std::string& path, const KeySpec* key);
   std::map<std::string, const KeySpec*> keys_;                     // table path (or alias) -> key
-  std::set<std::string> sections_;                                  // "gear", "stiffness.harmonics[]", ...
+  std::set<std::string> sections_;                                  // "gear", "stiffness", "drivetrain", ...
   std::map<std::string, std::set<std::string>> children_;           // section -> names below it
 };
 
@@ -127,7 +131,8 @@ bool ReadYamlBoolean(const YAML::Node& n, const ScalarFail& fail);
 // a node as a message quotes it: 'text' (one line, at most 60 characters), a mapping, a
 // sequence, nothing
 std::string DescribeYamlNode(const YAML::Node& n);
-// the nearest of the names known, by Shape::NearestName's rule; "" when none is near
+// the nearest of the names known: a few edits, or a quarter of a long name (Shape::NearestName's
+// first rule, without its unit-suffix one); "" when none is near
 std::string NearestWord(const std::string& name, const std::vector<std::string>& known);
 
 }  // namespace gearilc::config

@@ -18,7 +18,7 @@ struct AblationCase {
   // the change: terms switched off, and the contact law replaced where it asks
   std::function<void(ModelTerms*, std::string* contact_law)> change;
   bool vibro_impact;  // undamped rows: only the regime is meaningful
-  // the case on the whole model: the config's terms, every mesh's contact law
+  // the case on the whole model: the problem's terms, every mesh's contact law
   void Apply(TrialProblem* c) const;
   // the case on drivetrain mesh m alone
   void ApplyToMesh(TrialProblem* c, std::size_t m) const;
@@ -32,8 +32,8 @@ struct AblationRun {
   std::string mesh;   // the drivetrain mesh it changes alone; empty: every mesh
   const AblationCase* base = nullptr;
 };
-// the trials of config's ablation: every case on the whole model, then, on a drivetrain of
-// several meshes, every case but the full model on each mesh in config order
+// the trials of a problem's ablation: every case on the whole model, then, on a drivetrain of
+// several meshes, every case but the full model on each mesh in the drivetrain's order
 std::vector<AblationRun> AblationPlan(const TrialProblem& problem);
 // the trials in AblationPlan order, each named by its key
 std::vector<TrialOutcome> RunAblation(const TrialProblem& problem, bool check);

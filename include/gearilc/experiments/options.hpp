@@ -3,7 +3,13 @@
 // noise of a learning run, the --check repeat, the perturbation batch and the speed-channel
 // comparators. Plain structs; their ranges live in the config key table.
 
+#include <cmath>
 #include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "gearilc/model/invalid.hpp"
 
 namespace gearilc {
 
@@ -41,6 +47,24 @@ struct PerturbOptions {
   double noise_scale_um = 0.10;    // DTE-feedback noise amplitude = scale x |N(0, 1)|, um
   double factor_floor = 0.05;      // f_p = max(1 + sigma_p xi, floor), section 3.6
   std::uint64_t seed = 2026;       // default batch seed (--seed overrides)
+
+  // what the draws need to be defined (the keys' own ranges, and their sanity bounds, are
+  // the key table's): every spread finite and >= 0, the floor in (0, 1], so every factor is
+  // positive
+  std::optional<Invalid> Check() const {
+    const std::pair<const char*, double> spreads[] = {
+        {"sigma_stiffness", sigma_stiffness}, {"sigma_speed", sigma_speed}, {"sigma_resistance", sigma_resistance},
+        {"sigma_backlash", sigma_backlash}, {"sigma_damping", sigma_damping}, {"sigma_load", sigma_load},
+        {"sigma_te", sigma_te}, {"sigma_inertia_pinion", sigma_inertia_pinion},
+        {"sigma_inertia_gear", sigma_inertia_gear}, {"spread_scale", spread_scale}, {"sigma_gain", sigma_gain},
+        {"sigma_retention", sigma_retention}, {"sigma_cutoff", sigma_cutoff}, {"sigma_bounds", sigma_bounds},
+        {"noise_scale_um", noise_scale_um}};
+    for (const auto& [name, v] : spreads)
+      if (!(std::isfinite(v) && v >= 0.0)) return Invalid{std::string("perturb.") + name, "must be finite and >= 0"};
+    if (!(factor_floor > 0.0 && factor_floor <= 1.0))
+      return Invalid{"perturb.factor_floor", "must lie in (0, 1]: every factor stays positive"};
+    return std::nullopt;
+  }
 };
 
 // the speed-channel comparators of section 3.5 (gearsim compare)
@@ -48,6 +72,16 @@ struct CompareOptions {
   double accel_bound_rad_per_s2 = 20.0;  // |a_pid| bound: ~10 % of the run-up a_cmd (209 rad/s^2)
   double pid_kp = 0.2, pid_ki = 2.0, pid_kd = 1.0e-4;   // positional PID gains (rad/s^2 per um, ...)
   double ipid_kp = 0.1, ipid_ki = 5.0, ipid_kd = 0.5e-4;  // incremental PID gains (a separate tuning)
+
+  // what the comparators need to be defined (the ranges are the key table's): a positive
+  // finite bound, finite gains
+  std::optional<Invalid> Check() const {
+    if (!(std::isfinite(accel_bound_rad_per_s2) && accel_bound_rad_per_s2 > 0.0))
+      return Invalid{"compare.accel_bound_rad_per_s2", "the PIDs' acceleration bound must be positive and finite"};
+    for (double g : {pid_kp, pid_ki, pid_kd, ipid_kp, ipid_ki, ipid_kd})
+      if (!std::isfinite(g)) return Invalid{"compare", "every PID gain must be finite"};
+    return std::nullopt;
+  }
 };
 
 }  // namespace gearilc

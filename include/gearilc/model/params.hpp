@@ -2,7 +2,7 @@
 // Plain parameter structs for the gear plant, the task, sampling, windows and numerics.
 // Every member is in SI units inside the plant (units in the names where they are not
 // obvious); the YAML config uses friendlier units (mm, um, deg, rpm) and the key table
-// converts once. Each member's range is an entry of the key table (config/key_table.hpp);
+// converts once. Each member's range is an entry of the key table (io/keys.hpp);
 // the Check() functions here hold only what relates one member to another, and name the
 // config key that carries the problem.
 

@@ -385,6 +385,12 @@ MUTANTS = [
      "[targets]"),
     ("a targets loss read without its words", "src/io/targets.cpp",
      "      (void)r.Read(T.loss, path + \".loss\");  // rms, the one loss\n", "", "[targets]"),
+    ("the comparators run with a bound that is not positive", "include/gearilc/experiments/options.hpp",
+     "if (!(std::isfinite(accel_bound_rad_per_s2) && accel_bound_rad_per_s2 > 0.0))",
+     "if (!std::isfinite(accel_bound_rad_per_s2))", "[compare]"),
+    ("a perturbation floor of zero accepted", "include/gearilc/experiments/options.hpp",
+     "if (!(factor_floor > 0.0 && factor_floor <= 1.0))", "if (!(factor_floor >= 0.0 && factor_floor <= 1.0))",
+     "[perturb]"),
     ("the learning window checked without learning", "src/experiments/problem.cpp",
      "  if (learning.trials > 0) {\n    char window[96];", "  if (true) {\n    char window[96];", "[config],[problem]"),
     # the memory rule (issue 26)

@@ -1,6 +1,5 @@
 #include "gearilc/experiments/batch.hpp"
 
-#include "gearilc/config/error.hpp"
 
 
 
@@ -17,7 +16,7 @@ std::string BatchKey(const std::string& config_hash, std::uint64_t seed, const s
 BatchResult RunBatch(const LearningProblem& problem, const PerturbOptions& perturb, const BatchOptions& o,
                      CaseStore* store) {
   RequireValid(problem);
-  if (auto bad = perturb.Check()) throw ConfigError(bad->key + ": " + bad->message);
+  RequireValid(perturb.Check());
   EngineOptions e;
   e.items = o.cases;
   e.jobs = o.jobs;

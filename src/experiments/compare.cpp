@@ -1,6 +1,5 @@
 #include "gearilc/experiments/compare.hpp"
 
-#include "gearilc/config/error.hpp"
 
 #include <cmath>
 
@@ -21,7 +20,7 @@ double MaxSpeedDeviation(const Trace& tr, const Task& task) {
 
 CompareResult RunCompare(const LearningProblem& problem, const CompareOptions& o) {
   RequireValid(problem);
-  if (auto bad = o.Check()) throw ConfigError(bad->key + ": " + bad->message);
+  RequireValid(o.Check());
   CompareResult out;
   const double x_bias = MakeSystem(problem)->x_bias_m();
 

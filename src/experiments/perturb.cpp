@@ -1,6 +1,5 @@
 #include "gearilc/experiments/perturb.hpp"
 
-#include "gearilc/config/error.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -107,7 +106,7 @@ LearningProblem ApplyDraw(const LearningProblem& base, const CaseDraw& d, std::u
 }
 
 CaseRecord RunCase(const LearningProblem& base, const PerturbOptions& options, std::uint64_t seed, long case_index, const CaseObserver& observe) {
-  if (auto bad = options.Check()) throw ConfigError(bad->key + ": " + bad->message);
+  RequireValid(options.Check());
   const auto start = std::chrono::steady_clock::now();
   CaseRecord r;
   r.index = case_index;

@@ -88,12 +88,8 @@ std::optional<Invalid> LearningProblem::Check() const {
   return std::nullopt;
 }
 
-void RequireValid(const TrialProblem& problem) {
-  if (auto bad = problem.Check()) throw ConfigError(bad->key + ": " + bad->message);
-}
-
-void RequireValid(const LearningProblem& problem) {
-  if (auto bad = problem.Check()) throw ConfigError(bad->key + ": " + bad->message);
+void RequireValid(const std::optional<Invalid>& check) {
+  if (check) throw ConfigError(check->key + ": " + check->message);
 }
 
 }  // namespace gearilc

@@ -55,9 +55,10 @@ struct LearningProblem : TrialProblem {
   std::optional<Invalid> Check() const;
 };
 
-// throws ConfigError ("key.path: message") when problem.Check() fails: the guard of every
-// experiment's entry point
-void RequireValid(const TrialProblem& problem);
-void RequireValid(const LearningProblem& problem);
+// throws ConfigError ("key.path: message") when a check found a problem: the guard of every
+// experiment's entry point, on its problem and on its own options
+void RequireValid(const std::optional<Invalid>& check);
+inline void RequireValid(const TrialProblem& problem) { RequireValid(problem.Check()); }
+inline void RequireValid(const LearningProblem& problem) { RequireValid(problem.Check()); }
 
 }  // namespace gearilc

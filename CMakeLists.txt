@@ -109,6 +109,7 @@ add_library(gearilc
   src/experiments/control.cpp
   src/experiments/ablate.cpp
   src/experiments/learning.cpp
+  src/experiments/multichannel.cpp
   src/experiments/perturb.cpp
   src/experiments/batch.cpp
   src/experiments/compare.cpp

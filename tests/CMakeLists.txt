@@ -37,11 +37,13 @@ add_executable(gearsim_tests
   learner/update_test.cpp
   learner/options_test.cpp
   learner/supervisor_test.cpp
+  learner/multichannel_test.cpp
   learner/selection_test.cpp
   experiments/problem_test.cpp
   experiments/trial_test.cpp
   experiments/ablate_test.cpp
   experiments/learning_test.cpp
+  experiments/multichannel_test.cpp
   experiments/random_test.cpp
   experiments/perturb_test.cpp
   experiments/batch_test.cpp
@@ -149,6 +151,9 @@ if(GEARSIM_PYTHON)
   # every command's summary.json against docs/summary.schema.json
   add_test(NAME sweep_cli
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/sweep_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+  # several channels end to end: u_exec/<actuator> in trace.h5 within bounds, joint acceptance
+  add_test(NAME multichannel_cli
+    COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/multichannel_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
   add_test(NAME calibrate_cli
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/calibrate_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
   if(TARGET gearsim_python_core)

@@ -88,6 +88,38 @@ void PrintLearning(const gearilc::LearningRun& run) {
   }
 }
 
+// several channels: the gain matrix, then per trial each mesh's force reduction and contact
+// loss and each channel's input against its bounds
+void PrintChannels(const gearilc::Config& cfg, const gearilc::LearningRun& run) {
+  if (run.channels.empty()) return;
+  const bool joint = run.coordination == gearilc::learner::Coordination::kJoint;
+  std::printf("\n%s channels, gains at %g Hz; the table above: DTE_AC_um ... reeng are the learning mesh's, "
+              "I_DTE%%, I_F%%, S_RMS the means over the meshes, u_pk and du_max channel %s's\n",
+              joint ? "joint" : "parallel", cfg.channels.gain_frequency_Hz, run.channels[0].actuator.c_str());
+  std::printf("%-14s", "H [um/unit]");
+  for (const auto& c : run.channels) std::printf(" %14s", (c.actuator + " [" + c.unit + "]").c_str());
+  std::printf("\n");
+  for (std::size_t m = 0; m < run.mesh_names.size(); ++m) {
+    std::printf("%-14s", run.mesh_names[m].c_str());
+    for (std::size_t c = 0; c < run.channels.size(); ++c) std::printf(" %14.5g", run.H[m][c]);
+    std::printf("\n");
+  }
+  std::printf("\n%-5s", "trial");
+  for (const auto& m : run.mesh_names) std::printf(" %-20s", (m + " I_F% / loss%").c_str());
+  for (const auto& c : run.channels) std::printf(" %-26s", (c.actuator + " peak / %box / %step").c_str());
+  std::printf("\n");
+  for (const auto& t : run.trials) {
+    std::printf("%-5d", t.trial);
+    for (std::size_t m = 0; m < t.mesh_scores.size(); ++m)
+      std::printf(" %8.2f / %-9.3f", t.mesh_scores[m].I_force_rms, t.metrics.meshes[m].metrics.contact_loss_pct);
+    for (const auto& a : t.channels)
+      std::printf(" %8.4g / %6.2f / %-6.2f", a.peak, a.amplitude_active_pct, a.increment_active_pct);
+    std::printf("\n");
+  }
+  std::printf("I_F%%: the mesh's force AC RMS reduction from its baseline; %%box: samples at the amplitude bound; "
+              "%%step: steps at the increment bound\n");
+}
+
 // the trials trace.h5 holds (output.save_trials), each as trial_J (the baseline as
 // baseline), and the roles as links to them: tradeoff, performance, p2p, terminal
 // (u_rows: the executed inputs, from which a record the memory rule dropped is simulated again)
@@ -121,7 +153,9 @@ void TraceSelection(const gearilc::Config& cfg, const gearilc::LearningRun& run,
     if (run.Dropped(j)) {
       // dropped by the memory rule: simulated again as its group is written, then freed
       const std::vector<double>& u = u_rows[static_cast<std::size_t>(j)];
-      named->push_back({group(j), nullptr, what, [&cfg, &u] { return gearilc::SimulateRecord(cfg, u); }});
+      named->push_back({group(j), nullptr, what, [&cfg, &u, &run, j] {
+        return run.channels.empty() ? gearilc::SimulateRecord(cfg, u) : gearilc::SimulateRecord(cfg, run, j);
+      }});
     } else {
       named->push_back({group(j), &run.results[static_cast<std::size_t>(j)], what});
     }
@@ -151,6 +185,8 @@ void Run(const RunOptions& opt) {
     u.t_s = run.results[0].trace.t_s;
     for (std::size_t j = 0; j < run.u_exec_kN.size(); ++j) u.trials.push_back(static_cast<int>(j));
     u.u_kN = std::move(run.u_exec_kN);  // moved, not copied: only the writer reads them now
+    // several channels: copied, as a dropped record is simulated again from them
+    for (const auto& c : run.channels) u.channels.push_back({c.actuator, c.unit, c.feedback_mesh, c.u_exec});
     std::vector<io::NamedTrial> named;
     std::vector<io::GroupLink> links;
     TraceSelection(cfg, run, u.u_kN, &named, &links);
@@ -165,6 +201,9 @@ void Run(const RunOptions& opt) {
       io::WriteEventsCsv(stage.Path("tradeoff_events.csv"), tradeoff_result);
     }
     stage.WriteText("u_exec.csv", io::InputsCsv(run.u_exec_kN, cfg.sampling.rate_Hz));
+    // several channels: one file per actuator, u_exec_<actuator>.csv (columns u_exec_J_kN or _N_m)
+    for (const auto& c : run.channels)
+      stage.WriteText("u_exec_" + c.actuator + ".csv", io::InputsCsv(c.u_exec, cfg.sampling.rate_Hz, c.unit == "kN" ? "kN" : "N_m"));
   }
   stage.WriteText("summary.json", summary.dump(2) + "\n");
   stage.Commit();
@@ -177,6 +216,7 @@ void Run(const RunOptions& opt) {
               "%ld in the event table), %.3f s wall\n",
               s.steps, s.rhs_evals, s.root_returns, stages, s.root_returns + stages, s.wall_s);
   if (!run.trials.empty()) PrintLearning(run);
+  if (!run.trials.empty()) PrintChannels(cfg, run);
   // a drivetrain: every mesh's figures, the learning mesh's and the others'
   std::vector<std::pair<std::string, const TrialMetrics*>> per_mesh = {{"baseline", &run.baseline.metrics}};
   if (tradeoff > 0) per_mesh.push_back({"trade-off trial " + std::to_string(tradeoff), &run.MetricsOf(tradeoff)});

@@ -4,6 +4,7 @@
 
 #include "gearilc/learner/dc_removal.hpp"
 #include "gearilc/learner/lowpass.hpp"
+#include "gearilc/learner/multichannel.hpp"
 #include "gearilc/learner/options.hpp"
 #include "gearilc/learner/projection.hpp"
 #include "gearilc/learner/selection.hpp"

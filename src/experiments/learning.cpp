@@ -1,6 +1,7 @@
 #include "gearilc/experiments/learning.hpp"
 
 #include "gearilc/experiments/control.hpp"
+#include "gearilc/experiments/multichannel.hpp"
 
 #include "gearilc/experiments/random.hpp"
 
@@ -65,16 +66,17 @@ TrialResult SimulateRecord(const TrialProblem& problem, const std::vector<double
   return SimulateWithChannel(*MakeSystem(problem), problem.sampling, problem.numerics, problem.control, in);
 }
 
-void RestoreRecords(const TrialProblem& problem, const std::vector<int>& trials, LearningRun* run) {
+void RestoreRecords(const LearningProblem& problem, const std::vector<int>& trials, LearningRun* run) {
   for (int j : trials) {
     if (j <= 0 || !run->Dropped(j)) continue;
-    run->results[static_cast<std::size_t>(j)] = SimulateRecord(problem, run->u_exec_kN[static_cast<std::size_t>(j)]);
+    run->results[static_cast<std::size_t>(j)] = SimulateRecord(problem, *run, j);
     run->dropped[static_cast<std::size_t>(j)] = false;
   }
 }
 
 LearningRun RunLearning(const LearningProblem& problem, bool check, const LearningRun* replay) {
   RequireValid(problem);
+  if (problem.MultiChannel()) return RunMultiChannelLearning(problem, check);  // (a replay is not reused there)
   const auto plant = MakeSystem(problem);
   const auto& o = problem.learning;
   const std::size_t n = static_cast<std::size_t>(std::lround(problem.task.horizon_s * problem.sampling.rate_Hz)) + 1;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "gearilc/config/error.hpp"
+#include "gearilc/experiments/multichannel.hpp"
 #include "gearilc/model/drivetrain.hpp"
 #include "gearilc/learner/window.hpp"
 #include "gearilc/model/disturbance.hpp"
@@ -43,12 +44,37 @@ std::optional<Invalid> TrialProblem::Check() const {
   if (auto bad = windows.Check(task, sampling)) return bad;
   if (auto bad = numerics.Check(sampling)) return bad;
   if (auto bad = CheckControl(control)) return bad;
+  if (auto bad = CheckActuators()) return bad;
+  return std::nullopt;
+}
+
+std::optional<Invalid> TrialProblem::CheckActuators() const {
+  const auto& listed = drivetrain.actuators;
+  if (listed.empty()) return std::nullopt;
+  if (drivetrain.empty())
+    return Invalid{"actuators", "needs a drivetrain section: the paper's pair has its one line-of-action channel (write "
+                                "the pair as a drivetrain, as configs/examples/drivetrain_nominal.yaml does)"};
+  if (control.feedback.law != FeedbackLaw::kNone)
+    return Invalid{"control.feedback", "acts through the default actuator only: with actuators listed, set it to none"};
+  if (!control.actuator.ideal())
+    return Invalid{"actuator.delay_samples", "the actuator section is the default actuator's: with actuators listed, "
+                                             "give each one its delay_samples, bandwidth_Hz and rate limit"};
+  if (control.actuators.size() != listed.size())
+    return Invalid{"actuators", "each listed actuator needs its channel options (an internal inconsistency)"};
+  for (std::size_t i = 0; i < listed.size(); ++i) {
+    const auto& o = control.actuators[i];
+    const bool loa = listed[i].kind == DrivetrainActuator::Kind::kLineOfAction;
+    const std::string at = "actuators[" + std::to_string(i) + "].";
+    const double lo = loa ? o.u_min_kN : o.u_min_N_m, hi = loa ? o.u_max_kN : o.u_max_N_m;
+    if (!(hi > lo)) return Invalid{at + (loa ? "u_max_kN" : "u_max_N_m"), "must exceed the lower bound"};
+  }
   return std::nullopt;
 }
 
 std::optional<Invalid> LearningProblem::Check() const {
   if (auto bad = TrialProblem::Check()) return bad;
   if (auto bad = learning.Check()) return Invalid{"learning." + bad->field, bad->message};
+  if (auto bad = CheckChannels()) return bad;
   // the learning window matters only where learning runs (--trials 0 is a baseline study)
   if (learning.trials > 0) {
     char window[96];
@@ -86,6 +112,33 @@ std::optional<Invalid> LearningProblem::Check() const {
     return Invalid{"learning.trials", msg};
   }
   return std::nullopt;
+}
+
+std::optional<Invalid> LearningProblem::CheckChannels() const {
+  if (!MultiChannel()) return std::nullopt;
+  if (drivetrain.empty()) {
+    const char* key = measurement.dte == DteSource::kEncoders ? "measurement.dte"
+                      : channels.channels.empty()               ? "learning.coordination"
+                                                                : "learning.channels";
+    return Invalid{key, "needs a drivetrain section (each mesh's bodies and their angles): write the pair as a "
+                        "drivetrain, as configs/examples/drivetrain_nominal.yaml does"};
+  }
+  if (measurement.dte == DteSource::kEncoders && control.feedback.law != FeedbackLaw::kNone)
+    return Invalid{"control.feedback", "feeds back the true DTE: with measurement.dte: encoders set it to none"};
+  const auto& listed = drivetrain.actuators;
+  for (std::size_t c = 0; c < channels.channels.size(); ++c) {
+    const ChannelOptions& ch = channels.channels[c];
+    const std::string at = "learning.channels[" + std::to_string(c) + "].";
+    if (listed.empty()) return Invalid{at + "actuator", "names an actuator: list them in the actuators section"};
+    if (drivetrain.ActuatorIndex(ch.actuator) < 0)
+      return Invalid{at + "actuator", "'" + ch.actuator + "' is not an actuator of the actuators section"};
+    for (std::size_t d = 0; d < c; ++d)
+      if (channels.channels[d].actuator == ch.actuator)
+        return Invalid{at + "actuator", "'" + ch.actuator + "' is driven by two channels"};
+    if (!ch.feedback_mesh.empty() && drivetrain.MeshIndex(ch.feedback_mesh) < 0)
+      return Invalid{at + "feedback_mesh", "'" + ch.feedback_mesh + "' is not a mesh of drivetrain.meshes"};
+  }
+  return CheckChannelGains(*this);
 }
 
 void RequireValid(const std::optional<Invalid>& check) {

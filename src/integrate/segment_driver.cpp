@@ -11,7 +11,7 @@
 namespace gearilc {
 
 std::vector<Segment> BuildSegments(const HybridSystem& plant, const Sampling& sampling, const std::vector<double>& u_kN,
-                                   bool every_sample) {
+                                   bool every_sample, const std::vector<std::vector<double>>& more) {
   const double fs = sampling.rate_Hz;
   const Task& task = plant.task();
   const long n_last = std::lround(task.horizon_s * fs);
@@ -34,9 +34,15 @@ std::vector<Segment> BuildSegments(const HybridSystem& plant, const Sampling& sa
   for (const auto& d : plant.disturbance().Stops(task.horizon_s)) at(d.t_s);
   if (every_sample) {
     for (long k = 1; k < n_last; ++k) grid(k);
-  } else if (!u_kN.empty()) {
-    for (long k = 1; k < n_last; ++k)
-      if (u_kN[static_cast<std::size_t>(k)] != u_kN[static_cast<std::size_t>(k - 1)]) grid(k);
+  } else {
+    auto changes = [&](const std::vector<double>& u, long k) {
+      return !u.empty() && u[static_cast<std::size_t>(k)] != u[static_cast<std::size_t>(k - 1)];
+    };
+    for (long k = 1; k < n_last; ++k) {
+      bool change = changes(u_kN, k);
+      for (const auto& u : more) change = change || changes(u, k);
+      if (change) grid(k);
+    }
   }
   std::sort(stops.begin(), stops.end(), [](const Stop& a, const Stop& b) { return a.t < b.t; });
   stops.erase(std::unique(stops.begin(), stops.end(), [](const Stop& a, const Stop& b) { return a.t == b.t; }),
@@ -52,6 +58,8 @@ std::vector<Segment> BuildSegments(const HybridSystem& plant, const Sampling& sa
     const long k_inside = to.k >= 0 ? to.k - 1 : static_cast<long>(std::floor(to.t * fs));
     segs.push_back({from.t, to.t, from.k, to.k, k_inside, static_cast<int>(Task::SegmentAt(pieces, t_mid)), F,
                     plant.disturbance().Piecewise(t_mid)});
+    for (std::size_t i = 0; i < more.size() && i < segs.back().more.size(); ++i)
+      segs.back().more[i] = more[i].empty() ? 0.0 : 1000.0 * more[i][static_cast<std::size_t>(k_held)];
     from = to;
   }
   return segs;
@@ -176,12 +184,23 @@ class Driver {
     if (!input.u_kN.empty() && static_cast<long>(input.u_kN.size()) != n_samples_)
       throw std::invalid_argument("input sequence has " + std::to_string(input.u_kN.size()) +
                                   " samples, the grid has " + std::to_string(n_samples_));
+    if (input.more_inputs.size() + 1 > std::max<std::size_t>(plant.input_count(), 1))
+      throw std::invalid_argument("the input has " + std::to_string(input.more_inputs.size() + 1) +
+                                  " actuators' sequences, the model takes " + std::to_string(plant.input_count()));
+    for (const auto& u : input.more_inputs)
+      if (!u.empty() && static_cast<long>(u.size()) != n_samples_)
+        throw std::invalid_argument("an actuator's input sequence has " + std::to_string(u.size()) +
+                                    " samples, the grid has " + std::to_string(n_samples_));
+    if (input.controller && !input.more_inputs.empty())
+      throw std::invalid_argument("an online controller drives the first actuator alone");
     x_ = input.x0 ? *input.x0 : plant.InitialState();
     if (x_.size() != plant.size())
       throw std::invalid_argument("initial state has " + std::to_string(x_.size()) + " entries, the model " +
                                   std::to_string(plant.size()));
     sys_.modes = plant.ClassifyModes(x_);
     sys_.held = HeldInput{InputForce(0), 0.0};
+    for (std::size_t i = 0; i < input.more_inputs.size(); ++i)
+      if (!input.more_inputs[i].empty()) sys_.held.more[i] = 1000.0 * input.more_inputs[i][0];
     for (const Mode& m : sys_.modes) last_flank_.push_back(m.flank);
     n_g_ = plant.witness_count();
     g0_.resize(n_g_);
@@ -247,7 +266,7 @@ class Driver {
         if (online_) online_->Append(sys_.held.F_c_N, sys_.held.a_extra_rad_per_s2);
       }
     } else {
-      sys_.held = HeldInput{seg.F_c_N, 0.0};
+      sys_.held = HeldInput{seg.F_c_N, 0.0, seg.more};
     }
     // restart where the right-hand side jumps, or where the last segment ended with a change
     // the stepper has not seen (a mode change at its stop time, a bridged round-off gap); in
@@ -487,16 +506,20 @@ TrialResult DriveTrial(const HybridSystem& plant, const Sampling& sampling, cons
   // with the split coordinates the held input needs no stop times: only the stages do (and,
   // for an online controller, every sample, where it decides, but without a restart)
   const bool online = input.controller != nullptr;
-  const bool use_split = split && (!input.u_kN.empty() || online);
   const SplitReference ref = plant.Reference();
-  InputResponse response(sampling.rate_Hz, ref.m_kg, ref.k_N_per_m, ref.c_N_s_per_m);
+  // several actuators, or a first one without a reference oscillator: direct coordinates
+  const bool use_split = split && (!input.u_kN.empty() || online) && input.more_inputs.empty() && ref.m_kg > 0.0;
+  // (without a reference the response is never used: any oscillator will do)
+  InputResponse response = ref.m_kg > 0.0 ? InputResponse(sampling.rate_Hz, ref.m_kg, ref.k_N_per_m, ref.c_N_s_per_m)
+                                          : InputResponse(sampling.rate_Hz, 1.0, 1.0, 0.0);
   if (use_split) {
     response.Reserve(static_cast<std::size_t>(std::lround(plant.task().horizon_s * sampling.rate_Hz)) + 1);
     // an input given in advance is appended whole; an online controller's as it decides
     if (!online)
       for (double u : input.u_kN) response.Append(1000.0 * u, 0.0);
   }
-  const auto segments = BuildSegments(plant, sampling, use_split ? std::vector<double>{} : input.u_kN, online);
+  const auto segments = use_split ? BuildSegments(plant, sampling, {}, online)
+                                  : BuildSegments(plant, sampling, input.u_kN, online, input.more_inputs);
   Driver d(plant, sampling, numerics, input, stepper, use_split ? &response : nullptr,
            use_split && online ? &response : nullptr);
   return d.Run(segments);

@@ -223,7 +223,7 @@ std::string KeysMarkdown() {
       if (it != SectionIntros().end()) md << it->second << "\n\n";
       md << "| key | unit | default | allowed | meaning | source |\n|---|---|---|---|---|---|\n";
     }
-    Row(md, k, defaults, k.path.substr(sec.size() + 1));
+    Row(md, k, defaults, sec == k.path ? k.path : k.path.substr(sec.size() + 1));  // a top-level list: itself
     if (k.kind == Kind::kList) {
       for (const auto& f : k.fields) Row(md, f, elements, k.Name() + "[]." + f.Name());
     }
@@ -254,6 +254,10 @@ std::string KeysJsonSchema() {
   std::map<std::string, std::vector<std::string>> required;
   for (const auto& k : Keys()) {
     auto add = [&](const std::string& path, Json schema, bool req) {
+      if (path.find('.') == std::string::npos) {  // a top-level list (actuators)
+        props[path] = std::move(schema);
+        return;
+      }
       const std::string sec = path.substr(0, path.find('.'));
       const std::string name = path.substr(sec.size() + 1);
       if (!props.contains(sec))

@@ -647,6 +647,21 @@ std::vector<Key> OutputKeys() {
   };
 }
 
+// a list of a drivetrain's elements
+template <class Size, class Resize>
+Key DrivetrainList(std::string path, std::string doc, Size size, Resize resize, std::vector<Key> fields) {
+  Key k;
+  k.path = std::move(path);
+  k.kind = Kind::kList;
+  k.doc = std::move(doc);
+  k.provenance = "the user's drivetrain";
+  k.range = Range{0, 256};  // element count: more than any gearbox model needs
+  k.size = size;
+  k.resize = resize;
+  k.fields = std::move(fields);
+  return k;
+}
+
 // CF-ILC (Sec. 2.2, Algorithm 1)
 std::vector<Key> LearningKeys() {
   return {
@@ -704,6 +719,32 @@ std::vector<Key> LearningKeys() {
           .Doc("the drivetrain mesh the learner acts on (a line-of-action force) and measures (its DTE); "
                "empty: the first mesh")
           .From("A: the first mesh"),
+      DrivetrainList(
+          "learning.channels",
+          "the learning channels: each drives one actuator and learns from one mesh's DTE; none listed: one "
+          "channel, the first actuator, learning from the learning mesh",
+          [](const Config& c) { return c.channels.channels.size(); },
+          [](Config& c, std::size_t n) { c.channels.channels.resize(n); },
+          {Bind("learning.channels[].actuator", M(channels.channels[i].actuator)).Word().Required()
+               .Doc("the actuator the channel drives (actuators[].name)").From("the user's drivetrain"),
+           Bind("learning.channels[].feedback_mesh", M(channels.channels[i].feedback_mesh)).Word()
+               .Doc("the mesh whose DTE the channel learns from (parallel coordination); empty: the actuator's own "
+                    "mesh, or the learning mesh for a torque actuator").From("A: the actuator's mesh")}),
+      Bind("learning.coordination", M(channels.coordination)).Choices({"parallel", "joint"})
+          .Doc("parallel: each channel is CF-ILC on its own mesh with the gain 1 / H of its actuator on that mesh; "
+               "joint: one multivariable update with the regularised least-squares inverse of the actuator-to-mesh "
+               "gain matrix H and a joint projection onto every channel's bounds (docs/model.md)")
+          .From("A: parallel, the paper's weakly coupled case"),
+      Bind("learning.joint_regularisation", M(channels.joint_regularisation)).In(0, 1e3)
+          .When([](const Config& c, std::size_t) { return c.channels.coordination == learner::Coordination::kJoint; },
+                "learning.coordination is joint")
+          .Doc("lambda of the joint gain (H' H + lambda I)^-1 H', relative to trace(H' H) / C")
+          .From("A: 1e-3, a condition number of at most about 1e3 for the joint update"),
+      Bind("learning.gain_frequency_Hz", M(channels.gain_frequency_Hz)).Unit("Hz").NonNegative()
+          .AtMost(1e6, "a megahertz is past any mesh frequency")
+          .Doc("the frequency the actuator-to-mesh gain matrix H is taken at: the in-phase part of the linear "
+               "drivetrain's response there; 0: the static gain (1 / k_m for a line-of-action channel on its mesh)")
+          .From("A: 0, the paper's static G_yu"),
   };
 }
 
@@ -715,6 +756,25 @@ std::vector<Key> MeasurementKeys() {
           .From("conventions: off nominally"),
       Bind("measurement.noise_seed", M(noise.seed)).Alias("learning.noise_seed")
           .Doc("seed of the measurement noise; trial j draws from the stream (seed, j)").From("conventions"),
+      Bind("measurement.dte", M(measurement.dte)).Choices({"true", "encoders"})
+          .Doc("the DTE the learner sees: true, the model's deflection of each mesh; encoders, each mesh's DTE "
+               "estimated from its two bodies' quantised encoder angles, base radii and nominal ratio")
+          .From("A: true, the paper's measurement"),
+      Bind("measurement.encoders.counts_per_rev", M(measurement.encoders.counts_per_rev)).In(2, 4294967296.0)
+          .When([](const Config& c, std::size_t) { return c.measurement.dte == DteSource::kEncoders; },
+                "measurement.dte is encoders")
+          .Doc("counts per revolution of every body's encoder (a quadrature count of a 1024-line encoder is 4096)")
+          .From("A: 4096, a common industrial incremental encoder's quadrature count"),
+      Bind("measurement.encoders.noise_rad", M(measurement.encoders.noise_rad)).Unit("rad").NonNegative()
+          .AtMost(1.0, "a radian of angle noise reads nothing")
+          .When([](const Config& c, std::size_t) { return c.measurement.dte == DteSource::kEncoders; },
+                "measurement.dte is encoders")
+          .Doc("standard deviation of white Gaussian angle noise before the count").From("A: 0"),
+      Bind("measurement.encoders.seed", M(measurement.encoders.seed))
+          .When([](const Config& c, std::size_t) { return c.measurement.dte == DteSource::kEncoders; },
+                "measurement.dte is encoders")
+          .Doc("seed of the encoders' zero phases (stream (seed, body)) and noise (stream (seed, 1000 + trial))")
+          .From("A: 1"),
   };
 }
 
@@ -824,20 +884,6 @@ std::vector<Key> ControlKeys() {
   };
 }
 
-// a list of a drivetrain's elements
-template <class Size, class Resize>
-Key DrivetrainList(std::string path, std::string doc, Size size, Resize resize, std::vector<Key> fields) {
-  Key k;
-  k.path = std::move(path);
-  k.kind = Kind::kList;
-  k.doc = std::move(doc);
-  k.provenance = "the user's drivetrain";
-  k.range = Range{0, 256};  // element count: more than any gearbox model needs
-  k.size = size;
-  k.resize = resize;
-  k.fields = std::move(fields);
-  return k;
-}
 
 // a mapping of a mesh that holds the keys of a top-level section
 Key MeshSection(const std::string& name, const std::string& section, const std::string& doc) {
@@ -951,12 +997,78 @@ std::vector<Key> DrivetrainKeys() {
   };
 }
 
+// the actuators (docs/model.md, "Several channels"): each a force on a mesh's line of action
+// or a torque on a body, with its own dynamics and its channel's bounds in its own unit
+std::vector<Key> ActuatorKeys() {
+  using K = DrivetrainActuator::Kind;
+  auto loa = [](const Config& c, std::size_t i) { return c.drivetrain.actuators[i].kind == K::kLineOfAction; };
+  auto torque = [](const Config& c, std::size_t i) { return c.drivetrain.actuators[i].kind == K::kTorque; };
+  auto lagged = [](const Config& c, std::size_t i) { return c.control.actuators[i].dynamics.bandwidth_Hz > 0.0; };
+  return {
+      DrivetrainList(
+          "actuators",
+          "the actuators, in input order: a force along a mesh's line of action (applied as the paper's F_c, the "
+          "torque pair F r_p, -F r_g) or a torque on a body (a motor's torque command, an auxiliary actuator); "
+          "none listed: one line-of-action actuator on the learning mesh, the actuator section's",
+          [](const Config& c) { return c.drivetrain.actuators.size(); },
+          [](Config& c, std::size_t n) {
+            c.drivetrain.actuators.resize(n);
+            c.control.actuators.resize(n);
+          },
+          {Bind("actuators[].name", M(drivetrain.actuators[i].name)).Word().Required()
+               .Doc("the actuator's name, as learning.channels and the outputs (u_exec/<name>) name it")
+               .From("the user's drivetrain"),
+           Bind("actuators[].kind", M(drivetrain.actuators[i].kind)).Choices({"line_of_action", "torque"})
+               .Doc("line_of_action: a force on a mesh's line of action, in kN; torque: a torque on a body in its "
+                    "forward sense, in N m").From("A: line_of_action, the paper's channel"),
+           Bind("actuators[].mesh", M(drivetrain.actuators[i].mesh)).Word().When(loa, "actuators[].kind is line_of_action")
+               .Required().Doc("the mesh whose line of action the force acts on").From("the user's drivetrain"),
+           Bind("actuators[].body", M(drivetrain.actuators[i].body)).Word().When(torque, "actuators[].kind is torque")
+               .Required().Doc("the body the torque acts on").From("the user's drivetrain"),
+           Bind("actuators[].u_min_kN", M(control.actuators[i].u_min_kN)).Unit("kN").In(-1e6, 0)
+               .When(loa, "actuators[].kind is line_of_action")
+               .Doc("Pi_U lower bound of the channel's input").From("A: learning.u_min_kN's default"),
+           Bind("actuators[].u_max_kN", M(control.actuators[i].u_max_kN)).Unit("kN").In(0, 1e6)
+               .When(loa, "actuators[].kind is line_of_action")
+               .Doc("Pi_U upper bound of the channel's input").From("A: learning.u_max_kN's default"),
+           Bind("actuators[].du_max_kN", M(control.actuators[i].du_max_kN)).Unit("kN").Positive().AtMost(1e6, "a meganewton a sample is past any actuator")
+               .When(loa, "actuators[].kind is line_of_action")
+               .Doc("Pi_V adjacent-sample increment bound of the channel's input").From("A: learning.du_max_kN's default"),
+           Bind("actuators[].u_min_N_m", M(control.actuators[i].u_min_N_m)).Unit("N m").In(-1e9, 0)
+               .When(torque, "actuators[].kind is torque")
+               .Doc("Pi_U lower bound of the channel's torque")
+               .From("A: -0.70 kN at the paper's pinion base radius 35.2 mm, -25 N m"),
+           Bind("actuators[].u_max_N_m", M(control.actuators[i].u_max_N_m)).Unit("N m").In(0, 1e9)
+               .When(torque, "actuators[].kind is torque")
+               .Doc("Pi_U upper bound of the channel's torque")
+               .From("A: 0.70 kN at the paper's pinion base radius 35.2 mm, 25 N m"),
+           Bind("actuators[].du_max_N_m", M(control.actuators[i].du_max_N_m)).Unit("N m").Positive().AtMost(1e9, "a giganewton metre a sample is past any motor")
+               .When(torque, "actuators[].kind is torque")
+               .Doc("Pi_V adjacent-sample increment bound of the channel's torque")
+               .From("A: 0.20 kN at the paper's pinion base radius 35.2 mm, 7 N m"),
+           Bind("actuators[].delay_samples", M(control.actuators[i].dynamics.delay_samples)).In(0, 100000)
+               .Doc("pure delay between the commanded and the applied input, in samples").From("A: ideal, 0"),
+           Bind("actuators[].bandwidth_Hz", M(control.actuators[i].dynamics.bandwidth_Hz)).Unit("Hz").NonNegative()
+               .Doc("first-order lag corner, discretised exactly for the held input; 0: no lag").From("A: ideal, 0"),
+           Bind("actuators[].discretisation", M(control.actuators[i].dynamics.discretisation))
+               .Choices({"end_value", "interval_mean"}).When(lagged, "actuators[].bandwidth_Hz is positive")
+               .Doc("the input held over a sample, of the lag's output: its end value or its mean (as actuator.discretisation)")
+               .From("A: end_value"),
+           Bind("actuators[].rate_limit_kN_per_s", M(control.actuators[i].dynamics.rate_limit_kN_per_s)).Unit("kN/s")
+               .NonNegative().When(loa, "actuators[].kind is line_of_action")
+               .Doc("bound on the applied force's rate of change; 0: none").From("A: ideal, 0"),
+           Bind("actuators[].rate_limit_N_m_per_s", M(control.actuators[i].dynamics.rate_limit_kN_per_s)).Unit("N m/s")
+               .NonNegative().When(torque, "actuators[].kind is torque")
+               .Doc("bound on the applied torque's rate of change; 0: none").From("A: ideal, 0")}),
+  };
+}
+
 // the table in the order of the resolved YAML, one function per section
 std::vector<Key> MakeTable() {
   std::vector<Key> t;
   for (auto section : {GearKeys, StiffnessKeys, TransmissionErrorKeys, ContactKeys, LoadKeys, DrivetrainKeys, TaskKeys,
                        SamplingKeys, WindowKeys, TermKeys, NumericsKeys, CheckKeys, OutputKeys, LearningKeys,
-                       MeasurementKeys, PerturbKeys, CompareKeys, ControlKeys})
+                       MeasurementKeys, PerturbKeys, CompareKeys, ControlKeys, ActuatorKeys})
     for (auto& k : section()) t.push_back(std::move(k));
   // booleans and words carry no unit
   for (auto& k : t)

@@ -41,6 +41,40 @@ Json LearningTrialJson(const LearningTrial& t) {
   return j;
 }
 
+// several channels: each channel's input against its bounds, each mesh's scores
+void AddChannelsJson(const LearningRun& run, const LearningTrial& t, Json* j) {
+  Json channels = Json::array();
+  for (std::size_t c = 0; c < t.channels.size() && c < run.channels.size(); ++c) {
+    const auto& a = t.channels[c];
+    const std::string u = run.channels[c].unit == "kN" ? "_kN" : "_N_m";
+    channels.push_back(Json{{"actuator", run.channels[c].actuator}, {"peak" + u, a.peak}, {"max_step" + u, a.max_step},
+                            {"amplitude_active_pct", a.amplitude_active_pct},
+                            {"increment_active_pct", a.increment_active_pct}, {"bounds_ok", a.bounds_ok}});
+  }
+  (*j)["channels"] = channels;
+  Json meshes = Json::object();
+  for (std::size_t m = 0; m < t.mesh_scores.size() && m < run.mesh_names.size(); ++m)
+    meshes[run.mesh_names[m]] = ScoresJson(t.mesh_scores[m]);
+  (*j)["mesh_scores"] = meshes;
+}
+
+// the channels, the meshes and the gain matrices of a multi-channel run
+Json MultiChannelJson(const Config& cfg, const LearningRun& run) {
+  Json channels = Json::array();
+  for (const auto& c : run.channels) {
+    const std::string u = c.unit == "kN" ? "_kN" : "_N_m";
+    channels.push_back(Json{{"actuator", c.actuator}, {"unit", c.unit}, {"feedback_mesh", c.feedback_mesh},
+                            {"u_min" + u, c.bounds.u_min}, {"u_max" + u, c.bounds.u_max}, {"du_max" + u, c.bounds.du_max}});
+  }
+  return Json{{"coordination", run.coordination == learner::Coordination::kJoint ? "joint" : "parallel"},
+              {"measurement", cfg.measurement.dte == DteSource::kEncoders ? "encoders" : "true"},
+              {"channels", channels},
+              {"meshes", run.mesh_names},
+              {"gain_frequency_Hz", cfg.channels.gain_frequency_Hz},
+              {"H_um_per_unit", run.H},
+              {"G_unit_per_um", run.G}};
+}
+
 // improvement rates of a selected trial (0: the baseline itself)
 Json SelectedJson(const LearningRun& run, int trial) {
   Json j{{"trial", trial}};
@@ -228,8 +262,12 @@ Json RunSummary(const Invocation& inv, const Config& cfg, const LearningRun& run
   Json base = TrialJson(run.baseline);
   base["trial"] = 0;
   Json trials = Json::array({base});
-  for (const auto& t : run.trials) trials.push_back(LearningTrialJson(t));
+  for (const auto& t : run.trials) {
+    trials.push_back(LearningTrialJson(t));
+    if (!run.channels.empty()) AddChannelsJson(run, t, &trials.back());
+  }
   summary["trials"] = trials;
+  if (!run.channels.empty()) summary["multichannel"] = MultiChannelJson(cfg, run);
   summary["rollback"] = run.rollback;
   summary["selected"] = Json{{"performance", SelectedJson(run, run.selection.performance)},
                              {"p2p", SelectedJson(run, run.selection.p2p)},

@@ -82,9 +82,9 @@ void WriteEventsCsv(const std::string& path, const TrialResult& trial) {
   if (std::ferror(f.get())) throw std::runtime_error("error writing " + path);
 }
 
-std::string InputsCsv(const std::vector<std::vector<double>>& u_exec_kN, double fs) {
+std::string InputsCsv(const std::vector<std::vector<double>>& u_exec_kN, double fs, const std::string& unit) {
   std::string csv = "t_s";
-  for (std::size_t j = 0; j < u_exec_kN.size(); ++j) csv += ",u_exec_" + std::to_string(j) + "_kN";
+  for (std::size_t j = 0; j < u_exec_kN.size(); ++j) csv += ",u_exec_" + std::to_string(j) + "_" + unit;
   csv += "\n";
   char buf[40];
   const std::size_t n = u_exec_kN.empty() ? 0 : u_exec_kN[0].size();

@@ -341,16 +341,29 @@ void WriteInputs(H5::H5File& file, const InputRows& in, Sets& sets) {
   MakeScale(t, "t");
   H5::DataSet trial = sets.Int(root, "trial", in.trials, "1", "learning trial index (0: the baseline)");
   MakeScale(trial, "trial");
-  hsize_t dims[2] = {in.u_kN.size(), in.t_s.size()};
-  for (const auto& row : in.u_kN)
-    if (row.size() != in.t_s.size()) throw std::invalid_argument("u_exec row of another length than t");
-  H5::DataSet u = root.createDataSet("u_exec", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims),
-                                     sets.Layout(2, dims));
   // row by row: the rows are not copied into one block first (a run of many trials)
-  for (hsize_t r = 0; r < dims[0]; ++r) sets.WriteRow(u, dims, r, in.u_kN[r].data());
-  Describe(u, "kN", "executed learning input u_exec of each trial (Algorithm 1, line 4)");
-  Attach(u, trial, 0);
-  Attach(u, t, 1);
+  auto write = [&](H5::Group& where, const std::string& name, const std::vector<std::vector<double>>& rows) {
+    hsize_t dims[2] = {rows.size(), in.t_s.size()};
+    for (const auto& row : rows)
+      if (row.size() != in.t_s.size()) throw std::invalid_argument("u_exec row of another length than t");
+    H5::DataSet u = where.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims), sets.Layout(2, dims));
+    for (hsize_t r = 0; r < dims[0]; ++r) sets.WriteRow(u, dims, r, rows[r].data());
+    Attach(u, trial, 0);
+    Attach(u, t, 1);
+    return u;
+  };
+  if (in.channels.empty()) {
+    H5::DataSet u = write(root, "u_exec", in.u_kN);
+    Describe(u, "kN", "executed learning input u_exec of each trial (Algorithm 1, line 4)");
+    return;
+  }
+  H5::Group group = root.createGroup("u_exec");
+  for (const auto& c : in.channels) {
+    H5::DataSet u = write(group, c.actuator, c.rows);
+    Describe(u, c.unit == "kN" ? "kN" : "N m",
+             "executed learning input of the channel on actuator " + c.actuator + " (learning from mesh " +
+                 c.feedback_mesh + "), each trial");
+  }
 }
 
 void WriteTraceH5Unchecked(const std::string& path, const std::vector<NamedTrial>& trials,

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <deque>
 #include <sstream>
@@ -81,6 +82,12 @@ int DrivetrainParams::MeshIndex(const std::string& name) const {
   return -1;
 }
 
+int DrivetrainParams::ActuatorIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < actuators.size(); ++i)
+    if (actuators[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
 std::optional<Invalid> DrivetrainParams::Check() const {
   if (bodies.empty()) return std::nullopt;
   auto item = [](const char* list, std::size_t i, const char* key) {
@@ -137,6 +144,23 @@ std::optional<Invalid> DrivetrainParams::Check() const {
     }
   }
   if (auto bad = body(drive_body, "drivetrain.drive.body")) return bad;
+  if (actuators.size() > static_cast<std::size_t>(kMaxInputs))
+    return Invalid{"actuators", "at most " + std::to_string(kMaxInputs) + " actuators"};
+  for (std::size_t i = 0; i < actuators.size(); ++i) {
+    const DrivetrainActuator& a = actuators[i];
+    const std::string at = "actuators[" + std::to_string(i) + "].";
+    if (a.name.empty()) return Invalid{at + "name", "needs a name"};
+    for (std::size_t j = 0; j < i; ++j)
+      if (actuators[j].name == a.name) return Invalid{at + "name", "'" + a.name + "' names two actuators"};
+    if (a.kind == DrivetrainActuator::Kind::kLineOfAction) {
+      if (MeshIndex(a.mesh) < 0) return Invalid{at + "mesh", "'" + a.mesh + "' is not a mesh of drivetrain.meshes"};
+    } else {
+      if (auto bad = body(a.body, at + "body")) return bad;
+      if (drive == Drive::kBody && a.body == drive_body)
+        return Invalid{at + "body", "'" + a.body + "' is the drive body of a body drive, an ideal speed source: a torque "
+                                    "there moves nothing (drive a mean motion, or drive another body)"};
+    }
+  }
   if (!controlled_mesh.empty() && MeshIndex(controlled_mesh) < 0)
     return Invalid{"learning.mesh", "'" + controlled_mesh + "' is not a mesh of drivetrain.meshes"};
   // one kinematic chain: every body turns with the drive, and every loop agrees
@@ -183,6 +207,7 @@ Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
   ChooseCoordinates(bd);
   Couple(bd);
   controlled_ = p_.controlled_mesh.empty() ? 0 : p_.MeshIndex(p_.controlled_mesh);
+  PlaceActuators(bd);
   single_ = n_eta_ == 1 && meshes_.size() == 1 && shafts_.empty() && bearings_.empty() &&
             p_.drive == DrivetrainParams::Drive::kMean;
   Linearise();
@@ -369,6 +394,55 @@ void Drivetrain::Couple(Build& bd) {
   }
 }
 
+void Drivetrain::PlaceActuators(Build& bd) {
+  if (p_.actuators.empty()) {
+    actuators_ = {ActuatorSlot{controlled_, {}}};  // the default: the controlled mesh's line of action
+    return;
+  }
+  for (const DrivetrainActuator& a : p_.actuators) {
+    ActuatorSlot slot;
+    if (a.kind == DrivetrainActuator::Kind::kLineOfAction) {
+      slot.mesh = p_.MeshIndex(a.mesh);
+    } else {
+      std::vector<double> unit(n_q_, 0.0);
+      unit[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(p_.BodyIndex(a.body))])] = 1.0;
+      slot.a_torque = ToStd(bd.A * Eigen::Map<const Vector>(unit.data(), static_cast<Eigen::Index>(n_q_)));
+    }
+    actuators_.push_back(std::move(slot));
+  }
+  split_input_ = actuators_.size() == 1 && actuators_[0].mesh == controlled_;
+}
+
+std::vector<std::complex<double>> Drivetrain::FrequencyGain(int actuator, double omega_rad_per_s) const {
+  // eta'' = -K eta - C eta' + b u with every mesh in contact at k_m and c_m: (K - w^2 + i w C) eta = b
+  using CMatrix = Eigen::MatrixXcd;
+  using CVector = Eigen::VectorXcd;
+  const auto n = static_cast<Eigen::Index>(n_eta_);
+  Matrix K = Matrix::Zero(n, n), C = Matrix::Zero(n, n);
+  auto add = [&](const Weights& w, const std::vector<double>& a, double k, double c) {
+    const Vector av = Eigen::Map<const Vector>(a.data(), n);
+    for (const auto& [i, coef] : w.w) {
+      K.col(static_cast<Eigen::Index>(i)) -= k * coef * av;
+      C.col(static_cast<Eigen::Index>(i)) -= c * coef * av;
+    }
+  };
+  for (const auto& s : meshes_)
+    add(s.delta, s.a_force, s.model.gear().mesh_stiffness_N_per_m, s.model.gear().contact_damping_N_s_per_m);
+  for (const auto& s : shafts_) add(s.phi, s.a_force, s.k, s.c);
+  for (const auto& s : bearings_) add(s.phi, s.a_force, s.k, s.c);
+  const double w = omega_rad_per_s;
+  CMatrix Z = K.cast<std::complex<double>>() + std::complex<double>(0.0, w) * C.cast<std::complex<double>>();
+  Z.diagonal().array() -= w * w;
+  const ActuatorSlot& a = actuators_[static_cast<std::size_t>(actuator)];
+  const std::vector<double>& b = a.mesh >= 0 ? meshes_[static_cast<std::size_t>(a.mesh)].a_pair : a.a_torque;
+  const CVector rhs = Eigen::Map<const Vector>(b.data(), n).cast<std::complex<double>>();
+  const CVector eta = Z.fullPivLu().solve(rhs);
+  std::vector<std::complex<double>> gain(meshes_.size(), 0.0);
+  for (std::size_t m = 0; m < meshes_.size(); ++m)
+    for (const auto& [i, coef] : meshes_[m].delta.w) gain[m] += coef * eta(static_cast<Eigen::Index>(i));
+  return gain;
+}
+
 void Drivetrain::Linearise() {
   // the linear matrices in q, every mesh at k_m, c_m (modes and the tests)
   linear_.K.assign(n_q_, std::vector<double>(n_q_, 0.0));
@@ -388,10 +462,13 @@ void Drivetrain::SetInitialState() {
   // x_bias: the controlled mesh's deflection at rest, the TE taken out (Eq. 16-17)
   {
     const StateVector rest = Equilibrium(s0, 0.0);
-    const MeshState k = Kin(rest, controlled_);
-    double e, e_rate;
-    mesh(controlled_).Te(k.theta_avg_rad, 0.0, &e, &e_rate);
-    x_bias_m_ = k.x_rel_m - e;
+    for (std::size_t m = 0; m < meshes_.size(); ++m) {
+      const MeshState k = Kin(rest, static_cast<int>(m));
+      double e, e_rate;
+      meshes_[m].model.Te(k.theta_avg_rad, 0.0, &e, &e_rate);
+      mesh_bias_m_.push_back(k.x_rel_m - e);
+    }
+    x_bias_m_ = mesh_bias_m_[static_cast<std::size_t>(controlled_)];
   }
   if (single_) {
     // the paper's pair: Eq. 16 as the article writes it, so both spellings start on the same bits
@@ -405,6 +482,7 @@ void Drivetrain::SetInitialState() {
     };
     auto pressed = [&](double F) { return (F > 0 ? 1.0 : -1.0) * (g.half_backlash_m + std::fabs(F) / g.mesh_stiffness_N_per_m); };
     x_bias_m_ = pressed(force(0.0));
+    mesh_bias_m_[0] = x_bias_m_;
     double e, e_rate;
     m.model.Te(ratio * s0, ratio * w0, &e, &e_rate);
     if (w0 == 0.0 && m.model.single_te()) {
@@ -516,7 +594,12 @@ void Drivetrain::Rhs(double, std::span<const double> x, const Modes& modes, cons
     const MeshState k = Kin(x, 0);
     double k_t, x_gap, x_gap_rate, trial;
     const double F_mesh = s.model.Force(k, modes[0], &k_t, &x_gap, &x_gap_rate, &trial);
-    dx[1] = (LoadForce(0, k.omega_avg_rad_per_s) + held.F_c_N - F_mesh) / s.m_eq_kg;
+    double F_in = LoadForce(0, k.omega_avg_rad_per_s);
+    for (std::size_t i = 0; i < actuators_.size(); ++i)
+      if (actuators_[i].mesh == 0) F_in += Input(held, i);
+    dx[1] = (F_in - F_mesh) / s.m_eq_kg;
+    for (std::size_t i = 0; i < actuators_.size(); ++i)
+      if (actuators_[i].mesh < 0) dx[1] += Input(held, i) * actuators_[i].a_torque[0];
   } else {
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
       const MeshSlot& s = meshes_[m];
@@ -524,7 +607,8 @@ void Drivetrain::Rhs(double, std::span<const double> x, const Modes& modes, cons
       double k_t, x_gap, x_gap_rate, trial;
       const double F_mesh = s.model.Force(k, modes[m], &k_t, &x_gap, &x_gap_rate, &trial);
       double F_pair = LoadForce(static_cast<int>(m), k.omega_avg_rad_per_s);
-      if (static_cast<int>(m) == controlled_) F_pair += held.F_c_N;
+      for (std::size_t i = 0; i < actuators_.size(); ++i)
+        if (actuators_[i].mesh == static_cast<int>(m)) F_pair += Input(held, i);
       // the mesh force and the line-of-action loads act on the same two bodies
       for (std::size_t i = 0; i < n_eta_; ++i) dx[2 * i + 1] += F_mesh * s.a_force[i] + F_pair * s.a_pair[i];
     }
@@ -532,6 +616,8 @@ void Drivetrain::Rhs(double, std::span<const double> x, const Modes& modes, cons
   for (const auto* springs : {&shafts_, &bearings_})
     for (const Spring& s : *springs) push(s.a_force, s.k * s.phi.Of(x, 0) + s.c * s.phi.Of(x, 1));
   for (const auto& l : torque_loads_) push(l.a_torque, -WithSpeed(l.T0, l.Cv, l.Ca, l.ratio * w));
+  for (std::size_t i = 0; i < actuators_.size(); ++i)
+    if (actuators_[i].mesh < 0) push(actuators_[i].a_torque, Input(held, i));
   const double a = stage_accel_[static_cast<std::size_t>(piece.stage)] + held.a_extra_rad_per_s2;
   if (p_.drive == DrivetrainParams::Drive::kBody) push(a_rigid_, a);
   dx[n - 2] = x[n - 1];
@@ -565,6 +651,7 @@ Impact Drivetrain::ImpactAt(std::span<const double> x, int m, Flank flank) const
 
 // the held force's direction in eta, scaled so its own mesh's coordinate moves by x_c
 SplitReference Drivetrain::Reference() const {
+  if (!split_input_) return {};  // several inputs, or one that is not this mesh's force: direct coordinates
   const MeshSlot& s = meshes_[static_cast<std::size_t>(controlled_)];
   double own = 0.0;  // delta'' per unit held force
   for (const auto& [i, c] : s.delta.w) own += c * s.a_pair[i];

@@ -35,7 +35,9 @@ TEST_CASE("the schema knows every key, its type and its required ones", "[docs]"
   const auto s = nlohmann::json::parse(config::KeysJsonSchema());
   for (const auto& k : config::Keys()) {
     const auto dot = k.path.find('.');
-    const auto& prop = s["properties"][k.path.substr(0, dot)]["properties"][k.path.substr(dot + 1)];
+    // a section's key, or a top-level list (actuators) that is a property of the root itself
+    const auto& prop = dot == std::string::npos ? s["properties"][k.path]
+                                                : s["properties"][k.path.substr(0, dot)]["properties"][k.path.substr(dot + 1)];
     INFO(k.path);
     REQUIRE(prop.is_object());
     if (k.kind == config::Kind::kNumber) CHECK(prop["type"] == "number");

@@ -19,7 +19,7 @@ TEST_CASE("every key has a unique path, a doc line and a provenance", "[keys]") 
     CHECK(paths.insert(k.path).second);
     CHECK_FALSE(k.doc.empty());
     CHECK_FALSE(k.provenance.empty());
-    CHECK(k.path.find('.') != std::string::npos);
+    CHECK((k.path.find('.') != std::string::npos || k.kind == Kind::kList));  // a section's key, or a top-level list
     if (k.kind == Kind::kChoice) CHECK(k.choices.size() >= 2);
     for (const auto& f : k.fields) CHECK_FALSE(f.doc.empty());
   }
@@ -67,7 +67,7 @@ TEST_CASE("the resolved YAML names every key that matters, and only those", "[ke
   for (const auto& k : Keys()) {
     INFO(k.path);
     const bool written = y.find(" " + k.Name() + ":") != std::string::npos ||
-                         y.find(k.Name() + ":") == 0;
+                         y.find("\n" + k.Name() + ":") != std::string::npos || y.find(k.Name() + ":") == 0;
     if (k.Applies(nominal, 0)) CHECK(written);
   }
   // the three-stage task writes its stages and not the constant speed; the constant task

@@ -49,6 +49,9 @@ def main():
                          "--continuation", "both", "--shard", "2/2"],
         # a drivetrain: per-mesh and per-shaft entries in every trial
         "two_stage": ["run", os.path.join(src, "configs", "examples", "two_stage.yaml"), "--trials", "1"],
+        # several channels: the multichannel section, per-channel and per-mesh entries in every trial
+        "two_stage_learning": ["run", os.path.join(src, "configs", "examples", "two_stage_learning.yaml"),
+                               "--trials", "1", "--set", "learning.coordination=joint"],
     }
     summaries = {}
     with tempfile.TemporaryDirectory() as work:

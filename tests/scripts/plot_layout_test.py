@@ -235,6 +235,8 @@ def draw_new(src, dirs, out):
     plot = load_package(src)
     plot.render([dirs[k] for k in ("run", "norollback", "ablate", "compare", "perturb", "frf", "map", "cal")],
                 out, report=True, on_figure=check_figure)
+    if "multichannel" in dirs:
+        plot.render([dirs["multichannel"]], os.path.join(out, "multichannel"), on_figure=check_figure)
 
 
 def draw_old(src, old, dirs, out, w):
@@ -277,7 +279,8 @@ def main():
         base = a.data or a.keep or w
         if a.data:
             dirs = {k: os.path.join(base, k) for k in ("run", "norollback", "ablate", "compare", "perturb", "frf",
-                                                       "map", "cal")}
+                                                       "map", "cal", "multichannel")
+                    if k != "multichannel" or os.path.isdir(os.path.join(base, k))}
         else:
             os.makedirs(base, exist_ok=True)
             dirs = plot_outputs.make(a.gearsim, a.src, base, lambda n, v: ok.append((n, v)), cases=8, case_trials=3)
@@ -293,6 +296,8 @@ def main():
                 "fig08_metric_map", "fig09_compare", "fig10_distributions", "fig11_paired", "fig12_selected_trials",
                 "fig13_order_spectrum", "fig14_campbell", "fig15_frequency_response", "fig16_sweep_map",
                 "fig17_sensitivity", "fig18_calibration"}
+    if not a.old and "multichannel" in dirs:  # figures of several channels (not in older plot.py files)
+        expected |= {"fig_channel_learning", "fig_channel_inputs", "fig_gain_matrix"}
     missing = expected - set(checked)
     if missing:
         failures.append("not drawn: " + ", ".join(sorted(missing)))

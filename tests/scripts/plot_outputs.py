@@ -37,4 +37,9 @@ def make(gearsim, src, w, check, cases=4, case_trials=2):
     with open(tfile, "w") as f:
         f.write(TARGETS)
     check("calibrate", sh(gearsim, "calibrate", "--targets", tfile, "--out", d["cal"]) == 0)
+    # several channels on a two-stage drivetrain (its figures are drawn apart: they would share names)
+    d["multichannel"] = os.path.join(w, "multichannel")
+    check("run (several channels)", sh(gearsim, "run", os.path.join(src, "configs", "examples", "two_stage_learning.yaml"),
+                                       "--trials", "3", "--set", "learning.coordination=joint",
+                                       "--out", d["multichannel"]) == 0)
     return d

@@ -4,6 +4,7 @@
 // itself is experiments/control.hpp.
 
 #include <optional>
+#include <vector>
 
 #include "gearilc/model/invalid.hpp"
 
@@ -36,9 +37,23 @@ struct ActuatorOptions {
   bool ideal() const { return delay_samples == 0 && bandwidth_Hz == 0.0 && rate_limit_kN_per_s == 0.0; }
 };
 
+// one listed actuator beyond its place in the model (drivetrain.hpp, DrivetrainActuator): its
+// dynamics and the bounds of its channel's input, in its own unit (kN on a line of action,
+// N m on a body; its rate limit in that unit per second)
+struct ActuatorChannelOptions {
+  ActuatorOptions dynamics;
+  double u_min_kN = -0.70, u_max_kN = 0.70, du_max_kN = 0.20;  // the learner's defaults (learning.u_*_kN)
+  // A: the line-of-action defaults at the paper's pinion base radius (37.5 mm cos 20 deg =
+  // 35.2 mm): 0.70 kN x 35.2 mm = 24.7 N m, 0.20 kN x 35.2 mm = 7.0 N m
+  double u_min_N_m = -25.0, u_max_N_m = 25.0, du_max_N_m = 7.0;
+};
+
 struct ControlOptions {
   FeedbackOptions feedback;
   ActuatorOptions actuator;
+  // one per drivetrain.actuators entry, in that order (empty with the default actuator, whose
+  // dynamics are actuator above and whose bounds are learning.u_*_kN)
+  std::vector<ActuatorChannelOptions> actuators;
   bool active() const { return feedback.law != FeedbackLaw::kNone || !actuator.ideal(); }
 };
 

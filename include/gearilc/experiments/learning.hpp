@@ -21,8 +21,17 @@ struct LearningTrial {
   SolverStats stats;
   double input_peak_kN = 0, input_max_step_kN = 0;
   bool bounds_ok = true;  // the executed input, checked on the output
-  learner::Scores scores;
+  learner::Scores scores;  // several meshes: the joint scores (docs/model.md)
   std::optional<ConvergenceReport> check;  // the same input at tightened tolerances (--check)
+  // several channels: each channel's executed input against its bounds, in its unit
+  struct ChannelActivity {
+    double peak = 0, max_step = 0;
+    double amplitude_active_pct = 0;  // samples at u_min or u_max
+    double increment_active_pct = 0;  // sample steps at du_max
+    bool bounds_ok = true;
+  };
+  std::vector<ChannelActivity> channels;
+  std::vector<learner::Scores> mesh_scores;  // several channels: every mesh's scores against its baseline
 };
 
 // The memory rule: a learning run keeps what the learner and the selection need for every
@@ -47,6 +56,19 @@ struct LearningRun {
   // the terminal learning state: metrics of the last retained trial
   int terminal_trial = 0;
   bool rollback = true;
+  // several channels (LearningProblem::MultiChannel): each channel and its executed input per
+  // trial, the meshes it learns on, and the gains; empty for the single-channel learner,
+  // whose executed input is u_exec_kN alone (u_exec_kN is channel 0's input, in its unit)
+  struct Channel {
+    std::string actuator, unit, feedback_mesh;  // unit: "kN" or "N m"
+    learner::ChannelBounds bounds;
+    std::vector<std::vector<double>> u_exec;  // [j] ([0] = 0)
+  };
+  std::vector<Channel> channels;
+  std::vector<std::string> mesh_names;
+  learner::Coordination coordination = learner::Coordination::kParallel;
+  learner::Matrix H;  // meshes x channels: um of each mesh's DTE per unit of each channel's input
+  learner::Matrix G;  // channels x meshes: the update's gains, unit per um
 
   // the window metrics of trial j (0: the baseline)
   const TrialMetrics& MetricsOf(int j) const {
@@ -57,8 +79,10 @@ struct LearningRun {
 
 // a trial's record simulated again from its executed input (what the memory rule dropped)
 TrialResult SimulateRecord(const TrialProblem& problem, const std::vector<double>& u_exec_kN);
+// trial j's record of a run simulated again from its executed inputs (every channel's)
+TrialResult SimulateRecord(const LearningProblem& problem, const LearningRun& run, int j);
 // simulate the dropped records of the given trials again (the others are left as they are)
-void RestoreRecords(const TrialProblem& problem, const std::vector<int>& trials, LearningRun* run);
+void RestoreRecords(const LearningProblem& problem, const std::vector<int>& trials, LearningRun* run);
 
 // the DTE feedback the learner sees for trial j: y = (x_rel - x_bias) 1e6 um, plus white
 // noise uniform in +-noise.amplitude_um drawn from the stream (noise.seed, j)

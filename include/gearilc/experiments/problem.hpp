@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "gearilc/experiments/channel_options.hpp"
 #include "gearilc/experiments/control_options.hpp"
 #include "gearilc/experiments/options.hpp"
 #include "gearilc/learner/options.hpp"
@@ -36,6 +37,8 @@ struct TrialProblem {
   // nullopt. Each value's own range is the config key table's: a problem from a Config the
   // loader read (or Validate passed) is in range.
   std::optional<Invalid> Check() const;
+  // the listed actuators against the pair, the force channel and their bounds
+  std::optional<Invalid> CheckActuators() const;
   // the mesh the flat signals and the learner belong to: the pair's gear, or the
   // drivetrain's controlled mesh (learning.mesh, default the first)
   const GearParams& ControlledGear() const {
@@ -49,10 +52,20 @@ struct TrialProblem {
 struct LearningProblem : TrialProblem {
   learner::Options learning;
   NoiseOptions noise;
+  ChannelsOptions channels;        // several channels and their coordination (default: one)
+  MeasurementOptions measurement;  // the true DTE, or encoders
+
+  // several channels, listed actuators or encoders: the multi-channel learner (else today's)
+  bool MultiChannel() const {
+    return !channels.channels.empty() || !drivetrain.actuators.empty() || measurement.dte == DteSource::kEncoders ||
+           channels.coordination == learner::Coordination::kJoint;
+  }
 
   // the trial problem's checks, then the learner's options and its window on the grid, and
   // the memory a run of learning.trials keeps
   std::optional<Invalid> Check() const;
+  // the channels' actuators and meshes, and what several channels or encoders need
+  std::optional<Invalid> CheckChannels() const;
 };
 
 // throws ConfigError ("key.path: message") when a check found a problem: the guard of every

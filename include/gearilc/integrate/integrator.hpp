@@ -34,6 +34,10 @@ class OnlineController {
 // what a trial is driven by
 struct TrialInput {
   std::vector<double> u_kN;       // zero-order-held input on the grid (empty: none); Eq. 18
+  // the further actuators' inputs (HybridSystem::input_count() - 1 of them, or none), each
+  // zero-order held on the grid in kilo-units as u_kN is (kN on a line of action, kN m on a
+  // body): 1000 x each is held. With any, the driver integrates direct coordinates
+  std::vector<std::vector<double>> more_inputs;
   std::optional<StateVector> x0;  // initial state override (default: Eq. 16)
   OnlineController* controller = nullptr;  // decides the held input sample by sample (u_kN unused)
 };

@@ -7,6 +7,7 @@
 // emission on the grid, and the step budget.
 
 #include <deque>
+#include <array>
 #include <vector>
 
 #include "gearilc/integrate/input_response.hpp"
@@ -26,13 +27,14 @@ struct Segment {
   int stage;           // the task piece (Task::Segments)
   double F_c_N;        // the held input (direct coordinates)
   double F_dist_N;     // the stepwise part of F_dist
+  std::array<double, kMaxInputs - 1> more{};  // the further actuators' held inputs, SI
 };
 
 // stop times: the task's breakpoints, the disturbance's edges and table rows, and every
 // sample where the held input changes (every sample when an online controller decides the
 // input); a stop within 1e-9 samples of a grid sample is that sample
 std::vector<Segment> BuildSegments(const HybridSystem& plant, const Sampling& sampling, const std::vector<double>& u_kN,
-                                   bool every_sample = false);
+                                   bool every_sample = false, const std::vector<std::vector<double>>& more = {});
 
 // crossings between two witness vectors for the watched directions (one entry per witness)
 std::vector<char> Crossed(std::span<const double> g0, std::span<const double> g1, std::span<const Direction> dir);

@@ -11,7 +11,7 @@ namespace gearilc::io {
 
 void WriteTraceCsv(const std::string& path, const TrialResult& trial);
 void WriteEventsCsv(const std::string& path, const TrialResult& trial);
-// t_s, then u_exec_<j>_kN per trial; fs sets the time column
-std::string InputsCsv(const std::vector<std::vector<double>>& u_exec_kN, double fs);
+// t_s, then u_exec_<j>_<unit> per trial (kN, or N_m for a torque channel); fs sets the time column
+std::string InputsCsv(const std::vector<std::vector<double>>& u_exec_kN, double fs, const std::string& unit = "kN");
 
 }  // namespace gearilc::io

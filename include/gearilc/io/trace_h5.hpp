@@ -40,6 +40,13 @@ struct InputRows {
   std::vector<double> t_s;
   std::vector<int> trials;                 // the trial index of each row
   std::vector<std::vector<double>> u_kN;   // [row][sample]
+  // several channels: the group u_exec with one dataset per actuator, u_exec/<actuator>
+  // ([row][sample] in its unit), instead of the dataset u_exec
+  struct Channel {
+    std::string actuator, unit, feedback_mesh;
+    std::vector<std::vector<double>> rows;
+  };
+  std::vector<Channel> channels;
 };
 
 void WriteTraceH5(const std::string& path, const std::vector<NamedTrial>& trials,

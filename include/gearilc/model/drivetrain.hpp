@@ -17,6 +17,7 @@
 //     speed source); eta'' = (B' M B)^-1 (B' F - B' M r a_cmd).
 // Two bodies and one mesh with the mean drive give the paper's x_rel, m_eq and Eq. 4.
 
+#include <complex>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -66,6 +67,17 @@ struct DrivetrainLoad {
   double speed_quadratic_N_s2_per_rad2 = 0.0;
 };
 
+// an actuator: a force along a mesh's line of action, applied as the paper's F_c is (the
+// torque pair F r_p at the pinion and -F r_g at the gear), or a torque on a body in its
+// forward sense (a motor's torque command on the motor, an auxiliary actuator on a shaft's
+// body). Its input is held on each sample, in N or N m
+struct DrivetrainActuator {
+  std::string name;
+  enum class Kind { kLineOfAction, kTorque } kind = Kind::kLineOfAction;
+  std::string mesh;  // a line-of-action actuator's mesh
+  std::string body;  // a torque actuator's body
+};
+
 struct DrivetrainParams {
   std::vector<DrivetrainBody> bodies;
   std::vector<DrivetrainShaft> shafts;
@@ -77,12 +89,15 @@ struct DrivetrainParams {
   // reference); body: the drive body's angle is the task's (an ideal speed-controlled motor)
   enum class Drive { kMean, kBody } drive = Drive::kMean;
   std::string controlled_mesh;  // the learner's mesh (learning.mesh); empty: the first
+  // the actuators, in input order; empty: one line-of-action actuator on the controlled mesh
+  std::vector<DrivetrainActuator> actuators;
 
   bool empty() const { return bodies.empty(); }
   // names resolve, the connections make one kinematic chain; the key path and a sentence
   std::optional<Invalid> Check() const;
   int BodyIndex(const std::string& name) const;  // -1 when absent
   int MeshIndex(const std::string& name) const;
+  int ActuatorIndex(const std::string& name) const;
 };
 
 // the key path of mesh i's key given by the path of the section key it is read by:
@@ -145,6 +160,14 @@ class Drivetrain final : public HybridSystem {
   SplitReference Reference() const override;
   MeshState Controlled(std::span<const double> x) const override { return Kin(x, controlled_); }
   double x_bias_m() const override { return x_bias_m_; }
+  // mesh m's deflection at rest, its TE taken out: the zero of its DTE feedback (Eq. 16-17)
+  double MeshBias(int m) const { return mesh_bias_m_[static_cast<std::size_t>(m)]; }
+  std::size_t input_count() const override { return actuators_.size(); }
+  // the frequency response of every mesh's deflection to actuator a's input at omega, in m
+  // per N (line of action) or m per N m (torque): the linear drivetrain (every mesh in contact
+  // at k_m and c_m, the drive holding the task) under a harmonic input,
+  // (K - omega^2 + i omega C) eta = A b; omega = 0: the static gain
+  std::vector<std::complex<double>> FrequencyGain(int actuator, double omega_rad_per_s) const;
   double G_yu_kN_per_um() const override;
   std::pair<double, double> ControlledRadii() const override;
   void Record(double t, std::span<const double> x, const Modes& modes, double F_c_N, Trace* trace) const override;
@@ -194,10 +217,12 @@ class Drivetrain final : public HybridSystem {
   void Connect(Build& bd);            // every connection's row of D: meshes, shafts, bearings
   void ChooseCoordinates(Build& bd);  // eta: the independent rows; q = r s + B eta, eta'' = A F
   void Couple(Build& bd);             // each connection's weights in eta, the eta'' of its force; the loads
+  void PlaceActuators(Build& bd);     // each actuator's mesh or its torque's eta''
   void Linearise();                   // K and C in q, every mesh at k_m (modes, the tests)
   void SetInitialState();             // the static equilibrium at the task's start; x_bias
 
   MeshState Kin(std::span<const double> x, int m) const;
+  static double Input(const HeldInput& held, std::size_t i) { return i == 0 ? held.F_c_N : held.more[i - 1]; }
   StateVector Equilibrium(double s0, double w0) const;
   double LoadForce(int m, double omega_pinion) const;  // the line-of-action loads on mesh m
 
@@ -214,6 +239,13 @@ class Drivetrain final : public HybridSystem {
   std::vector<MeshSlot> meshes_;
   std::vector<Spring> shafts_, bearings_;
   std::vector<TorqueLoad> torque_loads_;
+  struct ActuatorSlot {
+    int mesh = -1;                 // a line-of-action actuator: its force joins the mesh's loads
+    std::vector<double> a_torque;  // a torque actuator: eta'' per N m at its body
+  };
+  std::vector<ActuatorSlot> actuators_;
+  std::vector<double> mesh_bias_m_;
+  bool split_input_ = true;  // the first input is the controlled mesh's line-of-action force
   std::vector<ForceLoad> force_loads_;
   int controlled_ = 0;
   bool single_ = false;  // one mesh, one coordinate: the paper's pair

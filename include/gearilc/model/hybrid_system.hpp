@@ -78,11 +78,17 @@ enum class EventKind : int {
 inline constexpr int kNumEventKinds = 8;
 const char* EventKindName(EventKind kind);
 
-// what is held constant on a sample: the line-of-action force (Eq. 18) and, for speed-channel
-// controllers, an acceleration added to the prescribed a_cmd (Eq. 15)
+// the most actuators a model takes: the first one's input and kMaxInputs - 1 more
+inline constexpr int kMaxInputs = 8;
+
+// what is held constant on a sample: the first actuator's input (the line-of-action force of
+// Eq. 18 by default; N, or N m for a torque actuator), for speed-channel controllers an
+// acceleration added to the prescribed a_cmd (Eq. 15), and the further actuators' inputs in
+// their SI units (drivetrain.hpp, DrivetrainActuator)
 struct HeldInput {
   double F_c_N = 0.0;
   double a_extra_rad_per_s2 = 0.0;
+  std::array<double, kMaxInputs - 1> more{};
   bool operator==(const HeldInput&) const = default;
 };
 
@@ -122,7 +128,8 @@ enum class CoordinateKind : int {
 // the linear reference the held line-of-action force is split off with (input_response.hpp):
 // the oscillator m x'' + c x' + k x = F of the controlled mesh, and the direction of the
 // state the held force moves (x = z + direction x_c in positions, v_c in velocities); for
-// the paper's pair it is x_rel alone with coefficient 1
+// the paper's pair it is x_rel alone with coefficient 1. m_kg = 0: the first input has no
+// such reference (a torque actuator), and the driver integrates direct coordinates
 struct SplitReference {
   double m_kg = 0.0, k_N_per_m = 0.0, c_N_s_per_m = 0.0;
   std::vector<std::pair<std::size_t, double>> direction;  // (pair index, coefficient), nonzero only
@@ -185,6 +192,9 @@ class HybridSystem {
   virtual double x_bias_m() const = 0;
   virtual double G_yu_kN_per_um() const = 0;
   virtual std::pair<double, double> ControlledRadii() const = 0;
+  // the actuators the model takes (HeldInput: the first and the more); the paper's pair has
+  // its one line-of-action channel
+  virtual std::size_t input_count() const { return 1; }
 
   // append the sample at t to a trace (the controlled mesh's signals in its flat columns,
   // and in a drivetrain every mesh, body and shaft); F_c_N is the applied input

@@ -135,13 +135,14 @@ class Traces:
         self.groups = {}
         self.order_spectra = {}
         self.meshes = {}  # a drivetrain's trace.h5: group -> mesh name -> x_rel, F_mesh, I_c
+        self.channels = {}  # several channels: actuator -> u_exec (trial x t, its unit)
         if os.path.exists(self.h5):
             h5py = h5py_or_none()
             if h5py is None:
                 raise MissingDependency("h5py", "needed to read " + self.h5)
             with h5py.File(self.h5, "r") as f:
                 for name, g in f.items():
-                    if isinstance(g, h5py.Group):
+                    if isinstance(g, h5py.Group) and name != "u_exec":
                         self.groups[name] = {k: np.asarray(g[k]) for k in self.COLUMNS if k in g}
                         if "meshes" in g:
                             self.meshes[name] = {m: {k: np.asarray(g["meshes"][m][k]) for k in ("x_rel", "F_mesh", "I_c")}
@@ -150,17 +151,26 @@ class Traces:
                             s = g["order_spectrum"]
                             self.order_spectra[name] = (np.asarray(s["order"]), np.asarray(s["dte"]),
                                                         np.asarray(s["mesh_force"]))
-                if "u_exec" in f:
+                if "u_exec" in f and isinstance(f["u_exec"], h5py.Group):
+                    # several channels: u_exec/<actuator>; the first one stands for u_exec
+                    self.channels = {a: np.asarray(f["u_exec"][a]) for a in f["u_exec"]}
+                    self.u_exec = next(iter(self.channels.values())) if self.channels else None
+                elif "u_exec" in f:
                     self.u_exec = np.asarray(f["u_exec"])
         else:
             for fn in sorted(os.listdir(d)):
-                if fn.endswith(".csv") and not fn.endswith("_events.csv") and fn not in ("u_exec.csv", "cases.csv"):
+                if (fn.endswith(".csv") and not fn.endswith("_events.csv") and fn not in ("u_exec.csv", "cases.csv")
+                        and not fn.startswith("u_exec_")):
                     data = np.genfromtxt(os.path.join(d, fn), delimiter=",", names=True)
                     self.groups[fn[:-4]] = {k: np.asarray(data[c]) for k, c in self.COLUMNS.items()
                                             if c in data.dtype.names}
             u = os.path.join(d, "u_exec.csv")
             if os.path.exists(u):
                 self.u_exec = np.genfromtxt(u, delimiter=",", skip_header=1)[:, 1:].T
+            for fn in sorted(os.listdir(d)):
+                if fn.startswith("u_exec_") and fn.endswith(".csv"):
+                    rows = np.genfromtxt(os.path.join(d, fn), delimiter=",", skip_header=1)
+                    self.channels[fn[len("u_exec_"):-4]] = np.atleast_2d(rows)[:, 1:].T
 
     def rate(self):
         """The sampling rate, from the time grid."""

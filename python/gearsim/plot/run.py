@@ -3,6 +3,8 @@ baseline (5, 6), its order spectra (13) and the Campbell map (14)."""
 
 import numpy as np
 
+from . import channels
+
 from .common import (BASELINE, COLUMN_IN, CTRL_COLOR, Traces, legend_below, new_figure, place_labels, setup_of,
                      window_mask)
 
@@ -382,9 +384,14 @@ def fig_meshes(run, tr, out):
 def draw(folder, out):
     run, d = folder.summary, folder.dir
     tr = Traces(d)
+    if "multichannel" in run and tr.channels:
+        # the figures of one input show the first channel's (h5py lists a group's members by name)
+        tr.u_exec = tr.channels.get(run["multichannel"]["channels"][0]["actuator"], tr.u_exec)
     fig2_task(run, tr, out)
     if "baseline" in tr.meshes:
         fig_meshes(run, tr, out)
+    if "multichannel" in run:
+        channels.draw(run, tr, out)
     rows = learning_rows(run)
     none = "the run has no learning trials (--trials 0)"
     if rows:

@@ -284,6 +284,67 @@ PYBIND11_MODULE(_core, m) {
            }, py::arg("y_um"), py::arg("contact_loss_pct"), py::arg("reengagements"), py::arg("peak_force_kN"))
       .def_property_readonly("gamma", &learner::Supervisor::gamma)
       .def_property_readonly("next_trial", &learner::Supervisor::next_trial);
+  // several channels (learner/multichannel.hpp): inputs and records are lists of per-channel
+  // and per-mesh sequences; measures a list of (contact_loss_pct, reengagements, peak_force_kN)
+  py::class_<learner::MultiDecision>(L, "MultiDecision")
+      .def_readonly("trial", &learner::MultiDecision::trial)
+      .def_readonly("gamma_used", &learner::MultiDecision::gamma_used)
+      .def_readonly("safe", &learner::MultiDecision::safe)
+      .def_readonly("retained", &learner::MultiDecision::retained)
+      .def_readonly("failed", &learner::MultiDecision::failed)
+      .def_readonly("meshes_failed", &learner::MultiDecision::meshes_failed)
+      .def_readonly("gamma_next", &learner::MultiDecision::gamma_next)
+      .def("__repr__", [](const learner::MultiDecision& d) {
+        return "MultiDecision(trial=" + std::to_string(d.trial) + ", safe=" + (d.safe ? "True" : "False") +
+               ", retained=" + (d.retained ? "True" : "False") + ")";
+      });
+  using MeasureTuple = std::tuple<double, long, double>;
+  auto measures = [](const std::vector<MeasureTuple>& m) {
+    std::vector<learner::TrialMeasures> out;
+    for (const auto& [loss, reeng, peak] : m) out.push_back({loss, reeng, peak});
+    return out;
+  };
+  auto owned_rows = [](const learner::Signals& u) {
+    py::list rows;
+    for (const auto& r : u) rows.append(Owned(std::vector<double>(r)));
+    return rows;
+  };
+  py::class_<learner::MultiSupervisor>(L, "MultiSupervisor")
+      .def(py::init([](const learner::Options& o, std::size_t n, double fs, const learner::Matrix& H,
+                       const std::vector<std::tuple<double, double, double>>& bounds,
+                       const std::vector<int>& feedback_mesh, const std::string& coordination, double regularisation,
+                       std::vector<std::string> mesh_names, std::vector<std::string> channel_names) {
+             if (auto bad = o.Check()) throw std::invalid_argument(bad->field + ": " + bad->message);
+             if (coordination != "parallel" && coordination != "joint")
+               throw std::invalid_argument("coordination: must be parallel or joint");
+             std::vector<learner::ChannelBounds> b;
+             for (const auto& [lo, hi, dv] : bounds) b.push_back({lo, hi, dv});
+             return learner::MultiSupervisor(
+                 learner::MultiOperators(o, b, feedback_mesh, H,
+                                         coordination == "joint" ? learner::Coordination::kJoint
+                                                                 : learner::Coordination::kParallel,
+                                         regularisation, n, fs),
+                 std::move(mesh_names), std::move(channel_names));
+           }),
+           py::arg("options"), py::arg("n"), py::arg("fs"), py::arg("H"), py::arg("bounds"), py::arg("feedback_mesh"),
+           py::arg("coordination") = "parallel", py::arg("regularisation") = 1e-3,
+           py::arg("mesh_names") = std::vector<std::string>{}, py::arg("channel_names") = std::vector<std::string>{},
+           "H: meshes x channels (um per unit); bounds: (u_min, u_max, du_max) per channel in its unit")
+      .def("start", [measures](learner::MultiSupervisor& s, learner::Signals y, const std::vector<MeasureTuple>& m) {
+             s.Start(std::move(y), measures(m));
+           }, py::arg("y_um"), py::arg("measures"))
+      .def("propose", [owned_rows](learner::MultiSupervisor& s) { return owned_rows(s.Propose()); },
+           "every channel's input to execute next, in its unit per grid sample")
+      .def("report", [measures](learner::MultiSupervisor& s, learner::Signals y, const std::vector<MeasureTuple>& m) {
+             return s.Report(std::move(y), measures(m));
+           }, py::arg("y_um"), py::arg("measures"))
+      .def_property_readonly("G", [](const learner::MultiSupervisor& s) { return s.operators().G; })
+      .def_property_readonly("gamma", &learner::MultiSupervisor::gamma)
+      .def_property_readonly("next_trial", &learner::MultiSupervisor::next_trial);
+  L.def("box_projection", [](const learner::Matrix& Q, std::vector<double> t, std::vector<double> lo,
+                             std::vector<double> hi) { return learner::BoxProjection(Q, t, lo, hi); },
+        py::arg("Q"), py::arg("target"), py::arg("lo"), py::arg("hi"),
+        "the joint projection of one sample: min (v - t)' Q (v - t) over lo <= v <= hi");
   L.def("lowpass", [](std::vector<double> x, double fs, double cutoff_Hz) {
     return Owned(learner::LowPass(x.size(), fs, cutoff_Hz).Apply(x));
   }, py::arg("x"), py::arg("fs"), py::arg("cutoff_Hz"), "Q_lp: the zero-phase brick-wall low-pass of Eq. 20");

@@ -146,6 +146,49 @@ def test_threads_run_side_by_side_with_the_same_numbers():
         assert out[i] == gearsim.simulate(cfg.with_(**{"contact.damping_N_s_per_m": 4000 + 1000 * i})).metrics
 
 
+def test_the_multichannel_learner_drives_a_coupled_python_plant():
+    # two meshes, two channels, a static coupled plant in Python: y = d + H u, where each input
+    # moves both meshes; the joint update cancels both disturbances, and a trial that helps
+    # one mesh and breaks the other's contact loss is rolled back
+    fs, n = 10000.0, 20001
+    t = np.arange(n) / fs
+    d = [1.5 * np.sin(2 * np.pi * 400.0 * t), 1.0 * np.sin(2 * np.pi * 170.0 * t + 0.4)]
+    H = [[4.0, 1.5], [1.2, 2.5]]  # um per kN
+    o = gearsim.learner.Options()
+    o.gamma0, o.gamma_max = 0.05, 0.3
+    bounds = [(o.u_min_kN, o.u_max_kN, o.du_max_kN)] * 2
+    sup = gearsim.learner.MultiSupervisor(o, n, fs, H, bounds, [0, 1], "joint", 1e-3, ["stage1", "stage2"],
+                                          ["loa1", "loa2"])
+    G = np.array(sup.G)
+    assert np.allclose(G @ np.array(H), np.eye(2), atol=5e-3)  # the regularised inverse
+    ok = [(0.0, 0, 2.0), (0.0, 0, 2.0)]
+    sup.start([list(d[0]), list(d[1])], ok)
+    _, plateau = gearsim.learner.window(n, fs, o.window_start_s, o.window_end_s, o.window_ramp_s)
+    mask = plateau.astype(bool)
+    rms0 = [np.sqrt(np.mean(x[mask] ** 2)) for x in d]
+    for _ in range(8):
+        u = sup.propose()
+        y = [d[m] + H[m][0] * u[0] + H[m][1] * u[1] for m in range(2)]
+        dec = sup.report([list(y[0]), list(y[1])], ok)
+        assert dec.retained
+    rms = [np.sqrt(np.mean(x[mask] ** 2)) for x in y]
+    assert rms[0] < 0.5 * rms0[0] and rms[1] < 0.5 * rms0[1]
+    for c in range(2):
+        assert np.max(np.abs(u[c])) <= o.u_max_kN + 1e-12
+        assert np.max(np.abs(np.diff(u[c]))) <= o.du_max_kN + 1e-12
+    sup.propose()
+    dec = sup.report([list(y[0]), list(y[1])], [(0.0, 0, 2.0), (1.0, 0, 2.0)])
+    assert not dec.retained and dec.failed == ["stage2.contact_loss"] and dec.meshes_failed == [1]
+    # the joint projection of one sample, the hand-worked case of the C++ tests
+    v = gearsim.learner.box_projection([[2.0, 1.0], [1.0, 2.0]], [1.5, -0.2], [-1.0, -1.0], [1.0, 1.0])
+    assert v[0] == 1.0 and abs(v[1] - 0.05) < 1e-14
+    try:
+        gearsim.learner.MultiSupervisor(o, n, fs, H, bounds, [0, 1], "sideways")
+        raise AssertionError("a coordination that is neither parallel nor joint was accepted")
+    except ValueError:
+        pass
+
+
 def test_the_learner_drives_a_python_plant():
     # a static plant in Python: y = d + u / G (G kN per um: a positive force raises the DTE, as
     # in gearsim), d a 400 Hz disturbance of 1.5 um,

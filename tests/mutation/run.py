@@ -10,7 +10,7 @@ and report which mutants the suite kills. A mutant survives when its tests still
 A mutant whose original text is not in its file once (the code moved), or that does not
 build, has failed: it is reported, the run goes on, and it counts against the score.
 
-Outside the default ctest: the 101 mutants (114 since) took 46 minutes with one build job (measured
+Outside the default ctest: the 101 mutants (144 since) took 46 minutes with one build job (measured
 2026-12-18 on two shared cores, with ccache): 38 of them for the 22 mutants of headers that
 20-67 files include (contact_law, mesh, the learner's), 8 for the 79 others; cloning,
 building and running the suite once adds 2 minutes with a warm ccache, 6 with a cold one.
@@ -394,9 +394,9 @@ MUTANTS = [
     ("the learning window checked without learning", "src/experiments/problem.cpp",
      "  if (learning.trials > 0) {\n    char window[96];", "  if (true) {\n    char window[96];", "[config],[problem]"),
     # the memory rule (issue 26)
-    ("a dropped record restored from the wrong trial's input", "src/experiments/learning.cpp",
-     "run->results[static_cast<std::size_t>(j)] = SimulateRecord(problem, run->u_exec_kN[static_cast<std::size_t>(j)]);",
-     "run->results[static_cast<std::size_t>(j)] = SimulateRecord(problem, run->u_exec_kN[static_cast<std::size_t>(j - 1)]);",
+    ("a dropped record restored from the wrong trial's input", "src/experiments/multichannel.cpp",
+     "return SimulateRecord(static_cast<const TrialProblem&>(problem), run.u_exec_kN[static_cast<std::size_t>(j)]);",
+     "return SimulateRecord(static_cast<const TrialProblem&>(problem), run.u_exec_kN[static_cast<std::size_t>(j - 1)]);",
      "[memory]"),
     ("every record kept past the rule", "src/experiments/learning.cpp",
      "const bool keep = kept < kKeptRecords && kept_bytes + bytes <= kKeptRecordBytes;", "const bool keep = true;",
@@ -406,6 +406,29 @@ MUTANTS = [
      "d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + sigma[g] * rng.Normal(), o.factor_floor);\n  return d;",
      "d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + o.spread_scale * sigma[g] * rng.Normal(), o.factor_floor);\n  return d;",
      "[perturb]"),
+    # several channels (issue 24)
+    ("joint projection clamps each channel alone", "include/gearilc/learner/multichannel.hpp",
+     "        if (b != c) r += Q[c][b] * (v[b] - t[b]);", "        if (b != c && false) r += Q[c][b] * (v[b] - t[b]);",
+     "[multichannel]"),
+    ("joint gain from H instead of H'", "include/gearilc/learner/multichannel.hpp",
+     "    for (std::size_t m = 0; m < M; ++m) X[a][m] = H[m][a];", "    for (std::size_t m = 0; m < M; ++m) X[a][m] = H[a][m];",
+     "[multichannel]"),
+    ("parallel gain on the first mesh", "include/gearilc/learner/multichannel.hpp",
+     "      G[c][static_cast<std::size_t>(m)] = 1.0 / h;", "      G[c][0] = 1.0 / h;", "[multichannel]"),
+    ("acceptance over the first mesh alone", "include/gearilc/learner/multichannel.hpp",
+     "    for (std::size_t i = 0; i < op_.meshes(); ++i) {\n      const TrialMeasures& ref = refs[i];",
+     "    for (std::size_t i = 0; i < 1; ++i) {\n      const TrialMeasures& ref = refs[i];", "[multichannel]"),
+    ("encoder DTE with the pinion's radius twice", "src/experiments/multichannel.cpp",
+     "r_p * (tp[k] - tp[0]) - r_g * (tg[k] - tg[0])", "r_p * (tp[k] - tp[0]) - r_p * (tg[k] - tg[0])", "[multichannel]"),
+    ("gain matrix without damping", "src/model/drivetrain.cpp",
+     "Z = K.cast<std::complex<double>>() + std::complex<double>(0.0, w) * C.cast<std::complex<double>>();",
+     "Z = K.cast<std::complex<double>>();", "[multichannel]"),
+    ("torque actuator with the wrong sign", "src/model/drivetrain.cpp",
+     "    if (actuators_[i].mesh < 0) push(actuators_[i].a_torque, Input(held, i));",
+     "    if (actuators_[i].mesh < 0) push(actuators_[i].a_torque, -Input(held, i));", "[multichannel]"),
+    ("a further input's changes are no stop times", "src/integrate/segment_driver.cpp",
+     "for (const auto& u : more) change = change || changes(u, k);", "for (const auto& u : more) (void)u;",
+     "[multichannel]"),
 ]
 
 # survivors that are equivalent or out of the suite's reach, with the reason

@@ -46,7 +46,7 @@ _gearsim() {
     run) flags="--set --strict --out --format --save-trials --trials --check --no-rollback --force" ;;
     ablate) flags="--set --strict --out --check --force" ;;
     compare) flags="--set --strict --out --force" ;;
-    modes) flags="--set --strict --out --force" ;;
+    modes) flags="--set --strict --out --force --gains" ;;
     perturb) flags="--set --strict --cases --seed --jobs -j --shard --out --trials --save-traces --force" ;;
     sweep) flags="--set --strict --param --values --learning --continuation --jobs -j --shard --out --force" ;;
     calibrate) flags="--set --strict --targets --out --jobs -j --allow-unconverged --force" ;;

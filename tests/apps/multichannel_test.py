@@ -77,6 +77,16 @@ def main():
             check(os.path.exists(path), "csv: u_exec_%s.csv written" % a)
             if os.path.exists(path):
                 check(open(path).readline().strip() == "t_s,u_exec_0_kN,u_exec_1_kN", "csv: its header")
+        # modes --gains: the run's H, beside an identification on the nonlinear model
+        out = os.path.join(work, "modes")
+        r = subprocess.run([gearsim, "modes", cfg, "--gains", "--out", out], capture_output=True, text=True)
+        check(r.returncode == 0 and "gain matrix H at 0 Hz" in r.stdout, "modes --gains prints the gain matrix")
+        if r.returncode == 0:
+            g = json.load(open(os.path.join(out, "modes.json")))["gains"]
+            run_h = json.load(open(os.path.join(work, "parallel", "summary.json")))["multichannel"]["H_um_per_unit"]
+            check(np.allclose(g["H_um_per_unit"], run_h, rtol=1e-12, atol=1e-15), "modes --gains: the run's H")
+            fd = np.array(g["identified_um_per_unit"])
+            check(np.all(np.isfinite(fd)) and abs(fd[0][0] - 4.0) < 1.0, "modes --gains: an identified H near it")
         # bad channel keys: located, exit 2, nothing written
         for sets, needle in (
             (["learning.channels=[{actuator: nosuch}]"], "learning.channels[0].actuator: 'nosuch' is not an actuator"),

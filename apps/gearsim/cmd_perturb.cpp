@@ -65,6 +65,12 @@ void WriteCaseTraces(const std::string& dir, const gearilc::CaseRecord& r, const
     u.trials.push_back(sel);
     u.u_kN.push_back(run.u_exec_kN[static_cast<std::size_t>(sel)]);
   }
+  // several channels: u_exec/<actuator>, the same two rows of each
+  for (const auto& c : run.channels) {
+    io::InputRows::Channel ch{c.actuator, c.unit, c.feedback_mesh, {c.u_exec[0]}};
+    if (sel > 0) ch.rows.push_back(c.u_exec[static_cast<std::size_t>(sel)]);
+    u.channels.push_back(std::move(ch));
+  }
   try {
     io::WriteTraceH5(tmp.string(), named, links, &u, cfg);
   } catch (...) {

@@ -75,6 +75,8 @@ void Modes(const ModesCmdOptions& opt) {
                       100.0 * shares[k].second);
         text += buf;
       }
+    if (!m.kind.empty())
+      text = m.kind + (m.multiplicity > 1 ? " (x" + std::to_string(m.multiplicity) + ")" : std::string()) + "; " + text;
     std::printf("%4zu %12.3f %8.4f  %s\n", i + 1, m.frequency_Hz, m.damping_ratio, text.c_str());
   }
   for (const auto& o : res.meshes)

@@ -7,6 +7,7 @@
 
 #include "gearilc/config/error.hpp"
 #include "gearilc/experiments/multichannel.hpp"
+#include "gearilc/experiments/trial.hpp"
 #include "gearilc/model/drivetrain.hpp"
 #include "gearilc/learner/window.hpp"
 #include "gearilc/model/disturbance.hpp"
@@ -35,6 +36,14 @@ std::optional<Invalid> TrialProblem::Check() const {
     for (std::size_t i = 0; i < drivetrain.meshes.size(); ++i)
       if (auto bad = CheckMeshModel(drivetrain.meshes[i].params))
         return Invalid{MeshKeyPath(i, bad->key), bad->message};
+    // a planetary structure's rigid motion is found as the drivetrain is built
+    if (drivetrain.Planetary()) {
+      try {
+        Drivetrain check(DrivetrainOf(*this), task);
+      } catch (const std::invalid_argument& e) {
+        return Invalid{"drivetrain.bearings", e.what()};
+      }
+    }
   }
   for (std::size_t i = 0; i < gear.disturbance.size(); ++i)
     if (auto bad = LoadDisturbance::CheckTerm(gear.disturbance[i], "load.disturbance[" + std::to_string(i) + "]"))

@@ -922,7 +922,7 @@ std::vector<Key> DrivetrainKeys() {
            Bind("drivetrain.shafts[].from", M(drivetrain.shafts[i].from)).Word().Required()
                .Doc("one end: a body's name; the twist is theta_from - theta_to").From("the user's drivetrain"),
            Bind("drivetrain.shafts[].to", M(drivetrain.shafts[i].to)).Word().Required()
-               .Doc("the other end: a body's name").From("the user's drivetrain"),
+               .Doc("the other end: a body's name, or ground (a torsional support: a held ring)").From("the user's drivetrain"),
            Bind("drivetrain.shafts[].stiffness_N_m_per_rad", M(drivetrain.shafts[i].stiffness_N_m_per_rad))
                .Unit("N m/rad").Positive().AtMost(1e12, "1e12 N m/rad is past a rigid coupling").Required()
                .Doc("torsional stiffness").From("the user's drivetrain"),
@@ -939,7 +939,21 @@ std::vector<Key> DrivetrainKeys() {
                .Positive().AtMost(1e13, "1e13 N/m is past any rolling bearing").Required()
                .Doc("radial stiffness, the same in x and y").From("the user's drivetrain"),
            Bind("drivetrain.bearings[].damping_N_s_per_m", M(drivetrain.bearings[i].damping_N_s_per_m)).Unit("N s/m")
-               .NonNegative().AtMost(1e9, "1e9 N s/m is past any bearing").Doc("radial damping").From("A: 0")}),
+               .NonNegative().AtMost(1e9, "1e9 N s/m is past any bearing").Doc("radial damping").From("A: 0"),
+           Bind("drivetrain.bearings[].on", M(drivetrain.bearings[i].on)).Word()
+               .Doc("a planet's bearing: the carrier body it sits on (its deflections radial and tangential on the "
+                    "carrier, Lin and Parker 1999); empty: the ground").From("A: the ground"),
+           Bind("drivetrain.bearings[].position_deg", M(drivetrain.bearings[i].position_rad))
+               .Unit("deg", Conversion::kDegree).In(-360, 360)
+               .When([](const Config& c, std::size_t i) { return !c.drivetrain.bearings[i].on.empty(); },
+                     "drivetrain.bearings[].on is given")
+               .Doc("the planet's angle psi on its carrier, from x").From("the user's planetary set"),
+           Bind("drivetrain.bearings[].radius_mm", M(drivetrain.bearings[i].radius_m)).Unit("mm", Conversion::kMilli)
+               .NonNegative().AtMost(1e4, "10 m is past any carrier")
+               .When([](const Config& c, std::size_t i) { return !c.drivetrain.bearings[i].on.empty(); },
+                     "drivetrain.bearings[].on is given")
+               .Doc("the radius of the planet's pin on the carrier (sun and planet pitch radii summed)")
+               .From("the user's planetary set")}),
       DrivetrainList(
           "drivetrain.meshes",
           "the meshes: each the full mesh model (geometry, stiffness, TE, contact) between a pinion and a gear",

@@ -359,6 +359,10 @@ Json ModesSummary(const Invocation& inv, const Config& cfg, const ModesResult& r
     for (const auto& [name, fraction] : m.strain_energy) energy[name] = fraction;
     modes.push_back({{"frequency_Hz", m.frequency_Hz}, {"damping_ratio", m.damping_ratio}, {"shape", shape},
                      {"strain_energy", energy}});
+    if (!m.kind.empty()) {  // a planetary structure: the kind of mode and its multiplicity
+      modes.back()["kind"] = m.kind;
+      modes.back()["multiplicity"] = m.multiplicity;
+    }
   }
   summary["modes"] = modes;
   Json meshes = Json::array();

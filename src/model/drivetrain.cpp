@@ -88,6 +88,14 @@ int DrivetrainParams::ActuatorIndex(const std::string& name) const {
   return -1;
 }
 
+bool DrivetrainParams::Planetary() const {
+  for (const auto& b : bearings)
+    if (!b.on.empty()) return true;
+  for (const auto& sh : shafts)
+    if (sh.to == "ground") return true;
+  return false;
+}
+
 std::optional<Invalid> DrivetrainParams::Check() const {
   if (bodies.empty()) return std::nullopt;
   auto item = [](const char* list, std::size_t i, const char* key) {
@@ -106,7 +114,8 @@ std::optional<Invalid> DrivetrainParams::Check() const {
   };
   for (std::size_t i = 0; i < shafts.size(); ++i) {
     if (auto bad = body(shafts[i].from, item("shafts", i, "from"))) return bad;
-    if (auto bad = body(shafts[i].to, item("shafts", i, "to"))) return bad;
+    if (shafts[i].to != "ground")
+      if (auto bad = body(shafts[i].to, item("shafts", i, "to"))) return bad;
     if (shafts[i].from == shafts[i].to) return Invalid{item("shafts", i, "to"), "a shaft joins two different bodies"};
   }
   std::vector<int> bearing_of(bodies.size(), -1);
@@ -119,6 +128,13 @@ std::optional<Invalid> DrivetrainParams::Check() const {
     if (!(bodies[static_cast<std::size_t>(b)].mass_kg > 0.0))
       return Invalid{item("bearings", i, "body"),
                      "the body '" + bearings[i].body + "' has no mass_kg: a bearing carries a body that translates"};
+    if (!bearings[i].on.empty()) {
+      if (auto bad = body(bearings[i].on, item("bearings", i, "on"))) return bad;
+      if (bearings[i].on == bearings[i].body)
+        return Invalid{item("bearings", i, "on"), "a planet's bearing sits on another body (its carrier)"};
+      if (!(bearings[i].radius_m > 0.0))
+        return Invalid{item("bearings", i, "radius_mm"), "a bearing on a carrier needs the radius of its pin"};
+    }
   }
   for (std::size_t i = 0; i < bodies.size(); ++i)
     if (bodies[i].mass_kg > 0.0 && bearing_of[i] < 0)
@@ -163,6 +179,9 @@ std::optional<Invalid> DrivetrainParams::Check() const {
   }
   if (!controlled_mesh.empty() && MeshIndex(controlled_mesh) < 0)
     return Invalid{"learning.mesh", "'" + controlled_mesh + "' is not a mesh of drivetrain.meshes"};
+  // a planetary structure: its rigid mode is the null space of its rows, checked as the
+  // drivetrain is built (Drivetrain::PlaceCoordinates)
+  if (Planetary()) return std::nullopt;
   // one kinematic chain: every body turns with the drive, and every loop agrees
   std::vector<char> seen;
   const std::vector<double> ratio = RigidRatios(*this, &seen);
@@ -204,6 +223,7 @@ Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
   Build bd;
   PlaceCoordinates(bd);
   Connect(bd);
+  if (p_.Planetary()) RigidFromRows(bd);
   ChooseCoordinates(bd);
   Couple(bd);
   controlled_ = p_.controlled_mesh.empty() ? 0 : p_.MeshIndex(p_.controlled_mesh);
@@ -235,8 +255,36 @@ void Drivetrain::PlaceCoordinates(Build& bd) {
   linear_.mass = bd.mass;
   // the rigid mode: angles by the tooth ratios from the drive body, translations still
   rigid_.assign(n_q_, 0.0);
+  if (p_.Planetary()) return;  // the null space of the rows (RigidFromRows, after Connect)
   const std::vector<double> ratio = RigidRatios(p_);
   for (std::size_t i = 0; i < nb; ++i) rigid_[static_cast<std::size_t>(theta_dof_[i])] = ratio[i];
+  linear_.rigid_mode = rigid_;
+}
+
+void Drivetrain::RigidFromRows(const Build& bd) {
+  // the motion in which no connection deflects: the null space of D, one-dimensional, scaled
+  // to 1 at the drive body's angle
+  const auto n = static_cast<Eigen::Index>(n_q_);
+  Matrix D(static_cast<Eigen::Index>(bd.rows.size()), n);
+  for (std::size_t i = 0; i < bd.rows.size(); ++i)
+    D.row(static_cast<Eigen::Index>(i)) = Eigen::Map<const Vector>(bd.rows[i].d.data(), n).transpose();
+  const Eigen::JacobiSVD<Matrix> svd(D, Eigen::ComputeFullV);
+  const Vector sv = svd.singularValues();
+  const double tol = 1e-9 * (sv.size() ? sv(0) : 1.0);
+  long null = n - static_cast<long>((sv.array() > tol).count());
+  if (null != 1)
+    throw std::invalid_argument(null == 0 ? "the train locks: no motion leaves every connection undeformed"
+                                          : "the train has " + std::to_string(null) +
+                                                " rigid motions (a free differential): hold one member (a shaft to "
+                                                "the ground) or drive it");
+  Vector r = svd.matrixV().col(n - 1);
+  const double at_drive = r(theta_dof_[static_cast<std::size_t>(p_.BodyIndex(p_.drive_body))]);
+  if (!(std::fabs(at_drive) > 1e-9 * r.cwiseAbs().maxCoeff()))
+    throw std::invalid_argument("the drive body '" + p_.drive_body + "' does not turn in the rigid motion");
+  r /= at_drive;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (std::fabs(r(i)) < 1e-12) r(i) = 0.0;
+  rigid_ = ToStd(r);
   linear_.rigid_mode = rigid_;
 }
 
@@ -271,7 +319,7 @@ void Drivetrain::Connect(Build& bd) {
     const auto& ds = p_.shafts[s];
     Build::Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kTwist, -1, static_cast<int>(s)};
     r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(p_.BodyIndex(ds.from))])] += 1.0;
-    r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(p_.BodyIndex(ds.to))])] -= 1.0;
+    if (ds.to != "ground") r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(p_.BodyIndex(ds.to))])] -= 1.0;
     bd.rows.push_back(r);
     shafts_.push_back({ds.stiffness_N_m_per_rad, ds.damping_N_m_s_per_rad, {}, {}});
     linear_.elements.push_back({ds.name, "shaft", ds.stiffness_N_m_per_rad, ds.damping_N_m_s_per_rad, r.d});
@@ -281,10 +329,25 @@ void Drivetrain::Connect(Build& bd) {
     const int x = x_dof_[static_cast<std::size_t>(p_.BodyIndex(db.body))];
     for (int axis = 0; axis < 2; ++axis) {
       Build::Row r{std::vector<double>(n_q_, 0.0), CoordinateKind::kLength, -1, -1, static_cast<int>(2 * b) + axis};
-      r.d[static_cast<std::size_t>(x + axis)] = 1.0;
+      if (db.on.empty()) {
+        r.d[static_cast<std::size_t>(x + axis)] = 1.0;
+      } else {
+        // on a carrier: axis 0 radial e_r . (u_c - u_p), axis 1 tangential e_t . (u_c - u_p) + r_c theta_c
+        const int c = p_.BodyIndex(db.on);
+        const double cs = std::cos(db.position_rad), sn = std::sin(db.position_rad);
+        const double ex = axis == 0 ? cs : -sn, ey = axis == 0 ? sn : cs;
+        r.d[static_cast<std::size_t>(x)] -= ex;
+        r.d[static_cast<std::size_t>(x + 1)] -= ey;
+        if (int xc = x_dof_[static_cast<std::size_t>(c)]; xc >= 0) {
+          r.d[static_cast<std::size_t>(xc)] += ex;
+          r.d[static_cast<std::size_t>(xc + 1)] += ey;
+        }
+        if (axis == 1) r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(c)])] += db.radius_m;
+      }
       bd.rows.push_back(r);
       bearings_.push_back({db.stiffness_N_per_m, db.damping_N_s_per_m, {}, {}});
-      linear_.elements.push_back({db.body + (axis ? ".y" : ".x"), "bearing", db.stiffness_N_per_m, db.damping_N_s_per_m, r.d});
+      const char* dir = db.on.empty() ? (axis ? ".y" : ".x") : (axis ? ".tangential" : ".radial");
+      linear_.elements.push_back({db.body + dir, "bearing", db.stiffness_N_per_m, db.damping_N_s_per_m, r.d});
     }
   }
 }

@@ -3,9 +3,14 @@
 
 #include <catch2/catch.hpp>
 
+#include <Eigen/Dense>
+
 #include <cmath>
+#include <map>
+#include <set>
 
 #include "gearilc/experiments/modes.hpp"
+#include "gearilc/experiments/trial.hpp"
 #include "test_support.hpp"
 
 using namespace gearilc;
@@ -46,4 +51,87 @@ TEST_CASE("a drivetrain's modes: one rigid-body mode, energy fractions summing t
   CHECK(rigid == 1);
   REQUIRE(r.meshes.size() == 2);
   CHECK(r.meshes[1].mesh_Hz_per_task_rpm == Approx(20.0 * 0.5 / 60.0));  // p2 turns at half the motor's speed
+}
+
+// Lin and Parker (1999), written here from their equations (their coordinates: x, y and
+// u = r theta for carrier, ring and sun; zeta, eta (radial, tangential) and u for each planet),
+// with the example's numbers: the mesh, bearing and support deflections, K = sum k d d', M
+// diagonal. gearsim builds the same system in its own coordinates (body angles, x-y
+// translations, rows of its meshes and bearings), so the two share no code.
+std::vector<double> LinParkerFrequencies(int N) {
+  const double kPi = 3.141592653589793, a = 20.0 * kPi / 180.0;
+  const double rs = 27e-3 * std::cos(a), rr = 69e-3 * std::cos(a), rn = 21e-3 * std::cos(a), rc = 48e-3;
+  const int n = 9 + 3 * N;  // c: 0-2, r: 3-5, s: 6-8 (x, y, u); planet p: 9 + 3p .. (zeta, eta, u)
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd M(n);
+  auto add = [&](double k, const std::vector<std::pair<int, double>>& d) {
+    for (const auto& [i, ci] : d)
+      for (const auto& [j, cj] : d) K(i, j) += k * ci * cj;
+  };
+  const double kb = 1e8, km = 5e8, kp = 1e8, k_ru = 4.204e6 / (rr * rr);
+  M << 5.43, 5.43, 1.449e-2 / (rc * rc), 2.35, 2.35, 1.261e-2 / (rr * rr), 0.4, 0.4, 2.51e-4 / (rs * rs),
+      Eigen::VectorXd::Zero(3 * N);
+  for (int p = 0; p < N; ++p) M.segment(9 + 3 * p, 3) << 0.66, 0.66, 2.375e-4 / (rn * rn);
+  for (int j = 0; j < 3; ++j) {  // the central members' bearings
+    add(kb, {{3 * j, 1.0}});
+    add(kb, {{3 * j + 1, 1.0}});
+  }
+  add(k_ru, {{5, 1.0}});  // the ring's torsional support
+  for (int p = 0; p < N; ++p) {
+    const double psi = 2.0 * kPi * p / N, ps = psi - a, pr = psi + a;
+    const int z = 9 + 3 * p, e = z + 1, u = z + 2;
+    add(km, {{6, -std::sin(ps)}, {7, std::cos(ps)}, {z, -std::sin(a)}, {e, -std::cos(a)}, {8, 1.0}, {u, 1.0}});
+    add(km, {{3, -std::sin(pr)}, {4, std::cos(pr)}, {z, std::sin(a)}, {e, -std::cos(a)}, {5, 1.0}, {u, -1.0}});
+    add(kp, {{0, std::cos(psi)}, {1, std::sin(psi)}, {z, -1.0}});
+    add(kp, {{0, -std::sin(psi)}, {1, std::cos(psi)}, {2, 1.0}, {e, -1.0}});
+  }
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, Eigen::MatrixXd(M.asDiagonal()));
+  std::vector<double> f;
+  for (int i = 0; i < n; ++i) f.push_back(std::sqrt(std::max(0.0, eig.eigenvalues()(i))) / (2 * kPi));
+  return f;
+}
+
+TEST_CASE("a planetary set's modes have Lin and Parker's structure and frequencies", "[modes][planetary]") {
+  const Config c = LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"));
+  const auto r = RunModes(c);
+  REQUIRE(r.modes.size() == 24);  // 3 central members and 5 planets, 3 coordinates each
+  std::map<std::string, int> count;
+  std::map<std::string, std::set<long>> distinct;
+  for (const auto& m : r.modes) {
+    ++count[m.kind];
+    distinct[m.kind].insert(std::lround(m.frequency_Hz * 1e3));
+  }
+  // N = 5 equally spaced planets: 6 rotational modes (one the rigid-body mode), 6 pairs of
+  // translational modes, N - 3 = 2 planet modes at each of 3 frequencies
+  CHECK(count["rotational"] == 6);
+  CHECK(count["translational"] == 12);
+  CHECK(count["planet"] == 6);
+  CHECK(count["mixed"] == 0);
+  CHECK(distinct["rotational"].size() == 6);
+  CHECK(distinct["translational"].size() == 6);
+  CHECK(distinct["planet"].size() == 3);
+  const int central = 9;  // carrier, ring and sun come first in the config: theta, x, y each
+  for (std::size_t i = 0; i < r.modes.size(); ++i) {
+    const auto& m = r.modes[i];
+    if (m.kind == "rotational") CHECK(m.multiplicity == 1);
+    if (m.kind == "translational" || m.kind == "planet") {
+      CHECK(m.multiplicity == 2);
+      // the pair's frequencies agree to 1e-9: its partner is the next or the last mode
+      double gap = 1e300;
+      for (std::size_t j : {i - 1, i + 1})
+        if (j < r.modes.size() && r.modes[j].kind == m.kind)
+          gap = std::min(gap, std::fabs(r.modes[j].frequency_Hz - m.frequency_Hz));
+      CHECK(gap <= 1e-9 * m.frequency_Hz);
+    }
+    if (m.kind == "planet")
+      for (int k = 0; k < central; ++k) CHECK(std::fabs(m.shape[static_cast<std::size_t>(k)]) < 1e-6);
+  }
+  // the frequencies against the eigen-solution of Lin and Parker's equations
+  const std::vector<double> lp = LinParkerFrequencies(5);
+  REQUIRE(lp.size() == r.modes.size());
+  CHECK(r.modes[0].frequency_Hz == 0.0);
+  CHECK(lp[0] < 1e-3);
+  for (std::size_t i = 1; i < lp.size(); ++i) CHECK(r.modes[i].frequency_Hz == Approx(lp[i]).epsilon(1e-9));
+  // a planetary structure is analysed, not yet simulated: its trials are refused, saying why
+  CHECK_THROWS_WITH(RunTrial(c, "baseline", false), Catch::Contains("runs in `gearsim modes` only"));
 }

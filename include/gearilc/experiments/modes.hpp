@@ -18,7 +18,12 @@ struct NaturalMode {
   double damping_ratio = 0.0;
   std::vector<double> shape;  // per generalised coordinate (LinearDrivetrain::dof_names), max |.| = 1
   std::vector<std::pair<std::string, double>> strain_energy;  // per element, fractions summing to 1 (0 at 0 Hz)
+  // a planetary structure (Lin and Parker 1999): "rotational" (the central members only rotate),
+  // "translational" (they only translate), "planet" (they are at rest) or "mixed"; empty else
+  std::string kind;
+  int multiplicity = 1;  // modes of this frequency (within 1e-6 of it)
 };
+
 
 struct ModesResult {
   std::vector<std::string> dof_names;
@@ -32,6 +37,11 @@ struct ModesResult {
   std::vector<MeshOrder> meshes;
   double task_min_rpm = 0.0, task_max_rpm = 0.0;
 };
+
+// the kind of each mode of a planetary structure, from its shape: the central members' share of
+// the mode's kinetic energy (phi' M phi) in rotation and in translation, each against 1e-8;
+// central: every body that is not a planet (a body whose bearing sits on a carrier)
+void ClassifyPlanetaryModes(const DrivetrainParams& params, const LinearDrivetrain& linear, ModesResult* result);
 
 // the modes of a linear drivetrain (frequencies below 1e-6 Hz are reported as 0)
 ModesResult ComputeModes(const LinearDrivetrain& linear);

@@ -34,7 +34,7 @@ struct DrivetrainBody {
   double mass_kg = 0.0;  // > 0 with a bearing: the centre translates in x and y
 };
 struct DrivetrainShaft {
-  std::string name, from, to;  // body names
+  std::string name, from, to;  // body names; to "ground": a torsional support (a held ring)
   double stiffness_N_m_per_rad = 0.0;
   double damping_N_m_s_per_rad = 0.0;
 };
@@ -42,6 +42,12 @@ struct DrivetrainBearing {
   std::string body;
   double stiffness_N_per_m = 0.0;  // isotropic in x and y
   double damping_N_s_per_m = 0.0;
+  // on a carrier (a planet's bearing): the carrier body, the planet's angle psi on it and the
+  // radius r_c of its pin; the bearing then deflects radially e_r . (u_c - u_p) and
+  // tangentially e_t . (u_c - u_p) + r_c theta_c (Lin and Parker 1999); empty: on the ground
+  std::string on;
+  double position_rad = 0.0;
+  double radius_m = 0.0;
 };
 struct DrivetrainMesh {
   std::string name, pinion, gear;  // body names
@@ -93,6 +99,9 @@ struct DrivetrainParams {
   std::vector<DrivetrainActuator> actuators;
 
   bool empty() const { return bodies.empty(); }
+  // a planetary structure: a bearing on a carrier or a torsional support to the ground; its
+  // rigid mode is the null space of every connection's row (RigidRatios walks fixed axes only)
+  bool Planetary() const;
   // names resolve, the connections make one kinematic chain; the key path and a sentence
   std::optional<Invalid> Check() const;
   int BodyIndex(const std::string& name) const;  // -1 when absent
@@ -215,6 +224,7 @@ class Drivetrain final : public HybridSystem {
   struct Build;                       // what they hand on (drivetrain.cpp)
   void PlaceCoordinates(Build& bd);   // q: each body's angle, x and y on a bearing; the rigid mode
   void Connect(Build& bd);            // every connection's row of D: meshes, shafts, bearings
+  void RigidFromRows(const Build& bd);  // a planetary structure's rigid mode: the null space of D
   void ChooseCoordinates(Build& bd);  // eta: the independent rows; q = r s + B eta, eta'' = A F
   void Couple(Build& bd);             // each connection's weights in eta, the eta'' of its force; the loads
   void PlaceActuators(Build& bd);     // each actuator's mesh or its torque's eta''

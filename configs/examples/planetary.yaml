@@ -6,9 +6,10 @@
 # of Lin and Parker's example system (their masses and inertias over the base radius squared,
 # 1e8 N/m bearings, 5e8 N/m meshes, a 1e9 N/m torsional ring support), not their numbers.
 # Geometry: module 2 mm, 27 : 21 : 69 teeth, 20 deg pressure angle; pitch radii 27, 21 and 69
-# mm, the planets' pins at 48 mm. This version analyses it (gearsim modes); its trials come
-# with drivetrain.planetary_sets, which writes this expansion itself.
+# mm, the planets' pins at 48 mm. Each planet's meshes carry Parker and Lin's (2004) mesh
+# phasing (phase_cycles), the sun and the ring in phase at planet 1.
 #   gearsim modes configs/examples/planetary.yaml
+#   gearsim run configs/examples/planetary.yaml --trials 0
 
 drivetrain:
   bodies:
@@ -37,86 +38,96 @@ drivetrain:
     - name: sun_planet1
       pinion: sun
       gear: planet1
+      phase_cycles: 0.0      # Z_s psi / 2 pi mod 1 (Parker and Lin 2004)
       line_of_action_deg: 70
       geometry: {module_mm: 2.0, teeth_pinion: 27, teeth_gear: 21, pressure_angle_deg: 20.0}
-      stiffness: {mean_N_per_m: 5.0e8}
-      transmission_error: {amplitude_um: 0.0}
+      stiffness: {mean_N_per_m: 5.0e8, harmonics: [{order: 1, amplitude_ratio: 0.05, phase_rad: 0.0}]}
+      transmission_error: {amplitude_um: 5.0}
       contact: {half_backlash_um: 50.0, damping_N_s_per_m: 1000.0}
     - name: ring_planet1
       pinion: planet1
       gear: ring
+      phase_cycles: 0.0      # -Z_r psi / 2 pi mod 1
       line_of_action_deg: -70
       geometry: {module_mm: 2.0, teeth_pinion: 21, teeth_gear: 69, pressure_angle_deg: 20.0}
-      stiffness: {mean_N_per_m: 5.0e8}
-      transmission_error: {amplitude_um: 0.0}
+      stiffness: {mean_N_per_m: 5.0e8, harmonics: [{order: 1, amplitude_ratio: 0.05, phase_rad: 0.0}]}
+      transmission_error: {amplitude_um: 5.0}
       contact: {half_backlash_um: 50.0, damping_N_s_per_m: 1000.0}
     # planet 2 at 72 deg: the sun mesh's line of action at psi - 20 + 90 deg, the ring's at psi + 20 - 90 deg
     - name: sun_planet2
       pinion: sun
       gear: planet2
+      phase_cycles: 0.4      # Z_s psi / 2 pi mod 1 (Parker and Lin 2004)
       line_of_action_deg: 142
       geometry: {module_mm: 2.0, teeth_pinion: 27, teeth_gear: 21, pressure_angle_deg: 20.0}
-      stiffness: {mean_N_per_m: 5.0e8}
-      transmission_error: {amplitude_um: 0.0}
+      stiffness: {mean_N_per_m: 5.0e8, harmonics: [{order: 1, amplitude_ratio: 0.05, phase_rad: 0.0}]}
+      transmission_error: {amplitude_um: 5.0}
       contact: {half_backlash_um: 50.0, damping_N_s_per_m: 1000.0}
     - name: ring_planet2
       pinion: planet2
       gear: ring
+      phase_cycles: 0.2      # -Z_r psi / 2 pi mod 1
       line_of_action_deg: 2
       geometry: {module_mm: 2.0, teeth_pinion: 21, teeth_gear: 69, pressure_angle_deg: 20.0}
-      stiffness: {mean_N_per_m: 5.0e8}
-      transmission_error: {amplitude_um: 0.0}
+      stiffness: {mean_N_per_m: 5.0e8, harmonics: [{order: 1, amplitude_ratio: 0.05, phase_rad: 0.0}]}
+      transmission_error: {amplitude_um: 5.0}
       contact: {half_backlash_um: 50.0, damping_N_s_per_m: 1000.0}
     # planet 3 at 144 deg: the sun mesh's line of action at psi - 20 + 90 deg, the ring's at psi + 20 - 90 deg
     - name: sun_planet3
       pinion: sun
       gear: planet3
+      phase_cycles: 0.8      # Z_s psi / 2 pi mod 1 (Parker and Lin 2004)
       line_of_action_deg: 214
       geometry: {module_mm: 2.0, teeth_pinion: 27, teeth_gear: 21, pressure_angle_deg: 20.0}
-      stiffness: {mean_N_per_m: 5.0e8}
-      transmission_error: {amplitude_um: 0.0}
+      stiffness: {mean_N_per_m: 5.0e8, harmonics: [{order: 1, amplitude_ratio: 0.05, phase_rad: 0.0}]}
+      transmission_error: {amplitude_um: 5.0}
       contact: {half_backlash_um: 50.0, damping_N_s_per_m: 1000.0}
     - name: ring_planet3
       pinion: planet3
       gear: ring
+      phase_cycles: 0.4      # -Z_r psi / 2 pi mod 1
       line_of_action_deg: 74
       geometry: {module_mm: 2.0, teeth_pinion: 21, teeth_gear: 69, pressure_angle_deg: 20.0}
-      stiffness: {mean_N_per_m: 5.0e8}
-      transmission_error: {amplitude_um: 0.0}
+      stiffness: {mean_N_per_m: 5.0e8, harmonics: [{order: 1, amplitude_ratio: 0.05, phase_rad: 0.0}]}
+      transmission_error: {amplitude_um: 5.0}
       contact: {half_backlash_um: 50.0, damping_N_s_per_m: 1000.0}
     # planet 4 at 216 deg: the sun mesh's line of action at psi - 20 + 90 deg, the ring's at psi + 20 - 90 deg
     - name: sun_planet4
       pinion: sun
       gear: planet4
+      phase_cycles: 0.2      # Z_s psi / 2 pi mod 1 (Parker and Lin 2004)
       line_of_action_deg: 286
       geometry: {module_mm: 2.0, teeth_pinion: 27, teeth_gear: 21, pressure_angle_deg: 20.0}
-      stiffness: {mean_N_per_m: 5.0e8}
-      transmission_error: {amplitude_um: 0.0}
+      stiffness: {mean_N_per_m: 5.0e8, harmonics: [{order: 1, amplitude_ratio: 0.05, phase_rad: 0.0}]}
+      transmission_error: {amplitude_um: 5.0}
       contact: {half_backlash_um: 50.0, damping_N_s_per_m: 1000.0}
     - name: ring_planet4
       pinion: planet4
       gear: ring
+      phase_cycles: 0.6      # -Z_r psi / 2 pi mod 1
       line_of_action_deg: 146
       geometry: {module_mm: 2.0, teeth_pinion: 21, teeth_gear: 69, pressure_angle_deg: 20.0}
-      stiffness: {mean_N_per_m: 5.0e8}
-      transmission_error: {amplitude_um: 0.0}
+      stiffness: {mean_N_per_m: 5.0e8, harmonics: [{order: 1, amplitude_ratio: 0.05, phase_rad: 0.0}]}
+      transmission_error: {amplitude_um: 5.0}
       contact: {half_backlash_um: 50.0, damping_N_s_per_m: 1000.0}
     # planet 5 at 288 deg: the sun mesh's line of action at psi - 20 + 90 deg, the ring's at psi + 20 - 90 deg
     - name: sun_planet5
       pinion: sun
       gear: planet5
+      phase_cycles: 0.6      # Z_s psi / 2 pi mod 1 (Parker and Lin 2004)
       line_of_action_deg: 358
       geometry: {module_mm: 2.0, teeth_pinion: 27, teeth_gear: 21, pressure_angle_deg: 20.0}
-      stiffness: {mean_N_per_m: 5.0e8}
-      transmission_error: {amplitude_um: 0.0}
+      stiffness: {mean_N_per_m: 5.0e8, harmonics: [{order: 1, amplitude_ratio: 0.05, phase_rad: 0.0}]}
+      transmission_error: {amplitude_um: 5.0}
       contact: {half_backlash_um: 50.0, damping_N_s_per_m: 1000.0}
     - name: ring_planet5
       pinion: planet5
       gear: ring
+      phase_cycles: 0.8      # -Z_r psi / 2 pi mod 1
       line_of_action_deg: 218
       geometry: {module_mm: 2.0, teeth_pinion: 21, teeth_gear: 69, pressure_angle_deg: 20.0}
-      stiffness: {mean_N_per_m: 5.0e8}
-      transmission_error: {amplitude_um: 0.0}
+      stiffness: {mean_N_per_m: 5.0e8, harmonics: [{order: 1, amplitude_ratio: 0.05, phase_rad: 0.0}]}
+      transmission_error: {amplitude_um: 5.0}
       contact: {half_backlash_um: 50.0, damping_N_s_per_m: 1000.0}
   drive: {body: carrier, kind: body}
   loads:

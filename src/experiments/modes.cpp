@@ -92,23 +92,10 @@ ModesResult RunModes(const TrialProblem& problem) {
   const Drivetrain d(p, problem.task);
   ModesResult r = ComputeModes(d.linear());
   if (p.Planetary()) ClassifyPlanetaryModes(p, d.linear(), &r);
-  // a mesh with a planet: its central member's speed relative to the planet's carrier. In the
-  // coordinates of a set written out as configs/examples/planetary.yaml is (the sun the pinion
-  // of its external meshes, each planet the pinion of its internal one), the sun turns in the
-  // carrier's sense, and a planet and the ring, as the external mesh's gear and the internal
-  // mesh's, in the other: Z_s |w_s - w_c| on the sun's meshes, Z_r |w_r + w_c| on the ring's
-  std::vector<int> carrier_of(p.bodies.size(), -1);
-  for (const auto& b : p.bearings)
-    if (!b.on.empty()) carrier_of[static_cast<std::size_t>(p.BodyIndex(b.body))] = p.BodyIndex(b.on);
-  for (std::size_t m = 0; m < p.meshes.size(); ++m) {
-    const auto& dm = p.meshes[m];
-    const int pin = p.BodyIndex(dm.pinion), gear = p.BodyIndex(dm.gear);
-    const int c_pin = carrier_of[static_cast<std::size_t>(pin)], c_gear = carrier_of[static_cast<std::size_t>(gear)];
-    double per_rev = dm.params.teeth_pinion * d.Ratio(pin);  // a fixed-axis mesh
-    if (c_gear >= 0) per_rev = dm.params.teeth_pinion * (d.Ratio(pin) - d.Ratio(c_gear));   // the sun's
-    else if (c_pin >= 0) per_rev = dm.params.teeth_gear * (d.Ratio(gear) + d.Ratio(c_pin));  // the ring's
-    r.meshes.push_back({dm.name, std::fabs(per_rev) / 60.0});
-  }
+  // each mesh's rolling speed (relative to the planet's carrier for a planet's meshes)
+  for (std::size_t m = 0; m < p.meshes.size(); ++m)
+    r.meshes.push_back({p.meshes[m].name, p.meshes[m].params.teeth_pinion *
+                                              std::fabs(d.MeshPhaseRatio(static_cast<int>(m))) / 60.0});
   double lo = 1e300, hi = 0.0;
   const double T = problem.task.horizon_s;
   for (int k = 0; k <= 2000; ++k) {

@@ -134,7 +134,6 @@ std::vector<double> MeshFeedback(const LearningProblem& p, const Drivetrain& pla
 
 learner::Matrix IdentifyGains(const LearningProblem& problem, const std::vector<double>& amplitude, double f_Hz) {
   RequireValid(problem);
-  RequireSimulable(problem);
   const Drivetrain plant(DrivetrainOf(problem), problem.task);
   const auto channels = ResolveChannels(problem);
   const std::size_t n = static_cast<std::size_t>(std::lround(problem.task.horizon_s * problem.sampling.rate_Hz)) + 1;
@@ -269,7 +268,6 @@ TrialResult SimulateRecord(const LearningProblem& problem, const LearningRun& ru
 
 LearningRun RunMultiChannelLearning(const LearningProblem& problem, bool check) {
   RequireValid(problem);
-  RequireSimulable(problem);
   const Drivetrain plant(DrivetrainOf(problem), problem.task);
   const auto& o = problem.learning;
   const std::size_t n = static_cast<std::size_t>(std::lround(problem.task.horizon_s * problem.sampling.rate_Hz)) + 1;

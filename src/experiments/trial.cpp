@@ -11,15 +11,7 @@ namespace gearilc {
 
 Plant MakePlant(const TrialProblem& c) { return Plant(ApplyTerms(c.gear, c.terms), c.task); }
 
-void RequireSimulable(const TrialProblem& c) {
-  if (c.drivetrain.Planetary())
-    throw ConfigError("drivetrain.bearings: a planetary structure (a bearing on a carrier, a shaft to the ground) runs "
-                      "in `gearsim modes` only in this version: its meshes' phases relative to the carrier, and with "
-                      "them its trials, come with drivetrain.planetary_sets");
-}
-
 std::unique_ptr<const HybridSystem> MakeSystem(const TrialProblem& c) {
-  RequireSimulable(c);
   if (c.drivetrain.empty()) return std::make_unique<Plant>(MakePlant(c));
   return std::make_unique<Drivetrain>(DrivetrainOf(c), c.task);
 }

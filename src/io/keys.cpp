@@ -970,6 +970,10 @@ std::vector<Key> DrivetrainKeys() {
                .Unit("deg", C::kDegree).In(-360, 360)
                .Doc("direction of the line of action in the plane, from x; bearing translations project onto it")
                .From("A: 90, along y as in Kahraman 1994"),
+           Bind("drivetrain.meshes[].phase_cycles", M(drivetrain.meshes[i].phase_cycles)).In(-1e3, 1e3)
+               .Doc("the mesh's phase against its set's first mesh in mesh cycles (Parker and Lin 2004's gamma): "
+                    "its TVMS and TE run on Z_p theta - 2 pi gamma")
+               .From("A: 0, in phase"),
            MeshSection("geometry", "gear",
                        "the gear keys module_mm, teeth_pinion, teeth_gear, pressure_angle_deg (as in section gear)"),
            MeshSection("stiffness", "stiffness", "the keys of section stiffness (model, mean_N_per_m, harmonics, ...)"),

@@ -227,6 +227,7 @@ Drivetrain::Drivetrain(const DrivetrainParams& params, const Task& task)
   ChooseCoordinates(bd);
   Couple(bd);
   controlled_ = p_.controlled_mesh.empty() ? 0 : p_.MeshIndex(p_.controlled_mesh);
+  PhaseMeshes();
   PlaceActuators(bd);
   single_ = n_eta_ == 1 && meshes_.size() == 1 && shafts_.empty() && bearings_.empty() &&
             p_.drive == DrivetrainParams::Drive::kMean;
@@ -457,6 +458,23 @@ void Drivetrain::Couple(Build& bd) {
   }
 }
 
+void Drivetrain::PhaseMeshes() {
+  // a fixed-axis mesh rolls with its pinion; a planet's meshes relative to its carrier: the
+  // sun's (the sun its pinion) with w_s - w_c, the ring's (the planet its pinion, whose
+  // forward sense is the sun mesh's gear's) with w_p + w_c
+  std::vector<int> carrier_of(p_.bodies.size(), -1);
+  for (const auto& b : p_.bearings)
+    if (!b.on.empty()) carrier_of[static_cast<std::size_t>(p_.BodyIndex(b.body))] = p_.BodyIndex(b.on);
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    MeshSlot& s = meshes_[m];
+    s.phase_ratio = Ratio(s.pinion);
+    if (const int c = carrier_of[static_cast<std::size_t>(s.gear)]; c >= 0) s.phase_ratio = Ratio(s.pinion) - Ratio(c);
+    else if (const int c2 = carrier_of[static_cast<std::size_t>(s.pinion)]; c2 >= 0) s.phase_ratio = Ratio(s.pinion) + Ratio(c2);
+    const double gamma = p_.meshes[m].phase_cycles;
+    s.phase_offset_rad = gamma == 0.0 ? 0.0 : -6.283185307179586 * gamma / p_.meshes[m].params.teeth_pinion;
+  }
+}
+
 void Drivetrain::PlaceActuators(Build& bd) {
   if (p_.actuators.empty()) {
     actuators_ = {ActuatorSlot{controlled_, {}}};  // the default: the controlled mesh's line of action
@@ -583,7 +601,7 @@ StateVector Drivetrain::Equilibrium(double s0, double w0) const {
     std::vector<double> e(meshes_.size()), e_rate(meshes_.size());
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
       const MeshSlot& s = meshes_[m];
-      s.model.Te(Ratio(s.pinion) * s0, Ratio(s.pinion) * w0, &e[m], &e_rate[m]);
+      s.model.Te(s.phase_ratio * s0 + s.phase_offset_rad, s.phase_ratio * w0, &e[m], &e_rate[m]);
       add(s.delta, s.a_force, s.model.gear().mesh_stiffness_N_per_m, e[m] + flank[m] * s.model.gear().half_backlash_m,
           e_rate[m]);
     }
@@ -623,9 +641,11 @@ double Drivetrain::LoadForce(int m, double omega_pinion) const {
 
 MeshState Drivetrain::Kin(std::span<const double> x, int m) const {
   const MeshSlot& s = meshes_[static_cast<std::size_t>(m)];
-  const double ratio = Ratio(s.pinion);
+  const double ratio = s.phase_ratio;
   const std::size_t n = size();
-  return {s.delta.Of(x, 0), s.delta.Of(x, 1), ratio * x[n - 2], ratio * x[n - 1]};
+  MeshState k{s.delta.Of(x, 0), s.delta.Of(x, 1), ratio * x[n - 2], ratio * x[n - 1]};
+  if (s.phase_offset_rad != 0.0) k.theta_avg_rad += s.phase_offset_rad;  // a planet's mesh phasing
+  return k;
 }
 
 StateVector Drivetrain::InitialState() const { return x0_; }

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -132,6 +133,110 @@ TEST_CASE("a planetary set's modes have Lin and Parker's structure and frequenci
   CHECK(r.modes[0].frequency_Hz == 0.0);
   CHECK(lp[0] < 1e-3);
   for (std::size_t i = 1; i < lp.size(); ++i) CHECK(r.modes[i].frequency_Hz == Approx(lp[i]).epsilon(1e-9));
-  // a planetary structure is analysed, not yet simulated: its trials are refused, saying why
-  CHECK_THROWS_WITH(RunTrial(c, "baseline", false), Catch::Contains("runs in `gearsim modes` only"));
+}
+
+namespace {
+// the planetary example at a constant carrier speed with its meshes' stiffness constant and a
+// TE of orders 1-5 on the sun's meshes alone (a linear, time-invariant set excited at each
+// mesh order where it meets the sun); in_phase: no mesh phasing
+Config SmoothPlanetary(bool in_phase) {
+  // 1 s: the start's transients (each planet's own, its TE starting at its own phase) decay as
+  // exp(-zeta w t), to 2e-14 by 0.7 s for the least damped mode (1072 Hz, zeta 0.0067)
+  std::vector<std::string> sets = {"task.profile=constant", "task.speed_rpm=600", "task.horizon_s=1.0",
+                                   "learning.trials=0", "windows.mid_start_s=0.7", "windows.mid_end_s=1.0",
+                                   "windows.steady_start_s=0.7"};
+  for (int m = 0; m < 10; ++m) {
+    const std::string at = "drivetrain.meshes[" + std::to_string(m) + "].";
+    sets.push_back(at + "stiffness.harmonics=[]");
+    sets.push_back(at + "transmission_error.amplitude_um=0");
+    if (m % 2 == 0)  // sun_planet<p>; the ring's meshes without a TE
+      sets.push_back(at + "transmission_error.harmonics=[{order: 1, amplitude_um: 2}, {order: 2, amplitude_um: 1.5}, "
+                          "{order: 3, amplitude_um: 1}, {order: 4, amplitude_um: 0.8}, {order: 5, amplitude_um: 0.6}]");
+    if (in_phase) sets.push_back(at + "phase_cycles=0");
+  }
+  return LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"), sets);
+}
+
+// the amplitude of the k-th harmonic of f (at k f0 Hz) over samples [a, b] of the grid, by
+// least squares on its sine and cosine
+double Harmonic(const std::vector<double>& y, double fs, double f0, int k, std::size_t a, std::size_t b) {
+  const double w = 2.0 * 3.141592653589793 * f0 * k / fs;
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(b - a), 3);
+  Eigen::VectorXd v(static_cast<Eigen::Index>(b - a));
+  for (std::size_t i = a; i < b; ++i) {
+    const auto r = static_cast<Eigen::Index>(i - a);
+    A(r, 0) = std::cos(w * static_cast<double>(i));
+    A(r, 1) = std::sin(w * static_cast<double>(i));
+    A(r, 2) = 1.0;
+    v(r) = y[i];
+  }
+  const Eigen::VectorXd c = A.colPivHouseholderQr().solve(v);
+  return std::hypot(c(0), c(1));
+}
+}  // namespace
+
+TEST_CASE("planetary mesh phasing cancels the harmonics Parker and Lin predict in the sun's bearing force",
+          "[modes][planetary]") {
+  // Z_s = 27, N = 5 equally spaced planets, the sun's meshes phased by Z_s psi_n / 2 pi: the
+  // k-th mesh harmonic of the net force on the sun survives only where k Z_s = +-1 mod N
+  // (k = 2, 3); k = 1 and 4 cancel, and k = 5 (k Z_s = 0 mod N) is a pure torque. In phase,
+  // equal forces at equally spaced planets: no harmonic is a net force.
+  const double fs = 10000.0, f_mesh = 69.0 * 10.0;  // Z_r x the carrier's 10 rev/s, the ring held
+  for (bool in_phase : {false, true}) {
+    const Config c = SmoothPlanetary(in_phase);
+    const TrialOutcome t = RunTrial(c, "baseline", false);
+    const auto& tr = t.result.trace;
+    const std::size_t a = 7000, b = 10000;  // 0.7-1.0 s: 207 mesh periods
+    std::vector<double> Fx(tr.bodies[0].x_m.size());
+    REQUIRE(tr.bodies[0].name == "sun");
+    for (std::size_t i = 0; i < Fx.size(); ++i) Fx[i] = 1e8 * tr.bodies[0].x_m[i];
+    for (int k = 1; k <= 5; ++k) {
+      const double one_mesh = Harmonic(tr.meshes[0].F_mesh_N, fs, f_mesh, k, a, b);
+      const double sun = Harmonic(Fx, fs, f_mesh, k, a, b);
+      INFO((in_phase ? "in phase" : "phased") << ", harmonic " << k << ": sun " << sun << " N, one mesh " << one_mesh << " N");
+      REQUIRE(one_mesh > 0.1);
+      const bool survives = !in_phase && (k == 2 || k == 3);
+      if (survives) CHECK(sun > 1e-2 * one_mesh);
+      else CHECK(sun < 1e-6 * one_mesh);
+    }
+  }
+}
+
+TEST_CASE("identical, equally spaced planets share the load equally", "[modes][planetary]") {
+  const Config c = SmoothPlanetary(true);
+  const TrialOutcome t = RunTrial(c, "baseline", false);
+  std::vector<double> mean;
+  for (int p = 0; p < 5; ++p) {
+    const auto& F = t.result.trace.meshes[static_cast<std::size_t>(2 * p)].F_mesh_N;  // sun_planet<p>
+    double s = 0.0;
+    for (std::size_t i = 7000; i <= 10000; ++i) s += F[i];
+    mean.push_back(s / 3001.0);
+  }
+  const double avg = (mean[0] + mean[1] + mean[2] + mean[3] + mean[4]) / 5.0;
+  INFO("mean sun-planet forces " << mean[0] << " " << mean[1] << " " << mean[2] << " " << mean[3] << " " << mean[4]);
+  // the 100 N m on the sun over five planets at its 25.37 mm base radius: 788 N each (negative:
+  // the mesh force's sign on the flank the load presses)
+  CHECK(std::fabs(avg) == Approx(100.0 / (27e-3 * std::cos(20.0 * 3.141592653589793 / 180.0)) / 5.0).epsilon(1e-3));
+  double spread = 0.0;
+  for (double m : mean) spread = std::max(spread, std::fabs(m / avg - 1.0));
+  CHECK(spread < 1e-9);
+}
+
+TEST_CASE("a planetary set's trial: RK4 agrees with CVODE on every mesh", "[modes][planetary]") {
+  const std::vector<std::string> sets = {"task.profile=constant", "task.speed_rpm=600", "task.horizon_s=0.3",
+                                         "learning.trials=0", "windows.mid_start_s=0.1", "windows.mid_end_s=0.3",
+                                         "windows.steady_start_s=0.1"};
+  Config cv = LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"), sets);
+  std::vector<std::string> rk_sets = sets;
+  rk_sets.push_back("numerics.integrator=rk4");
+  Config rk = LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"), rk_sets);
+  const TrialOutcome a = RunTrial(cv, "cvode", false), b = RunTrial(rk, "rk4", false);
+  REQUIRE(a.metrics.meshes.size() == 10);
+  for (std::size_t m = 0; m < 10; ++m) {
+    INFO(a.metrics.meshes[m].name);
+    const auto& x = a.metrics.meshes[m].metrics;
+    const auto& y = b.metrics.meshes[m].metrics;
+    CHECK(y.dte_ac_rms_um == Approx(x.dte_ac_rms_um).epsilon(1e-5));
+    CHECK(y.mesh_force_ac_rms_kN == Approx(x.mesh_force_ac_rms_kN).epsilon(1e-5));
+  }
 }

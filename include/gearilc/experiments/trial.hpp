@@ -18,8 +18,6 @@ namespace gearilc {
 // the model a problem describes, with its switched-off terms applied: the paper's pair, or
 // its drivetrain
 std::unique_ptr<const HybridSystem> MakeSystem(const TrialProblem& problem);
-// throws ConfigError for a model that can be analysed (gearsim modes) but not yet simulated
-void RequireSimulable(const TrialProblem& problem);
 // the paper's pair of a problem (its gear, task and terms)
 Plant MakePlant(const TrialProblem& problem);
 // the drivetrain a problem describes, its switched-off terms applied: its drivetrain section,

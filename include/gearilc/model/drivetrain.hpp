@@ -57,6 +57,9 @@ struct DrivetrainMesh {
   GearParams params;  // geometry, stiffness, TE, backlash, contact law and damping (inertias unused)
   // this mesh's model terms, in with the config's terms (every mesh's): ablate's per-mesh cases
   ModelTerms terms;
+  // its phase against its set's first mesh, in mesh cycles (Parker and Lin 2004's gamma): the
+  // TVMS and TE phases run Z_p theta - 2 pi gamma; 0 for a fixed-axis mesh
+  double phase_cycles = 0.0;
 };
 // a load: a torque at a body that resists its forward turning, T = T0 + C_v w + C_a w |w|,
 // or a force along a mesh's line of action with the paper's sign and speed terms (Eq. 3),
@@ -146,6 +149,9 @@ class Drivetrain final : public HybridSystem {
   // the rigid-motion ratio of a body (its speed per unit task speed)
   double Ratio(int body) const { return rigid_[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(body)])]; }
   const LinearDrivetrain& linear() const { return linear_; }
+  // the mesh's rolling angle per unit task angle: its pinion's rigid-motion ratio, relative to
+  // the planet's carrier when the mesh has a planet (the angle its TVMS and TE run on)
+  double MeshPhaseRatio(int m) const { return meshes_[static_cast<std::size_t>(m)].phase_ratio; }
   // the mesh's equivalent mass on its line of action, 1 / (D M^-1 D')
   double EquivalentMass(int m) const { return meshes_[static_cast<std::size_t>(m)].m_eq_kg; }
 
@@ -203,6 +209,8 @@ class Drivetrain final : public HybridSystem {
     Weights delta;                      // delta = W eta
     std::vector<double> a_force;        // eta'' per unit mesh force: -A D'
     std::vector<double> a_pair;         // eta'' per unit line-of-action load (torque pair)
+    double phase_ratio = 0.0;           // the rolling angle per unit task angle (MeshPhaseRatio)
+    double phase_offset_rad = 0.0;      // the rolling angle's offset, -2 pi gamma / Z_p
   };
   struct Spring {  // a shaft or a bearing row
     double k, c;
@@ -228,6 +236,7 @@ class Drivetrain final : public HybridSystem {
   void ChooseCoordinates(Build& bd);  // eta: the independent rows; q = r s + B eta, eta'' = A F
   void Couple(Build& bd);             // each connection's weights in eta, the eta'' of its force; the loads
   void PlaceActuators(Build& bd);     // each actuator's mesh or its torque's eta''
+  void PhaseMeshes();                 // each mesh's rolling angle: its ratio and phasing offset
   void Linearise();                   // K and C in q, every mesh at k_m (modes, the tests)
   void SetInitialState();             // the static equilibrium at the task's start; x_bias
 

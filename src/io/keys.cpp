@@ -953,7 +953,14 @@ std::vector<Key> DrivetrainKeys() {
                .When([](const Config& c, std::size_t i) { return !c.drivetrain.bearings[i].on.empty(); },
                      "drivetrain.bearings[].on is given")
                .Doc("the radius of the planet's pin on the carrier (sun and planet pitch radii summed)")
-               .From("the user's planetary set")}),
+               .From("the user's planetary set"),
+           Bind("drivetrain.bearings[].position_error_um", M(drivetrain.bearings[i].position_error_m))
+               .Unit("um", Conversion::kMicro).In(-1e4, 1e4)
+               .When([](const Config& c, std::size_t i) { return !c.drivetrain.bearings[i].on.empty(); },
+                     "drivetrain.bearings[].on is given")
+               .Doc("the pin's tangential position error on the carrier, ahead in the carrier's forward sense: "
+                    "the planet's meshes take up more or less of the load (load-sharing studies)")
+               .From("A: 0, a perfect carrier")}),
       DrivetrainList(
           "drivetrain.meshes",
           "the meshes: each the full mesh model (geometry, stiffness, TE, contact) between a pinion and a gear",

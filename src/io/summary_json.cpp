@@ -194,6 +194,11 @@ Json MetricsJson(const TrialMetrics& m) {
   j["order_amplitudes"] = Json{{"mesh_orders", {1, 2, 3}},
                                {"dte_um", std::vector<double>(m.dte_order_um.begin(), m.dte_order_um.end())},
                                {"mesh_force_kN", std::vector<double>(m.force_order_kN.begin(), m.force_order_kN.end())}};
+  if (!m.load_sharing.empty()) {  // a planetary structure: per carrier
+    Json ls = Json::object();
+    for (const auto& [carrier, factor] : m.load_sharing) ls[carrier] = factor;
+    j["load_sharing_factor"] = ls;
+  }
   if (!m.meshes.empty()) {
     // a drivetrain: every mesh in config order (the flat fields are the controlled mesh's)
     Json meshes = Json::array();

@@ -346,7 +346,8 @@ void Drivetrain::Connect(Build& bd) {
         if (axis == 1) r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(c)])] += db.radius_m;
       }
       bd.rows.push_back(r);
-      bearings_.push_back({db.stiffness_N_per_m, db.damping_N_s_per_m, {}, {}});
+      // a pin ahead of its place by e: the planet rests where the tangential row reads -e
+      bearings_.push_back({db.stiffness_N_per_m, db.damping_N_s_per_m, {}, {}, axis == 1 ? -db.position_error_m : 0.0});
       const char* dir = db.on.empty() ? (axis ? ".y" : ".x") : (axis ? ".tangential" : ".radial");
       linear_.elements.push_back({db.body + dir, "bearing", db.stiffness_N_per_m, db.damping_N_s_per_m, r.d});
     }
@@ -606,7 +607,7 @@ StateVector Drivetrain::Equilibrium(double s0, double w0) const {
           e_rate[m]);
     }
     for (const auto& s : shafts_) add(s.phi, s.a_force, s.k, 0.0, 0.0);
-    for (const auto& s : bearings_) add(s.phi, s.a_force, s.k, 0.0, 0.0);
+    for (const auto& s : bearings_) add(s.phi, s.a_force, s.k, s.offset, 0.0);
     const auto lu = K.fullPivLu();
     eta = lu.solve(rhs);
     eta_rate = lu.solve(rhs_rate);
@@ -697,7 +698,9 @@ void Drivetrain::Rhs(double, std::span<const double> x, const Modes& modes, cons
     }
   }
   for (const auto* springs : {&shafts_, &bearings_})
-    for (const Spring& s : *springs) push(s.a_force, s.k * s.phi.Of(x, 0) + s.c * s.phi.Of(x, 1));
+    for (const Spring& s : *springs)
+      push(s.a_force, s.offset == 0.0 ? s.k * s.phi.Of(x, 0) + s.c * s.phi.Of(x, 1)
+                                      : s.k * (s.phi.Of(x, 0) - s.offset) + s.c * s.phi.Of(x, 1));
   for (const auto& l : torque_loads_) push(l.a_torque, -WithSpeed(l.T0, l.Cv, l.Ca, l.ratio * w));
   for (std::size_t i = 0; i < actuators_.size(); ++i)
     if (actuators_[i].mesh < 0) push(actuators_[i].a_torque, Input(held, i));

@@ -139,7 +139,7 @@ namespace {
 // the planetary example at a constant carrier speed with its meshes' stiffness constant and a
 // TE of orders 1-5 on the sun's meshes alone (a linear, time-invariant set excited at each
 // mesh order where it meets the sun); in_phase: no mesh phasing
-Config SmoothPlanetary(bool in_phase) {
+Config SmoothPlanetary(bool in_phase, const std::vector<std::string>& more = {}) {
   // 1 s: the start's transients (each planet's own, its TE starting at its own phase) decay as
   // exp(-zeta w t), to 2e-14 by 0.7 s for the least damped mode (1072 Hz, zeta 0.0067)
   std::vector<std::string> sets = {"task.profile=constant", "task.speed_rpm=600", "task.horizon_s=1.0",
@@ -154,6 +154,7 @@ Config SmoothPlanetary(bool in_phase) {
                           "{order: 3, amplitude_um: 1}, {order: 4, amplitude_um: 0.8}, {order: 5, amplitude_um: 0.6}]");
     if (in_phase) sets.push_back(at + "phase_cycles=0");
   }
+  sets.insert(sets.end(), more.begin(), more.end());
   return LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"), sets);
 }
 
@@ -239,4 +240,25 @@ TEST_CASE("a planetary set's trial: RK4 agrees with CVODE on every mesh", "[mode
     CHECK(y.dte_ac_rms_um == Approx(x.dte_ac_rms_um).epsilon(1e-5));
     CHECK(y.mesh_force_ac_rms_kN == Approx(x.mesh_force_ac_rms_kN).epsilon(1e-5));
   }
+}
+
+TEST_CASE("a planet's position error raises the load-sharing factor, a floating sun lowers it again",
+          "[modes][planetary]") {
+  auto factor = [](const Config& c) {
+    const TrialOutcome t = RunTrial(c, "baseline", false);
+    REQUIRE(t.metrics.load_sharing.size() == 1);
+    CHECK(t.metrics.load_sharing[0].first == "carrier");
+    return t.metrics.load_sharing[0].second;
+  };
+  const double equal = factor(SmoothPlanetary(true));
+  CHECK(std::fabs(equal - 1.0) < 1e-9);
+  // planet 1's pin 20 um ahead (bearings[3]): its meshes close first and carry more
+  const double error = factor(SmoothPlanetary(true, {"drivetrain.bearings[3].position_error_um=20"}));
+  CHECK(error > 1.05);
+  // the sun floating on a soft bearing (1e6 N/m against 1e8) moves to even the planets out
+  const double floating = factor(SmoothPlanetary(true, {"drivetrain.bearings[3].position_error_um=20",
+                                                         "drivetrain.bearings[0].stiffness_N_per_m=1e6"}));
+  INFO("equal " << equal << ", 20 um error " << error << ", with a floating sun " << floating);
+  CHECK(floating < error);
+  CHECK(floating > 1.0);
 }

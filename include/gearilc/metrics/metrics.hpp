@@ -58,6 +58,9 @@ struct TrialMetrics {
   // mesh's) and every shaft's torque; empty for the paper's pair
   std::vector<MeshMetrics> meshes;
   std::vector<ShaftMetrics> shafts;
+  // a planetary structure: per carrier, the largest planet's mean sun-planet mesh force over
+  // the planets' mean (mid window, magnitudes); 1 is equal sharing
+  std::vector<std::pair<std::string, double>> load_sharing;
 };
 struct MeshMetrics {
   std::string name;

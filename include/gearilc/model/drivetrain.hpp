@@ -48,6 +48,7 @@ struct DrivetrainBearing {
   std::string on;
   double position_rad = 0.0;
   double radius_m = 0.0;
+  double position_error_m = 0.0;  // on a carrier: the pin's tangential position error (ahead: +)
 };
 struct DrivetrainMesh {
   std::string name, pinion, gear;  // body names
@@ -216,6 +217,7 @@ class Drivetrain final : public HybridSystem {
     double k, c;
     Weights phi;
     std::vector<double> a_force;
+    double offset = 0.0;  // the deflection at which it carries no force (a planet pin's position error)
   };
   struct TorqueLoad {
     int body;

@@ -374,6 +374,13 @@ Json ModesSummary(const Invocation& inv, const Config& cfg, const ModesResult& r
   for (const auto& o : res.meshes) meshes.push_back({{"name", o.name}, {"mesh_Hz_per_task_rpm", o.mesh_Hz_per_task_rpm}});
   summary["meshes"] = meshes;
   summary["task_speed_rpm"] = {res.task_min_rpm, res.task_max_rpm};
+  // a planetary structure: where each planet sits on its carrier, to draw the shapes on
+  Json planets = Json::array();
+  for (const auto& b : cfg.drivetrain.bearings)
+    if (!b.on.empty())
+      planets.push_back({{"body", b.body}, {"carrier", b.on}, {"position_deg", b.position_rad * 180.0 / 3.141592653589793},
+                         {"radius_mm", b.radius_m * 1e3}});
+  if (!planets.empty()) summary["planets"] = planets;
   return summary;
 }
 

@@ -10,7 +10,7 @@ and report which mutants the suite kills. A mutant survives when its tests still
 A mutant whose original text is not in its file once (the code moved), or that does not
 build, has failed: it is reported, the run goes on, and it counts against the score.
 
-Outside the default ctest: the 101 mutants (144 since) took 46 minutes with one build job (measured
+Outside the default ctest: the 101 mutants (148 since) took 46 minutes with one build job (measured
 2026-12-18 on two shared cores, with ccache): 38 of them for the 22 mutants of headers that
 20-67 files include (contact_law, mesh, the learner's), 8 for the 79 others; cloning,
 building and running the suite once adds 2 minutes with a warm ccache, 6 with a cold one.
@@ -429,6 +429,16 @@ MUTANTS = [
     ("a further input's changes are no stop times", "src/integrate/segment_driver.cpp",
      "for (const auto& u : more) change = change || changes(u, k);", "for (const auto& u : more) (void)u;",
      "[multichannel]"),
+    # planetary structures (issue 25)
+    ("planet bearing's tangential row without the carrier's turn", "src/model/drivetrain.cpp",
+     "if (axis == 1) r.d[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(c)])] += db.radius_m;",
+     "(void)c;", "[planetary]"),
+    ("planet meshes without their phasing", "src/model/drivetrain.cpp",
+     "  if (s.phase_offset_rad != 0.0) k.theta_avg_rad += s.phase_offset_rad;", "", "[planetary]"),
+    ("a planet's ring mesh rolls with the planet alone", "src/model/drivetrain.cpp",
+     "s.phase_ratio = Ratio(s.pinion) + Ratio(c2);", "s.phase_ratio = Ratio(s.pinion);", "[planetary]"),
+    ("a pin's position error ignored", "src/model/drivetrain.cpp",
+     "axis == 1 ? -db.position_error_m : 0.0", "0.0", "[planetary]"),
 ]
 
 # survivors that are equivalent or out of the suite's reach, with the reason

@@ -74,6 +74,27 @@ void RestoreRecords(const LearningProblem& problem, const std::vector<int>& tria
   }
 }
 
+void RecordJudgedTrial(LearningTrial lt, TrialResult r, std::size_t bytes, RecordBudget* budget, LearningRun* run) {
+  const int j = lt.trial;
+  if (!lt.decision.safe) ++run->unsafe_executed;
+  if (!lt.decision.safe && lt.decision.retained) ++run->unsafe_retained;
+  if (!lt.decision.retained) run->rejected.push_back(j);
+  else run->terminal_trial = j;
+  // the memory rule: the record is kept while the kept ones fit, else dropped now it is judged
+  const bool keep = budget->kept < kKeptRecords && budget->bytes + bytes <= kKeptRecordBytes;
+  if (keep) {
+    ++budget->kept;
+    budget->bytes += bytes;
+  } else {
+    TrialResult light;
+    light.stats = r.stats;
+    r = std::move(light);
+  }
+  run->results.push_back(std::move(r));
+  run->dropped.push_back(!keep);
+  run->trials.push_back(std::move(lt));
+}
+
 LearningRun RunLearning(const LearningProblem& problem, bool check, const LearningRun* replay) {
   RequireValid(problem);
   if (problem.MultiChannel()) return RunMultiChannelLearning(problem, check);  // (a replay is not reused there)
@@ -96,8 +117,7 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
   run.u_exec_kN.push_back(std::vector<double>(n, 0.0));
   run.results.push_back(run.baseline.result);
   run.dropped.push_back(false);
-  int kept = 0;
-  std::size_t kept_bytes = 0;
+  RecordBudget budget;
 
   // trials 1 .. J: propose, execute, judge
   for (int j = 1; j <= o.trials; ++j) {
@@ -119,25 +139,9 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
       const TrialResult rt = SimulateTightened(*plant, problem, in);
       lt.check = CompareMetrics(lt.metrics, MetricsOf(rt, problem), problem.check);
     }
-    if (!lt.decision.safe) ++run.unsafe_executed;
-    if (!lt.decision.safe && lt.decision.retained) ++run.unsafe_retained;
-    if (!lt.decision.retained) run.rejected.push_back(j);
-    else run.terminal_trial = j;
     run.u_exec_kN.push_back(std::move(in.u_kN));
-    // the memory rule: the record is kept while the kept ones fit, else dropped now it is judged
     const std::size_t bytes = RecordBytes(r);
-    const bool keep = kept < kKeptRecords && kept_bytes + bytes <= kKeptRecordBytes;
-    if (keep) {
-      ++kept;
-      kept_bytes += bytes;
-    } else {
-      TrialResult light;
-      light.stats = r.stats;
-      r = std::move(light);
-    }
-    run.results.push_back(std::move(r));
-    run.dropped.push_back(!keep);
-    run.trials.push_back(std::move(lt));
+    RecordJudgedTrial(std::move(lt), std::move(r), bytes, &budget, &run);
   }
 
   ScoreAndSelect(problem, sup.operators().lowpass, &run);

@@ -320,8 +320,7 @@ LearningRun RunMultiChannelLearning(const LearningProblem& problem, bool check) 
   run.u_exec_kN.push_back(std::vector<double>(n, 0.0));
   run.results.push_back(run.baseline.result);
   run.dropped.push_back(false);
-  int kept = 0;
-  std::size_t kept_bytes = 0;
+  RecordBudget budget;
 
   for (int j = 1; j <= o.trials; ++j) {
     const learner::Signals u = sup.Propose();
@@ -340,25 +339,10 @@ LearningRun RunMultiChannelLearning(const LearningProblem& problem, bool check) 
       Numerics tight = problem.numerics.Tightened(problem.check.tighten_factor);
       lt.check = CompareMetrics(lt.metrics, MetricsOf(simulate(u, tight), problem), problem.check);
     }
-    if (!lt.decision.safe) ++run.unsafe_executed;
-    if (!lt.decision.safe && lt.decision.retained) ++run.unsafe_retained;
-    if (!lt.decision.retained) run.rejected.push_back(j);
-    else run.terminal_trial = j;
     for (std::size_t c = 0; c < channels.size(); ++c) run.channels[c].u_exec.push_back(u[c]);
     run.u_exec_kN.push_back(u[0]);
     const std::size_t bytes = RecordBytes(r);
-    const bool keep = kept < kKeptRecords && kept_bytes + bytes <= kKeptRecordBytes;
-    if (keep) {
-      ++kept;
-      kept_bytes += bytes;
-    } else {
-      TrialResult light;
-      light.stats = r.stats;
-      r = std::move(light);
-    }
-    run.results.push_back(std::move(r));
-    run.dropped.push_back(!keep);
-    run.trials.push_back(std::move(lt));
+    RecordJudgedTrial(std::move(lt), std::move(r), bytes, &budget, &run);
   }
   ScoreJoint(problem, sup.operators().lowpass, &run);
   return run;

@@ -77,6 +77,16 @@ struct LearningRun {
   bool Dropped(int j) const { return dropped[static_cast<std::size_t>(j)]; }
 };
 
+// the bookkeeping of one judged trial, the same for one channel and several: the audit, the
+// rejected or the terminal trial, and the memory rule (its record kept while the kept ones
+// fit, else dropped now it is judged); the budget counts the records kept so far
+struct RecordBudget {
+  int kept = 0;
+  std::size_t bytes = 0;
+};
+void RecordJudgedTrial(LearningTrial trial, TrialResult record, std::size_t record_bytes, RecordBudget* budget,
+                       LearningRun* run);
+
 // a trial's record simulated again from its executed input (what the memory rule dropped)
 TrialResult SimulateRecord(const TrialProblem& problem, const std::vector<double>& u_exec_kN);
 // trial j's record of a run simulated again from its executed inputs (every channel's)

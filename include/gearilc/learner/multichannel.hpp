@@ -284,21 +284,13 @@ class MultiSupervisor {
     for (std::size_t i = 0; i < op_.meshes(); ++i) {
       const TrialMeasures& ref = refs[i];
       const std::string& name = mesh_names_[i];
-      const std::size_t before = d.failed.size();
-      if (m[i].contact_loss_pct > ref.contact_loss_pct + o.accept_loss_pp) d.failed.push_back(name + ".contact_loss");
-      if (m[i].reengagements > ref.reengagements + o.accept_reengagements) d.failed.push_back(name + ".reengagements");
-      if (m[i].peak_force_kN > o.accept_peak_ratio * ref.peak_force_kN) d.failed.push_back(name + ".peak_force");
-      if (d.failed.size() > before) d.meshes_failed.push_back(static_cast<int>(i));
+      const auto exceeded = ExceededLimits(m[i], ref, o);
+      for (const auto& f : exceeded) d.failed.push_back(name + "." + f);
+      if (!exceeded.empty()) d.meshes_failed.push_back(static_cast<int>(i));
     }
-    const double tol = 1e-12;
     for (std::size_t c = 0; c < op_.channels(); ++c) {
       const ChannelBounds& b = op_.bounds[c];
-      for (double v : exec_[c])
-        if (v < b.u_min - tol || v > b.u_max + tol) {
-          d.failed.push_back(channel_names_[c] + ".input_amplitude");
-          break;
-        }
-      if (MaxIncrement(exec_[c]) > b.du_max + tol) d.failed.push_back(channel_names_[c] + ".input_increment");
+      for (const auto& f : BrokenBounds(exec_[c], b.u_min, b.u_max, b.du_max)) d.failed.push_back(channel_names_[c] + "." + f);
     }
     d.safe = d.failed.empty();
     d.retained = d.safe || !o.rollback;
@@ -309,8 +301,7 @@ class MultiSupervisor {
       last_ = m;
     }
     const bool reward = d.safe || (!o.rollback && !o.norollback_judge_last_safe);
-    if (reward) gamma_ = std::min(gamma_ * o.gamma_up, o.gamma_max);
-    else gamma_ = gamma_ * o.gamma_down;
+    gamma_ = NextGain(gamma_, reward, o);
     d.gamma_next = gamma_;
     return d;
   }

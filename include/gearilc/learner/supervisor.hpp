@@ -39,6 +39,35 @@ struct Decision {
   double gamma_next = 0.0;
 };
 
+// the acceptance limits a trial's measures m exceed against the reference trial's (Algorithm 1,
+// line 5): contact_loss, reengagements, peak_force
+inline std::vector<std::string> ExceededLimits(const TrialMeasures& m, const TrialMeasures& ref, const Options& o) {
+  std::vector<std::string> failed;
+  if (m.contact_loss_pct > ref.contact_loss_pct + o.accept_loss_pp) failed.push_back("contact_loss");
+  if (m.reengagements > ref.reengagements + o.accept_reengagements) failed.push_back("reengagements");
+  if (m.peak_force_kN > o.accept_peak_ratio * ref.peak_force_kN) failed.push_back("peak_force");
+  return failed;
+}
+
+// the bounds an executed input leaves (to 1e-12): input_amplitude, input_increment
+inline std::vector<std::string> BrokenBounds(const std::vector<double>& u, double u_min, double u_max, double du_max) {
+  std::vector<std::string> failed;
+  const double tol = 1e-12;
+  for (double v : u)
+    if (v < u_min - tol || v > u_max + tol) {
+      failed.push_back("input_amplitude");
+      break;
+    }
+  if (MaxIncrement(u) > du_max + tol) failed.push_back("input_increment");
+  return failed;
+}
+
+// the gain after a verdict: up to its cap after a rewarded trial, down after the others
+inline double NextGain(double gamma, bool reward, const Options& o) {
+  if (reward) return std::min(gamma * o.gamma_up, o.gamma_max);
+  return gamma * o.gamma_down;  // rollback: the learning state stays at the last accepted (u, y)
+}
+
 class Supervisor {
  public:
   explicit Supervisor(UpdateOperators ops) : op_(std::move(ops)), gamma_(op_.options.gamma0) {}
@@ -81,16 +110,8 @@ class Supervisor {
     // the reference: the last accepted trial; for the no-rollback comparator the last safe
     // one (or, as an option, the last kept one, safe or not)
     const TrialMeasures& ref = !o.rollback && o.norollback_judge_last_safe ? last_safe_ : last_;
-    if (m.contact_loss_pct > ref.contact_loss_pct + o.accept_loss_pp) d.failed.push_back("contact_loss");
-    if (m.reengagements > ref.reengagements + o.accept_reengagements) d.failed.push_back("reengagements");
-    if (m.peak_force_kN > o.accept_peak_ratio * ref.peak_force_kN) d.failed.push_back("peak_force");
-    const double tol = 1e-12;
-    for (double v : exec_)
-      if (v < o.u_min_kN - tol || v > o.u_max_kN + tol) {
-        d.failed.push_back("input_amplitude");
-        break;
-      }
-    if (MaxIncrement(exec_) > o.du_max_kN + tol) d.failed.push_back("input_increment");
+    d.failed = ExceededLimits(m, ref, o);
+    for (auto& f : BrokenBounds(exec_, o.u_min_kN, o.u_max_kN, o.du_max_kN)) d.failed.push_back(std::move(f));
     d.safe = d.failed.empty();
     d.retained = d.safe || !o.rollback;
     if (d.safe) last_safe_ = m;
@@ -103,8 +124,7 @@ class Supervisor {
     // no-rollback comparator keeps the state but not the gain's reward, unless judged
     // against the last kept trial as before 0.2)
     const bool reward = d.safe || (!o.rollback && !o.norollback_judge_last_safe);
-    if (reward) gamma_ = std::min(gamma_ * o.gamma_up, o.gamma_max);
-    else gamma_ = gamma_ * o.gamma_down;  // rollback: the learning state stays at the last accepted (u, y)
+    gamma_ = NextGain(gamma_, reward, o);
     d.gamma_next = gamma_;
     return d;
   }

@@ -127,6 +127,13 @@ TEST_CASE("a planetary set's modes have Lin and Parker's structure and frequenci
     if (m.kind == "planet")
       for (int k = 0; k < central; ++k) CHECK(std::fabs(m.shape[static_cast<std::size_t>(k)]) < 1e-6);
   }
+  // every mesh of a planet meshes at one frequency: with the ring held, Z_r per carrier turn
+  // (the carrier is the drive body, so per task rpm 69 / 60 Hz), the sun's and the ring's alike
+  REQUIRE(r.meshes.size() == 10);
+  for (const auto& m : r.meshes) {
+    INFO(m.name);
+    CHECK(m.mesh_Hz_per_task_rpm == Approx(69.0 / 60.0).epsilon(1e-9));
+  }
   // the frequencies against the eigen-solution of Lin and Parker's equations
   const std::vector<double> lp = LinParkerFrequencies(5);
   REQUIRE(lp.size() == r.modes.size());

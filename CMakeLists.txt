@@ -89,6 +89,7 @@ add_library(gearilc
   src/model/mesh_model.cpp
   src/model/plant.cpp
   src/model/drivetrain.cpp
+  src/model/planetary_set.cpp
   src/model/periodic_curve.cpp
   src/model/mesh_stiffness.cpp
   src/model/plausibility.cpp

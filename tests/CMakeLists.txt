@@ -15,6 +15,7 @@ add_executable(gearsim_tests
   model/mesh_model_test.cpp
   model/plant_test.cpp
   model/drivetrain_test.cpp
+  model/planetary_set_test.cpp
   model/periodic_curve_test.cpp
   model/mesh_stiffness_test.cpp
   model/iso6336_test.cpp

@@ -77,6 +77,11 @@ std::string KeySpec::Name() const {
   return dot == std::string::npos ? path : path.substr(dot + 1);
 }
 
+std::string KeySpec::FieldName() const {
+  const auto list = path.rfind("[].");
+  return list == std::string::npos ? Name() : path.substr(list + 3);
+}
+
 // a range failure's sentence, for the side that failed: "b_half must be >= 0", or past a
 // sanity bound "b_half must be <= 10000 (a sanity bound: ...)"
 std::string RangeMessage(const KeySpec& key, double v) {

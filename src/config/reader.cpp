@@ -162,7 +162,16 @@ void Shape::Add(const KeySpec& key) {
 // its list): its fields are keys, and the names "did you mean" offers there
 void Shape::AddField(const KeySpec& list, const KeySpec& field) {
   keys_[field.path] = &field;
-  children_[list.path + "[]"].insert(field.Name());
+  // a field inside a mapping of the element ("planets.count"): the mapping is a section
+  std::string section = list.path + "[]";
+  const std::string name = field.FieldName();
+  std::size_t start = 0;
+  for (auto dot = name.find('.'); dot != std::string::npos; start = dot + 1, dot = name.find('.', start)) {
+    children_[section].insert(name.substr(start, dot - start));
+    section += "." + name.substr(start, dot - start);
+    sections_.insert(section);
+  }
+  children_[section].insert(name.substr(start));
 }
 
 const KeySpec* Shape::KeyAt(const std::string& table_path) const {
@@ -322,6 +331,17 @@ void Reading::Scan(const Shape& shape, const YAML::Node& node, const std::string
   }
 }
 
+// names joined by dots ("ps1.sun_planet1"): what a planetary set names its planets and meshes
+bool IsDottedName(const std::string& s) {
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = s.find('.', start);
+    if (!IsKeyName(s.substr(start, dot == std::string::npos ? std::string::npos : dot - start))) return false;
+    if (dot == std::string::npos) return true;
+    start = dot + 1;
+  }
+}
+
 Value Reading::ReadValue(const KeySpec& key, const std::string& path, const YAML::Node& n) const {
   const Origin& at = OriginOf(path);
   const FailFn fail = [&](const std::string& msg) { Fail(at, path, msg); };
@@ -353,8 +373,9 @@ Value Reading::ReadValue(const KeySpec& key, const std::string& path, const YAML
       if (!n.IsScalar()) fail("expected a word, got " + Describe(n));
       return n.Scalar();
     case Kind::kName:
-      if (!plain || !IsKeyName(n.Scalar()))
-        fail("expected a name (a letter, then letters, digits and _), got " + Describe(n));
+      if (!plain || !IsDottedName(n.Scalar()))
+        fail("expected a name (a letter, then letters, digits and _; or such names joined by dots, as a "
+             "planetary set's ps1.planet1), got " + Describe(n));
       return n.Scalar();
     case Kind::kList:
     case Kind::kSection: break;
@@ -393,6 +414,14 @@ void WarnUnused(const std::string& where, const std::string& path, const std::st
   if (!warned.insert(where + path).second) return;
   std::cerr << "gearsim: warning: " << where << ": " << path << " is not used here (it matters when " << when
             << ")\n";
+}
+
+void WarnAt(const std::string& where, const std::string& path, const std::string& message) {
+  static std::mutex mu;
+  static std::set<std::string> warned;
+  std::lock_guard<std::mutex> lock(mu);
+  if (!warned.insert(where + path).second) return;
+  std::cerr << "gearsim: warning: " << where << ": " << path << ": " << message << "\n";
 }
 
 // --set key.path=value: the value (YAML) replaces or adds the node at the path

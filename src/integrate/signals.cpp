@@ -93,7 +93,8 @@ const Signal<Owner>* Find(const std::vector<Signal<Owner>>& table, const std::st
 }  // namespace
 
 std::optional<std::vector<double>> ColumnValues(const Trace& trace, const std::string& column) {
-  if (const auto dot = column.find('.'); dot != std::string::npos) {
+  // "<mesh>.<signal>" (a set's mesh names have dots: ps1.sun_planet1)
+  if (const auto dot = column.rfind('.'); dot != std::string::npos) {
     const Signal<MeshTrace>* s = Find(MeshSignals(), column.substr(dot + 1));
     if (!s) return std::nullopt;
     for (const auto& m : trace.meshes)
@@ -113,7 +114,7 @@ std::vector<std::string> TargetColumns() {
 }
 
 bool IsTargetColumn(const std::string& column) {
-  if (const auto dot = column.find('.'); dot != std::string::npos) {
+  if (const auto dot = column.rfind('.'); dot != std::string::npos) {
     const Signal<MeshTrace>* s = Find(MeshSignals(), column.substr(dot + 1));
     return dot > 0 && s && s->real;
   }

@@ -26,7 +26,9 @@
 #include "gearilc/config/reader.hpp"
 #include "gearilc/config/table_file.hpp"
 #include "gearilc/io/keys.hpp"
+#include "gearilc/model/drivetrain.hpp"
 #include "gearilc/model/mesh_model.hpp"
+#include "gearilc/model/planetary_set.hpp"
 
 namespace gearilc {
 
@@ -80,7 +82,7 @@ void ReadAll(Reading* ctx, Config* c) {
                                                        key.range.Describe() + " entries");
     key.resize(*c, n);
     for (std::size_t i = 0; i < n; ++i)
-      for (const auto& f : key.fields) ReadKey(ctx, f, key.path + "[" + std::to_string(i) + "]." + f.Name(), i, c);
+      for (const auto& f : key.fields) ReadKey(ctx, f, key.path + "[" + std::to_string(i) + "]." + f.FieldName(), i, c);
   }
 }
 
@@ -168,7 +170,7 @@ void Complete(Reading* ctx, const std::string& source, Config* c, bool (*only)(c
     one(key, key.path, 0);
     if (key.kind != Kind::kList || !key.Applies(*c, 0)) continue;
     for (std::size_t i = 0; i < key.size(*c); ++i)
-      for (const auto& f : key.fields) one(f, key.path + "[" + std::to_string(i) + "]." + f.Name(), i);
+      for (const auto& f : key.fields) one(f, key.path + "[" + std::to_string(i) + "]." + f.FieldName(), i);
   }
 }
 
@@ -208,6 +210,114 @@ void ReadMeshModels(Reading* ctx, const std::string& source, const std::map<std:
   }
 }
 
+// a planetary set's per-planet numbers (a sequence, or null), in the key's unit and range
+void ReadSetNumbers(Reading* ctx, const Key& key, const std::string& path, std::vector<double>* out) {
+  auto it = ctx->values.find(path);
+  if (it == ctx->values.end() || it->second.IsNull()) return;
+  const YAML::Node& n = it->second;
+  if (!n.IsSequence())
+    ctx->Fail(ctx->OriginOf(path), path, "expected a sequence of numbers, one per planet, or null, got " +
+                                             config::DescribeYamlNode(n));
+  for (std::size_t k = 0; k < n.size(); ++k) {
+    const std::string at = path + "[" + std::to_string(k) + "]";
+    const Origin where{n[k].Mark(), ctx->OriginOf(path).assignment};
+    const double v = config::ReadYamlNumber(n[k], [&](const std::string& m) { ctx->Fail(where, at, m); });
+    if (!key.range.Contains(v)) ctx->Fail(where, at, RangeMessage(key, v));
+    out->push_back(config::ToMember(key.conversion, v));
+  }
+}
+
+// a planetary set's sun_planet or ring_planet: the sections stiffness, transmission_error and
+// contact, read as a drivetrain mesh's are (ReadMeshModels), on the set's geometry
+void ReadSetMesh(Reading* ctx, const std::string& source, const std::map<std::string, std::string>& assigned,
+                 const std::string& path, const PlanetarySet& set, GearParams* out) {
+  Config mesh;
+  mesh.source = source;
+  mesh.gear.module_m = set.geometry.module_m;
+  mesh.gear.pressure_angle_rad = set.geometry.pressure_angle_rad;
+  auto it = ctx->values.find(path);
+  YAML::Node root(YAML::NodeType::Map);
+  if (it != ctx->values.end() && !it->second.IsNull()) {
+    if (!it->second.IsMap())
+      ctx->Fail(ctx->OriginOf(path), path, "expected a mapping of stiffness, transmission_error and contact, got " +
+                                               config::DescribeYamlNode(it->second));
+    for (const auto& kv : it->second) {
+      const std::string name = kv.first.IsScalar() ? kv.first.Scalar() : "";
+      if (name == "stiffness" || name == "transmission_error" || name == "contact") {
+        root[name] = kv.second;
+        continue;
+      }
+      const Origin at{kv.first.Mark(), ctx->OriginOf(path).assignment};
+      if (name == "geometry" || name == "gear")
+        ctx->Fail(at, path + "." + name, "a set's meshes take the set's geometry (drivetrain.planetary_sets[].geometry)");
+      const std::string near = config::NearestWord(name, {"stiffness", "transmission_error", "contact"});
+      ctx->Fail(at, path + "." + name,
+                "unknown key" + (near.empty() ? std::string(" (expected stiffness, transmission_error or contact)")
+                                              : " (did you mean '" + near + "'?)"));
+    }
+  }
+  std::map<std::string, std::string> inside;
+  for (const auto& [p, text] : assigned)
+    if (p.rfind(path + ".", 0) == 0) inside[p.substr(path.size() + 1)] = text;
+  Reading sub(source);
+  sub.ShowWith([path](const std::string& key) { return key == "(top level)" || key.empty() ? path : path + "." + key; });
+  sub.Scan(TheShape(), root, "", "", ctx->OriginOf(path).assignment, inside);
+  ReadAll(&sub, &mesh);
+  Complete(&sub, source, &mesh, [](const Key& k) { return MeshSectionKey(k) && k.path.rfind("gear.", 0) != 0; });
+  if (auto bad = CheckMeshModel(mesh.gear)) sub.Fail(*bad, [&](const std::string& k) { return config::FileValue(mesh, k); });
+  *out = mesh.gear;
+}
+
+// every planetary set's numbers and meshes, then its own rules; then the sets expand into the
+// drivetrain (model/planetary_set.hpp)
+void ReadPlanetarySets(Reading* ctx, const std::string& source, const std::map<std::string, std::string>& assigned,
+                       Config* c) {
+  const Key* sets = nullptr;
+  for (const auto& k : Keys())
+    if (k.path == "drivetrain.planetary_sets") sets = &k;
+  for (std::size_t i = 0; i < c->drivetrain.planetary_sets.size(); ++i) {
+    PlanetarySet& set = c->drivetrain.planetary_sets[i];
+    const std::string prefix = "drivetrain.planetary_sets[" + std::to_string(i) + "].";
+    for (const auto& f : sets->fields) {
+      if (f.numbers) {
+        auto& v = f.FieldName() == "planets.angles_deg" ? set.planets.angles_rad : set.planets.position_error_m;
+        ReadSetNumbers(ctx, f, prefix + f.FieldName(), &v);
+      }
+    }
+    // the set's geometry is checked before its meshes are read on it
+    ReadSetMesh(ctx, source, assigned, prefix + "sun_planet", set, &set.sun_planet);
+    ReadSetMesh(ctx, source, assigned, prefix + "ring_planet", set, &set.ring_planet);
+  }
+}
+
+// a set whose planets cannot be assembled on the ring and the sun at their angles: every
+// planet k needs (Z_s + Z_r) psi_k / 2 pi whole (equally spaced: (Z_s + Z_r) / N whole); the
+// model runs such a set (its phases are the geometry's), a real one cannot be built
+void WarnPlanetaryAssembly(const Reading& ctx, const Config& c) {
+  for (std::size_t i = 0; i < c.drivetrain.planetary_sets.size(); ++i) {
+    const PlanetarySet& s = c.drivetrain.planetary_sets[i];
+    const std::int64_t sum = s.geometry.teeth_sun + s.geometry.teeth_ring;
+    const std::string at = "drivetrain.planetary_sets[" + std::to_string(i) + "].planets.";
+    if (s.planets.angles_rad.empty()) {
+      if (sum % s.planets.count != 0)
+        config::WarnAt(ctx.Where(ctx.OriginOf(at + "count")), at + "count",
+                       std::to_string(s.planets.count) + " equally spaced planets cannot be assembled: (Z_s + Z_r) / N = " +
+                           std::to_string(sum) + " / " + std::to_string(s.planets.count) +
+                           " is not whole (the set runs with its geometry's mesh phases)");
+      continue;
+    }
+    for (std::size_t k = 0; k < s.planets.angles_rad.size(); ++k) {
+      const double turns = static_cast<double>(sum) * s.planets.angles_rad[k] / (2.0 * 3.141592653589793);
+      if (std::fabs(turns - std::round(turns)) > 1e-6) {
+        config::WarnAt(ctx.Where(ctx.OriginOf(at + "angles_deg")), at + "angles_deg",
+                       "planet " + std::to_string(k + 1) + " cannot be assembled at its angle: (Z_s + Z_r) psi / 360 deg = " +
+                           std::to_string(turns) + " is not whole (the set runs with its geometry's mesh phases)");
+        break;
+      }
+    }
+  }
+}
+
 Config Parse(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
   Reading ctx(source);
   const std::vector<YAML::Node> docs = config::ParseYamlDocuments(text, source);
@@ -229,6 +339,14 @@ Config Parse(const std::string& text, const std::string& source, const std::vect
   ReadMeshModels(&ctx, source, assigned, &c);
   DefaultSteadyWindows(ctx, &c);
   Complete(&ctx, source, &c);
+  if (!c.drivetrain.empty()) {
+    ReadPlanetarySets(&ctx, source, assigned, &c);
+    for (std::size_t i = 0; i < c.drivetrain.planetary_sets.size(); ++i)
+      if (auto bad = CheckPlanetarySet(c.drivetrain, i))
+        ctx.Fail(*bad, [&](const std::string& k) { return config::FileValue(c, k); });
+    ExpandPlanetarySets(&c.drivetrain);
+    WarnPlanetaryAssembly(ctx, c);
+  }
   if (auto bad = c.Check()) ctx.Fail(*bad, [&](const std::string& k) { return config::FileValue(c, k); });
   return c;
 }
@@ -350,7 +468,7 @@ std::optional<Invalid> Config::Check() const {
       return Invalid{key.path, "the list " + key.range.Describe() + " entries"};
     for (std::size_t i = 0; i < n; ++i)
       for (const auto& f : key.fields)
-        if (auto bad = CheckRange(f, *this, i, key.path + "[" + std::to_string(i) + "]." + f.Name())) return bad;
+        if (auto bad = CheckRange(f, *this, i, key.path + "[" + std::to_string(i) + "]." + f.FieldName())) return bad;
   }
   // a drivetrain mesh's sections, by the keys of the sections they hold
   for (std::size_t i = 0; i < drivetrain.meshes.size(); ++i) {
@@ -431,11 +549,30 @@ void EmitField(YAML::Emitter& e, const Key& f, const Config& c, std::size_t i, b
     EmitValue(e, f, c, i, for_hash);
     return;
   }
-  // a drivetrain mesh's section: the keys of the section it holds, on the mesh's params
+  if (f.numbers) {  // one number per element of a set, or null
+    const auto& v = f.numbers(c, i);
+    if (v.empty()) {
+      e << YAML::Null;
+      return;
+    }
+    e << YAML::Flow << YAML::BeginSeq;
+    for (double x : v) e << FileNumber(f.conversion, x);
+    e << YAML::EndSeq;
+    return;
+  }
+  // a mesh's sections: the keys of the sections it holds, on the mesh's params
   Config mesh;
-  mesh.gear = c.drivetrain.meshes[i].params;
+  mesh.gear = f.mesh(c, i);
   e << YAML::BeginMap;
-  EmitKeys(e, mesh, for_hash, f.section_of + ".");
+  if (f.section_of == "(mesh)") {
+    for (const char* section : {"stiffness", "transmission_error", "contact"}) {
+      e << YAML::Key << section << YAML::Value << YAML::BeginMap;
+      EmitKeys(e, mesh, for_hash, std::string(section) + ".");
+      e << YAML::EndMap;
+    }
+  } else {
+    EmitKeys(e, mesh, for_hash, f.section_of + ".");
+  }
   e << YAML::EndMap;
 }
 
@@ -464,12 +601,25 @@ void EmitKeys(YAML::Emitter& e, const Config& c, bool for_hash, const std::strin
     }
     e << YAML::BeginSeq;
     for (std::size_t i = 0; i < key.size(c); ++i) {
-      e << YAML::Flow << YAML::BeginMap;
+      // what a planetary set added is shown by the set (the hash takes both)
+      if (key.generated && key.generated(c, i) && !for_hash) continue;
+      // an element with mappings of its own (a planetary set) is a block, the rest one line each
+      const bool block = std::any_of(key.fields.begin(), key.fields.end(),
+                                     [](const Key& f) { return f.FieldName().find('.') != std::string::npos; });
+      if (!block) e << YAML::Flow;
+      e << YAML::BeginMap;
+      Writer inside(&e);  // a field in a mapping of the element ("planets.count")
       for (const auto& f : key.fields) {
         if (!f.Applies(c, i) || Unnamed(f, c, i)) continue;
+        std::vector<std::string> parts;
+        std::stringstream ss(f.FieldName());
+        for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+        parts.pop_back();
+        inside.Enter(parts);
         e << YAML::Key << f.Name() << YAML::Value;
         EmitField(e, f, c, i, for_hash);
       }
+      inside.Close();
       e << YAML::EndMap;
     }
     e << YAML::EndSeq;

@@ -34,7 +34,8 @@ const std::map<std::string, std::string>& SectionIntros() {
                      "(docs/model.md, \"Drivetrains\"). With one, the sections gear, stiffness, transmission_error, "
                      "contact and load do not apply: each mesh holds its own geometry, stiffness, "
                      "transmission_error and contact, read by those sections' keys, and the loads are "
-                     "drivetrain.loads. Names are a letter, then letters, digits and _. "
+                     "drivetrain.loads. Names are a letter, then letters, digits and _, or such names joined by dots "
+                     "(what a planetary set names its planets and meshes, ps1.sun_planet1). "
                      "`configs/examples/drivetrain_nominal.yaml` is the paper's pair spelled this way."},
       {"task", "The prescribed three-stage mean-speed task (Eq. 15): accelerate to omega_h by t_1, brake to "
                "omega_l by t_2, hold omega_l to T."},
@@ -69,6 +70,8 @@ std::string Section(const Key& k) { return k.path.substr(0, k.path.find('.')); }
 std::string DefaultText(const Key& k, const Config& c, std::size_t element = 0) {
   if (k.required) return k.applies ? "required when " + k.applies_when : "required";
   if (k.kind == Kind::kList) return k.size(c) ? std::to_string(k.size(c)) + " entries" : "none";
+  if (k.kind == Kind::kSection && k.numbers) return "null";
+  if (k.kind == Kind::kSection && k.section_of == "(mesh)") return "required";
   if (k.kind == Kind::kSection) return "that section's";
   const Value v = k.get(c, element);
   switch (k.kind) {
@@ -91,7 +94,11 @@ std::string RangeText(const Key& k) {
     return s;
   }
   if (k.kind == Kind::kList) return "up to " + Num(k.range.max) + " entries";
-  if (k.kind == Kind::kName) return "a name: a letter, then letters, digits, _";
+  if (k.kind == Kind::kName) return "a name: a letter, then letters, digits, _; names joined by dots";
+  if (k.kind == Kind::kSection && k.numbers)
+    return "null, or one number per planet, each in [" + Num(k.range.min) + ", " + Num(k.range.max) + "]";
+  if (k.kind == Kind::kSection && k.section_of == "(mesh)")
+    return "the sections `stiffness`, `transmission_error`, `contact` and their keys";
   if (k.kind == Kind::kSection) return "the keys of section `" + k.section_of + "`";
   if (k.kind == Kind::kPath) {
     std::string cols;
@@ -114,6 +121,7 @@ std::string RangeText(const Key& k) {
 std::string UnitText(const Key& k, bool member = true) {
   if (k.kind == Kind::kPath) return "file";
   if (k.kind == Kind::kName) return "name";
+  if (k.kind == Kind::kSection && k.numbers) return "list of " + k.unit;
   if (k.kind == Kind::kSection) return "mapping";
   if (k.unit.empty()) return k.kind == Kind::kBoolean ? "bool" : (k.kind == Kind::kChoice ? "word" : "");
   if (k.kind == Kind::kInteger) return "count";
@@ -152,9 +160,21 @@ Json SchemaOf(const Key& k, const Config& defaults) {
     case Kind::kWord: s["type"] = "string"; break;
     case Kind::kName:
       s["type"] = "string";
-      s["pattern"] = "^[A-Za-z_][A-Za-z0-9_]*$";
+      s["pattern"] = "^[A-Za-z_][A-Za-z0-9_]*([.][A-Za-z_][A-Za-z0-9_]*)*$";
       break;
     case Kind::kSection:
+      if (k.numbers) {
+        s["type"] = Json::array({"array", "null"});
+        s["items"] = Json{{"type", "number"}, {"minimum", k.range.min}, {"maximum", k.range.max}};
+        return s;
+      }
+      if (k.section_of == "(mesh)") {
+        s["type"] = "object";
+        s["additionalProperties"] = false;
+        for (const char* sec : {"stiffness", "transmission_error", "contact"})
+          s["properties"][sec] = Json{{"$ref", std::string("#/properties/") + sec}};
+        return s;
+      }
       s["$ref"] = "#/properties/" + k.section_of;
       return s;
     case Kind::kList: {
@@ -162,9 +182,40 @@ Json SchemaOf(const Key& k, const Config& defaults) {
       Json props = Json::object(), req = Json::array();
       Config one = defaults;  // a field's default is that of a default element
       k.resize(one, 1);
+      // a field inside a mapping of the element ("planets.count") is a property of an object
+      // property; each object's required fields are its own
+      std::map<std::string, Json> req_in;
       for (const auto& f : k.fields) {
-        props[f.Name()] = SchemaOf(f, one);
-        if (f.required) req.push_back(f.Name());
+        const std::string name = f.FieldName();
+        Json* at = &props;
+        std::string inner = name, path;
+        for (auto dot = inner.find('.'); dot != std::string::npos; dot = inner.find('.')) {
+          const std::string sec = inner.substr(0, dot);
+          Json& sub = (*at)[sec];
+          if (sub.is_null()) sub = Json{{"type", "object"}, {"additionalProperties", false}, {"properties", Json::object()}};
+          path += (path.empty() ? "" : ".") + sec;
+          at = &sub["properties"];
+          inner = inner.substr(dot + 1);
+        }
+        (*at)[inner] = SchemaOf(f, one);
+        if (f.required) {
+          if (path.empty()) req.push_back(inner);
+          else req_in[path].push_back(inner);
+        }
+      }
+      for (auto& [path, names] : req_in) {
+        Json* obj = &props;
+        std::string rest = path;
+        Json* target = nullptr;
+        while (true) {
+          const auto dot = rest.find('.');
+          target = &(*obj)[rest.substr(0, dot)];
+          if (dot == std::string::npos) break;
+          obj = &(*target)["properties"];
+          rest = rest.substr(dot + 1);
+        }
+        (*target)["required"] = names;
+        if (path.find('.') == std::string::npos && std::find(req.begin(), req.end(), path) == req.end()) req.push_back(path);
       }
       item["properties"] = props;
       if (!req.empty()) item["required"] = req;
@@ -225,7 +276,7 @@ std::string KeysMarkdown() {
     }
     Row(md, k, defaults, sec == k.path ? k.path : k.path.substr(sec.size() + 1));  // a top-level list: itself
     if (k.kind == Kind::kList) {
-      for (const auto& f : k.fields) Row(md, f, elements, k.Name() + "[]." + f.Name());
+      for (const auto& f : k.fields) Row(md, f, elements, k.Name() + "[]." + f.FieldName());
     }
   }
   // the plausibility checks every command runs after loading (model/plausibility.hpp)

@@ -893,14 +893,126 @@ Key MeshSection(const std::string& name, const std::string& section, const std::
   k.section_of = section;
   k.doc = doc;
   k.provenance = "the user's drivetrain";
+  k.mesh = [](const Config& c, std::size_t i) -> const GearParams& { return c.drivetrain.meshes[i].params; };
   return k;
+}
+
+// a list whose elements a planetary set may have added (shown in the resolved YAML by the set)
+Key WithGenerated(Key k, bool (*generated)(const Config&, std::size_t)) {
+  k.generated = generated;
+  return k;
+}
+
+// a planetary set's field holding a mesh model's stiffness, transmission_error and contact
+Key SetMesh(const std::string& name, const GearParams& (*mesh)(const Config&, std::size_t), const std::string& doc) {
+  Key k;
+  k.path = "drivetrain.planetary_sets[]." + name;
+  k.kind = Kind::kSection;
+  k.section_of = "(mesh)";
+  k.mesh = mesh;
+  k.doc = doc;
+  k.provenance = "the user's planetary set";
+  return k;
+}
+
+// a planetary set's field holding one number per planet (or null)
+Key SetNumbers(const std::string& name, const std::string& unit, Conversion conversion, double lo, double hi,
+               const std::vector<double>& (*numbers)(const Config&, std::size_t), const std::string& doc,
+               const std::string& from) {
+  Key k;
+  k.path = "drivetrain.planetary_sets[]." + name;
+  k.kind = Kind::kSection;
+  k.section_of = "(numbers)";
+  k.unit = unit;
+  k.conversion = conversion;
+  k.range = Range{lo, hi};
+  k.numbers = numbers;
+  k.doc = doc;
+  k.provenance = from;
+  return k;
+}
+
+// drivetrain.planetary_sets: a sun, ring and carrier of the user's bodies and N planets the set
+// adds with their bearings and meshes (model/planetary_set.hpp)
+Key PlanetarySetsKey() {
+  return DrivetrainList(
+      "drivetrain.planetary_sets",
+      "planetary sets: each adds N planets on bearings on its carrier and their sun-planet and ring-planet meshes "
+      "(named <set>.planet<k>, <set>.sun_planet<k>, <set>.ring_planet<k>) to the drivetrain",
+      [](const Config& c) { return c.drivetrain.planetary_sets.size(); },
+      [](Config& c, std::size_t n) { c.drivetrain.planetary_sets.resize(n); },
+      {Bind("drivetrain.planetary_sets[].name", M(drivetrain.planetary_sets[i].name)).Word().Required()
+           .Doc("the set's name, the prefix of its planets and meshes; load_sharing_factor is keyed by it")
+           .From("the user's planetary set"),
+       Bind("drivetrain.planetary_sets[].sun", M(drivetrain.planetary_sets[i].sun)).Word().Required()
+           .Doc("the sun: a body of drivetrain.bodies (with a bearing where it translates)").From("the user's planetary set"),
+       Bind("drivetrain.planetary_sets[].ring", M(drivetrain.planetary_sets[i].ring)).Word().Required()
+           .Doc("the ring: a body of drivetrain.bodies; held by a shaft to ground, or driven").From("the user's planetary set"),
+       Bind("drivetrain.planetary_sets[].carrier", M(drivetrain.planetary_sets[i].carrier)).Word().Required()
+           .Doc("the carrier: a body of drivetrain.bodies, the planets' bearings sit on it").From("the user's planetary set"),
+       Bind("drivetrain.planetary_sets[].planets.count", M(drivetrain.planetary_sets[i].planets.count)).In(1, 64)
+           .Required().Doc("the number of planets N").From("the user's planetary set"),
+       Bind("drivetrain.planetary_sets[].planets.teeth", M(drivetrain.planetary_sets[i].planets.teeth)).In(1, 10000)
+           .Required().Doc("a planet's teeth Z_p").From("the user's planetary set"),
+       Bind("drivetrain.planetary_sets[].planets.inertia_kg_m2", M(drivetrain.planetary_sets[i].planets.inertia_kg_m2))
+           .Unit("kg m2").Positive().AtLeastSane(1e-13, "a watch's escape wheel has about 5e-12 kg m2")
+           .AtMost(1e6, "1e6 kg m2 is a ship's main gear").Required()
+           .Doc("a planet's polar moment of inertia").From("the user's planetary set"),
+       Bind("drivetrain.planetary_sets[].planets.mass_kg", M(drivetrain.planetary_sets[i].planets.mass_kg)).Unit("kg")
+           .Positive().AtMost(1e6, "1e6 kg is past any gear body").Required()
+           .Doc("a planet's mass, for its translation on its bearing").From("the user's planetary set"),
+       Bind("drivetrain.planetary_sets[].planets.bearing_stiffness_N_per_m",
+            M(drivetrain.planetary_sets[i].planets.bearing_stiffness_N_per_m))
+           .Unit("N/m").Positive().AtMost(1e13, "1e13 N/m is past any rolling bearing").Required()
+           .Doc("a planet bearing's stiffness, radial and tangential on the carrier").From("the user's planetary set"),
+       Bind("drivetrain.planetary_sets[].planets.bearing_damping_N_s_per_m",
+            M(drivetrain.planetary_sets[i].planets.bearing_damping_N_s_per_m))
+           .Unit("N s/m").NonNegative().AtMost(1e9, "1e9 N s/m is past any bearing")
+           .Doc("a planet bearing's damping").From("A: 0"),
+       SetNumbers("planets.angles_deg", "deg", Conversion::kDegree, -360, 360,
+                  [](const Config& c, std::size_t i) -> const std::vector<double>& {
+                    return c.drivetrain.planetary_sets[i].planets.angles_rad;
+                  },
+                  "each planet's angle psi on the carrier from x, in the carrier's forward sense; null: equally "
+                  "spaced, 360 (k - 1) / N",
+                  "A: null, equally spaced"),
+       SetNumbers("planets.position_error_um", "um", Conversion::kMicro, -1e4, 1e4,
+                  [](const Config& c, std::size_t i) -> const std::vector<double>& {
+                    return c.drivetrain.planetary_sets[i].planets.position_error_m;
+                  },
+                  "each planet pin's tangential position error on the carrier, ahead in its forward sense "
+                  "(load-sharing studies); null: none",
+                  "A: null, a perfect carrier"),
+       Bind("drivetrain.planetary_sets[].geometry.module_mm", M(drivetrain.planetary_sets[i].geometry.module_m))
+           .Unit("mm", C::kMilli).Positive().AtLeastSane(0.01, "micro-gears reach module 0.02 mm; 0.01 mm is below any gear")
+           .AtMost(100, "100 mm is past the largest industrial gears").Required()
+           .Doc("the set's module: pitch radii m Z / 2, the pins at m (Z_s + Z_p) / 2").From("the user's planetary set"),
+       Bind("drivetrain.planetary_sets[].geometry.teeth_sun", M(drivetrain.planetary_sets[i].geometry.teeth_sun))
+           .In(1, 10000).Required().Doc("the sun's teeth Z_s").From("the user's planetary set"),
+       Bind("drivetrain.planetary_sets[].geometry.teeth_ring", M(drivetrain.planetary_sets[i].geometry.teeth_ring))
+           .In(1, 10000).Required().Doc("the ring's (internal) teeth Z_r = Z_s + 2 Z_p").From("the user's planetary set"),
+       Bind("drivetrain.planetary_sets[].geometry.pressure_angle_deg",
+            M(drivetrain.planetary_sets[i].geometry.pressure_angle_rad))
+           .Unit("deg", C::kDegree).In(0, 90, true, true)
+           .Doc("the pressure angle alpha of both meshes: their lines of action at psi -+ (alpha - 90 deg)")
+           .From("A: the standard involute pressure angle, 20"),
+       SetMesh("sun_planet",
+               [](const Config& c, std::size_t i) -> const GearParams& { return c.drivetrain.planetary_sets[i].sun_planet; },
+               "every sun-planet mesh's stiffness, transmission_error and contact (the keys of those sections)"),
+       SetMesh("ring_planet",
+               [](const Config& c, std::size_t i) -> const GearParams& { return c.drivetrain.planetary_sets[i].ring_planet; },
+               "every ring-planet mesh's stiffness, transmission_error and contact (the keys of those sections)"),
+       Bind("drivetrain.planetary_sets[].phasing", M(drivetrain.planetary_sets[i].phasing)).Choices({"auto", "in_phase"})
+           .Doc("auto: each planet's meshes phased by its angle, gamma_s = Z_s psi / 2 pi and gamma_r = -Z_r psi / 2 pi "
+                "(Parker and Lin 2004), planet 1's two meshes in phase; in_phase: every mesh at phase 0")
+           .From("A: auto, the geometry's")});
 }
 
 // a drivetrain of bodies, shafts, bearings and meshes (docs/model.md, "Drivetrains"); with
 // one, the sections gear, stiffness, transmission_error, contact and load do not apply
 std::vector<Key> DrivetrainKeys() {
   return {
-      DrivetrainList(
+      WithGenerated(DrivetrainList(
           "drivetrain.bodies", "the bodies: each rotates, and translates in x and y where a bearing holds it",
           [](const Config& c) { return c.drivetrain.bodies.size(); },
           [](Config& c, std::size_t n) { c.drivetrain.bodies.resize(n); },
@@ -913,6 +1025,7 @@ std::vector<Key> DrivetrainKeys() {
                .AtMost(1e6, "1e6 kg is past any gear body")
                .Doc("its mass, for the translation on its bearing; 0: the centre is fixed (no bearing)")
                .From("A: 0, a torsional body")}),
+          [](const Config& c, std::size_t i) { return !c.drivetrain.bodies[i].set.empty(); }),
       DrivetrainList(
           "drivetrain.shafts", "torsional spring-dampers between two bodies turning at one speed",
           [](const Config& c) { return c.drivetrain.shafts.size(); },
@@ -929,7 +1042,7 @@ std::vector<Key> DrivetrainKeys() {
            Bind("drivetrain.shafts[].damping_N_m_s_per_rad", M(drivetrain.shafts[i].damping_N_m_s_per_rad))
                .Unit("N m s/rad").NonNegative().AtMost(1e9, "1e9 N m s/rad is past any shaft").Doc("torsional damping")
                .From("A: 0")}),
-      DrivetrainList(
+      WithGenerated(DrivetrainList(
           "drivetrain.bearings", "isotropic x-y spring-dampers holding a body's centre (the body needs mass_kg)",
           [](const Config& c) { return c.drivetrain.bearings.size(); },
           [](Config& c, std::size_t n) { c.drivetrain.bearings.resize(n); },
@@ -961,7 +1074,8 @@ std::vector<Key> DrivetrainKeys() {
                .Doc("the pin's tangential position error on the carrier, ahead in the carrier's forward sense: "
                     "the planet's meshes take up more or less of the load (load-sharing studies)")
                .From("A: 0, a perfect carrier")}),
-      DrivetrainList(
+          [](const Config& c, std::size_t i) { return !c.drivetrain.bearings[i].set.empty(); }),
+      WithGenerated(DrivetrainList(
           "drivetrain.meshes",
           "the meshes: each the full mesh model (geometry, stiffness, TE, contact) between a pinion and a gear",
           [](const Config& c) { return c.drivetrain.meshes.size(); },
@@ -986,6 +1100,8 @@ std::vector<Key> DrivetrainKeys() {
            MeshSection("stiffness", "stiffness", "the keys of section stiffness (model, mean_N_per_m, harmonics, ...)"),
            MeshSection("transmission_error", "transmission_error", "the keys of section transmission_error"),
            MeshSection("contact", "contact", "the keys of section contact (law, half_backlash_um, damping, ...)")}),
+          [](const Config& c, std::size_t i) { return !c.drivetrain.meshes[i].set.empty(); }),
+      PlanetarySetsKey(),
       DrivetrainList(
           "drivetrain.loads",
           "loads: a torque resisting a body's turning (T0 + C_v w + C_a w|w|), or a force along a mesh's line of "

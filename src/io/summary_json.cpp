@@ -149,12 +149,36 @@ static Json SetupJson(const Config& c) {
   if (!c.drivetrain.empty()) {
     const auto& d = c.drivetrain;
     Json meshes = Json::array(), bodies = Json::array(), shafts = Json::array();
+    // each mesh with the phase its TVMS and TE run at (Parker and Lin's gamma, mesh cycles)
     for (const auto& m : d.meshes) meshes.push_back({{"name", m.name}, {"pinion", m.pinion}, {"gear", m.gear},
-                                                     {"teeth_pinion", m.params.teeth_pinion}, {"teeth_gear", m.params.teeth_gear}});
+                                                     {"teeth_pinion", m.params.teeth_pinion}, {"teeth_gear", m.params.teeth_gear},
+                                                     {"phase_cycles", m.phase_cycles}});
     for (const auto& b : d.bodies) bodies.push_back(b.name);
     for (const auto& s : d.shafts) shafts.push_back(s.name);
     j["drivetrain"] = {{"bodies", bodies}, {"shafts", shafts}, {"meshes", meshes}, {"drive", d.drive_body},
                        {"drive_kind", d.drive == DrivetrainParams::Drive::kMean ? "mean" : "body"}};
+    // the planetary sets: each planet's angle, pin error and meshes with their phases
+    if (!d.planetary_sets.empty()) {
+      Json sets = Json::array();
+      for (const auto& ps : d.planetary_sets) {
+        Json planets = Json::array();
+        for (std::size_t k = 0; k < static_cast<std::size_t>(ps.planets.count); ++k) {
+          const std::string n = std::to_string(k + 1);
+          planets.push_back({{"body", ps.name + ".planet" + n},
+                             {"angle_deg", ps.AngleDeg(k)},
+                             {"position_error_um", ps.planets.position_error_m.empty() ? 0.0 : ps.planets.position_error_m[k] * 1e6},
+                             {"sun_planet", ps.name + ".sun_planet" + n},
+                             {"ring_planet", ps.name + ".ring_planet" + n},
+                             {"sun_phase_cycles", ps.SunPhaseCycles(k)},
+                             {"ring_phase_cycles", ps.RingPhaseCycles(k)}});
+        }
+        sets.push_back({{"name", ps.name}, {"sun", ps.sun}, {"ring", ps.ring}, {"carrier", ps.carrier},
+                        {"phasing", ps.phasing == PlanetarySet::Phasing::kAuto ? "auto" : "in_phase"},
+                        {"teeth_sun", ps.geometry.teeth_sun}, {"teeth_ring", ps.geometry.teeth_ring},
+                        {"teeth_planet", ps.planets.teeth}, {"planets", planets}});
+      }
+      j["drivetrain"]["planetary_sets"] = sets;
+    }
     j["learning_mesh"] = d.controlled_mesh.empty() ? d.meshes.front().name : d.controlled_mesh;
   }
   return j;

@@ -215,9 +215,17 @@ CalibrationSpec LoadCalibrationSpecFromString(const std::string& text, const std
         fail(path + (has("column") ? ".column" : ".loss"), "column and loss belong to a trace target (one with trace:)");
       if (!has("metric") || !has("value")) fail(path, "a target needs metric and value (or trace and column)");
       g.metric = WordAt(r, T.metric, path + ".metric");
-      const auto dot = g.metric.find('.');
+      const auto dot = g.metric.rfind('.');
       const std::string bare = dot == std::string::npos ? g.metric : g.metric.substr(dot + 1);
-      if (dot != std::string::npos && !config::IsKeyName(g.metric.substr(0, dot)))
+      // a mesh's name is names joined by dots (a planetary set's: ps1.sun_planet1)
+      auto mesh_name = [](const std::string& m) {
+        std::stringstream ss(m);
+        std::string part;
+        bool ok = !m.empty();
+        while (std::getline(ss, part, '.')) ok = ok && config::IsKeyName(part);
+        return ok && m.back() != '.';
+      };
+      if (dot != std::string::npos && !mesh_name(g.metric.substr(0, dot)))
         fail(path + ".metric", "'" + Shorten(g.metric) + "': a mesh's metric is <mesh name>.<metric>");
       if (std::find(metrics.begin(), metrics.end(), bare) == metrics.end())
         fail(path + ".metric", "'" + Shorten(g.metric) + "' is not a per-trial metric" + Suggest(bare, metrics));

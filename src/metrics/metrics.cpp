@@ -210,8 +210,8 @@ const MetricDescriptor* FindMetric(std::string_view name) {
 }
 
 std::optional<double> MetricByName(const TrialMetrics& m, const std::string& n) {
-  // "<mesh>.<metric>": a drivetrain mesh's
-  if (const auto dot = n.find('.'); dot != std::string::npos) {
+  // "<mesh>.<metric>": a drivetrain mesh's (a set's mesh names have dots: ps1.sun_planet1)
+  if (const auto dot = n.rfind('.'); dot != std::string::npos) {
     for (const auto& mm : m.meshes)
       if (mm.name == n.substr(0, dot)) return MetricByName(mm.metrics, n.substr(dot + 1));
     return std::nullopt;

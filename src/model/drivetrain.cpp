@@ -98,6 +98,8 @@ bool DrivetrainParams::Planetary() const {
 
 std::optional<Invalid> DrivetrainParams::Check() const {
   if (bodies.empty()) return std::nullopt;
+  for (std::size_t i = 0; i < planetary_sets.size(); ++i)
+    if (auto bad = CheckPlanetarySet(*this, i)) return bad;
   auto item = [](const char* list, std::size_t i, const char* key) {
     return std::string("drivetrain.") + list + "[" + std::to_string(i) + "]." + key;
   };

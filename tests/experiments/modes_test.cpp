@@ -61,7 +61,7 @@ TEST_CASE("a drivetrain's modes: one rigid-body mode, energy fractions summing t
 // translations, rows of its meshes and bearings), so the two share no code.
 std::vector<double> LinParkerFrequencies(int N) {
   const double kPi = 3.141592653589793, a = 20.0 * kPi / 180.0;
-  const double rs = 27e-3 * std::cos(a), rr = 69e-3 * std::cos(a), rn = 21e-3 * std::cos(a), rc = 48e-3;
+  const double rs = 24e-3 * std::cos(a), rr = 66e-3 * std::cos(a), rn = 21e-3 * std::cos(a), rc = 45e-3;
   const int n = 9 + 3 * N;  // c: 0-2, r: 3-5, s: 6-8 (x, y, u); planet p: 9 + 3p .. (zeta, eta, u)
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
   Eigen::VectorXd M(n);
@@ -69,7 +69,7 @@ std::vector<double> LinParkerFrequencies(int N) {
     for (const auto& [i, ci] : d)
       for (const auto& [j, cj] : d) K(i, j) += k * ci * cj;
   };
-  const double kb = 1e8, km = 5e8, kp = 1e8, k_ru = 4.204e6 / (rr * rr);
+  const double kb = 1e8, km = 5e8, kp = 1e8, k_ru = 3.846e6 / (rr * rr);
   M << 5.43, 5.43, 1.449e-2 / (rc * rc), 2.35, 2.35, 1.261e-2 / (rr * rr), 0.4, 0.4, 2.51e-4 / (rs * rs),
       Eigen::VectorXd::Zero(3 * N);
   for (int p = 0; p < N; ++p) M.segment(9 + 3 * p, 3) << 0.66, 0.66, 2.375e-4 / (rn * rn);
@@ -128,11 +128,11 @@ TEST_CASE("a planetary set's modes have Lin and Parker's structure and frequenci
       for (int k = 0; k < central; ++k) CHECK(std::fabs(m.shape[static_cast<std::size_t>(k)]) < 1e-6);
   }
   // every mesh of a planet meshes at one frequency: with the ring held, Z_r per carrier turn
-  // (the carrier is the drive body, so per task rpm 69 / 60 Hz), the sun's and the ring's alike
+  // (the carrier is the drive body, so per task rpm 66 / 60 Hz), the sun's and the ring's alike
   REQUIRE(r.meshes.size() == 10);
   for (const auto& m : r.meshes) {
     INFO(m.name);
-    CHECK(m.mesh_Hz_per_task_rpm == Approx(69.0 / 60.0).epsilon(1e-9));
+    CHECK(m.mesh_Hz_per_task_rpm == Approx(66.0 / 60.0).epsilon(1e-9));
   }
   // the frequencies against the eigen-solution of Lin and Parker's equations
   const std::vector<double> lp = LinParkerFrequencies(5);
@@ -148,19 +148,20 @@ namespace {
 // mesh order where it meets the sun); in_phase: no mesh phasing
 Config SmoothPlanetary(bool in_phase, const std::vector<std::string>& more = {}) {
   // 1 s: the start's transients (each planet's own, its TE starting at its own phase) decay as
-  // exp(-zeta w t), to 2e-14 by 0.7 s for the least damped mode (1072 Hz, zeta 0.0067)
+  // exp(-zeta w t), to 6e-7 by 0.7 s for the least damped mode (721 Hz, zeta 0.0045), away
+  // from the mesh harmonics (660 k Hz) the checks fit
   std::vector<std::string> sets = {"task.profile=constant", "task.speed_rpm=600", "task.horizon_s=1.0",
                                    "learning.trials=0", "windows.mid_start_s=0.7", "windows.mid_end_s=1.0",
                                    "windows.steady_start_s=0.7"};
-  for (int m = 0; m < 10; ++m) {
-    const std::string at = "drivetrain.meshes[" + std::to_string(m) + "].";
-    sets.push_back(at + "stiffness.harmonics=[]");
-    sets.push_back(at + "transmission_error.amplitude_um=0");
-    if (m % 2 == 0)  // sun_planet<p>; the ring's meshes without a TE
-      sets.push_back(at + "transmission_error.harmonics=[{order: 1, amplitude_um: 2}, {order: 2, amplitude_um: 1.5}, "
-                          "{order: 3, amplitude_um: 1}, {order: 4, amplitude_um: 0.8}, {order: 5, amplitude_um: 0.6}]");
-    if (in_phase) sets.push_back(at + "phase_cycles=0");
+  const std::string at = "drivetrain.planetary_sets[0].";
+  for (const char* mesh : {"sun_planet.", "ring_planet."}) {
+    sets.push_back(at + mesh + "stiffness.harmonics=[]");
+    sets.push_back(at + mesh + "transmission_error.amplitude_um=0");
   }
+  // the sun's meshes alone carry a TE; the ring's are without
+  sets.push_back(at + "sun_planet.transmission_error.harmonics=[{order: 1, amplitude_um: 2}, {order: 2, amplitude_um: 1.5}, "
+                      "{order: 3, amplitude_um: 1}, {order: 4, amplitude_um: 0.8}, {order: 5, amplitude_um: 0.6}]");
+  if (in_phase) sets.push_back(at + "phasing=in_phase");
   sets.insert(sets.end(), more.begin(), more.end());
   return LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"), sets);
 }
@@ -185,16 +186,16 @@ double Harmonic(const std::vector<double>& y, double fs, double f0, int k, std::
 
 TEST_CASE("planetary mesh phasing cancels the harmonics Parker and Lin predict in the sun's bearing force",
           "[modes][planetary]") {
-  // Z_s = 27, N = 5 equally spaced planets, the sun's meshes phased by Z_s psi_n / 2 pi: the
+  // Z_s = 24, N = 5 equally spaced planets, the sun's meshes phased by Z_s psi_n / 2 pi: the
   // k-th mesh harmonic of the net force on the sun survives only where k Z_s = +-1 mod N
-  // (k = 2, 3); k = 1 and 4 cancel, and k = 5 (k Z_s = 0 mod N) is a pure torque. In phase,
+  // (k = 1, 4); k = 2 and 3 cancel, and k = 5 (k Z_s = 0 mod N) is a pure torque. In phase,
   // equal forces at equally spaced planets: no harmonic is a net force.
-  const double fs = 10000.0, f_mesh = 69.0 * 10.0;  // Z_r x the carrier's 10 rev/s, the ring held
+  const double fs = 10000.0, f_mesh = 66.0 * 10.0;  // Z_r x the carrier's 10 rev/s, the ring held
   for (bool in_phase : {false, true}) {
     const Config c = SmoothPlanetary(in_phase);
     const TrialOutcome t = RunTrial(c, "baseline", false);
     const auto& tr = t.result.trace;
-    const std::size_t a = 7000, b = 10000;  // 0.7-1.0 s: 207 mesh periods
+    const std::size_t a = 7000, b = 10000;  // 0.7-1.0 s: 198 mesh periods
     std::vector<double> Fx(tr.bodies[0].x_m.size());
     REQUIRE(tr.bodies[0].name == "sun");
     for (std::size_t i = 0; i < Fx.size(); ++i) Fx[i] = 1e8 * tr.bodies[0].x_m[i];
@@ -203,7 +204,7 @@ TEST_CASE("planetary mesh phasing cancels the harmonics Parker and Lin predict i
       const double sun = Harmonic(Fx, fs, f_mesh, k, a, b);
       INFO((in_phase ? "in phase" : "phased") << ", harmonic " << k << ": sun " << sun << " N, one mesh " << one_mesh << " N");
       REQUIRE(one_mesh > 0.1);
-      const bool survives = !in_phase && (k == 2 || k == 3);
+      const bool survives = !in_phase && (k == 1 || k == 4);
       if (survives) CHECK(sun > 1e-2 * one_mesh);
       else CHECK(sun < 1e-6 * one_mesh);
     }
@@ -222,9 +223,9 @@ TEST_CASE("identical, equally spaced planets share the load equally", "[modes][p
   }
   const double avg = (mean[0] + mean[1] + mean[2] + mean[3] + mean[4]) / 5.0;
   INFO("mean sun-planet forces " << mean[0] << " " << mean[1] << " " << mean[2] << " " << mean[3] << " " << mean[4]);
-  // the 100 N m on the sun over five planets at its 25.37 mm base radius: 788 N each (negative:
+  // the 100 N m on the sun over five planets at its 22.55 mm base radius: 887 N each (negative:
   // the mesh force's sign on the flank the load presses)
-  CHECK(std::fabs(avg) == Approx(100.0 / (27e-3 * std::cos(20.0 * 3.141592653589793 / 180.0)) / 5.0).epsilon(1e-3));
+  CHECK(std::fabs(avg) == Approx(100.0 / (24e-3 * std::cos(20.0 * 3.141592653589793 / 180.0)) / 5.0).epsilon(1e-3));
   double spread = 0.0;
   for (double m : mean) spread = std::max(spread, std::fabs(m / avg - 1.0));
   CHECK(spread < 1e-9);
@@ -254,17 +255,17 @@ TEST_CASE("a planet's position error raises the load-sharing factor, a floating 
   auto factor = [](const Config& c) {
     const TrialOutcome t = RunTrial(c, "baseline", false);
     REQUIRE(t.metrics.load_sharing.size() == 1);
-    CHECK(t.metrics.load_sharing[0].first == "carrier");
+    CHECK(t.metrics.load_sharing[0].first == "ps1");  // keyed by the set
     return t.metrics.load_sharing[0].second;
   };
   const double equal = factor(SmoothPlanetary(true));
   CHECK(std::fabs(equal - 1.0) < 1e-9);
-  // planet 1's pin 20 um ahead (bearings[3]): its meshes close first and carry more
-  const double error = factor(SmoothPlanetary(true, {"drivetrain.bearings[3].position_error_um=20"}));
+  // planet 1's pin 20 um ahead: its meshes close first and carry more
+  const std::string one_error = "drivetrain.planetary_sets[0].planets.position_error_um=[20, 0, 0, 0, 0]";
+  const double error = factor(SmoothPlanetary(true, {one_error}));
   CHECK(error > 1.05);
   // the sun floating on a soft bearing (1e6 N/m against 1e8) moves to even the planets out
-  const double floating = factor(SmoothPlanetary(true, {"drivetrain.bearings[3].position_error_um=20",
-                                                         "drivetrain.bearings[0].stiffness_N_per_m=1e6"}));
+  const double floating = factor(SmoothPlanetary(true, {one_error, "drivetrain.bearings[0].stiffness_N_per_m=1e6"}));
   INFO("equal " << equal << ", 20 um error " << error << ", with a floating sun " << floating);
   CHECK(floating < error);
   CHECK(floating > 1.0);

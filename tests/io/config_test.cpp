@@ -574,3 +574,55 @@ TEST_CASE("a drivetrain's bad values are located errors under the mesh's or elem
   CHECK(ToYaml(c).find("inertia_pinion_kg_m2") == std::string::npos);
   CHECK(ToYaml(LoadConfigFromString(ToYaml(c), "resolved.yaml")) == ToYaml(c));  // it round-trips
 }
+
+TEST_CASE("a planetary set is shown as written, hashed with its expansion, and located in errors", "[config][planetary_set]") {
+  const std::string text = gearilc::testing::ReadSource("configs/examples/planetary.yaml");
+  const Config c = LoadConfigFromString(text, "ps.yaml");
+  REQUIRE(c.drivetrain.meshes.size() == 10);
+  const std::string yaml = ToYaml(c);
+  CHECK(yaml.find("planetary_sets:") != std::string::npos);
+  CHECK(yaml.find("ps1.sun_planet1") == std::string::npos);  // the expansion is not shown
+  CHECK(yaml.find("ps1.planet1") == std::string::npos);
+  const Config again = LoadConfigFromString(yaml, "resolved.yaml");
+  CHECK(ToYaml(again) == yaml);
+  CHECK(ConfigHash(again) == ConfigHash(c));
+  // the hash follows a set's value, and what the set expanded into
+  CHECK(ConfigHash(LoadConfigFromString(text, "ps.yaml", {"drivetrain.planetary_sets[0].ring_planet.contact.half_backlash_um=60"})) !=
+        ConfigHash(c));
+  Config changed = c;
+  changed.drivetrain.meshes[3].params.half_backlash_m *= 2.0;
+  CHECK(ConfigHash(changed) != ConfigHash(c));
+
+  auto error_of = [&](const std::string& t, const std::vector<std::string>& sets = {}) -> std::string {
+    try {
+      LoadConfigFromString(t, "ps.yaml", sets);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  auto edit = [&](const std::string& from, const std::string& to) {
+    std::string s = text;
+    const auto pos = s.find(from);
+    REQUIRE(pos != std::string::npos);
+    return s.replace(pos, from.size(), to);
+  };
+  // a value inside a set's mesh section, at its line and column
+  const std::string backlash = edit("contact: {half_backlash_um: 50.0, damping_N_s_per_m: 1000.0}\n      ring_planet",
+                                    "contact: {half_backlash_um: -5.0, damping_N_s_per_m: 1000.0}\n      ring_planet");
+  CHECK_THAT(error_of(backlash),
+             Catch::Matches("ps\\.yaml:" + std::to_string(LineOf(backlash, "half_backlash_um: -5.0")) +
+                            ":\\d+: drivetrain\\.planetary_sets\\[0\\]\\.sun_planet\\.contact\\.half_backlash_um: .*"));
+  // a typo in the planets' mapping, with the name meant
+  const std::string typo = edit("        mass_kg: 0.66", "        mass_kgg: 0.66");
+  CHECK_THAT(error_of(typo), Catch::Matches("ps\\.yaml:\\d+:\\d+: drivetrain\\.planetary_sets\\[0\\]\\.planets\\.mass_kgg: "
+                                            "unknown key \\(did you mean 'mass_kg'\\?\\)"));
+  CHECK_THAT(error_of(edit("        teeth: 21\n", "")),
+             Catch::Contains("drivetrain.planetary_sets[0].planets.teeth: missing required key"));
+  CHECK_THAT(error_of(text, {"drivetrain.planetary_sets[0].sun_planet.geometry={module_mm: 3}"}),
+             Catch::Contains("a set's meshes take the set's geometry"));
+  CHECK_THAT(error_of(text, {"drivetrain.planetary_sets[0].sun_planet.contact.half_backlash_um=-1"}),
+             Catch::Contains("--set drivetrain.planetary_sets[0].sun_planet.contact.half_backlash_um=-1: b_half must be >= 0"));
+  CHECK_THAT(error_of(text, {"drivetrain.planetary_sets[0].planets.angles_deg={a: 1}"}),
+             Catch::Contains("expected a sequence of numbers, one per planet, or null"));
+}

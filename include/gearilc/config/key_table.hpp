@@ -68,6 +68,9 @@ struct KeySpec {
   std::string section_of;
 
   std::string Name() const;  // the last path component
+  // a list field's path inside its element ("planets.count" of
+  // "drivetrain.planetary_sets[].planets.count"); other keys: Name()
+  std::string FieldName() const;
   bool Ranged() const { return kind == Kind::kNumber || kind == Kind::kInteger; }
 };
 

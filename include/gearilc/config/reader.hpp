@@ -119,6 +119,8 @@ std::vector<YAML::Node> ParseYamlDocuments(const std::string& text, const std::s
 void ApplyOverride(YAML::Node root, const std::string& text, std::map<std::string, std::string>* assigned);
 // a key given where it does not matter warns once per process (where: Reading::Where)
 void WarnUnused(const std::string& where, const std::string& path, const std::string& when);
+// a warning about a value that runs but is suspect, once per process per place and key
+void WarnAt(const std::string& where, const std::string& path, const std::string& message);
 
 // a value's rules alone, for a caller that walks its own nodes; each calls fail with the
 // sentence of what is wrong (the caller prefixes `file:line:col: key.path: `). fail must

@@ -16,6 +16,7 @@
 
 namespace gearilc {
 struct Config;
+struct GearParams;
 }
 
 namespace gearilc::config {
@@ -38,6 +39,15 @@ struct Key : KeySpec {
   std::size_t (*size)(const Config&) = nullptr;
   void (*resize)(Config&, std::size_t) = nullptr;
   std::vector<Key> fields;
+  // kList: an element the config generated (a planetary set's planet or mesh), shown in the
+  // resolved YAML by what generated it (and hashed with it)
+  bool (*generated)(const Config&, std::size_t element) = nullptr;
+  // kSection of mesh sections (section_of "(mesh)", or a drivetrain mesh's geometry,
+  // stiffness, ...): the mesh model it is read into
+  const GearParams& (*mesh)(const Config&, std::size_t element) = nullptr;
+  // kSection of numbers (section_of "(numbers)"): the sequence, in the member's unit (the
+  // key's conversion gives the file's)
+  const std::vector<double>& (*numbers)(const Config&, std::size_t element) = nullptr;
 
   // whether the key matters in c: its own condition, and the drivetrain's rule (with
   // drivetrain bodies the sections gear, stiffness, transmission_error, contact and load do

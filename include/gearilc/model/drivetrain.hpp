@@ -25,6 +25,7 @@
 
 #include "gearilc/model/hybrid_system.hpp"
 #include "gearilc/model/mesh_model.hpp"
+#include "gearilc/model/planetary_set.hpp"
 
 namespace gearilc {
 
@@ -32,6 +33,7 @@ struct DrivetrainBody {
   std::string name;
   double inertia_kg_m2 = 0.0;
   double mass_kg = 0.0;  // > 0 with a bearing: the centre translates in x and y
+  std::string set;       // the planetary set that added it (planetary_set.hpp); empty: the user's
 };
 struct DrivetrainShaft {
   std::string name, from, to;  // body names; to "ground": a torsional support (a held ring)
@@ -49,6 +51,7 @@ struct DrivetrainBearing {
   double position_rad = 0.0;
   double radius_m = 0.0;
   double position_error_m = 0.0;  // on a carrier: the pin's tangential position error (ahead: +)
+  std::string set;                 // the planetary set that added it; empty: the user's
 };
 struct DrivetrainMesh {
   std::string name, pinion, gear;  // body names
@@ -61,6 +64,7 @@ struct DrivetrainMesh {
   // its phase against its set's first mesh, in mesh cycles (Parker and Lin 2004's gamma): the
   // TVMS and TE phases run Z_p theta - 2 pi gamma; 0 for a fixed-axis mesh
   double phase_cycles = 0.0;
+  std::string set;  // the planetary set that added it; empty: the user's
 };
 // a load: a torque at a body that resists its forward turning, T = T0 + C_v w + C_a w |w|,
 // or a force along a mesh's line of action with the paper's sign and speed terms (Eq. 3),
@@ -101,6 +105,9 @@ struct DrivetrainParams {
   std::string controlled_mesh;  // the learner's mesh (learning.mesh); empty: the first
   // the actuators, in input order; empty: one line-of-action actuator on the controlled mesh
   std::vector<DrivetrainActuator> actuators;
+  // planetary sets as written (drivetrain.planetary_sets); ExpandPlanetarySets appends their
+  // planets, bearings and meshes to the lists above
+  std::vector<PlanetarySet> planetary_sets;
 
   bool empty() const { return bodies.empty(); }
   // a planetary structure: a bearing on a carrier or a torsional support to the ground; its

@@ -136,6 +136,7 @@ class Traces:
         self.order_spectra = {}
         self.meshes = {}  # a drivetrain's trace.h5: group -> mesh name -> x_rel, F_mesh, I_c
         self.channels = {}  # several channels: actuator -> u_exec (trial x t, its unit)
+        self.bodies = {}  # a drivetrain's trace.h5: group -> body name -> theta
         if os.path.exists(self.h5):
             h5py = h5py_or_none()
             if h5py is None:
@@ -147,6 +148,9 @@ class Traces:
                         if "meshes" in g:
                             self.meshes[name] = {m: {k: np.asarray(g["meshes"][m][k]) for k in ("x_rel", "F_mesh", "I_c")}
                                                  for m in g["meshes"]}
+                        if "bodies" in g:  # a drivetrain's body angles (the carrier's, for a revolution)
+                            self.bodies[name] = {b: {"theta": np.asarray(g["bodies"][b]["theta"])}
+                                                 for b in g["bodies"] if "theta" in g["bodies"][b]}
                         if "order_spectrum" in g:
                             s = g["order_spectrum"]
                             self.order_spectra[name] = (np.asarray(s["order"]), np.asarray(s["dte"]),

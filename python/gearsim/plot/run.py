@@ -3,7 +3,7 @@ baseline (5, 6), its order spectra (13) and the Campbell map (14)."""
 
 import numpy as np
 
-from . import channels
+from . import channels, planetary
 
 from .common import (BASELINE, COLUMN_IN, CTRL_COLOR, Traces, legend_below, new_figure, place_labels, setup_of,
                      window_mask)
@@ -390,6 +390,8 @@ def draw(folder, out):
     fig2_task(run, tr, out)
     if "baseline" in tr.meshes:
         fig_meshes(run, tr, out)
+    if run.get("setup", {}).get("drivetrain", {}).get("planetary_sets"):
+        planetary.fig_planet_forces(run, tr, out)
     if "multichannel" in run:
         channels.draw(run, tr, out)
     rows = learning_rows(run)

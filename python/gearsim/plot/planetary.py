@@ -1,0 +1,106 @@
+"""A planetary set's run: each planet's sun-planet and ring-planet mesh forces over one carrier
+revolution (load sharing and mesh phasing at a glance), and the load-sharing study's factor
+against a planet's position error."""
+
+import numpy as np
+
+from .common import COLUMN_IN, legend_below, new_figure
+
+PLANET_COLORS = ["C0", "C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8", "C9"]
+
+
+def _revolution(t, theta, a, b):
+    """The samples of the last whole carrier revolution inside [a, b] s (the carrier turns
+    forward), or of the whole window when it holds less than one (whole: False)."""
+    inside = np.flatnonzero((t >= a) & (t <= b))
+    if len(inside) < 2 or theta[inside[-1]] - theta[inside[0]] < 2.0 * np.pi:
+        return inside, False
+    end = inside[-1]
+    first = inside[np.flatnonzero(theta[end] - theta[inside] <= 2.0 * np.pi)[0]]
+    return np.arange(first, end + 1), True
+
+
+def _per_period(angle_deg, F, period_deg):
+    """The mean and the peak of F in each mesh period of the carrier angle: the centres (deg)."""
+    k = np.floor(angle_deg / period_deg).astype(int)
+    centres, mean, peak = [], [], []
+    for b in range(k.min(), k.max()):  # whole periods only
+        m = k == b
+        if m.sum() < 2:
+            continue
+        centres.append((b + 0.5) * period_deg)
+        mean.append(F[m].mean())
+        peak.append(F[m].max())
+    return np.array(centres), np.array(mean), np.array(peak)
+
+
+def fig_planet_forces(run, tr, out):
+    """One carrier revolution of every planet's mesh forces (per mesh period: mean and peak),
+    and the sun-planet forces over three mesh periods, baseline, of the first set."""
+    sets = run.get("setup", {}).get("drivetrain", {}).get("planetary_sets", [])
+    base = tr.meshes.get("baseline", {})
+    bodies = tr.bodies.get("baseline", {})
+    if not sets or not base:
+        out.skip("fig_planet_forces", "the run has no planetary set with its mesh traces (trace.h5)")
+        return
+    ps = sets[0]
+    carrier = bodies.get(ps["carrier"], {}).get("theta")
+    if carrier is None:
+        out.skip("fig_planet_forces", f"trace.h5 holds no angle of the carrier {ps['carrier']}")
+        return
+    t = tr.groups["baseline"]["t"]
+    win = run["setup"]["windows"]
+    idx, whole = _revolution(t, carrier, win["mid_start_s"], win["mid_end_s"])
+    angle = np.degrees(carrier[idx] - carrier[idx[0]])
+    # a held ring and a turning carrier: Z_r mesh periods per carrier turn (the sun's mesh
+    # rolls Z_s (w_s - w_c), the same rate)
+    period = 360.0 / ps["teeth_ring"]
+    fig, axes = new_figure(COLUMN_IN, 5.0, 3, 1, squeeze=False)
+    for kind, ax in (("sun_planet", axes[0, 0]), ("ring_planet", axes[1, 0])):
+        for k, pl in enumerate(ps["planets"]):
+            F = np.abs(base[pl[kind]]["F_mesh"][idx]) * 1e-3
+            c, mean, peak = _per_period(angle, F, period)
+            col = PLANET_COLORS[k % 10]
+            ax.plot(c, mean, "-", color=col, lw=1.0)
+            ax.plot(c, peak, ":", color=col, lw=0.8)
+        ax.set_ylabel(f"{kind.replace('_', '-')}\nforce [kN]")
+        ax.set_xlim(0, angle[-1])
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(lo, hi + 0.25 * (hi - lo))  # room for the key
+    axes[0, 0].plot([], [], "-", color="0.3", lw=1.0, label="mean over a mesh period")
+    axes[0, 0].plot([], [], ":", color="0.3", lw=0.8, label="peak over a mesh period")
+    axes[0, 0].legend(loc="upper right", fontsize=6, frameon=False, ncol=2)
+    axes[1, 0].set_xlabel("carrier angle over the revolution [deg]")
+    ax = axes[2, 0]
+    sel = np.flatnonzero(angle <= 3.0 * period)
+    for k, pl in enumerate(ps["planets"]):
+        F = np.abs(base[pl["sun_planet"]]["F_mesh"][idx][sel]) * 1e-3
+        ax.plot(angle[sel], F, "-", color=PLANET_COLORS[k % 10], lw=0.9,
+                label=f"planet {k + 1} ({pl['angle_deg']:.0f}°), γ_s {pl['sun_phase_cycles']:.2f}")
+    ax.set_xlabel("carrier angle, three mesh periods [deg]")
+    ax.set_ylabel("sun-planet\nforce [kN]")
+    legend_below(fig, ax.get_legend_handles_labels()[0], ncol=2)
+    ls = run["trials"][0].get("load_sharing_factor", {}).get(ps["name"])
+    what = "one whole carrier revolution" if whole else "the mid window (less than one carrier revolution)"
+    share = f"; load-sharing factor {ls:.3f}" if ls is not None else ""
+    out.save(fig, "fig_planet_forces",
+             f"Planetary set {ps['name']}, baseline, over {what} at the end of the mid window: each planet's "
+             f"sun-planet (top) and ring-planet (middle) mesh force, its mean (solid) and peak (dotted) in each "
+             f"mesh period, a colour a planet; bottom, the sun-planet forces over three mesh periods, offset by "
+             f"the mesh phasing ({ps['phasing']}, gamma_s in mesh cycles){share}.")
+
+
+def fig_load_sharing(study, out):
+    """The load-sharing factor against planet 1's tangential pin error, rigid and floating sun
+    (the study of scripts/planetary_study.py)."""
+    fig, ax = new_figure(COLUMN_IN, 2.6)
+    for row, style in zip(study["series"], ("-o", "--s", ":^")):
+        ax.plot(row["position_error_um"], row["load_sharing_factor"], style, ms=3.5, lw=1.0, label=row["label"])
+    ax.axhline(1.0, color="k", lw=0.6)
+    ax.set_xlabel("planet 1's tangential pin error [µm]")
+    ax.set_ylabel("load-sharing factor")
+    legend_below(fig, ax.get_legend_handles_labels()[0], ncol=1)
+    out.save(fig, "planetary_load_sharing",
+             "The load-sharing factor (largest planet's mean sun-planet force over the planets' mean, mid window) of "
+             "the planetary example against planet 1's tangential pin error, with the sun on its 1e8 N/m bearing and "
+             "floating on softer ones: a floating sun moves to even the planets out.")

@@ -237,6 +237,8 @@ def draw_new(src, dirs, out):
                 out, report=True, on_figure=check_figure)
     if "multichannel" in dirs:
         plot.render([dirs["multichannel"]], os.path.join(out, "multichannel"), on_figure=check_figure)
+    if "planetary" in dirs:
+        plot.render([dirs["planetary"]], os.path.join(out, "planetary"), on_figure=check_figure)
 
 
 def draw_old(src, old, dirs, out, w):
@@ -279,8 +281,8 @@ def main():
         base = a.data or a.keep or w
         if a.data:
             dirs = {k: os.path.join(base, k) for k in ("run", "norollback", "ablate", "compare", "perturb", "frf",
-                                                       "map", "cal", "multichannel")
-                    if k != "multichannel" or os.path.isdir(os.path.join(base, k))}
+                                                       "map", "cal", "multichannel", "planetary")
+                    if k not in ("multichannel", "planetary") or os.path.isdir(os.path.join(base, k))}
         else:
             os.makedirs(base, exist_ok=True)
             dirs = plot_outputs.make(a.gearsim, a.src, base, lambda n, v: ok.append((n, v)), cases=8, case_trials=3)
@@ -298,6 +300,8 @@ def main():
                 "fig17_sensitivity", "fig18_calibration"}
     if not a.old and "multichannel" in dirs:  # figures of several channels (not in older plot.py files)
         expected |= {"fig_channel_learning", "fig_channel_inputs", "fig_gain_matrix"}
+    if not a.old and "planetary" in dirs:  # a planetary set's figure
+        expected |= {"fig_planet_forces"}
     missing = expected - set(checked)
     if missing:
         failures.append("not drawn: " + ", ".join(sorted(missing)))

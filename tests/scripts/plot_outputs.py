@@ -42,4 +42,11 @@ def make(gearsim, src, w, check, cases=4, case_trials=2):
     check("run (several channels)", sh(gearsim, "run", os.path.join(src, "configs", "examples", "two_stage_learning.yaml"),
                                        "--trials", "3", "--set", "learning.coordination=joint",
                                        "--out", d["multichannel"]) == 0)
+    # a planetary set at a constant carrier speed, two revolutions in the mid window
+    d["planetary"] = os.path.join(w, "planetary")
+    check("run (planetary set)", sh(gearsim, "run", os.path.join(src, "configs", "examples", "planetary.yaml"),
+                                    "--trials", "0", "--set", "task.profile=constant", "--set", "task.speed_rpm=600",
+                                    "--set", "task.horizon_s=0.4", "--set", "windows.mid_start_s=0.1",
+                                    "--set", "windows.mid_end_s=0.4", "--set", "windows.steady_start_s=0.1",
+                                    "--out", d["planetary"]) == 0)
     return d

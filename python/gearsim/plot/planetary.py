@@ -65,11 +65,6 @@ def fig_planet_forces(run, tr, out):
             ax.plot(c, peak, ":", color=col, lw=0.8)
         ax.set_ylabel(f"{kind.replace('_', '-')}\nforce [kN]")
         ax.set_xlim(0, angle[-1])
-        lo, hi = ax.get_ylim()
-        ax.set_ylim(lo, hi + 0.25 * (hi - lo))  # room for the key
-    axes[0, 0].plot([], [], "-", color="0.3", lw=1.0, label="mean over a mesh period")
-    axes[0, 0].plot([], [], ":", color="0.3", lw=0.8, label="peak over a mesh period")
-    axes[0, 0].legend(loc="upper right", fontsize=6, frameon=False, ncol=2)
     axes[1, 0].set_xlabel("carrier angle over the revolution [deg]")
     ax = axes[2, 0]
     sel = np.flatnonzero(angle <= 3.0 * period)
@@ -79,7 +74,10 @@ def fig_planet_forces(run, tr, out):
                 label=f"planet {k + 1} ({pl['angle_deg']:.0f}°), γ_s {pl['sun_phase_cycles']:.2f}")
     ax.set_xlabel("carrier angle, three mesh periods [deg]")
     ax.set_ylabel("sun-planet\nforce [kN]")
-    legend_below(fig, ax.get_legend_handles_labels()[0], ncol=2)
+    (mean_key,) = ax.plot([], [], "-", color="0.3", lw=1.0, label="top: mean in a mesh period")
+    (peak_key,) = ax.plot([], [], ":", color="0.3", lw=0.8, label="top: peak in a mesh period")
+    handles = ax.get_legend_handles_labels()[0]
+    legend_below(fig, [h for h in handles if h not in (mean_key, peak_key)] + [mean_key, peak_key], ncol=2)
     ls = run["trials"][0].get("load_sharing_factor", {}).get(ps["name"])
     what = "one whole carrier revolution" if whole else "the mid window (less than one carrier revolution)"
     share = f"; load-sharing factor {ls:.3f}" if ls is not None else ""

@@ -368,7 +368,10 @@ def fig_meshes(run, tr, out):
             x1 = trade[name]["x_rel"] * 1e6
             ax.plot(t, x1 - np.median(x0), color=CFILC, lw=0.5, label=f"CF-ILC trade-off (trial {sel})")
         m = next((m for m in run["trials"][0].get("meshes", []) if m["name"] == name), None)
-        label = f"{name}" + (f": {m['dte_ac_rms_um']:.2f} µm AC RMS, {m['contact_loss_pct']:.1f} % loss (mid window)"
+        # long names (a planetary set's ps1.sun_planet1) take the short form
+        long = len(name) > 10
+        label = f"{name}" + ((f": {m['dte_ac_rms_um']:.2f} µm, {m['contact_loss_pct']:.1f} % loss" if long else
+                              f": {m['dte_ac_rms_um']:.2f} µm AC RMS, {m['contact_loss_pct']:.1f} % loss (mid window)")
                              if m else "")
         ax.set_title(label, loc="left")
         ax.set_ylabel("DTE − median [µm]")
@@ -378,7 +381,8 @@ def fig_meshes(run, tr, out):
     out.save(fig, "fig_meshes",
              "Each mesh's dynamic transmission error (its deflection along its line of action, the baseline's median "
              f"removed) over the task, baseline (grey) and the trade-off trial, one panel a mesh in config order; the "
-             f"learner acts on and measures {learning}; the figures in the titles are the baseline's, mid window.")
+             f"learner acts on and measures {learning}; the figures in the titles are the baseline's DTE AC RMS and "
+             "contact loss, mid window.")
 
 
 def draw(folder, out):

@@ -1277,7 +1277,28 @@ bool IsMeshSectionKey(std::string_view path) {
   return path.substr(0, 5) == "gear." && path.find("inertia") == std::string_view::npos;
 }
 
+namespace {
+// a planetary set's mesh key ("drivetrain.planetary_sets[0].sun_planet.contact.half_backlash_um"):
+// the set's mesh ("sun_planet" or "ring_planet") and the section key it is read by
+std::optional<std::pair<std::string, std::string>> SetMeshSectionPath(std::string_view path) {
+  constexpr std::string_view list = "drivetrain.planetary_sets[";
+  if (path.substr(0, list.size()) != list) return std::nullopt;
+  const auto close = path.find("].", list.size());
+  if (close == std::string_view::npos) return std::nullopt;
+  const std::string rest(path.substr(close + 2));
+  for (const char* which : {"sun_planet.", "ring_planet."}) {
+    const std::string w = which;
+    if (rest.rfind(w, 0) != 0) continue;
+    const std::string inner = rest.substr(w.size());
+    if (inner.rfind("gear.", 0) == 0 || !IsMeshSectionKey(inner)) return std::nullopt;
+    return std::pair{w.substr(0, w.size() - 1), inner};
+  }
+  return std::nullopt;
+}
+}  // namespace
+
 std::optional<std::string> MeshSectionPath(std::string_view path) {
+  if (const auto set = SetMeshSectionPath(path)) return set->second;
   constexpr std::string_view list = "drivetrain.meshes[";
   if (path.substr(0, list.size()) != list) return std::nullopt;
   const auto close = path.find("].", list.size());
@@ -1298,6 +1319,15 @@ const Key* NumericKeyAt(std::string_view path) {
 std::optional<double> FileValue(const Config& c, std::string_view path) {
   const auto parsed = ParseKeyPath(path);
   if (!parsed) return std::nullopt;
+  // a planetary set's mesh key: read on a config whose gear is that set's mesh
+  if (const auto set = SetMeshSectionPath(path)) {
+    const std::size_t i = parsed->indices.front();
+    if (i >= c.drivetrain.planetary_sets.size()) return std::nullopt;
+    const PlanetarySet& ps = c.drivetrain.planetary_sets[i];
+    Config mesh;
+    mesh.gear = set->first == "sun_planet" ? ps.sun_planet : ps.ring_planet;
+    return FileValue(mesh, set->second);
+  }
   // a drivetrain mesh's key: read on a config whose gear is that mesh's
   if (const auto inner = MeshSectionPath(path)) {
     const std::size_t i = parsed->indices.front();

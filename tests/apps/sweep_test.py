@@ -161,5 +161,28 @@ done = int(first.split(":")[1].split("/")[0]) if "/100000 points" in first else 
 check("a 100,000-point sweep shows progress at once, not after a tenth", 0 <= done < 1000, repr(first))
 check("and has made its folder", os.path.isdir(f"{work}/big"))
 
+# a planetary set across its mesh-frequency range with continuation (a set key swept too): each
+# point is the run's baseline, and the sweep's key reaches the set's meshes
+planetary = os.path.join(os.path.dirname(nominal), "examples", "planetary.yaml")
+short = ["--set", "task.profile=constant", "--set", "task.horizon_s=0.2", "--set", "task.settle_s=0.05",
+         "--set", "windows.mid_start_s=0", "--set", "windows.mid_end_s=0.15", "--set", "windows.steady_start_s=0",
+         "--set", "learning.window_start_s=0.05", "--set", "learning.window_end_s=0.2",
+         "--set", "learning.window_ramp_s=0.02"]
+run(["sweep", planetary, *short, "--param", "task.speed_rpm=400:700:2", "--continuation", "both",
+     "--out", f"{work}/planetary"])
+ps = rows(f"{work}/planetary")
+check("a planetary sweep up and down: four points", len(ps) == 4, str(len(ps)))
+# the up branch's first point starts cold, as a run does; the later ones from the last one's state
+run(["run", planetary, *short, "--set", "task.speed_rpm=400", "--trials", "0", "--out", f"{work}/planetary400"])
+b400 = json.load(open(f"{work}/planetary400/summary.json"))["trials"][0]
+up400 = next(r for r in ps if float(r["task.speed_rpm"]) == 400 and r["branch"] == "up")
+check("its first point (400 rpm, up) equals run --trials 0", float(up400["dte_ac_rms_um"]) == b400["dte_ac_rms_um"],
+      f"{up400['dte_ac_rms_um']} vs {b400['dte_ac_rms_um']}")
+run(["sweep", planetary, *short, "--set", "task.speed_rpm=600",
+     "--values", "drivetrain.planetary_sets[0].sun_planet.contact.damping_N_s_per_m=500,2000", "--out", f"{work}/pset"])
+pv = rows(f"{work}/pset")
+check("a set's mesh key sweeps its meshes", len(pv) == 2 and pv[0]["mesh_force_ac_rms_kN"] != pv[1]["mesh_force_ac_rms_kN"],
+      str(pv))
+
 print(f"sweep: {len(failures)} failed")
 sys.exit(1 if failures else 0)

@@ -451,6 +451,28 @@ def test_an_implausible_config_warns_as_the_cli_does():
             pass
 
 
+def test_a_planetary_set_from_python():
+    # the set's keys read and set by their paths; a pin error raises the set's load-sharing factor;
+    # every planet's meshes are in the trace by their dotted names
+    cfg = gearsim.load_config(os.path.join(SRC, "configs", "examples", "planetary.yaml"),
+                              **{"task.profile": "constant", "task.speed_rpm": 600, "task.horizon_s": 0.3,
+                                 "windows.mid_start_s": 0.1, "windows.mid_end_s": 0.3, "windows.steady_start_s": 0.1})
+    assert cfg["drivetrain.planetary_sets[0].planets.count"] == 5
+    # (a mesh key reads through its unit's conversion: 5e-5 m is 49.99999999999999 um)
+    assert abs(cfg["drivetrain.planetary_sets[0].sun_planet.contact.half_backlash_um"] - 50.0) < 1e-9
+    even = gearsim.simulate(cfg)
+    uneven = gearsim.simulate(cfg.with_(**{"drivetrain.planetary_sets[0].planets.position_error_um": [20, 0, 0, 0, 0]}))
+    # (equal to 1e-9 once the start has decayed: modes_test; here 0.2 s after a 0.1 s start)
+    assert abs(even.metrics["load_sharing_factor"]["ps1"] - 1.0) < 1e-3, even.metrics["load_sharing_factor"]
+    assert uneven.metrics["load_sharing_factor"]["ps1"] > 1.3, uneven.metrics["load_sharing_factor"]
+    meshes = uneven.trace["meshes"]
+    assert [f"ps1.sun_planet{k}" in meshes and f"ps1.ring_planet{k}" in meshes for k in range(1, 6)] == [True] * 5
+    assert "ps1.planet3" in uneven.trace["bodies"]
+    # the loaded planet's sun mesh carries more than its neighbour's
+    F1, F2 = (np.mean(np.abs(meshes[f"ps1.sun_planet{k}"]["F_mesh_N"][1000:])) for k in (1, 2))
+    assert F1 > 1.5 * F2, (F1, F2)
+
+
 if __name__ == "__main__":
     failed = 0
     for name, f in sorted(globals().items()):

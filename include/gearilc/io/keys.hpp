@@ -64,7 +64,8 @@ const Key* FindKey(std::string_view path);
 // ("stiffness.harmonics[1].phase_rad"); nullopt for a path that is not a numeric key or an
 // element that is not there
 std::optional<double> FileValue(const Config& config, std::string_view path);
-// a drivetrain mesh's key path ("drivetrain.meshes[1].geometry.module_mm", or with "[]") as
+// a drivetrain mesh's key path ("drivetrain.meshes[1].geometry.module_mm", or with "[]"), or a
+// planetary set's ("drivetrain.planetary_sets[0].sun_planet.contact.half_backlash_um"), as
 // the path of the section key it is read by ("gear.module_mm"); nullopt for any other path
 // (the other way is MeshKeyPath, model/drivetrain.hpp)
 std::optional<std::string> MeshSectionPath(std::string_view path);

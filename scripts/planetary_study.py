@@ -5,8 +5,9 @@
    the sun on its 1e8 N/m bearing and floating on 1e7 and 1e6 N/m ones, at a constant
    600 rpm carrier speed (one `gearsim run --trials 0` each); the figure
    planetary_load_sharing.png and fig_planet_forces (the 20 um case) go to --figures;
-2. learning (configs/examples/planetary_learning.yaml, 10 trials each): five line-of-action
-   channels on the sun-planet meshes, parallel and joint, and a sun torque alone.
+2. learning (configs/examples/planetary_learning.yaml, 10 trials each, one of 30): five line-of-action
+   channels on the sun-planet meshes, parallel and joint, learning from the DTE and from the
+   deflection net of the TE (measurement.dte: deflection), and a sun torque alone.
 The tables (markdown) go to stdout.
 
     python3 scripts/planetary_study.py build/release/gearsim [--work DIR] [--figures DIR] [--jobs 2]
@@ -54,9 +55,16 @@ def sharing_cases():
 
 
 def learning_cases():
-    return [("five line-of-action channels, parallel", [FIVE, "learning.coordination=parallel", AT_MESH]),
-            ("five line-of-action channels, joint", [FIVE, "learning.coordination=joint", AT_MESH]),
-            ("sun torque alone", [TORQUE, "learning.coordination=joint", AT_MESH])]
+    on_dte = "measurement.dte=true"
+    return [("five line-of-action channels, parallel", [FIVE, "learning.coordination=parallel", AT_MESH, on_dte]),
+            ("five line-of-action channels, joint", [FIVE, "learning.coordination=joint", AT_MESH, on_dte]),
+            ("sun torque alone", [TORQUE, "learning.coordination=joint", AT_MESH, on_dte]),
+            ("five channels on the deflection x - e, parallel",
+             [FIVE, "learning.coordination=parallel", AT_MESH, "measurement.dte=deflection"]),
+            ("five channels on the deflection x - e, joint",
+             [FIVE, "learning.coordination=joint", AT_MESH, "measurement.dte=deflection"]),
+            ("five channels on the deflection x - e, joint, 30 trials",
+             [FIVE, "learning.coordination=joint", AT_MESH, "measurement.dte=deflection", "learning.trials=30"])]
 
 
 def learning_row(summary):

@@ -1,7 +1,9 @@
 # Learning on the planetary set of configs/examples/planetary.yaml (the same set, task and
 # loads): five line-of-action actuators, one on each sun-planet mesh, each learning from its
 # own mesh (learning.channels), coordinated jointly; and a torque actuator on the sun, the
-# practical case (docs/planetary.md compares them).
+# practical case (docs/planetary.md compares them). The learner sees each mesh's deflection
+# net of its TE (measurement.dte: deflection): these meshes comply with their TE, and learning
+# from the DTE, mostly the TE itself, raises the force after two trials (docs/planetary.md).
 #   gearsim run configs/examples/planetary_learning.yaml
 #   gearsim run configs/examples/planetary_learning.yaml --set learning.coordination=parallel
 drivetrain:
@@ -69,3 +71,9 @@ learning:
     - {actuator: f4, feedback_mesh: ps1.sun_planet4}
     - {actuator: f5, feedback_mesh: ps1.sun_planet5}
   coordination: joint
+  # the gains at the mesh frequency at the high speed, 66 teeth x 600 rpm / 60: the static
+  # ones misjudge the response 60 Hz below the 721 Hz translational pair
+  gain_frequency_Hz: 660.0
+
+measurement:
+  dte: deflection

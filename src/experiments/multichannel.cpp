@@ -100,11 +100,13 @@ std::vector<double> MeshFeedback(const LearningProblem& p, const Drivetrain& pla
   const MeshTrace& mt = tr.meshes[static_cast<std::size_t>(m)];
   const double bias = plant.MeshBias(m);
   std::vector<double> y(tr.size());
-  if (p.measurement.dte == DteSource::kTrue) {
-    // the single-channel feedback's stream for the first mesh, its own for each further one
+  if (p.measurement.dte != DteSource::kEncoders) {
+    // the single-channel feedback's stream for the first mesh, its own for each further one;
+    // deflection: the TE taken out (x - e: the input moves x alone, so the gains are x's)
+    const bool net = p.measurement.dte == DteSource::kDeflection;
     Random rng(p.noise.seed, static_cast<std::uint64_t>(trial) + (static_cast<std::uint64_t>(m) << 32));
     for (std::size_t k = 0; k < y.size(); ++k) {
-      y[k] = (mt.x_rel_m[k] - bias) * 1e6;
+      y[k] = (mt.x_rel_m[k] - (net ? mt.e_m[k] : 0.0) - bias) * 1e6;
       if (p.noise.amplitude_um > 0.0) y[k] += p.noise.amplitude_um * (2.0 * rng.Uniform() - 1.0);
     }
     return y;

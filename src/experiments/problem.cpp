@@ -126,14 +126,14 @@ std::optional<Invalid> LearningProblem::Check() const {
 std::optional<Invalid> LearningProblem::CheckChannels() const {
   if (!MultiChannel()) return std::nullopt;
   if (drivetrain.empty()) {
-    const char* key = measurement.dte == DteSource::kEncoders ? "measurement.dte"
+    const char* key = measurement.dte != DteSource::kTrue ? "measurement.dte"
                       : channels.channels.empty()               ? "learning.coordination"
                                                                 : "learning.channels";
     return Invalid{key, "needs a drivetrain section (each mesh's bodies and their angles): write the pair as a "
                         "drivetrain, as configs/examples/drivetrain_nominal.yaml does"};
   }
-  if (measurement.dte == DteSource::kEncoders && control.feedback.law != FeedbackLaw::kNone)
-    return Invalid{"control.feedback", "feeds back the true DTE: with measurement.dte: encoders set it to none"};
+  if (measurement.dte != DteSource::kTrue && control.feedback.law != FeedbackLaw::kNone)
+    return Invalid{"control.feedback", "feeds back the true DTE: with measurement.dte other than true set it to none"};
   const auto& listed = drivetrain.actuators;
   for (std::size_t c = 0; c < channels.channels.size(); ++c) {
     const ChannelOptions& ch = channels.channels[c];

@@ -756,9 +756,11 @@ std::vector<Key> MeasurementKeys() {
           .From("conventions: off nominally"),
       Bind("measurement.noise_seed", M(noise.seed)).Alias("learning.noise_seed")
           .Doc("seed of the measurement noise; trial j draws from the stream (seed, j)").From("conventions"),
-      Bind("measurement.dte", M(measurement.dte)).Choices({"true", "encoders"})
+      Bind("measurement.dte", M(measurement.dte)).Choices({"true", "encoders", "deflection"})
           .Doc("the DTE the learner sees: true, the model's deflection of each mesh; encoders, each mesh's DTE "
-               "estimated from its two bodies' quantised encoder angles, base radii and nominal ratio")
+               "estimated from its two bodies' quantised encoder angles, base radii and nominal ratio; "
+               "deflection, each mesh's deflection net of its transmission error, x - e (a force or strain "
+               "measurement over k_m: what the mesh force follows where a mesh complies with its TE)")
           .From("A: true, the paper's measurement"),
       Bind("measurement.encoders.counts_per_rev", M(measurement.encoders.counts_per_rev)).In(2, 4294967296.0)
           .When([](const Config& c, std::size_t) { return c.measurement.dte == DteSource::kEncoders; },

@@ -67,7 +67,9 @@ Json MultiChannelJson(const Config& cfg, const LearningRun& run) {
                             {"u_min" + u, c.bounds.u_min}, {"u_max" + u, c.bounds.u_max}, {"du_max" + u, c.bounds.du_max}});
   }
   return Json{{"coordination", run.coordination == learner::Coordination::kJoint ? "joint" : "parallel"},
-              {"measurement", cfg.measurement.dte == DteSource::kEncoders ? "encoders" : "true"},
+              {"measurement", cfg.measurement.dte == DteSource::kEncoders     ? "encoders"
+                              : cfg.measurement.dte == DteSource::kDeflection ? "deflection"
+                                                                              : "true"},
               {"channels", channels},
               {"meshes", run.mesh_names},
               {"gain_frequency_Hz", cfg.channels.gain_frequency_Hz},

@@ -88,6 +88,37 @@ TEST_CASE("the encoder DTE is the model's DTE at high resolution, within a count
   }
 }
 
+TEST_CASE("the deflection a force measurement gives follows the mesh force where the DTE is the TE", "[multichannel]") {
+  // the planetary example's meshes comply with their 5 um TE: the DTE's AC RMS is near the
+  // TE's, k_m times it 18 times the force's at 600 rpm; the deflection net of the TE, x - e,
+  // is what k_m turns into the force's ripple (to the TVMS and damping terms: within 15 %)
+  Config c = LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"),
+                        {"task.profile=constant", "task.speed_rpm=600", "task.horizon_s=0.5", "learning.trials=0",
+                         "windows.mid_start_s=0.2", "windows.mid_end_s=0.5", "windows.steady_start_s=0.2"});
+  const Drivetrain plant(DrivetrainOf(c), c.task);
+  const TrialOutcome t = RunTrial(c, "baseline", false);
+  auto ac_rms = [](const std::vector<double>& v, std::size_t a) {
+    double mean = 0.0, s = 0.0;
+    for (std::size_t k = a; k < v.size(); ++k) mean += v[k];
+    mean /= static_cast<double>(v.size() - a);
+    for (std::size_t k = a; k < v.size(); ++k) s += (v[k] - mean) * (v[k] - mean);
+    return std::sqrt(s / static_cast<double>(v.size() - a));
+  };
+  for (int m : {0, 1, 6}) {
+    const auto& mt = t.result.trace.meshes[static_cast<std::size_t>(m)];
+    c.measurement.dte = DteSource::kTrue;
+    const std::vector<double> x = MeshFeedback(c, plant, t.result.trace, m, 0);
+    c.measurement.dte = DteSource::kDeflection;
+    const std::vector<double> d = MeshFeedback(c, plant, t.result.trace, m, 0);
+    for (std::size_t k = 0; k < d.size(); k += 97) CHECK(d[k] == Approx(x[k] - 1e6 * mt.e_m[k]).margin(1e-9));
+    const double k_m = 5e8, force = ac_rms(mt.F_mesh_N, 2000);
+    INFO(mt.name << ": force AC RMS " << force << " N, k_m x AC RMS " << k_m * 1e-6 * ac_rms(x, 2000)
+                 << " N, k_m (x - e) AC RMS " << k_m * 1e-6 * ac_rms(d, 2000) << " N");
+    CHECK(k_m * 1e-6 * ac_rms(x, 2000) > 10.0 * force);  // 18 times at 600 rpm
+    CHECK(k_m * 1e-6 * ac_rms(d, 2000) == Approx(force).epsilon(0.15));
+  }
+}
+
 TEST_CASE("two parallel channels on the two-stage example: no retained trial breaks a mesh, inputs in bounds",
           "[multichannel]") {
   for (const char* coordination : {"parallel", "joint"}) {

@@ -31,7 +31,11 @@ struct ChannelsOptions {
   double gain_frequency_Hz = 0.0;
 };
 
-enum class DteSource { kTrue, kEncoders };
+// what the learner sees of each mesh: its DTE (the model's deflection x along the line of
+// action), the DTE from encoders, or the deflection net of the mesh's transmission error,
+// x - e (a force or strain measurement over k: what the mesh force follows where a mesh
+// complies with its TE)
+enum class DteSource { kTrue, kEncoders, kDeflection };
 
 // an incremental encoder on every body: counts_per_rev counts per turn, the angle read as the
 // middle of its count, white Gaussian angle noise of noise_rad before the count, and each

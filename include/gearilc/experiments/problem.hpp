@@ -57,7 +57,7 @@ struct LearningProblem : TrialProblem {
 
   // several channels, listed actuators or encoders: the multi-channel learner (else today's)
   bool MultiChannel() const {
-    return !channels.channels.empty() || !drivetrain.actuators.empty() || measurement.dte == DteSource::kEncoders ||
+    return !channels.channels.empty() || !drivetrain.actuators.empty() || measurement.dte != DteSource::kTrue ||
            channels.coordination == learner::Coordination::kJoint;
   }
 

@@ -57,9 +57,9 @@ ModesResult ComputeModes(const LinearDrivetrain& lin) {
 }
 
 void ClassifyPlanetaryModes(const DrivetrainParams& p, const LinearDrivetrain& lin, ModesResult* r) {
+  const std::vector<int> carrier = p.CarrierOf();
   std::vector<char> planet(p.bodies.size(), 0);
-  for (const auto& b : p.bearings)
-    if (!b.on.empty()) planet[static_cast<std::size_t>(p.BodyIndex(b.body))] = 1;
+  for (std::size_t b = 0; b < planet.size(); ++b) planet[b] = carrier[b] >= 0;
   // each coordinate's owner and axis, from its name ("sun.theta", "sun.x")
   std::vector<int> owner;
   std::vector<char> rotation;

@@ -96,6 +96,13 @@ bool DrivetrainParams::Planetary() const {
   return false;
 }
 
+std::vector<int> DrivetrainParams::CarrierOf() const {
+  std::vector<int> carrier(bodies.size(), -1);
+  for (const auto& b : bearings)
+    if (!b.on.empty()) carrier[static_cast<std::size_t>(BodyIndex(b.body))] = BodyIndex(b.on);
+  return carrier;
+}
+
 std::optional<Invalid> DrivetrainParams::Check() const {
   if (bodies.empty()) return std::nullopt;
   for (std::size_t i = 0; i < planetary_sets.size(); ++i)
@@ -465,9 +472,7 @@ void Drivetrain::PhaseMeshes() {
   // a fixed-axis mesh rolls with its pinion; a planet's meshes relative to its carrier: the
   // sun's (the sun its pinion) with w_s - w_c, the ring's (the planet its pinion, whose
   // forward sense is the sun mesh's gear's) with w_p + w_c
-  std::vector<int> carrier_of(p_.bodies.size(), -1);
-  for (const auto& b : p_.bearings)
-    if (!b.on.empty()) carrier_of[static_cast<std::size_t>(p_.BodyIndex(b.body))] = p_.BodyIndex(b.on);
+  const std::vector<int> carrier_of = p_.CarrierOf();
   for (std::size_t m = 0; m < meshes_.size(); ++m) {
     MeshSlot& s = meshes_[m];
     s.phase_ratio = Ratio(s.pinion);

@@ -116,6 +116,8 @@ struct DrivetrainParams {
   // names resolve, the connections make one kinematic chain; the key path and a sentence
   std::optional<Invalid> Check() const;
   int BodyIndex(const std::string& name) const;  // -1 when absent
+  // each body's carrier (the body its bearing sits on: a planet's), -1 for none
+  std::vector<int> CarrierOf() const;
   int MeshIndex(const std::string& name) const;
   int ActuatorIndex(const std::string& name) const;
 };

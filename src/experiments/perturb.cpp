@@ -89,6 +89,13 @@ LearningProblem ApplyDraw(const LearningProblem& base, const CaseDraw& d, std::u
       for (const auto& m : d.meshes) pinion = pinion || m.pinion == b.name;
       b.inertia_kg_m2 *= f(pinion ? FactorGroup::kInertiaPinion : FactorGroup::kInertiaGear);
     }
+    // a planetary set as its expansion was drawn (a planet is its ring mesh's pinion), so the
+    // case's resolved YAML shows the set it ran
+    for (auto& ps : d.planetary_sets) {
+      mesh(ps.sun_planet);
+      mesh(ps.ring_planet);
+      ps.planets.inertia_kg_m2 *= f(FactorGroup::kInertiaPinion);
+    }
   }
   // the control groups: the learner's settings of this case
   auto& l = c.learning;

@@ -9,6 +9,7 @@
 #include <regex>
 #include <sstream>
 
+#include "gearilc/experiments/perturb.hpp"
 #include "gearilc/io/config.hpp"
 #include "gearilc/io/nominal.hpp"
 #include "test_support.hpp"
@@ -625,4 +626,24 @@ TEST_CASE("a planetary set is shown as written, hashed with its expansion, and l
              Catch::Contains("--set drivetrain.planetary_sets[0].sun_planet.contact.half_backlash_um=-1: b_half must be >= 0"));
   CHECK_THAT(error_of(text, {"drivetrain.planetary_sets[0].planets.angles_deg={a: 1}"}),
              Catch::Contains("expected a sequence of numbers, one per planet, or null"));
+}
+
+TEST_CASE("a perturbed planetary case's resolved YAML shows the set it ran", "[config][planetary_set][perturb]") {
+  // perturb scales the set with its expansion: the case's YAML, read back, runs the same
+  // drivetrain, so the case's hash (of the expansion too) is the hash of its YAML
+  const Config c = LoadConfig(gearilc::testing::SourcePath("configs/examples/planetary.yaml"));
+  PerturbOptions o;
+  for (long k : {0L, 3L}) {
+    const CaseDraw d = DrawCase(o, 7, k);
+    const Config perturbed = WithProblem(c, ApplyDraw(c, d, 7, k));
+    const Config again = LoadConfigFromString(ToYaml(perturbed), "case.yaml");
+    INFO("case " << k);
+    CHECK(ConfigHash(again) == ConfigHash(perturbed));
+    CHECK(ConfigHash(perturbed) != ConfigHash(c));
+    REQUIRE(again.drivetrain.meshes.size() == perturbed.drivetrain.meshes.size());
+    for (std::size_t m = 0; m < again.drivetrain.meshes.size(); ++m)
+      CHECK(again.drivetrain.meshes[m].params.mesh_stiffness_N_per_m == perturbed.drivetrain.meshes[m].params.mesh_stiffness_N_per_m);
+    for (std::size_t b = 0; b < again.drivetrain.bodies.size(); ++b)
+      CHECK(again.drivetrain.bodies[b].inertia_kg_m2 == perturbed.drivetrain.bodies[b].inertia_kg_m2);
+  }
 }

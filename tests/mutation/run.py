@@ -390,6 +390,8 @@ MUTANTS = [
      "[planetary_set]"),
     ("a planetary set's expansion shown in the resolved YAML", "src/io/config.cpp",
      "if (key.generated && key.generated(c, i) && !for_hash) continue;", "", "[planetary_set]"),
+    ("a perturbed case's planetary set left as drawn", "src/experiments/perturb.cpp",
+     "      mesh(ps.sun_planet);\n", "", "[planetary_set]"),
     ("the deflection source adds the TE instead of taking it out", "src/experiments/multichannel.cpp",
      "(net ? mt.e_m[k] : 0.0)", "(net ? -mt.e_m[k] : 0.0)", "[multichannel]"),
     ("a read value's range unchecked", "src/config/reader.cpp",

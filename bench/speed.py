@@ -11,11 +11,14 @@ ratios are fair even when the machine is noisy):
   4. perturb against its number of cases (optimised build);
   5. sweeps: 200 points of task.speed_rpm with continuation, linear and with backlash;
   6. calibrate: the paper fit (7 parameters, 6 uncontrolled cases);
+  7. memory: peak RSS of run --trials 10 and 100, and of one 200 s trial and 10 of them;
+  8. drivetrains: one trial's integration of the pair, the two-stage train, the planetary set;
 and whether the two builds' figures agree (every figure bench_speed prints, every number
 of the run and compare summaries): they are expected to be identical.
 
 usage: bench/speed.py [--config configs/nominal.yaml] [--repeats 5] [--quick]
                       [--before BUILD_DIR]   (e.g. a build of an older commit)
+                      [--only memory|drivetrains]   (one table, build/release alone)
 The system-CVODE tree is configured and built if it is missing:
   cmake --preset release-system-cvode && cmake --build --preset release-system-cvode
 """
@@ -49,6 +52,50 @@ def run_timed(cmd):
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return wall, cpu
+
+
+def run_rss(cmd):
+    """(wall s, CPU s, peak RSS MiB) of one command, from its own rusage (os.wait4)."""
+    t0 = time.perf_counter()
+    p = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, ru = os.wait4(p.pid, 0)
+    wall = time.perf_counter() - t0
+    p.returncode = os.waitstatus_to_exitcode(status)
+    if p.returncode != 0:
+        raise subprocess.CalledProcessError(p.returncode, cmd)
+    return wall, ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024.0
+
+
+def memory_table(exe, cfg, work, quick):
+    """Issue 26's memory rule: a learning run keeps what the learner and the selection need, so
+    its peak RSS is nearly flat in trials and a long horizon's trials do not pile up."""
+    long_h = "50" if quick else "200"
+    rows = []
+    for label, args in ((f"run --trials 10", ["--trials", "10"]), ("run --trials 100", ["--trials", "100"]),
+                        (f"one {long_h} s trial", ["--trials", "0", "--set", f"task.horizon_s={long_h}"]),
+                        (f"{long_h} s, 10 trials", ["--trials", "10", "--set", f"task.horizon_s={long_h}"])):
+        rows.append((label, run_rss([exe, "run", cfg, *args, "--out", os.path.join(work, f"mem-{len(rows)}")])))
+    return rows
+
+
+def drivetrain_table(exe, repeats, work):
+    """One uncontrolled trial's integration (the summary's solver wall_s, medians) of the pair,
+    the two-stage train and the five-planet set, each on its own example's 2 s task."""
+    out = {}
+    for label, config in (("single mesh (configs/nominal.yaml)", "configs/nominal.yaml"),
+                          ("two stages (configs/examples/two_stage.yaml)", "configs/examples/two_stage.yaml"),
+                          ("five planets (configs/examples/planetary.yaml)", "configs/examples/planetary.yaml")):
+        walls, steps = [], 0
+        for i in range(repeats):
+            d = os.path.join(work, f"dt-{len(out)}-{i}")
+            subprocess.run([exe, "run", config, "--trials", "0", "--out", d], cwd=ROOT, check=True,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            with open(os.path.join(d, "summary.json")) as f:
+                solver = json.load(f)["trials"][0]["solver"]
+            walls.append(solver["wall_s"])
+            steps = solver["steps"]
+        out[label] = (median(walls), steps)
+    return out
 
 
 def median(v):
@@ -101,7 +148,11 @@ def main():
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--quick", action="store_true", help="fewer repeats, horizons 2 and 4, 20 cases")
     ap.add_argument("--before", help="a build folder of an older gearsim: whole commands only")
+    ap.add_argument("--only", choices=["memory", "drivetrains"],
+                    help="one table alone (7 memory, 8 drivetrains), on build/release")
     args = ap.parse_args()
+    if args.only:
+        return only(args)
     repeats = 3 if args.quick else args.repeats
     horizons = "2,4" if args.quick else "2,4,8,16"
     batch = 20 if args.quick else 100
@@ -152,6 +203,8 @@ def main():
         for n in ((5, 10, 20) if args.quick else (10, 20, 40, 100)):
             cases[n] = run_timed([exes["optimised"], "perturb", cfg, "--cases", str(n), "--jobs", "2",
                                   "--out", os.path.join(work, f"cases-{n}")])
+        memory = memory_table(exes["optimised"], cfg, work, args.quick)
+        drivetrains = drivetrain_table(exes["optimised"], repeats, work)
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
@@ -202,6 +255,9 @@ def main():
     print("\n6. calibrate: configs/calibration/paper.yaml, 7 parameters, 6 cases, --jobs 2")
     print(f"   {cal_evals} evaluations, wall {cal[0]:.1f} s, CPU {cal[1]:.1f} s   target: wall <= 600 s")
 
+    print_memory(memory)
+    print_drivetrains(drivetrains)
+
     diffs = differences(figures["system"], figures["optimised"], "bench_speed ")
     for cmd in ("run", "compare"):
         diffs += differences(summaries[("system", cmd)], summaries[("optimised", cmd)], f"{cmd} summary ")
@@ -209,6 +265,40 @@ def main():
     print(f"\nagreement, system vs optimised CVODE: {n_fig - len(diffs)} of {n_fig} figures identical")
     for d in diffs[:40]:
         print("   differs:", d)
+    return 0
+
+
+def print_memory(rows):
+    print("\n7. memory: peak RSS of a learning run (optimised; issue 26's rule)")
+    print("   command                      wall s   peak MiB   ratio   target")
+    rss = {label: r[2] for label, r in rows}
+    labels = [label for label, _ in rows]
+    for i, (label, (wall, cpu, mib)) in enumerate(rows):
+        base = rss[labels[i - 1]] if i % 2 else None
+        target = ("<= 1.3x" if i == 1 else "<= 2x") if i % 2 else ""
+        print(f"   {label:<26} {wall:8.2f} {mib:10.1f}  {ratio(mib, base) if base else '      '}   {target}")
+
+
+def print_drivetrains(rows):
+    print("\n8. drivetrains: one uncontrolled trial's integration (optimised, solver wall_s, medians)")
+    print("   model                                            steps     wall s   x single   target")
+    base = next(iter(rows.values()))[0]
+    for i, (label, (wall, steps)) in enumerate(rows.items()):
+        target = ["", "<= 2.5x", "<= 8x"][i]
+        print(f"   {label:<46} {steps:8d} {wall:10.4f}   {ratio(wall, base)}   {target}")
+
+
+def only(args):
+    build("release", "build/release")
+    exe = os.path.join(ROOT, "build", "release", "gearsim")
+    work = tempfile.mkdtemp(prefix="gearsim-speed-")
+    try:
+        if args.only == "memory":
+            print_memory(memory_table(exe, args.config, work, args.quick))
+        else:
+            print_drivetrains(drivetrain_table(exe, 3 if args.quick else args.repeats, work))
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
     return 0
 
 

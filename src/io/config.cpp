@@ -215,7 +215,7 @@ void ReadSetNumbers(Reading* ctx, const Key& key, const std::string& path, std::
   auto it = ctx->values.find(path);
   if (it == ctx->values.end() || it->second.IsNull()) return;
   const YAML::Node& n = it->second;
-  if (!n.IsSequence())
+  if (!n.IsSequence() || n.size() == 0)
     ctx->Fail(ctx->OriginOf(path), path, "expected a sequence of numbers, one per planet, or null, got " +
                                              config::DescribeYamlNode(n));
   for (std::size_t k = 0; k < n.size(); ++k) {
@@ -230,14 +230,18 @@ void ReadSetNumbers(Reading* ctx, const Key& key, const std::string& path, std::
 // a planetary set's sun_planet or ring_planet: the sections stiffness, transmission_error and
 // contact, read as a drivetrain mesh's are (ReadMeshModels), on the set's geometry
 void ReadSetMesh(Reading* ctx, const std::string& source, const std::map<std::string, std::string>& assigned,
-                 const std::string& path, const PlanetarySet& set, GearParams* out) {
+                 const std::string& path, const PlanetarySet& set, bool ring, GearParams* out) {
   Config mesh;
   mesh.source = source;
   mesh.gear.module_m = set.geometry.module_m;
   mesh.gear.pressure_angle_rad = set.geometry.pressure_angle_rad;
+  // the teeth of the mesh as the expansion gives them: sun-planet (Z_s, Z_p), ring-planet (Z_p, Z_r)
+  mesh.gear.teeth_pinion = static_cast<int>(ring ? set.planets.teeth : set.geometry.teeth_sun);
+  mesh.gear.teeth_gear = static_cast<int>(ring ? set.geometry.teeth_ring : set.planets.teeth);
   auto it = ctx->values.find(path);
   YAML::Node root(YAML::NodeType::Map);
-  if (it != ctx->values.end() && !it->second.IsNull()) {
+  if (it == ctx->values.end()) ctx->RequirePresent(path);  // fails: the set's meshes are required
+  if (it != ctx->values.end()) {
     if (!it->second.IsMap())
       ctx->Fail(ctx->OriginOf(path), path, "expected a mapping of stiffness, transmission_error and contact, got " +
                                                config::DescribeYamlNode(it->second));
@@ -263,6 +267,11 @@ void ReadSetMesh(Reading* ctx, const std::string& source, const std::map<std::st
   sub.ShowWith([path](const std::string& key) { return key == "(top level)" || key.empty() ? path : path + "." + key; });
   sub.Scan(TheShape(), root, "", "", ctx->OriginOf(path).assignment, inside);
   ReadAll(&sub, &mesh);
+  // ISO 6336's stiffness needs the face geometry a set does not take, and is for external pairs
+  if (mesh.gear.stiffness_model == StiffnessModel::kIso6336)
+    sub.Fail(sub.OriginOf("stiffness.model"), "stiffness.model",
+             "a planetary set's meshes take no face geometry (and the ring's mesh is internal, which ISO 6336's "
+             "method B here does not cover): give harmonics or a table");
   Complete(&sub, source, &mesh, [](const Key& k) { return MeshSectionKey(k) && k.path.rfind("gear.", 0) != 0; });
   if (auto bad = CheckMeshModel(mesh.gear)) sub.Fail(*bad, [&](const std::string& k) { return config::FileValue(mesh, k); });
   *out = mesh.gear;
@@ -284,9 +293,11 @@ void ReadPlanetarySets(Reading* ctx, const std::string& source, const std::map<s
         ReadSetNumbers(ctx, f, prefix + f.FieldName(), &v);
       }
     }
-    // the set's geometry is checked before its meshes are read on it
-    ReadSetMesh(ctx, source, assigned, prefix + "sun_planet", set, &set.sun_planet);
-    ReadSetMesh(ctx, source, assigned, prefix + "ring_planet", set, &set.ring_planet);
+    // the set's own rules before its meshes are read on its geometry
+    if (auto bad = CheckPlanetarySet(c->drivetrain, i))
+      ctx->Fail(*bad, [&](const std::string& k) { return config::FileValue(*c, k); });
+    ReadSetMesh(ctx, source, assigned, prefix + "sun_planet", set, false, &set.sun_planet);
+    ReadSetMesh(ctx, source, assigned, prefix + "ring_planet", set, true, &set.ring_planet);
   }
 }
 
@@ -341,9 +352,6 @@ Config Parse(const std::string& text, const std::string& source, const std::vect
   Complete(&ctx, source, &c);
   if (!c.drivetrain.empty()) {
     ReadPlanetarySets(&ctx, source, assigned, &c);
-    for (std::size_t i = 0; i < c.drivetrain.planetary_sets.size(); ++i)
-      if (auto bad = CheckPlanetarySet(c.drivetrain, i))
-        ctx.Fail(*bad, [&](const std::string& k) { return config::FileValue(c, k); });
     ExpandPlanetarySets(&c.drivetrain);
     WarnPlanetaryAssembly(ctx, c);
   }

@@ -912,6 +912,7 @@ Key SetMesh(const std::string& name, const GearParams& (*mesh)(const Config&, st
   k.kind = Kind::kSection;
   k.section_of = "(mesh)";
   k.mesh = mesh;
+  k.required = true;  // read and required by the set's reader (ReadSetMesh)
   k.doc = doc;
   k.provenance = "the user's planetary set";
   return k;

@@ -56,6 +56,18 @@ std::optional<Invalid> CheckPlanetarySet(const DrivetrainParams& p, std::size_t 
   }
   for (std::size_t j = 0; j < i; ++j)
     if (p.planetary_sets[j].name == s.name) return Invalid{At(i, "name"), "'" + s.name + "' names two planetary sets"};
+  // the names the set gives must be free among the user's bodies and meshes
+  for (std::size_t k = 1; k <= static_cast<std::size_t>(std::max<std::int64_t>(s.planets.count, 0)); ++k) {
+    const std::string n = std::to_string(k);
+    for (const std::string& given : {s.name + ".planet" + n, s.name + ".sun_planet" + n, s.name + ".ring_planet" + n}) {
+      for (const auto& b : p.bodies)
+        if (b.set.empty() && b.name == given)
+          return Invalid{At(i, "name"), "the set names its planet " + given + ", which drivetrain.bodies already names"};
+      for (const auto& m : p.meshes)
+        if (m.set.empty() && m.name == given)
+          return Invalid{At(i, "name"), "the set names its mesh " + given + ", which drivetrain.meshes already names"};
+    }
+  }
   if (s.sun == s.ring || s.sun == s.carrier || s.ring == s.carrier)
     return Invalid{At(i, "sun"), "the sun, ring and carrier must be three different bodies"};
   // standard gears on one centre distance: r_r = r_s + 2 r_p

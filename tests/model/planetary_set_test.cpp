@@ -122,4 +122,26 @@ TEST_CASE("a planetary set refuses what no set can be, at the set's key", "[plan
   CHECK_THAT(error_of({at + "planets.position_error_um=[1, 2]"}), Catch::Contains("gives 2 errors for 5 planets"));
   CHECK_THAT(error_of({at + "planets.angles_deg=[0, 72, 144, 216, 400]"}), Catch::Contains(at + "planets.angles_deg[4]"));
   CHECK_THAT(error_of({at + "planets.angles_deg=[0, 72, x, 216, 288]"}), Catch::Contains(at + "planets.angles_deg[2]"));
+  CHECK_THAT(error_of({at + "planets.angles_deg=[]"}), Catch::Contains("one per planet, or null"));
+  // the names the set gives are free among the user's
+  CHECK_THAT(error_of({"drivetrain.bodies[2].name=ps1.planet2", at + "carrier=ps1.planet2",
+                       "drivetrain.bearings[2].body=ps1.planet2", "drivetrain.drive.body=ps1.planet2"}),
+             Catch::Contains("names its planet ps1.planet2, which drivetrain.bodies already names"));
+  // a set's meshes: required, and not on ISO 6336 (no face geometry; the ring's is internal)
+  CHECK_THAT(error_of({at + "sun_planet.stiffness.model=iso6336"}),
+             Catch::Contains(at + "sun_planet.stiffness.model") && Catch::Contains("no face geometry"));
+}
+
+TEST_CASE("a planetary set without its ring mesh is refused, not run on the pair's defaults", "[planetary_set]") {
+  std::string text = testing::ReadSource("configs/examples/planetary.yaml");
+  const auto a = text.find("      ring_planet:\n"), b = text.find("      phasing: auto");
+  REQUIRE(a != std::string::npos);
+  REQUIRE(b != std::string::npos);
+  text.erase(a, b - a);
+  try {
+    LoadConfigFromString(text, "ps.yaml");
+    FAIL("no error");
+  } catch (const ConfigError& e) {
+    CHECK_THAT(std::string(e.what()), Catch::Contains("drivetrain.planetary_sets[0].ring_planet: missing required key"));
+  }
 }

@@ -10,8 +10,8 @@ PLANET_COLORS = ["C0", "C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8", "C9"]
 
 
 def _revolution(t, theta, a, b):
-    """The samples of the last whole carrier revolution inside [a, b] s (the carrier turns
-    forward), or of the whole window when it holds less than one (whole: False)."""
+    """The samples of the last whole carrier revolution inside [a, b] s (theta turning up), or
+    of the whole window when it holds less than one (whole: False)."""
     inside = np.flatnonzero((t >= a) & (t <= b))
     if len(inside) < 2 or theta[inside[-1]] - theta[inside[0]] < 2.0 * np.pi:
         return inside, False
@@ -20,15 +20,16 @@ def _revolution(t, theta, a, b):
     return np.arange(first, end + 1), True
 
 
-def _per_period(angle_deg, F, period_deg):
-    """The mean and the peak of F in each mesh period of the carrier angle: the centres (deg)."""
-    k = np.floor(angle_deg / period_deg).astype(int)
+def _per_period(cycles, angle_deg, F):
+    """The mean and the peak of F in each whole mesh period (cycles: the mesh's phase in mesh
+    cycles from the start), at each period's mean carrier angle."""
+    k = np.floor(cycles).astype(int)
     centres, mean, peak = [], [], []
     for b in range(k.min(), k.max()):  # whole periods only
         m = k == b
-        if m.sum() < 2:
+        if not m.any():
             continue
-        centres.append((b + 0.5) * period_deg)
+        centres.append(angle_deg[m].mean())
         mean.append(F[m].mean())
         peak.append(F[m].max())
     return np.array(centres), np.array(mean), np.array(peak)
@@ -45,21 +46,31 @@ def fig_planet_forces(run, tr, out):
         return
     ps = sets[0]
     carrier = bodies.get(ps["carrier"], {}).get("theta")
-    if carrier is None:
-        out.skip("fig_planet_forces", f"trace.h5 holds no angle of the carrier {ps['carrier']}")
+    ring = bodies.get(ps["ring"], {}).get("theta")
+    if carrier is None or ring is None:
+        out.skip("fig_planet_forces", f"trace.h5 holds no angle of the carrier {ps['carrier']} or the ring {ps['ring']}")
         return
     t = tr.groups["baseline"]["t"]
     win = run["setup"]["windows"]
-    idx, whole = _revolution(t, carrier, win["mid_start_s"], win["mid_end_s"])
-    angle = np.degrees(carrier[idx] - carrier[idx[0]])
-    # a held ring and a turning carrier: Z_r mesh periods per carrier turn (the sun's mesh
-    # rolls Z_s (w_s - w_c), the same rate)
-    period = 360.0 / ps["teeth_ring"]
+    # the ring mesh's phase in mesh cycles, Z_r (theta_c - theta_r) / 2 pi: a held ring's Z_r a
+    # carrier turn, a turning ring's its own (the sun's mesh rolls at the same rate)
+    rel = carrier - ring
+    inside = np.flatnonzero((t >= win["mid_start_s"]) & (t <= win["mid_end_s"]))
+    if len(inside) < 2:
+        out.skip("fig_planet_forces", "the mid window holds no samples")
+        return
+    sense = 1.0 if carrier[inside[-1]] >= carrier[inside[0]] else -1.0  # the carrier may turn backwards
+    if ps["teeth_ring"] * abs(rel[inside[-1]] - rel[inside[0]]) / (2 * np.pi) < 4.0:
+        out.skip("fig_planet_forces", "the mid window holds fewer than four mesh periods (a held carrier, or a slow one)")
+        return
+    idx, whole = _revolution(t, sense * carrier, win["mid_start_s"], win["mid_end_s"])
+    angle = np.degrees(sense * (carrier[idx] - carrier[idx[0]]))
+    cycles = ps["teeth_ring"] * np.abs(rel[idx] - rel[idx[0]]) / (2 * np.pi)
     fig, axes = new_figure(COLUMN_IN, 5.0, 3, 1, squeeze=False)
     for kind, ax in (("sun_planet", axes[0, 0]), ("ring_planet", axes[1, 0])):
         for k, pl in enumerate(ps["planets"]):
             F = np.abs(base[pl[kind]]["F_mesh"][idx]) * 1e-3
-            c, mean, peak = _per_period(angle, F, period)
+            c, mean, peak = _per_period(cycles, angle, F)
             col = PLANET_COLORS[k % 10]
             ax.plot(c, mean, "-", color=col, lw=1.0)
             ax.plot(c, peak, ":", color=col, lw=0.8)
@@ -67,7 +78,7 @@ def fig_planet_forces(run, tr, out):
         ax.set_xlim(0, angle[-1])
     axes[1, 0].set_xlabel("carrier angle over the revolution [deg]")
     ax = axes[2, 0]
-    sel = np.flatnonzero(angle <= 3.0 * period)
+    sel = np.flatnonzero(cycles <= 3.0)
     for k, pl in enumerate(ps["planets"]):
         F = np.abs(base[pl["sun_planet"]]["F_mesh"][idx][sel]) * 1e-3
         ax.plot(angle[sel], F, "-", color=PLANET_COLORS[k % 10], lw=0.9,

@@ -107,27 +107,30 @@ TrialMetrics MetricsOf(const TrialResult& result, const TrialProblem& problem) {
   const SampleRange win = SamplesBetween(w.mid_start_s, w.mid_end_s, problem.sampling, static_cast<long>(result.trace.size()));
   for (std::size_t s = 0; s < d.shafts.size() && s < result.trace.shafts.size(); ++s)
     flat.shafts.push_back(ShaftMetricsOf(d.shafts[s].name, result.trace.shafts[s].torque_N_m, win));
-  // load sharing: per carrier (named by its planetary set where a set added its planets), its
-  // planets' mean sun-planet force (the mesh a planet is the gear of)
+  // load sharing: per planetary set, and per carrier for the planets written out by hand on
+  // it, their planets' mean sun-planet force (the mesh a planet is the gear of)
   for (const auto& carrier : d.bodies) {
-    std::vector<double> means;
-    std::string label = carrier.name;
-    for (const auto& b : d.bearings) {
-      if (b.on != carrier.name) continue;
-      if (!b.set.empty()) label = b.set;
-      for (std::size_t m = 0; m < d.meshes.size() && m < result.trace.meshes.size(); ++m) {
-        if (d.meshes[m].gear != b.body) continue;
-        const auto& F = result.trace.meshes[m].F_mesh_N;
-        double sum = 0.0;
-        for (long k = win.begin; k <= win.end; ++k) sum += F[static_cast<std::size_t>(k)];
-        means.push_back(std::fabs(sum / static_cast<double>(win.count())));
+    std::vector<std::string> groups;  // "" : the hand-written planets; else a set's name
+    for (const auto& b : d.bearings)
+      if (b.on == carrier.name && std::find(groups.begin(), groups.end(), b.set) == groups.end()) groups.push_back(b.set);
+    for (const std::string& group : groups) {
+      std::vector<double> means;
+      for (const auto& b : d.bearings) {
+        if (b.on != carrier.name || b.set != group) continue;
+        for (std::size_t m = 0; m < d.meshes.size() && m < result.trace.meshes.size(); ++m) {
+          if (d.meshes[m].gear != b.body) continue;
+          const auto& F = result.trace.meshes[m].F_mesh_N;
+          double sum = 0.0;
+          for (long k = win.begin; k <= win.end; ++k) sum += F[static_cast<std::size_t>(k)];
+          means.push_back(std::fabs(sum / static_cast<double>(win.count())));
+        }
       }
+      if (means.size() < 2) continue;
+      double total = 0.0, largest = 0.0;
+      for (double v : means) total += v, largest = std::max(largest, v);
+      const double avg = total / static_cast<double>(means.size());
+      flat.load_sharing.push_back({group.empty() ? carrier.name : group, avg > 0.0 ? largest / avg : 1.0});
     }
-    if (means.size() < 2) continue;
-    double total = 0.0, largest = 0.0;
-    for (double v : means) total += v, largest = std::max(largest, v);
-    const double avg = total / static_cast<double>(means.size());
-    flat.load_sharing.push_back({label, avg > 0.0 ? largest / avg : 1.0});
   }
   return flat;
 }

@@ -281,9 +281,7 @@ void ReadSetMesh(Reading* ctx, const std::string& source, const std::map<std::st
 // drivetrain (model/planetary_set.hpp)
 void ReadPlanetarySets(Reading* ctx, const std::string& source, const std::map<std::string, std::string>& assigned,
                        Config* c) {
-  const Key* sets = nullptr;
-  for (const auto& k : Keys())
-    if (k.path == "drivetrain.planetary_sets") sets = &k;
+  const Key* sets = config::FindKey("drivetrain.planetary_sets");
   for (std::size_t i = 0; i < c->drivetrain.planetary_sets.size(); ++i) {
     PlanetarySet& set = c->drivetrain.planetary_sets[i];
     const std::string prefix = "drivetrain.planetary_sets[" + std::to_string(i) + "].";
@@ -608,12 +606,12 @@ void EmitKeys(YAML::Emitter& e, const Config& c, bool for_hash, const std::strin
       continue;
     }
     e << YAML::BeginSeq;
+    // an element with mappings of its own (a planetary set) is a block, the rest one line each
+    const bool block = std::any_of(key.fields.begin(), key.fields.end(),
+                                   [](const Key& f) { return f.FieldName().find('.') != std::string::npos; });
     for (std::size_t i = 0; i < key.size(c); ++i) {
       // what a planetary set added is shown by the set (the hash takes both)
       if (key.generated && key.generated(c, i) && !for_hash) continue;
-      // an element with mappings of its own (a planetary set) is a block, the rest one line each
-      const bool block = std::any_of(key.fields.begin(), key.fields.end(),
-                                     [](const Key& f) { return f.FieldName().find('.') != std::string::npos; });
       if (!block) e << YAML::Flow;
       e << YAML::BeginMap;
       Writer inside(&e);  // a field in a mapping of the element ("planets.count")

@@ -165,12 +165,11 @@ static Json SetupJson(const Config& c) {
       for (const auto& ps : d.planetary_sets) {
         Json planets = Json::array();
         for (std::size_t k = 0; k < static_cast<std::size_t>(ps.planets.count); ++k) {
-          const std::string n = std::to_string(k + 1);
-          planets.push_back({{"body", ps.name + ".planet" + n},
+          planets.push_back({{"body", ps.PlanetName(k)},
                              {"angle_deg", ps.AngleDeg(k)},
                              {"position_error_um", ps.planets.position_error_m.empty() ? 0.0 : ps.planets.position_error_m[k] * 1e6},
-                             {"sun_planet", ps.name + ".sun_planet" + n},
-                             {"ring_planet", ps.name + ".ring_planet" + n},
+                             {"sun_planet", ps.SunMeshName(k)},
+                             {"ring_planet", ps.RingMeshName(k)},
                              {"sun_phase_cycles", ps.SunPhaseCycles(k)},
                              {"ring_phase_cycles", ps.RingPhaseCycles(k)}});
         }

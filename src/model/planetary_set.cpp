@@ -29,22 +29,32 @@ std::string At(std::size_t i, const std::string& key) {
 }
 }  // namespace
 
+double PlanetarySet::AngleRad(std::size_t k) const {
+  if (!planets.angles_rad.empty()) return planets.angles_rad[k];
+  return 2.0 * kPi * static_cast<double>(k) / static_cast<double>(planets.count);
+}
+
 double PlanetarySet::AngleDeg(std::size_t k) const {
   if (!planets.angles_rad.empty()) return planets.angles_rad[k] * 180.0 / kPi;
   return 360.0 * static_cast<double>(k) / static_cast<double>(planets.count);
 }
 
-double PlanetarySet::SunPhaseCycles(std::size_t k) const {
-  if (phasing == Phasing::kInPhase) return 0.0;
-  if (planets.angles_rad.empty()) return EqualSpacingCycles(geometry.teeth_sun, k, planets.count);
-  return Cycles(static_cast<double>(geometry.teeth_sun) * planets.angles_rad[k] / (2.0 * kPi));
+double PlanetarySet::PinRadius() const {
+  return geometry.module_m * static_cast<double>(geometry.teeth_sun + planets.teeth) / 2.0;
 }
 
-double PlanetarySet::RingPhaseCycles(std::size_t k) const {
-  if (phasing == Phasing::kInPhase) return 0.0;
-  if (planets.angles_rad.empty()) return EqualSpacingCycles(-geometry.teeth_ring, k, planets.count);
-  return Cycles(-static_cast<double>(geometry.teeth_ring) * planets.angles_rad[k] / (2.0 * kPi));
+namespace {
+// the phase of planet k's mesh whose teeth roll z per carrier turn (Z_s for the sun's, -Z_r for
+// the ring's): z psi / 2 pi mod 1, exact fractions for equal spacing
+double PhaseCycles(const PlanetarySet& s, std::int64_t z, std::size_t k) {
+  if (s.phasing == PlanetarySet::Phasing::kInPhase) return 0.0;
+  if (s.planets.angles_rad.empty()) return EqualSpacingCycles(z, k, s.planets.count);
+  return Cycles(static_cast<double>(z) * s.planets.angles_rad[k] / (2.0 * kPi));
 }
+}  // namespace
+
+double PlanetarySet::SunPhaseCycles(std::size_t k) const { return PhaseCycles(*this, geometry.teeth_sun, k); }
+double PlanetarySet::RingPhaseCycles(std::size_t k) const { return PhaseCycles(*this, -geometry.teeth_ring, k); }
 
 std::optional<Invalid> CheckPlanetarySet(const DrivetrainParams& p, std::size_t i) {
   const PlanetarySet& s = p.planetary_sets[i];
@@ -57,9 +67,8 @@ std::optional<Invalid> CheckPlanetarySet(const DrivetrainParams& p, std::size_t 
   for (std::size_t j = 0; j < i; ++j)
     if (p.planetary_sets[j].name == s.name) return Invalid{At(i, "name"), "'" + s.name + "' names two planetary sets"};
   // the names the set gives must be free among the user's bodies and meshes
-  for (std::size_t k = 1; k <= static_cast<std::size_t>(std::max<std::int64_t>(s.planets.count, 0)); ++k) {
-    const std::string n = std::to_string(k);
-    for (const std::string& given : {s.name + ".planet" + n, s.name + ".sun_planet" + n, s.name + ".ring_planet" + n}) {
+  for (std::size_t k = 0; k < static_cast<std::size_t>(std::max<std::int64_t>(s.planets.count, 0)); ++k) {
+    for (const std::string& given : {s.PlanetName(k), s.SunMeshName(k), s.RingMeshName(k)}) {
       for (const auto& b : p.bodies)
         if (b.set.empty() && b.name == given)
           return Invalid{At(i, "name"), "the set names its planet " + given + ", which drivetrain.bodies already names"};
@@ -76,13 +85,12 @@ std::optional<Invalid> CheckPlanetarySet(const DrivetrainParams& p, std::size_t 
                    "the ring's teeth must be Z_s + 2 Z_p = " + std::to_string(s.geometry.teeth_sun + 2 * s.planets.teeth) +
                        " for the planets to mesh with the sun and the ring on one pin radius (standard gears, "
                        "no profile shift), got " + std::to_string(s.geometry.teeth_ring)};
+  // two planets closer than their tip circles' diameter would overlap
+  const double r_c = s.PinRadius(), tip = s.geometry.module_m * (static_cast<double>(s.planets.teeth) + 2.0);
   if (!s.planets.angles_rad.empty()) {
     if (s.planets.angles_rad.size() != n)
       return Invalid{At(i, "planets.angles_deg"), "gives " + std::to_string(s.planets.angles_rad.size()) +
                                                       " angles for " + std::to_string(n) + " planets"};
-    // two planets closer than their tip circles' diameter would overlap
-    const double r_c = s.geometry.module_m * static_cast<double>(s.geometry.teeth_sun + s.planets.teeth) / 2.0;
-    const double tip = s.geometry.module_m * (static_cast<double>(s.planets.teeth) + 2.0);
     for (std::size_t a = 0; a < n; ++a)
       for (std::size_t b = a + 1; b < n; ++b) {
         const double d = 2.0 * r_c * std::fabs(std::sin(0.5 * (s.planets.angles_rad[a] - s.planets.angles_rad[b])));
@@ -93,8 +101,6 @@ std::optional<Invalid> CheckPlanetarySet(const DrivetrainParams& p, std::size_t 
                              "diameter m (Z_p + 2) = " + std::to_string(tip * 1e3) + " mm"};
       }
   } else {
-    const double r_c = s.geometry.module_m * static_cast<double>(s.geometry.teeth_sun + s.planets.teeth) / 2.0;
-    const double tip = s.geometry.module_m * (static_cast<double>(s.planets.teeth) + 2.0);
     if (n > 1 && 2.0 * r_c * std::sin(kPi / static_cast<double>(n)) < tip)
       return Invalid{At(i, "planets.count"), std::to_string(n) + " equally spaced planets overlap: neighbouring pins " +
                                                  std::to_string(2e3 * r_c * std::sin(kPi / static_cast<double>(n))) +
@@ -115,8 +121,7 @@ void ExpandPlanetarySets(DrivetrainParams* p) {
   for (std::size_t i = 0; i < p->planetary_sets.size(); ++i) {
     const PlanetarySet& s = p->planetary_sets[i];
     if (CheckPlanetarySet(*p, i)) continue;  // DrivetrainParams::Check names what is wrong
-    const double m = s.geometry.module_m, alpha = s.geometry.pressure_angle_rad;
-    const double r_c = m * static_cast<double>(s.geometry.teeth_sun + s.planets.teeth) / 2.0;
+    const double m = s.geometry.module_m, alpha = s.geometry.pressure_angle_rad, r_c = s.PinRadius();
     auto with_geometry = [&](GearParams g, std::int64_t z_pinion, std::int64_t z_gear) {
       g.module_m = m;
       g.teeth_pinion = static_cast<int>(z_pinion);
@@ -127,9 +132,8 @@ void ExpandPlanetarySets(DrivetrainParams* p) {
     const GearParams sun_mesh = with_geometry(s.sun_planet, s.geometry.teeth_sun, s.planets.teeth);
     const GearParams ring_mesh = with_geometry(s.ring_planet, s.planets.teeth, s.geometry.teeth_ring);
     for (std::size_t k = 0; k < static_cast<std::size_t>(s.planets.count); ++k) {
-      const std::string planet = s.name + ".planet" + std::to_string(k + 1);
-      const double psi = s.planets.angles_rad.empty() ? 2.0 * kPi * static_cast<double>(k) / static_cast<double>(s.planets.count)
-                                                      : s.planets.angles_rad[k];
+      const std::string planet = s.PlanetName(k);
+      const double psi = s.AngleRad(k);
       p->bodies.push_back({planet, s.planets.inertia_kg_m2, s.planets.mass_kg, s.name});
       DrivetrainBearing b;
       b.body = planet;
@@ -142,7 +146,7 @@ void ExpandPlanetarySets(DrivetrainParams* p) {
       b.set = s.name;
       p->bearings.push_back(b);
       DrivetrainMesh sun;
-      sun.name = s.name + ".sun_planet" + std::to_string(k + 1);
+      sun.name = s.SunMeshName(k);
       sun.pinion = s.sun;
       sun.gear = planet;
       sun.line_of_action_rad = psi - alpha + 0.5 * kPi;
@@ -151,7 +155,7 @@ void ExpandPlanetarySets(DrivetrainParams* p) {
       sun.set = s.name;
       p->meshes.push_back(sun);
       DrivetrainMesh ring;
-      ring.name = s.name + ".ring_planet" + std::to_string(k + 1);
+      ring.name = s.RingMeshName(k);
       ring.pinion = planet;
       ring.gear = s.ring;
       ring.line_of_action_rad = psi + alpha - 0.5 * kPi;

@@ -48,11 +48,18 @@ struct PlanetarySet {
   GearParams sun_planet, ring_planet;
   enum class Phasing { kAuto, kInPhase } phasing = Phasing::kAuto;
 
-  // planet k's angle psi_k in degrees, k from 0 (equally spaced: 360 k / N)
+  // planet k's angle psi_k, k from 0 (equally spaced: 2 pi k / N; in degrees 360 k / N)
+  double AngleRad(std::size_t k) const;
   double AngleDeg(std::size_t k) const;
+  // the radius of the planets' pins, m (Z_s + Z_p) / 2
+  double PinRadius() const;
   // the mesh phases gamma (mesh cycles, in [0, 1)) of planet k's sun and ring meshes
   double SunPhaseCycles(std::size_t k) const;
   double RingPhaseCycles(std::size_t k) const;
+  // the names the set gives planet k (from 0): "<set>.planet<k+1>", its two meshes
+  std::string PlanetName(std::size_t k) const { return name + ".planet" + std::to_string(k + 1); }
+  std::string SunMeshName(std::size_t k) const { return name + ".sun_planet" + std::to_string(k + 1); }
+  std::string RingMeshName(std::size_t k) const { return name + ".ring_planet" + std::to_string(k + 1); }
 };
 
 // set i's own rules (its bodies are the user's, three distinct; teeth, counts, angles), by

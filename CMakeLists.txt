@@ -115,6 +115,8 @@ add_library(gearilc
   src/experiments/batch.cpp
   src/experiments/compare.cpp
   src/experiments/modes.cpp
+  src/experiments/sensitivity.cpp
+  src/experiments/sobol_sequence.cpp
   src/experiments/sweep.cpp
   src/experiments/calibrate.cpp
   src/io/keys.cpp
@@ -125,6 +127,7 @@ add_library(gearilc
   src/io/trace_h5.cpp
   src/io/trace_csv.cpp
   src/io/batch_folder.cpp
+  src/io/sensitivity_folder.cpp
   src/io/sweep_folder.cpp
   src/io/calibration_files.cpp
   src/io/summary_json.cpp
@@ -224,7 +227,9 @@ add_executable(gearsim
   apps/gearsim/cmd_run.cpp
   apps/gearsim/cmd_ablate.cpp
   apps/gearsim/cmd_perturb.cpp
+  apps/gearsim/cmd_sensitivity.cpp
   apps/gearsim/cmd_sweep.cpp
+  apps/gearsim/sweep_batch.cpp
   apps/gearsim/cmd_calibrate.cpp
   apps/gearsim/cmd_merge.cpp
   apps/gearsim/cmd_compare.cpp

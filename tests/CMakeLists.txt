@@ -53,6 +53,8 @@ add_executable(gearsim_tests
   experiments/modes_test.cpp
   experiments/own_gear_test.cpp
   experiments/control_test.cpp
+  experiments/sensitivity_test.cpp
+  experiments/sobol_sequence_test.cpp
   experiments/sweep_test.cpp
   experiments/calibrate_test.cpp
   io/keys_test.cpp
@@ -61,6 +63,7 @@ add_executable(gearsim_tests
   io/key_docs_test.cpp
   io/nominal_test.cpp
   io/batch_folder_test.cpp
+  io/sensitivity_folder_test.cpp
   io/sweep_folder_test.cpp
   io/calibration_files_test.cpp
   io/output_stage_test.cpp

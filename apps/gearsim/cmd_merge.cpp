@@ -1,10 +1,11 @@
-// gearsim merge DIR... : combine the outputs of perturb or sweep shards into the whole batch
+// gearsim merge DIR... : combine the outputs of perturb, sweep or sensitivity shards into the whole batch
 
 #include <filesystem>
 
 #include "common.hpp"
 #include "gearilc/io/batch_folder.hpp"
 #include "gearilc/io/output_stage.hpp"
+#include "gearilc/io/sensitivity_folder.hpp"
 #include "gearilc/io/sweep_folder.hpp"
 
 namespace gearsim {
@@ -31,8 +32,11 @@ void Merge(const MergeOptions& opt) {
     } catch (const BatchMismatch& e) {
       throw CommandError{kExitBadInput, e.what()};
     }
-    // a complete sweep folder: journal, sweep.csv, summary.json
-    io::OutputStage stage(opt.out, "sweep", io::OutputStage::Mode::kReplace, opt.force);
+    // a complete sweep folder: journal, sweep.csv, summary.json; a sensitivity study's has
+    // samples.csv and its indices instead of sweep.csv
+    const std::string command = m.summary.value("command", std::string("sweep"));
+    const bool study = command == "sensitivity";
+    io::OutputStage stage(opt.out, command, io::OutputStage::Mode::kReplace, opt.force);
     std::size_t points = 0;
     for (const auto& item : m.items) {
       char name[40];
@@ -40,10 +44,20 @@ void Merge(const MergeOptions& opt) {
       stage.WriteText(name, io::Json{{"batch", m.key}, {"record", io::SweepItemToJson(item)}}.dump(1) + "\n");
       points += item.points.size();
     }
-    stage.WriteText("sweep.csv", m.csv);
+    if (study) {
+      const SweepSpec spec = io::SweepSpecFromJson(m.summary.at("sweep"));
+      const auto all = io::PointsOf(m.items);
+      const auto indices = AnalyzeSweep(spec, all);
+      m.summary["sensitivity"] = io::SensitivityJson(*spec.design, indices);
+      stage.WriteText("samples.csv", io::SamplesCsv(spec, all));
+      stage.WriteText("indices.csv", io::IndicesCsv(*spec.design, indices));
+    } else {
+      stage.WriteText("sweep.csv", m.csv);
+    }
     stage.WriteText("summary.json", m.summary.dump(2) + "\n");
     stage.Commit();
-    std::printf("gearsim merge: %zu sweep points from %zu folders -> %s\n", points, opt.dirs.size(), opt.out.c_str());
+    std::printf("gearsim merge: %zu %s from %zu folders -> %s%s\n", points, study ? "sensitivity rows" : "sweep points",
+                opt.dirs.size(), opt.out.c_str(), study ? "/indices.csv" : "");
     return;
   }
   io::MergedBatch m;
@@ -70,7 +84,7 @@ void Merge(const MergeOptions& opt) {
 
 void SetupMerge(CLI::App& app) {
   auto opt = std::make_shared<MergeOptions>();
-  auto* cmd = app.add_subcommand("merge", "Combine perturb or sweep shard folders into the folder of the whole batch");
+  auto* cmd = app.add_subcommand("merge", "Combine perturb, sweep or sensitivity shard folders into the folder of the whole batch");
   cmd->add_option("dirs", opt->dirs, "shard output folders")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--out", opt->out, "output folder (absent, empty, or an earlier merge's)")->capture_default_str();
   AddForceFlag(cmd, &opt->force);

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "common.hpp"
+#include "sweep_batch.hpp"
 #include "gearilc/io/keys.hpp"
 #include "gearilc/io/nominal.hpp"
 #include "gearilc/io/batch_folder.hpp"
@@ -32,34 +33,6 @@ struct SweepCmdOptions {
   std::string out = "out/sweep";
   bool force = false;
 };
-
-[[noreturn]] void Bad(const std::string& flag, const std::string& text, const std::string& msg) {
-  throw CommandError{kExitBadInput, flag + " " + text + ": " + msg};
-}
-
-double Number(const std::string& flag, const std::string& text, const std::string& s) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) Bad(flag, text, "'" + s + "' is not a number");
-  return v;
-}
-
-// the key must be a numeric key of the table ("stiffness.harmonics[1].phase_rad" included)
-gearilc::SweepAxis Axis(const std::string& flag, const std::string& text) {
-  using gearilc::config::Kind;
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) Bad(flag, text, "expected KEY=...");
-  gearilc::SweepAxis a;
-  a.key = text.substr(0, eq);
-  const auto path = gearilc::config::ParseKeyPath(a.key);
-  if (!path) Bad(flag, text, "'" + a.key + "' is not a key path (an unclosed '[' or an index that is not a number)");
-  const auto* key = gearilc::config::FindKey(path->table_path);
-  if (!key) Bad(flag, text, "'" + a.key + "' is not a config key (gearsim keys lists them)");
-  if (key->kind != Kind::kNumber && key->kind != Kind::kInteger)
-    Bad(flag, text, "'" + a.key + "' is not a numeric key");
-  a.integer = key->kind == Kind::kInteger;
-  return a;
-}
 
 gearilc::SweepAxis Range(const std::string& text) {
   const std::string flag = "--param";
@@ -169,60 +142,19 @@ void Sweep(const SweepCmdOptions& opt) {
                                                : std::to_string(spec.Points())) +
                                           "): sweep fewer keys or fewer values, or shard it as several sweeps"};
   }
-  const auto [si, sn] = ParseShard(opt.shard);
-
-  // the config: read once; a point is the same text with its --set assignments on top,
-  // exactly as `gearsim run --set KEY=VALUE` would load it. The header and the journal's key
-  // take the first point's config (a swept key may be one the file lacks)
-  const Config base = LoadOrFail(opt.config, spec.OverridesAt(0));
-  std::string text;
-  if (!opt.config.path.empty() && opt.config.path != "-") {
-    std::ifstream in(opt.config.path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    text = ss.str();
-  } else if (opt.config.path == "-") {
-    throw CommandError{kExitBadInput, "sweep: the config cannot come from standard input (each point reads it)"};
-  }
-  const ProblemMaker make = [&](const std::vector<std::string>& point) {
-    std::vector<std::string> all = opt.config.sets;
-    all.insert(all.end(), point.begin(), point.end());
-    return opt.config.path.empty() ? LoadNominalConfig(all) : LoadConfigFromString(text, opt.config.path, all);
-  };
-  // the points' configs are checked before anything runs: a bad value is exit 2 at once
-  for (long p : PointsToCheck(spec)) {
-    try {
-      (void)make(spec.OverridesAt(p));
-    } catch (const ConfigError& e) {
-      throw CommandError{kExitBadInput, std::string("sweep point ") + std::to_string(p) + ": " + e.what()};
-    }
-  }
-
-  EngineOptions e;
-  e.items = spec.Items();
-  e.jobs = opt.jobs > 0 ? opt.jobs : UsableCores();
-  e.shard_index = si;
-  e.shard_count = sn;
-  io::OutputStage stage(opt.out, "sweep", io::OutputStage::Mode::kInPlace, opt.force);
-  const std::string key = io::SweepKey(ConfigHash(base), spec, kVersion);
-  try {
-    (void)io::SweepJournal(opt.out, key).Load();  // this sweep's journal, or refused untouched
-  } catch (const BatchMismatch& err) {
-    if (!opt.force) throw CommandError{kExitBadInput, std::string(err.what()) + " (or --force to start it afresh)"};
-    std::fprintf(stderr, "gearsim: --force: %s held another sweep; starting afresh\n", opt.out.c_str());
-    stage.Clear();
-  }
-  io::RemoveCompletionMark(opt.out);
-  Progress progress("sweep", spec.continuation == Continuation::kNone ? "points" : "branches");
-  e.on_progress = [&](long d, long t, long r) { progress(d, t, r); };
-  EngineRun<SweepItem> run;
-  try {
-    io::SweepJournal journal(opt.out, key);
-    run = RunItems<SweepItem>(e, &journal, [&](long i) { return RunSweepItem(make, spec, i); });
-  } catch (const BatchMismatch& err) {
-    throw CommandError{kExitBadInput, err.what()};
-  }
-  const auto points = io::PointsOf(run.records);
+  SweepBatchOptions bo;
+  bo.config = opt.config;
+  bo.jobs = opt.jobs;
+  bo.shard = opt.shard;
+  bo.out = opt.out;
+  bo.force = opt.force;
+  bo.unit = spec.continuation == Continuation::kNone ? "points" : "branches";
+  SweepBatch batch = RunSweepBatch(bo, spec, PointsToCheck(spec));
+  const auto& points = batch.points;
+  const auto& run = batch.run;
+  const Config& base = batch.base;
+  io::OutputStage& stage = *batch.stage;
+  const int sn = batch.shard_count;
   const io::Json summary =
       io::SweepSummary(io::SummaryHeader(Invoked("sweep"), base), spec, sn > 1 ? opt.shard : std::string(), points, run.wall_s);
   stage.WriteText("sweep.csv", io::SweepCsv(spec, points));
@@ -262,7 +194,7 @@ void Sweep(const SweepCmdOptions& opt) {
   for (const auto& p : points) failed += p.failed ? 1 : 0;
   std::printf("gearsim sweep %s: %zu points (%ld items, %ld resumed) in %.1f s wall with %d jobs -> %s/sweep.csv\n",
               ConfigLabel(opt.config).c_str(), points.size(), static_cast<long>(run.records.size()), run.resumed,
-              run.wall_s, e.jobs, opt.out.c_str());
+              run.wall_s, batch.jobs, opt.out.c_str());
   if (failed) std::printf("%ld points failed (the solver's reports are in sweep.csv)\n", failed);
   if (!points.empty() && failed == static_cast<long>(points.size()))
     throw CommandError{kExitSolver, "every point failed (the solver's reports are in " + opt.out + "/sweep.csv)"};

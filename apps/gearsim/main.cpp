@@ -204,6 +204,7 @@ int gearsim::Main(int argc, char** argv) {
   gearsim::SetupCompare(app);
   gearsim::SetupModes(app);
   gearsim::SetupSweep(app);
+  gearsim::SetupSensitivity(app);
   gearsim::SetupCalibrate(app);
   gearsim::SetupMerge(app);
   gearsim::SetupKeys(app);

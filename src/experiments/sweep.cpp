@@ -8,7 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
+#include <stdexcept>
 
 #include "gearilc/config/error.hpp"
 #include "gearilc/experiments/learning.hpp"
@@ -17,6 +19,7 @@
 namespace gearilc {
 
 long SweepSpec::Points() const {
+  if (design) return design->Rows();
   // checked: four axes of 65536 values are 2^64 points, which a long would wrap to 0
   long n = 1;
   for (const auto& a : axes)
@@ -33,6 +36,7 @@ long SweepSpec::Items() const {
 }
 
 std::vector<double> SweepSpec::ValuesAt(long p) const {
+  if (design) return design->Row(p);
   std::vector<double> v(axes.size());
   for (std::size_t i = axes.size(); i-- > 0;) {
     const long n = static_cast<long>(axes[i].values.size());
@@ -53,6 +57,61 @@ std::vector<std::string> SweepSpec::OverridesAt(long p) const {
     o.push_back(axes[i].key + "=" + buf);
   }
   return o;
+}
+
+const char* const kSweepFigures[10] = {"dte_ac_rms_um",       "mesh_force_ac_rms_kN",       "dte_p2p_um",
+                                      "mesh_force_p2p_kN",   "mesh_force_peak_kN",         "contact_loss_pct",
+                                      "reengagements",       "impacts_in_window",          "impact_velocity_max_m_per_s",
+                                      "impact_energy_max_J"};
+
+PointOutputs OutputsOf(const SweepSpec& spec, const std::vector<SweepPoint>& points) {
+  PointOutputs out;
+  // the mesh names of a point that ran, as sweep.csv takes them
+  std::vector<std::string> meshes;
+  for (const auto& p : points)
+    if (!p.failed && !p.metrics.meshes.empty()) {
+      for (const auto& mm : p.metrics.meshes) meshes.push_back(mm.name);
+      break;
+    }
+  using Get = std::function<double(const SweepPoint&)>;
+  std::vector<Get> get;
+  auto add = [&](std::string name, Get g) {
+    out.names.push_back(std::move(name));
+    get.push_back(std::move(g));
+  };
+  for (const char* f : kSweepFigures) add(f, [f](const SweepPoint& p) { return MetricByName(p.metrics, f).value_or(0.0); });
+  for (std::size_t i = 0; i < meshes.size(); ++i)
+    for (const char* f : kSweepFigures)
+      add(meshes[i] + "." + f, [i, f](const SweepPoint& p) {
+        return i < p.metrics.meshes.size() ? MetricByName(p.metrics.meshes[i].metrics, f).value_or(0.0) : 0.0;
+      });
+  for (int k = 0; k < kSweepOrders; ++k)
+    add("dte_order_" + std::to_string(k + 1) + "_um", [k](const SweepPoint& p) { return p.dte_order_um[static_cast<std::size_t>(k)]; });
+  for (int k = 0; k < kSweepOrders; ++k)
+    add("force_order_" + std::to_string(k + 1) + "_kN", [k](const SweepPoint& p) { return p.force_order_kN[static_cast<std::size_t>(k)]; });
+  if (spec.learning) {
+    add("selected_dte_ac_rms_um", [](const SweepPoint& p) { return p.selected.dte_ac_rms_um; });
+    add("selected_mesh_force_ac_rms_kN", [](const SweepPoint& p) { return p.selected.mesh_force_ac_rms_kN; });
+    add("selected_contact_loss_pct", [](const SweepPoint& p) { return p.selected.contact_loss_pct; });
+    add("selected_reengagements", [](const SweepPoint& p) { return static_cast<double>(p.selected.reengagements); });
+    add("dte_suppression_pct", [](const SweepPoint& p) { return p.dte_suppression_pct; });
+    add("force_suppression_pct", [](const SweepPoint& p) { return p.force_suppression_pct; });
+  }
+  out.values.assign(out.names.size(), std::vector<double>(points.size(), 0.0));
+  for (std::size_t q = 0; q < points.size(); ++q) {
+    out.failed.push_back(points[q].failed);
+    if (points[q].failed) continue;
+    for (std::size_t n = 0; n < get.size(); ++n) out.values[n][q] = get[n](points[q]);
+  }
+  return out;
+}
+
+std::vector<OutputIndices> AnalyzeSweep(const SweepSpec& spec, const std::vector<SweepPoint>& points) {
+  if (!spec.design) throw std::logic_error("AnalyzeSweep: a sweep without a design");
+  const PointOutputs o = OutputsOf(spec, points);
+  std::vector<OutputIndices> out;
+  for (std::size_t n = 0; n < o.names.size(); ++n) out.push_back(Analyze(*spec.design, o.names[n], o.values[n], o.failed));
+  return out;
 }
 
 namespace {

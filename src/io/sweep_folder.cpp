@@ -127,10 +127,39 @@ Json ReadSummary(const std::string& dir) {
 
 }  // namespace
 
+Json DesignToJson(const SensitivityDesign& d) {
+  Json params = Json::array();
+  for (const auto& p : d.params)
+    params.push_back({{"key", p.key}, {"min", p.min}, {"max", p.max}, {"log", p.log}, {"integer", p.integer}});
+  Json j{{"method", SensitivityMethodName(d.method)}, {"params", params}, {"samples", d.samples},
+         {"rows", d.Rows()}, {"rows_per_block", d.RowsPerBlock()}, {"seed", d.seed},
+         {"resamples", d.resamples}, {"conf_level", d.conf_level}};
+  if (d.method == SensitivityMethod::kSobol) j["second_order"] = d.second_order;
+  else j["levels"] = d.levels;
+  return j;
+}
+
+SensitivityDesign DesignFromJson(const Json& j) {
+  SensitivityDesign d;
+  d.method = j.at("method").get<std::string>() == "morris" ? SensitivityMethod::kMorris : SensitivityMethod::kSobol;
+  for (const auto& p : j.at("params"))
+    d.params.push_back({p.at("key").get<std::string>(), p.at("min").get<double>(), p.at("max").get<double>(),
+                        p.at("log").get<bool>(), p.at("integer").get<bool>()});
+  d.samples = j.at("samples");
+  d.seed = j.at("seed");
+  d.resamples = j.at("resamples");
+  d.conf_level = j.at("conf_level");
+  if (d.method == SensitivityMethod::kSobol) d.second_order = j.at("second_order");
+  else d.levels = j.at("levels");
+  return d;
+}
+
 Json SweepSpecToJson(const SweepSpec& s) {
   Json axes = Json::array();
   for (const auto& a : s.axes) axes.push_back({{"key", a.key}, {"values", a.values}, {"integer", a.integer}});
-  return {{"axes", axes}, {"learning", s.learning}, {"continuation", ContinuationName(s.continuation)}};
+  Json j{{"axes", axes}, {"learning", s.learning}, {"continuation", ContinuationName(s.continuation)}};
+  if (s.design) j["design"] = DesignToJson(*s.design);
+  return j;
 }
 
 SweepSpec SweepSpecFromJson(const Json& j) {
@@ -139,6 +168,7 @@ SweepSpec SweepSpecFromJson(const Json& j) {
     s.axes.push_back({a.at("key").get<std::string>(), a.at("values").get<std::vector<double>>(), a.at("integer").get<bool>()});
   s.learning = j.at("learning");
   s.continuation = ContinuationFrom(j.at("continuation").get<std::string>());
+  if (j.contains("design")) s.design = DesignFromJson(j.at("design"));
   return s;
 }
 
@@ -285,7 +315,8 @@ bool IsSweepFolder(const std::string& dir) {
   std::ifstream in((fs::path(dir) / "summary.json").string());
   if (!in) return fs::exists(fs::path(dir) / "items");
   try {
-    return Json::parse(in).value("command", std::string()) == "sweep";
+    const std::string c = Json::parse(in).value("command", std::string());
+    return c == "sweep" || c == "sensitivity";
   } catch (const std::exception&) {
     return false;
   }
@@ -300,8 +331,9 @@ MergedSweep MergeSweepFolders(const std::vector<std::string>& dirs, const Invoca
   std::map<long, SweepItem> all;
   for (const auto& dir : dirs) {
     const Json s = ReadSummary(dir);
-    if (s.value("command", std::string()) != "sweep")
-      throw BatchMismatch(dir + ": the summary of a '" + s.value("command", std::string("?")) + "' folder, not of a sweep");
+    if (s.value("command", std::string()) != first.value("command", std::string()))
+      throw BatchMismatch(dir + ": the summary of a '" + s.value("command", std::string("?")) + "' folder, not of a " +
+                          first.value("command", std::string("sweep")));
     if (s.at("config_hash") != hash || s.at("gearsim_version") != version ||
         SweepSpecToJson(SweepSpecFromJson(s.at("sweep"))).dump() != SweepSpecToJson(spec).dump())
       throw BatchMismatch(dir + ": the config hash, the sweep or the gearsim version differs from " + dirs.front() +
@@ -331,7 +363,7 @@ MergedSweep MergeSweepFolders(const std::vector<std::string>& dirs, const Invoca
     for (const auto& p : it.points) wall += p.wall_s;
   Json header = first;
   for (const char* k : {"sweep", "points", "points_completed", "points_failed", "wall_s"}) header.erase(k);
-  header["invocation"] = SummaryHeader(Invocation{"sweep", inv.argv}, "", "", {}).at("invocation");
+  header["invocation"] = SummaryHeader(Invocation{first.value("command", std::string("sweep")), inv.argv}, "", "", {}).at("invocation");
   MergedSweep m;
   const auto points = PointsOf(items);
   m.summary = SweepSummary(header, spec, "", points, wall);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gearilc/experiments/problem.hpp"
+#include "gearilc/experiments/sensitivity.hpp"
 #include "gearilc/metrics/metrics.hpp"
 
 namespace gearilc {
@@ -28,6 +29,9 @@ struct SweepSpec {
   std::vector<SweepAxis> axes;  // the grid: the last axis varies fastest
   bool learning = false;        // per point the CF-ILC learning, not one uncontrolled trial
   Continuation continuation = Continuation::kNone;
+  // a sensitivity study: the points are the design's rows, not a grid (the axes name the
+  // keys, their values empty)
+  std::optional<SensitivityDesign> design;
 
   long Points() const;  // the grid's size (LONG_MAX when it would overflow a long)
   long Items() const;   // engine items: points, or branches with continuation
@@ -54,6 +58,20 @@ struct SweepPoint {
   double dte_suppression_pct = 0, force_suppression_pct = 0;
   double wall_s = 0;  // not part of any figure
 };
+
+// the figures of the points by name, in sweep.csv's column order (a drivetrain's meshes as
+// "<mesh>.<figure>"; the trade-off trial's with --learning): the outputs of a sensitivity
+// study. failed[p]: point p has no figures (its values are 0)
+struct PointOutputs {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> values;  // per name, per point
+  std::vector<bool> failed;
+};
+PointOutputs OutputsOf(const SweepSpec& spec, const std::vector<SweepPoint>& points);
+// a sensitivity study's indices, one entry per output of OutputsOf (spec.design set)
+std::vector<OutputIndices> AnalyzeSweep(const SweepSpec& spec, const std::vector<SweepPoint>& points);
+// the ten window figures a sweep keeps of a trial (and of each mesh), in order
+extern const char* const kSweepFigures[10];
 
 // one engine item: one point, or a whole continuation branch
 struct SweepItem {

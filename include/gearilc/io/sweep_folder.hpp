@@ -16,6 +16,8 @@ Json SweepItemToJson(const SweepItem& item);
 SweepItem SweepItemFromJson(const Json& j);
 Json SweepSpecToJson(const SweepSpec& spec);
 SweepSpec SweepSpecFromJson(const Json& j);
+Json DesignToJson(const SensitivityDesign& d);
+SensitivityDesign DesignFromJson(const Json& j);
 
 // the identity every stored item must match: the config hash, the spec and the version
 std::string SweepKey(const std::string& config_hash, const SweepSpec& spec, const std::string& version);
@@ -46,7 +48,8 @@ struct MergedSweep {
   std::vector<SweepItem> items;
 };
 MergedSweep MergeSweepFolders(const std::vector<std::string>& dirs, const Invocation& inv);
-// whether a folder's summary is a sweep's
+// whether a folder's summary is a sweep's (or a sensitivity study's, which is a sweep over
+// its design's rows)
 bool IsSweepFolder(const std::string& dir);
 
 }  // namespace gearilc::io

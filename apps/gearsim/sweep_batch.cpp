@@ -1,0 +1,102 @@
+#include "sweep_batch.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "gearilc/io/batch_folder.hpp"
+#include "gearilc/io/keys.hpp"
+#include "gearilc/io/nominal.hpp"
+#include "gearilc/io/sweep_folder.hpp"
+#include "gearilc/version.hpp"
+
+namespace gearsim {
+
+[[noreturn]] void Bad(const std::string& flag, const std::string& text, const std::string& msg) {
+  throw CommandError{kExitBadInput, flag + " " + text + ": " + msg};
+}
+
+double Number(const std::string& flag, const std::string& text, const std::string& s) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) Bad(flag, text, "'" + s + "' is not a number");
+  return v;
+}
+
+// the key must be a numeric key of the table ("stiffness.harmonics[1].phase_rad" included)
+gearilc::SweepAxis Axis(const std::string& flag, const std::string& text) {
+  using gearilc::config::Kind;
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) Bad(flag, text, "expected KEY=...");
+  gearilc::SweepAxis a;
+  a.key = text.substr(0, eq);
+  const auto path = gearilc::config::ParseKeyPath(a.key);
+  if (!path) Bad(flag, text, "'" + a.key + "' is not a key path (an unclosed '[' or an index that is not a number)");
+  const auto* key = gearilc::config::FindKey(path->table_path);
+  if (!key) Bad(flag, text, "'" + a.key + "' is not a config key (gearsim keys lists them)");
+  if (key->kind != Kind::kNumber && key->kind != Kind::kInteger)
+    Bad(flag, text, "'" + a.key + "' is not a numeric key");
+  a.integer = key->kind == Kind::kInteger;
+  return a;
+}
+
+SweepBatch RunSweepBatch(const SweepBatchOptions& opt, const gearilc::SweepSpec& spec, const std::vector<long>& checks) {
+  using namespace gearilc;
+  SweepBatch b;
+  std::tie(b.shard_index, b.shard_count) = ParseShard(opt.shard);
+  // the config: read once; a point is the same text with its --set assignments on top,
+  // exactly as `gearsim run --set KEY=VALUE` would load it. The header and the journal's key
+  // take the first point's config (a swept key may be one the file lacks)
+  b.base = LoadOrFail(opt.config, spec.OverridesAt(0));
+  std::string text;
+  if (!opt.config.path.empty() && opt.config.path != "-") {
+    std::ifstream in(opt.config.path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  } else if (opt.config.path == "-") {
+    throw CommandError{kExitBadInput, opt.command + ": the config cannot come from standard input (each point reads it)"};
+  }
+  const ProblemMaker make = [&opt, text](const std::vector<std::string>& point) {
+    std::vector<std::string> all = opt.config.sets;
+    all.insert(all.end(), point.begin(), point.end());
+    return opt.config.path.empty() ? LoadNominalConfig(all) : LoadConfigFromString(text, opt.config.path, all);
+  };
+  // the points' configs are checked before anything runs: a bad value is exit 2 at once
+  for (long p : checks) {
+    try {
+      (void)make(spec.OverridesAt(p));
+    } catch (const ConfigError& e) {
+      throw CommandError{kExitBadInput, opt.command + " point " + std::to_string(p) + ": " + e.what()};
+    }
+  }
+
+  EngineOptions e;
+  e.items = spec.Items();
+  e.jobs = b.jobs = opt.jobs > 0 ? opt.jobs : UsableCores();
+  e.shard_index = b.shard_index;
+  e.shard_count = b.shard_count;
+  b.stage = std::make_unique<io::OutputStage>(opt.out, opt.command, io::OutputStage::Mode::kInPlace, opt.force);
+  const std::string key = io::SweepKey(ConfigHash(b.base), spec, kVersion);
+  try {
+    (void)io::SweepJournal(opt.out, key).Load();  // this sweep's journal, or refused untouched
+  } catch (const BatchMismatch& err) {
+    if (!opt.force) throw CommandError{kExitBadInput, std::string(err.what()) + " (or --force to start it afresh)"};
+    std::fprintf(stderr, "gearsim: --force: %s held another %s; starting afresh\n", opt.out.c_str(), opt.command.c_str());
+    b.stage->Clear();
+  }
+  io::RemoveCompletionMark(opt.out);
+  Progress progress(opt.command, opt.unit);
+  e.on_progress = [&](long d, long t, long r) { progress(d, t, r); };
+  try {
+    io::SweepJournal journal(opt.out, key);
+    b.run = RunItems<SweepItem>(e, &journal, [&](long i) { return RunSweepItem(make, spec, i); });
+  } catch (const BatchMismatch& err) {
+    throw CommandError{kExitBadInput, err.what()};
+  }
+  b.points = io::PointsOf(b.run.records);
+  return b;
+}
+
+}  // namespace gearsim

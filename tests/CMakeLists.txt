@@ -155,6 +155,10 @@ if(GEARSIM_PYTHON)
   # every command's summary.json against docs/summary.schema.json
   add_test(NAME sweep_cli
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/sweep_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+  # global sensitivity against SALib (a test-only PyPI reference; skipped without it)
+  add_test(NAME sensitivity_cli
+    COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/sensitivity_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sensitivity_cli PROPERTIES SKIP_RETURN_CODE 77)
   # several channels end to end: u_exec/<actuator> in trace.h5 within bounds, joint acceptance
   add_test(NAME multichannel_cli
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/multichannel_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})

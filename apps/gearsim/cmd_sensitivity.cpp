@@ -144,7 +144,9 @@ void RunIshigami(const SensitivityCmdOptions& opt, const gearilc::SensitivityDes
   }
   const std::vector<OutputIndices> indices = {Analyze(d, "y", y, std::vector<bool>(y.size(), false))};
   io::OutputStage stage(opt.out, "sensitivity", io::OutputStage::Mode::kReplace, opt.force);
-  io::Json summary = io::SummaryHeader(Invoked("sensitivity"), "", "", {});
+  // the model stands in for a config: its source names it, its hash covers its constants
+  const std::string model = "built-in Ishigami model (a = 7, b = 0.1)";
+  io::Json summary = io::SummaryHeader(Invoked("sensitivity"), model, Fnv1a(model), {});
   summary["model"] = "ishigami";
   summary["sensitivity"] = io::SensitivityJson(d, indices);
   stage.WriteText("samples.csv", csv);

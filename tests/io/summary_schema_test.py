@@ -47,6 +47,12 @@ def main():
                          "--continuation", "both", "--shard", "1/2"],
         "sweep_shard2": ["sweep", "--param", "task.speed_rpm=900:1100:3", "--set", "task.profile=constant",
                          "--continuation", "both", "--shard", "2/2"],
+        # a sensitivity study, a shard of one, the Ishigami model
+        "sensitivity": ["sensitivity", "--method", "sobol", "--param", "contact.damping_N_s_per_m=3000:7000",
+                        "--samples", "2", "--second-order"],
+        "sensitivity_shard": ["sensitivity", "--method", "morris", "--param", "contact.damping_N_s_per_m=3000:7000",
+                              "--samples", "2", "--shard", "1/2"],
+        "ishigami": ["sensitivity", "--model", "ishigami", "--method", "morris", "--samples", "8"],
         # a drivetrain: per-mesh and per-shaft entries in every trial
         "two_stage": ["run", os.path.join(src, "configs", "examples", "two_stage.yaml"), "--trials", "1"],
         # several channels: the multichannel section, per-channel and per-mesh entries in every trial

@@ -36,7 +36,7 @@ def read_folders(dirs):
 
 def render(dirs, out, report=False, reference=None, on_figure=None):
     """Draws every folder's figures into out (and report.md): returns the files written."""
-    from . import ablate, calibrate, common, compare, modes, perturb, run, sweep
+    from . import ablate, calibrate, common, compare, modes, perturb, run, sensitivity, sweep
     from .common import MissingDependency, Output, say
     common.pyplot()
     found = read_folders(dirs)
@@ -99,10 +99,13 @@ def render(dirs, out, report=False, reference=None, on_figure=None):
         sweep.draw(f, o, sfx)
     for f, sfx in each("modes"):
         modes.draw(f, suffixed(sfx))
+    for f, sfx in each("sensitivity"):
+        sensitivity.draw(f, o, sfx)
     for f, _ in each("norollback"):
         say(f"{f.dir} (run --no-rollback): no figure of its own" + ("; report.md gives its terminal state"
                                                                   if report else "; --report gives its terminal state"))
-    for kind in set(found) - {"run", "ablate", "compare", "perturb", "calibrate", "sweep", "norollback", "modes"}:
+    for kind in set(found) - {"run", "ablate", "compare", "perturb", "calibrate", "sweep", "norollback", "modes",
+                              "sensitivity"}:
         for f in found[kind]:
             say(f"{f.dir}: no figures for a '{kind}' folder")
     if report:
@@ -116,7 +119,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="gearsim-plot", description=doc,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("dirs", nargs="+", metavar="DIR",
-                    help="gearsim output folders (run, ablate, compare, perturb, sweep, calibrate, modes)")
+                    help="gearsim output folders (run, ablate, compare, perturb, sweep, sensitivity, calibrate, modes)")
     ap.add_argument("--out", default=os.path.join("out", "figures"),
                     help="folder for the figures and the report (default out/figures)")
     ap.add_argument("--report", action="store_true", help="also write report.md")

@@ -3,7 +3,8 @@
 # this host in a temporary folder, munged, slurmctld and slurmd started as children, the
 # README's array script (4 cases, 2 array tasks) and its merge job submitted with sbatch,
 # and the merged batch compared with a whole run: cases.csv byte for byte, summary.json in
-# everything but the invocation. Skipped (exit 77) where the Slurm and munge daemons are
+# everything but the invocation; then the README's sensitivity array, one task killed and
+# resubmitted, merged to one run's samples.csv and indices.csv. Skipped (exit 77) where the Slurm and munge daemons are
 # not installed (.ci/run installs Debian's slurmctld, slurmd, slurm-client and munge).
 set -u
 gearsim="$1"; src="$2"
@@ -101,5 +102,42 @@ check "merged summary written" "[ -s out/big/all/summary.json ]" || { tail -20 "
 # the same batch in one process
 gearsim perturb configs/nominal.yaml --cases 4 --jobs 2 --out whole > /dev/null 2>&1
 check_same_as_whole out/big/all whole
+
+# the README's sensitivity array (128 base samples, 2 tasks, one job each): task 2 is killed
+# while it runs, resubmitted (it resumes from its journal), then the README's merge; the
+# merged samples.csv and indices.csv are one run's byte for byte
+awk '/^#SBATCH --job-name=gearsim-sobol$/ {on = 1; print "#!/bin/bash"} on {print} on && /--out "out\/sobol/ {exit}' \
+  "$src/README.md" | sed -e 's/--array=1-20/--array=1-2/' -e 's/--samples 2048/--samples 128/' \
+  -e 's|/20"|/2"|' -e 's/--jobs 2/--jobs 1/' > sobol.sh
+check "the README's sensitivity array script was found" "grep -q 'SBATCH --array=1-2' sobol.sh && grep -q 'samples 128' sobol.sh" ||
+  { cat sobol.sh; exit 1; }
+sjob="$(sbatch --parsable -o "$work/log/sobol_%a.out" sobol.sh)"
+check "sensitivity array submitted" "[ -n '$sjob' ]"
+# kill task 2 once it has journalled a few rows (320 rows of about 20 ms each: seconds to go)
+for _ in $(seq 600); do
+  n=$(find out/sobol/shard2/items -name 'item_*.json' 2> /dev/null | wc -l)
+  [ "$n" -ge 5 ] && break
+  sleep 0.05
+done
+scancel "${sjob}_2"
+for _ in $(seq 600); do [ -z "$(squeue -h -j "$sjob" 2> /dev/null)" ] && break; sleep 0.2; done
+killed_rows=$(find out/sobol/shard2/items -name 'item_*.json' | wc -l)
+echo "slurm: sensitivity task 2 killed after $killed_rows of its 320 rows"
+check "task 2 was killed part way (${killed_rows} of 320 rows, no summary)" \
+  "[ '$killed_rows' -ge 5 ] && [ '$killed_rows' -lt 320 ] && [ ! -e out/sobol/shard2/summary.json ]"
+rjob="$(sbatch --parsable --array=2 -o "$work/log/sobol_again_%a.out" sobol.sh)"
+smerge_cmd="$(grep -o "sbatch --dependency=afterok:<jobid> --wrap 'gearsim merge out/sobol.*'" "$src/README.md" | head -1)"
+smerge_cmd="${smerge_cmd/<jobid>/$rjob}"
+smerge_job="$(eval "${smerge_cmd/sbatch /sbatch --parsable -o $work/log/sobol_merge.out }")"
+for _ in $(seq 900); do [ -z "$(squeue -h -j "$rjob,$smerge_job" 2> /dev/null)" ] && break; sleep 0.5; done
+check "the resubmitted task resumed its journal" "grep -q '([1-9][0-9]* resumed)' '$work/log/sobol_again_2.out'" ||
+  tail -5 "$work/log/sobol_again_2.out"
+check "the sensitivity merge wrote indices.csv" "[ -s out/sobol/all/indices.csv ]" || tail -20 "$work/log/sobol_merge.out"
+gearsim sensitivity configs/nominal.yaml --method sobol --samples 128 --jobs 2 \
+  --param contact.half_backlash_um=100:200 --param contact.damping_N_s_per_m=3000:7000 \
+  --param transmission_error.amplitude_um=15:25 --out sobol_whole > /dev/null 2>&1
+for f in samples.csv indices.csv; do
+  check "sensitivity: the merged $f equals one run's byte for byte" "cmp -s out/sobol/all/$f sobol_whole/$f"
+done
 echo "slurm: $passed passed, $fail failed"
 [ "$fail" -eq 0 ]

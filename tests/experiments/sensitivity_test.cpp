@@ -61,6 +61,21 @@ TEST_CASE("the Ishigami indices at N = 4096 are the analytic ones within their c
   CHECK(o.sobol.S2[2][0] == o.sobol.S2[0][2]);
 }
 
+TEST_CASE("the Ishigami indices at N = 4096 first and total are SALib's", "[sensitivity]") {
+  // SALib 1.6.0, sobol.analyze(problem, Y, calc_second_order=False) on gearsim's samples.csv of
+  // `gearsim sensitivity --model ishigami --method sobol --samples 4096` (2026-12-24); gearsim
+  // and SALib sum in different orders, so they agree to about 1e-15
+  const double S1[3] = {0.3141064186889406, 0.4424727521202116, -6.487942625889765e-05};
+  const double ST[3] = {0.5574345763096968, 0.4424541534958445, 0.24329312192218322};
+  const SensitivityDesign d = Cube(SensitivityMethod::kSobol, 3, 4096, -kPi, kPi);
+  const auto y = Evaluate(d, IshigamiRow);
+  const OutputIndices o = Analyze(d, "y", y, std::vector<bool>(y.size(), false));
+  for (std::size_t j = 0; j < 3; ++j) {
+    CHECK(std::fabs(o.sobol.S1[j] - S1[j]) < 1e-12);
+    CHECK(std::fabs(o.sobol.ST[j] - ST[j]) < 1e-12);
+  }
+}
+
 TEST_CASE("a linear model's Sobol' indices are a_i^2 / sum a_j^2", "[sensitivity]") {
   const SensitivityDesign d = Cube(SensitivityMethod::kSobol, 3, 2048, 0.0, 1.0);
   const auto y = Evaluate(d, LinearRow);

@@ -457,6 +457,27 @@ MUTANTS = [
      "s.phase_ratio = Ratio(s.pinion) + Ratio(c2);", "s.phase_ratio = Ratio(s.pinion);", "[planetary]"),
     ("a pin's position error ignored", "src/model/drivetrain.cpp",
      "axis == 1 ? -db.position_error_m : 0.0", "0.0", "[planetary]"),
+    # global sensitivity (issue 28)
+    ("Sobol' recurrence without the x^s term", "src/experiments/sobol_sequence.cpp",
+     "std::uint32_t x = m[static_cast<std::size_t>(k - p.s)] ^ (m[static_cast<std::size_t>(k - p.s)] << p.s);",
+     "std::uint32_t x = m[static_cast<std::size_t>(k - p.s)];", "[sobol_sequence]"),
+    ("Sobol' points in natural, not Gray-code, order", "src/experiments/sobol_sequence.cpp",
+     "const auto gray = static_cast<std::uint64_t>(n ^ (n >> 1));", "const auto gray = static_cast<std::uint64_t>(n);",
+     "[sobol_sequence]"),
+    ("BA rows take B's column, not A's", "src/experiments/sensitivity.cpp",
+     "u[static_cast<std::size_t>(j - 1 - D())] = base[static_cast<std::size_t>(j - 1 - D())];  // BA_j",
+     "u[static_cast<std::size_t>(j - 1 - D())] = base[static_cast<std::size_t>(j - 1 - D()) + n];  // BA_j",
+     "[sensitivity]"),
+    ("first order without the A term (Sobol' 1993, not Saltelli 2010)", "src/experiments/sensitivity.cpp",
+     "s += b.B[i] * (b.AB[j][i] - b.A[i]);", "s += b.B[i] * b.AB[j][i];", "[sensitivity]"),
+    ("total order without the half", "src/experiments/sensitivity.cpp",
+     "return 0.5 * s / static_cast<double>(b.A.size()) / var;", "return s / static_cast<double>(b.A.size()) / var;",
+     "[sensitivity]"),
+    ("Morris step of 1 / (p - 1)", "src/experiments/sensitivity.cpp",
+     "double MorrisDelta(int levels) { return levels / (2.0 * (levels - 1)); }",
+     "double MorrisDelta(int levels) { return 1.0 / (levels - 1); }", "[sensitivity]"),
+    ("Morris effect without its direction", "src/experiments/sensitivity.cpp",
+     "ee[c].push_back((u1[c] > u0[c] ? dy : -dy) / delta);", "ee[c].push_back(dy / delta);", "[sensitivity]"),
 ]
 
 # survivors that are equivalent or out of the suite's reach, with the reason

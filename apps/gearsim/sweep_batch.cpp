@@ -34,6 +34,14 @@ gearilc::SweepAxis Axis(const std::string& flag, const std::string& text) {
   const auto path = gearilc::config::ParseKeyPath(a.key);
   if (!path) Bad(flag, text, "'" + a.key + "' is not a key path (an unclosed '[' or an index that is not a number)");
   const auto* key = gearilc::config::FindKey(path->table_path);
+  // an entry of a list of numbers ("planets.position_error_um[0]"): a number in the list's unit
+  const std::string& t = path->table_path;
+  if (!key && t.size() > 2 && t.compare(t.size() - 2, 2, "[]") == 0)
+    if (const auto* list = gearilc::config::FindKey(t.substr(0, t.size() - 2));
+        list && list->numbers && !list->unit.empty()) {
+      a.integer = false;
+      return a;
+    }
   if (!key) Bad(flag, text, "'" + a.key + "' is not a config key (gearsim keys lists them)");
   if (key->kind != Kind::kNumber && key->kind != Kind::kInteger)
     Bad(flag, text, "'" + a.key + "' is not a numeric key");

@@ -89,7 +89,18 @@ PointOutputs OutputsOf(const SweepSpec& spec, const std::vector<SweepPoint>& poi
     add("dte_order_" + std::to_string(k + 1) + "_um", [k](const SweepPoint& p) { return p.dte_order_um[static_cast<std::size_t>(k)]; });
   for (int k = 0; k < kSweepOrders; ++k)
     add("force_order_" + std::to_string(k + 1) + "_kN", [k](const SweepPoint& p) { return p.force_order_kN[static_cast<std::size_t>(k)]; });
+  std::vector<std::string> sets;
+  for (const auto& p : points)
+    if (!p.failed && !p.metrics.load_sharing.empty()) {
+      for (const auto& ls : p.metrics.load_sharing) sets.push_back(ls.first);
+      break;
+    }
+  for (std::size_t i = 0; i < sets.size(); ++i)
+    add("load_sharing_factor." + sets[i], [i](const SweepPoint& p) {
+      return i < p.metrics.load_sharing.size() ? p.metrics.load_sharing[i].second : 0.0;
+    });
   if (spec.learning) {
+    add("selected_trial", [](const SweepPoint& p) { return static_cast<double>(p.selected_trial); });
     add("selected_dte_ac_rms_um", [](const SweepPoint& p) { return p.selected.dte_ac_rms_um; });
     add("selected_mesh_force_ac_rms_kN", [](const SweepPoint& p) { return p.selected.mesh_force_ac_rms_kN; });
     add("selected_contact_loss_pct", [](const SweepPoint& p) { return p.selected.contact_loss_pct; });
@@ -100,7 +111,6 @@ PointOutputs OutputsOf(const SweepSpec& spec, const std::vector<SweepPoint>& poi
   out.values.assign(out.names.size(), std::vector<double>(points.size(), 0.0));
   for (std::size_t q = 0; q < points.size(); ++q) {
     out.failed.push_back(points[q].failed);
-    if (points[q].failed) continue;
     for (std::size_t n = 0; n < get.size(); ++n) out.values[n][q] = get[n](points[q]);
   }
   return out;

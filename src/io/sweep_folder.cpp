@@ -69,6 +69,11 @@ Json FiguresJson(const TrialMetrics& m) {
     }
     j["meshes"] = meshes;
   }
+  if (!m.load_sharing.empty()) {  // a planetary structure: per set (or carrier), as in a run's summary
+    Json ls = Json::object();
+    for (const auto& [set, factor] : m.load_sharing) ls[set] = factor;
+    j["load_sharing_factor"] = ls;
+  }
   return j;
 }
 
@@ -80,19 +85,9 @@ TrialMetrics FiguresFrom(const Json& j) {
   }
   if (j.contains("meshes"))
     for (const auto& one : j.at("meshes")) m.meshes.push_back({one.at("name").get<std::string>(), FiguresFrom(one)});
+  if (j.contains("load_sharing_factor"))
+    for (const auto& [set, factor] : j.at("load_sharing_factor").items()) m.load_sharing.emplace_back(set, factor.get<double>());
   return m;
-}
-
-// the figures' CSV cells
-std::string FigureCells(const TrialMetrics& m) {
-  std::string row;
-  char buf[64];
-  for (const Figure& f : kFigures) {
-    if (f.number) std::snprintf(buf, sizeof buf, ",%.17g", m.*f.number);
-    else std::snprintf(buf, sizeof buf, ",%ld", m.*f.count);
-    row += buf;
-  }
-  return row;
 }
 
 Json PointJson(const SweepPoint& p, const SweepSpec& spec, bool for_summary) {
@@ -223,54 +218,33 @@ std::vector<SweepPoint> PointsOf(const std::vector<SweepItem>& items) {
 }
 
 std::string SweepCsv(const SweepSpec& spec, const std::vector<SweepPoint>& points) {
+  // the figures' columns are the outputs a sensitivity study analyses (counts print as whole
+  // numbers: %.17g of a whole double has no point)
+  const PointOutputs outputs = OutputsOf(spec, points);
   const bool branches = spec.continuation != Continuation::kNone;
   std::string csv = "point";
   if (branches) csv += ",branch";
   for (const auto& a : spec.axes) csv += "," + a.key;
-  for (const Figure& f : kFigures) csv += std::string(",") + f.name;
-  // a drivetrain: every mesh's figures after them, "<mesh>.<figure>" (the mesh names of a point that ran)
-  std::vector<std::string> meshes;
-  for (const auto& p : points)
-    if (!p.failed && !p.metrics.meshes.empty()) {
-      for (const auto& mm : p.metrics.meshes) meshes.push_back(mm.name);
-      break;
-    }
-  for (const auto& name : meshes)
-    for (const Figure& f : kFigures) csv += "," + name + "." + f.name;
-  for (int k = 1; k <= kSweepOrders; ++k) csv += ",dte_order_" + std::to_string(k) + "_um";
-  for (int k = 1; k <= kSweepOrders; ++k) csv += ",force_order_" + std::to_string(k) + "_kN";
-  if (spec.learning)
-    csv += ",selected_trial,selected_dte_ac_rms_um,selected_mesh_force_ac_rms_kN,selected_contact_loss_pct,"
-           "selected_reengagements,dte_suppression_pct,force_suppression_pct";
+  for (const auto& name : outputs.names) csv += "," + name;
   csv += ",failure\n";
   char buf[64];
   auto num = [&](double v) {
     std::snprintf(buf, sizeof buf, ",%.17g", v);
     return std::string(buf);
   };
-  for (const auto& p : points) {
+  for (std::size_t q = 0; q < points.size(); ++q) {
+    const SweepPoint& p = points[q];
     std::string row = std::to_string(p.point);
     if (branches) row += p.branch == 1 ? ",up" : ",down";
     for (double v : p.values) row += num(v);
-    const auto& m = p.metrics;
-    row += FigureCells(m);
-    for (std::size_t i = 0; i < meshes.size(); ++i)
-      row += i < m.meshes.size() ? FigureCells(m.meshes[i].metrics) : FigureCells(TrialMetrics{});
-    for (double v : p.dte_order_um) row += num(v);
-    for (double v : p.force_order_kN) row += num(v);
-    if (spec.learning) {
-      const auto& s = p.selected;
-      row += "," + std::to_string(p.selected_trial) + num(s.dte_ac_rms_um) + num(s.mesh_force_ac_rms_kN) +
-             num(s.contact_loss_pct) + "," + std::to_string(s.reengagements) + num(p.dte_suppression_pct) +
-             num(p.force_suppression_pct);
-    }
-    std::string q;
+    for (const auto& column : outputs.values) row += num(column[q]);
+    std::string quoted;
     if (p.failed) {
-      q = "\"";
-      for (char ch : p.failure) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-      q += "\"";
+      quoted = "\"";
+      for (char ch : p.failure) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+      quoted += "\"";
     }
-    csv += row + "," + q + "\n";
+    csv += row + "," + quoted + "\n";
   }
   return csv;
 }

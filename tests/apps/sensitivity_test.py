@@ -167,6 +167,22 @@ dnames = [o["metric"] for o in sd["sensitivity"]["outputs"]]
 check("per-mesh outputs of a drivetrain", "stage1.dte_ac_rms_um" in dnames and "stage2.mesh_force_ac_rms_kN" in dnames,
       str(dnames))
 
+# a planetary set: an entry of a list of numbers is a factor (a planet pin's position error),
+# the load-sharing factor an output
+planetary = os.path.join(src, "configs", "examples", "planetary.yaml")
+pin = "drivetrain.planetary_sets[0].planets.position_error_um"
+p = run(["sensitivity", planetary, "--method", "sobol", "--param", f"{pin}[0]=0:30", "--samples", "2",
+         "--out", f"{work}/bad_pin"], code=2)
+check("a list entry the config lacks: exit 2, named", "no element 0" in p.stderr and not os.path.exists(f"{work}/bad_pin"),
+      p.stderr)
+run(["sensitivity", planetary, "--set", f"{pin}=[0,0,0,0,0]", "--method", "sobol", "--param", f"{pin}[0]=0:30",
+     "--samples", "2", "--out", f"{work}/pin"])
+pin_rows = table(f"{work}/pin/samples.csv")
+# row 0 is Sobol' point 0 (no error), row 3 the A row of point 1 (half the range: 15 um)
+ls0, ls3 = (float(pin_rows[r]["load_sharing_factor.ps1"]) for r in (0, 3))
+check(f"a pin error as a factor: load sharing an output, 1 without the error, more with 15 um ({ls0:.6f}, {ls3:.4f})",
+      float(pin_rows[3][f"{pin}[0]"]) == 15.0 and abs(ls0 - 1) < 1e-3 and ls3 > 1.1)
+
 # --learning: the trade-off trial's reductions are outputs
 run(["sensitivity", nominal, "--method", "sobol", "--param", "transmission_error.amplitude_um=15:25",
      "--param", "contact.damping_N_s_per_m=3000:7000", "--samples", "4", "--learning", "--set", "learning.trials=4",

@@ -61,7 +61,7 @@ struct SweepPoint {
 
 // the figures of the points by name, in sweep.csv's column order (a drivetrain's meshes as
 // "<mesh>.<figure>"; the trade-off trial's with --learning): the outputs of a sensitivity
-// study. failed[p]: point p has no figures (its values are 0)
+// study. failed[p]: point p has no figures (its values are the zeros it holds)
 struct PointOutputs {
   std::vector<std::string> names;
   std::vector<std::vector<double>> values;  // per name, per point

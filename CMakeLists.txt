@@ -115,6 +115,7 @@ add_library(gearilc
   src/experiments/batch.cpp
   src/experiments/compare.cpp
   src/experiments/modes.cpp
+  src/experiments/rig.cpp
   src/experiments/sensitivity.cpp
   src/experiments/sobol_sequence.cpp
   src/experiments/sweep.cpp
@@ -127,6 +128,7 @@ add_library(gearilc
   src/io/trace_h5.cpp
   src/io/trace_csv.cpp
   src/io/batch_folder.cpp
+  src/io/rig_folder.cpp
   src/io/sensitivity_folder.cpp
   src/io/sweep_folder.cpp
   src/io/calibration_files.cpp
@@ -227,6 +229,7 @@ add_executable(gearsim
   apps/gearsim/cmd_run.cpp
   apps/gearsim/cmd_ablate.cpp
   apps/gearsim/cmd_perturb.cpp
+  apps/gearsim/cmd_rig.cpp
   apps/gearsim/cmd_sensitivity.cpp
   apps/gearsim/cmd_sweep.cpp
   apps/gearsim/sweep_batch.cpp

@@ -53,6 +53,7 @@ add_executable(gearsim_tests
   experiments/modes_test.cpp
   experiments/own_gear_test.cpp
   experiments/control_test.cpp
+  experiments/rig_test.cpp
   experiments/sensitivity_test.cpp
   experiments/sobol_sequence_test.cpp
   experiments/sweep_test.cpp
@@ -63,6 +64,7 @@ add_executable(gearsim_tests
   io/key_docs_test.cpp
   io/nominal_test.cpp
   io/batch_folder_test.cpp
+  io/rig_folder_test.cpp
   io/sensitivity_folder_test.cpp
   io/sweep_folder_test.cpp
   io/calibration_files_test.cpp
@@ -172,6 +174,10 @@ if(GEARSIM_PYTHON)
       list(APPEND _gearsim_py_env "LD_PRELOAD=${_gearsim_preload}" "ASAN_OPTIONS=detect_leaks=0")
     endif()
     set_tests_properties(python_api PROPERTIES ENVIRONMENT "${_gearsim_py_env}")
+    # the rig learner in a loop with gearsim.simulate as the rig: gearsim run's decisions and inputs
+    add_test(NAME rig_cli
+      COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/rig_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(rig_cli PROPERTIES ENVIRONMENT "${_gearsim_py_env}")
   endif()
   add_test(NAME summary_schema
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/summary_schema_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})

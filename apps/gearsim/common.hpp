@@ -142,6 +142,7 @@ void SetupCompare(CLI::App& app);
 void SetupModes(CLI::App& app);
 void SetupSweep(CLI::App& app);
 void SetupSensitivity(CLI::App& app);
+void SetupRig(CLI::App& app);
 void SetupCalibrate(CLI::App& app);
 void SetupKeys(CLI::App& app);
 void SetupConfig(CLI::App& app);

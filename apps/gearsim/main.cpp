@@ -205,6 +205,7 @@ int gearsim::Main(int argc, char** argv) {
   gearsim::SetupModes(app);
   gearsim::SetupSweep(app);
   gearsim::SetupSensitivity(app);
+  gearsim::SetupRig(app);
   gearsim::SetupCalibrate(app);
   gearsim::SetupMerge(app);
   gearsim::SetupKeys(app);

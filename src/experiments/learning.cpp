@@ -15,12 +15,15 @@ learner::TrialMeasures MeasuresOf(const TrialMetrics& m) {
   return {m.contact_loss_pct, m.reengagements, m.mesh_force_peak_kN};
 }
 
-// DTE feedback y_j = (x_rel - x_bias) 1e6 um, plus white noise uniform in +-noise_um
+// DTE feedback y_j = dte_um - x_bias_um (the DTE in um as trace.h5 holds it and a rig reports
+// it, less the bias in um: a rig replaying a trial's dte_um forms the same y bit for bit),
+// plus white noise uniform in +-noise_um
 std::vector<double> MeasuredFeedback(const Trace& tr, double x_bias_m, const NoiseOptions& o, int trial) {
   std::vector<double> y(tr.size());
   Random rng(o.seed, static_cast<std::uint64_t>(trial));
+  const double bias_um = x_bias_m * 1e6;
   for (std::size_t k = 0; k < y.size(); ++k) {
-    y[k] = (tr.x_rel_m[k] - x_bias_m) * 1e6;
+    y[k] = tr.x_rel_m[k] * 1e6 - bias_um;
     if (o.amplitude_um > 0.0) y[k] += o.amplitude_um * (2.0 * rng.Uniform() - 1.0);
   }
   return y;

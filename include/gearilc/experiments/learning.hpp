@@ -94,7 +94,7 @@ TrialResult SimulateRecord(const LearningProblem& problem, const LearningRun& ru
 // simulate the dropped records of the given trials again (the others are left as they are)
 void RestoreRecords(const LearningProblem& problem, const std::vector<int>& trials, LearningRun* run);
 
-// the DTE feedback the learner sees for trial j: y = (x_rel - x_bias) 1e6 um, plus white
+// the DTE feedback the learner sees for trial j: y = dte_um - x_bias_um (x_rel 1e6 less x_bias 1e6), plus white
 // noise uniform in +-noise.amplitude_um drawn from the stream (noise.seed, j)
 std::vector<double> MeasuredFeedback(const Trace& trace, double x_bias_m, const NoiseOptions& noise, int trial);
 

@@ -1,0 +1,83 @@
+// The rig folder's files: the input and record CSVs read back exactly; a record at another
+// rate is resampled onto the grid, with a warning; a record that does not span the grid is
+// refused at its file; the journal drops a line cut by a crash, and the next append
+// truncates it away; the measures are checked.
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gearilc/config/error.hpp"
+#include "gearilc/io/rig_folder.hpp"
+
+using namespace gearilc;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Temp(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("gearsim_rig_folder_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return (d / name).string();
+}
+
+void Write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+}  // namespace
+
+TEST_CASE("a record on the grid reads back exactly; another rate is resampled", "[rig_folder]") {
+  RigRecord r;
+  r.dte_um = {1.0 / 3.0, 2.5, -7.25, 1e-17, 4.0};
+  r.force_kN = {0.1, 0.2, 0.3, 0.4, 0.5};
+  const std::string path = Temp("grid.csv");
+  Write(path, io::RigRecordCsv(r, 2.0));  // 5 samples at 2 Hz: 0 .. 2 s
+  std::string warning;
+  const RigRecord back = io::ReadRigRecord(path, 5, 2.0, &warning);
+  CHECK(back.dte_um == r.dte_um);
+  CHECK(back.force_kN == r.force_kN);
+  CHECK(warning.empty());
+  // at 4 Hz, a ramp: the grid's values by interpolation
+  Write(path, "t_s,dte_um\n0,0\n0.25,1\n0.5,2\n0.75,3\n1,4\n1.25,5\n1.5,6\n1.75,7\n2,8\n");
+  const RigRecord fine = io::ReadRigRecord(path, 5, 2.0, &warning);
+  CHECK(fine.dte_um == std::vector<double>{0, 2, 4, 6, 8});
+  CHECK(fine.force_kN.empty());
+  CHECK(warning.find("resampled") != std::string::npos);
+  Write(path, "t_s,dte_um\n0,0\n0.5,1\n1,2\n");
+  CHECK_THROWS_WITH(io::ReadRigRecord(path, 5, 2.0, nullptr), Catch::Contains("spans"));
+  Write(path, "t_s,dte_um\n0,0\n0.5,x\n");
+  CHECK_THROWS_AS(io::ReadRigRecord(path, 5, 2.0, nullptr), ConfigError);
+  CHECK(io::RigInputCsv({0.5, -0.25}, 10.0) == "t_s,u_kN\n0,0.5\n0.10000000000000001,-0.25\n");
+}
+
+TEST_CASE("the journal drops a cut line, and the next append truncates it away", "[rig_folder]") {
+  const std::string dir = fs::path(Temp("j")).parent_path() / "journal";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  io::AppendRigJournal(dir, io::Json{{"trial", 0}, {"retained", true}});
+  io::AppendRigJournal(dir, io::Json{{"trial", 1}, {"retained", false}});
+  {
+    std::ofstream out(fs::path(dir) / "trials.jsonl", std::ios::app);
+    out << "{\"trial\": 2, \"reta";  // a crash mid-line
+  }
+  CHECK(io::ReadRigJournal(dir).size() == 2);
+  io::AppendRigJournal(dir, io::Json{{"trial", 2}, {"retained", true}});
+  const auto lines = io::ReadRigJournal(dir);
+  REQUIRE(lines.size() == 3);
+  CHECK(lines[2].at("trial") == 2);
+  CHECK(lines[2].at("retained") == true);
+}
+
+TEST_CASE("measures are checked, each named", "[rig_folder]") {
+  const std::string path = Temp("m.json");
+  Write(path, R"({"contact_loss_pct": 3.1, "reengagements": 30, "mesh_force_peak_kN": 6.4})");
+  const RigMeasures m = io::ReadRigMeasures(path);
+  CHECK(m.contact_loss_pct == 3.1);
+  CHECK(m.reengagements == 30);
+  Write(path, R"({"contact_loss_pct": 3.1, "reengagements": 2.5, "mesh_force_peak_kN": 6.4})");
+  CHECK_THROWS_WITH(io::ReadRigMeasures(path), Catch::Contains("reengagements"));
+  Write(path, R"({"contact_loss_pct": 3.1, "reengagements": 2, "peak": 6.4})");
+  CHECK_THROWS_WITH(io::ReadRigMeasures(path), Catch::Contains("peak: not a measure"));
+  Write(path, R"({"contact_loss_pct": 130, "reengagements": 2, "mesh_force_peak_kN": 6.4})");
+  CHECK_THROWS_WITH(io::ReadRigMeasures(path), Catch::Contains("at most 100"));
+}

@@ -7,11 +7,11 @@ _gearsim() {
   local cur prev sub i
   cur="${COMP_WORDS[COMP_CWORD]}"
   prev="${COMP_WORDS[COMP_CWORD-1]}"
-  local subcommands="run ablate compare modes perturb sweep calibrate merge keys config"
+  local subcommands="run ablate compare modes perturb sweep sensitivity calibrate merge keys config rig"
   sub=""
   for ((i = 1; i < COMP_CWORD; i++)); do
     case "${COMP_WORDS[i]}" in
-      run|ablate|compare|modes|perturb|sweep|calibrate|merge|keys|config) sub="${COMP_WORDS[i]}"; break ;;
+      run|ablate|compare|modes|perturb|sweep|sensitivity|calibrate|merge|keys|config|rig) sub="${COMP_WORDS[i]}"; break ;;
     esac
   done
   if [[ -z "$sub" ]]; then
@@ -25,6 +25,10 @@ _gearsim() {
     --format) COMPREPLY=($(compgen -W "h5 csv" -- "$cur")); return ;;
     --save-trials) COMPREPLY=($(compgen -W "selected tradeoff all" -- "$cur")); return ;;
     --continuation) COMPREPLY=($(compgen -W "none up down both" -- "$cur")); return ;;
+    --method) COMPREPLY=($(compgen -W "sobol morris" -- "$cur")); return ;;
+    --model) COMPREPLY=($(compgen -W "plant ishigami" -- "$cur")); return ;;
+    --measured) COMPREPLY=($(compgen -f -X '!*.csv' -- "$cur") $(compgen -d -- "$cur")); return ;;
+    --measures) COMPREPLY=($(compgen -f -X '!*.json' -- "$cur") $(compgen -d -- "$cur")); return ;;
     --param|--values)
       # numeric key paths, then =START:STOP:COUNT or =v1,v2
       local keys
@@ -39,7 +43,7 @@ _gearsim() {
       compopt -o nospace 2> /dev/null
       COMPREPLY=($(compgen -W "$keys" -- "$cur"))
       return ;;
-    --cases|--seed|--trials|--jobs|-j|--shard) return ;;
+    --cases|--seed|--trials|--jobs|-j|--shard|--samples|--levels|--resamples|--conf-level) return ;;
   esac
   local flags=""
   case "$sub" in
@@ -49,6 +53,21 @@ _gearsim() {
     modes) flags="--set --strict --out --force --gains" ;;
     perturb) flags="--set --strict --cases --seed --jobs -j --shard --out --trials --save-traces --force" ;;
     sweep) flags="--set --strict --param --values --learning --continuation --jobs -j --shard --out --force" ;;
+    sensitivity) flags="--set --strict --method --param --samples --second-order --levels --seed --resamples --conf-level
+                        --learning --model --jobs -j --shard --out --force" ;;
+    rig)
+      # rig init|report|status|select, then that one's flags
+      local verb=""
+      for ((i = 2; i < COMP_CWORD; i++)); do
+        case "${COMP_WORDS[i]}" in init|report|status|select) verb="${COMP_WORDS[i]}"; break ;; esac
+      done
+      case "$verb" in
+        "") flags="--help" ; [[ "$cur" != -* ]] && { COMPREPLY=($(compgen -W "init report status select" -- "$cur")); return; } ;;
+        init) flags="--set --strict --out --force" ;;
+        report) flags="--measured --measures" ;;
+        *) flags="" ;;
+      esac
+      if [[ "$cur" != -* && -n "$verb" && "$verb" != init ]]; then COMPREPLY=($(compgen -d -- "$cur")); return; fi ;;
     calibrate) flags="--set --strict --targets --out --jobs -j --allow-unconverged --force" ;;
     merge) flags="--out --force" ;;
     keys) flags="--markdown --schema" ;;

@@ -48,7 +48,7 @@ const std::map<std::string, std::string>& SectionIntros() {
       {"check", "The convergence check of --check: every trial repeated with tightened tolerances."},
       {"output", "What is written besides summary.json."},
       {"learning", "CF-ILC (Sec. 2.2, Algorithm 1): update, projections, acceptance and selection."},
-      {"measurement", "The DTE feedback the learner sees: y_j = (x_rel - x_bias) 1e6 um plus optional noise."},
+      {"measurement", "The DTE feedback the learner sees: y_j = dte_um - x_bias_um (x_rel 1e6 - x_bias 1e6, as a rig reports it) plus optional noise."},
       {"perturb", "The paired Monte Carlo batch (Sec. 3.6): case i scales each factor group by "
                   "f = max(1 + sigma xi, floor), xi ~ N(0, 1) drawn from the stream (seed, i). The paper gives "
                   "no spreads, only that damping, load and resistance get wider ones."},

@@ -50,6 +50,9 @@ TEST_CASE("fed the plant's own records, the rig makes gearsim run's decisions an
     // the window figures of a record that carries the force are the plant's
     CHECK(t.metrics.dte_ac_rms_um == Approx(run.MetricsOf(j).dte_ac_rms_um).epsilon(1e-12));
     CHECK(t.metrics.mesh_force_ac_rms_kN == Approx(run.MetricsOf(j).mesh_force_ac_rms_kN).epsilon(1e-12));
+    // and the force estimated from the DTE and the input the trial ran is near the plant's
+    const TrialMetrics est = s.MetricsOf(RecordOf(r.trace, false), std::nullopt, run.u_exec_kN[ju]);
+    CHECK(est.mesh_force_ac_rms_kN == Approx(run.MetricsOf(j).mesh_force_ac_rms_kN).epsilon(0.03));
   }
   CHECK(s.Select().tradeoff == run.selection.tradeoff);
 }

@@ -478,6 +478,16 @@ MUTANTS = [
      "double MorrisDelta(int levels) { return 1.0 / (levels - 1); }", "[sensitivity]"),
     ("Morris effect without its direction", "src/experiments/sensitivity.cpp",
      "ee[c].push_back((u1[c] > u0[c] ? dy : -dy) / delta);", "ee[c].push_back(dy / delta);", "[sensitivity]"),
+    # the rig learner (issue 27)
+    ("rig force estimate without the input", "src/experiments/rig.cpp",
+     "F = load + u_kN[k] * 1e3 - m_eq * a;", "F = load - m_eq * a;", "[rig]"),
+    ("rig contact where the estimate is positive at all", "src/experiments/rig.cpp",
+     "F = F > kContactShareOfLoad * std::fabs(load) ? F : 0.0;", "F = F > 0.0 ? F : 0.0;", "[rig]"),
+    ("rig journal keeps a cut line", "src/io/rig_folder.cpp",
+     "if (fs::exists(path, ec) && fs::file_size(path, ec) != whole) fs::resize_file(path, whole, ec);", "",
+     "[rig_folder]"),
+    ("rig record resampled at the midpoint", "src/io/rig_folder.cpp",
+     "const double w = std::clamp((tk - a[0]) / (b[0] - a[0]), 0.0, 1.0);", "const double w = 0.5;", "[rig_folder]"),
 ]
 
 # survivors that are equivalent or out of the suite's reach, with the reason

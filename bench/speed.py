@@ -13,12 +13,15 @@ ratios are fair even when the machine is noisy):
   6. calibrate: the paper fit (7 parameters, 6 uncontrolled cases);
   7. memory: peak RSS of run --trials 10 and 100, and of one 200 s trial and 10 of them;
   8. drivetrains: one trial's integration of the pair, the two-stage train, the planetary set;
+  9. issue 26's targets beside today's figures: learning trials' steps against the baseline's,
+     perturb and sweep throughput at --jobs 2 against --jobs 1, the per-case overhead outside
+     integration, a learning run's cost against its horizon (2, 8, 32 s);
 and whether the two builds' figures agree (every figure bench_speed prints, every number
 of the run and compare summaries): they are expected to be identical.
 
 usage: bench/speed.py [--config configs/nominal.yaml] [--repeats 5] [--quick]
                       [--before BUILD_DIR]   (e.g. a build of an older commit)
-                      [--only memory|drivetrains]   (one table, build/release alone)
+                      [--only memory|drivetrains|targets]   (one table, build/release alone)
 The system-CVODE tree is configured and built if it is missing:
   cmake --preset release-system-cvode && cmake --build --preset release-system-cvode
 """
@@ -148,8 +151,8 @@ def main():
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--quick", action="store_true", help="fewer repeats, horizons 2 and 4, 20 cases")
     ap.add_argument("--before", help="a build folder of an older gearsim: whole commands only")
-    ap.add_argument("--only", choices=["memory", "drivetrains"],
-                    help="one table alone (7 memory, 8 drivetrains), on build/release")
+    ap.add_argument("--only", choices=["memory", "drivetrains", "targets"],
+                    help="one table alone (7 memory, 8 drivetrains, 9 targets), on build/release")
     args = ap.parse_args()
     if args.only:
         return only(args)
@@ -205,6 +208,7 @@ def main():
                                   "--out", os.path.join(work, f"cases-{n}")])
         memory = memory_table(exes["optimised"], cfg, work, args.quick)
         drivetrains = drivetrain_table(exes["optimised"], repeats, work)
+        targets = targets_table(exes["optimised"], cfg, work, args.quick)
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
@@ -257,6 +261,7 @@ def main():
 
     print_memory(memory)
     print_drivetrains(drivetrains)
+    print_targets(targets)
 
     diffs = differences(figures["system"], figures["optimised"], "bench_speed ")
     for cmd in ("run", "compare"):
@@ -288,6 +293,81 @@ def print_drivetrains(rows):
         print(f"   {label:<46} {steps:8d} {wall:10.4f}   {ratio(wall, base)}   {target}")
 
 
+def summary_of(d):
+    with open(os.path.join(d, "summary.json")) as f:
+        return json.load(f)
+
+
+def targets_table(exe, cfg, work, quick):
+    """Issue 26's targets 2, 4 and 6, each measured in this run (target 5 is table 8)."""
+    t = {}
+    # 2: a learning trial's steps against the baseline's, on the nominal run
+    d = os.path.join(work, "t-run")
+    subprocess.run([exe, "run", cfg, "--out", d], cwd=ROOT, check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    trials = summary_of(d)["trials"]
+    steps = [x["solver"]["steps"] for x in trials]
+    t["steps"] = (steps[0], [s / steps[0] for s in steps[1:]])
+    # 4: throughput at --jobs 2 against --jobs 1 (perturb cases, sweep points), and what a
+    # case costs beyond its trial's integration (config load, hashing, journal, fsync)
+    # (medians of interleaved repeats: the machine is shared, so each ratio is of one run)
+    n, reps = (10, 1) if quick else (40, 3)
+    pj, sj, integ, cases = {1: [], 2: []}, {1: [], 2: []}, [], []
+    for i in range(reps):
+        for j in (1, 2):
+            d = os.path.join(work, f"t-perturb-{j}-{i}")
+            pj[j].append(run_timed([exe, "perturb", cfg, "--cases", str(n), "--trials", "0", "--jobs", str(j),
+                                    "--out", d])[0])
+            if j == 1:
+                walls = []
+                for name in os.listdir(os.path.join(d, "cases")):
+                    with open(os.path.join(d, "cases", name)) as f:
+                        walls.append(json.load(f)["record"]["wall_s"])
+                cases.append(median(walls))
+            sj[j].append(run_timed([exe, "sweep", cfg, "--param", f"contact.damping_N_s_per_m=3000:7000:{n}",
+                                    "--jobs", str(j), "--out", os.path.join(work, f"t-sweep-{j}-{i}")])[0])
+        d = os.path.join(work, f"t-trial-{i}")
+        subprocess.run([exe, "run", cfg, "--trials", "0", "--out", d], cwd=ROOT, check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        integ.append(summary_of(d)["trials"][0]["solver"]["wall_s"])
+    t["jobs"] = (n, {j: median(v) for j, v in pj.items()}, {j: median(v) for j, v in sj.items()}, median(integ),
+                 median(cases))
+    # 6: a learning run's CPU against its horizon
+    h = {2: [], 8: [], 32: []}
+    for i in range(reps):
+        for k in h:
+            h[k].append(run_timed([exe, "run", cfg, "--set", f"task.horizon_s={k}",
+                                   "--out", os.path.join(work, f"t-h{k}-{i}")])[1])
+    t["horizon"] = {k: median(v) for k, v in h.items()}
+    return t
+
+
+def print_targets(t):
+    print("\n9. issue 26's targets (optimised, build/release)")
+    base, r = t["steps"]
+    print(f"   2. learning trials' steps / the baseline's ({base} steps): max {max(r):.2f}x, mean "
+          f"{sum(r) / len(r):.2f}x   target <= 1.15x")
+    n, pj, sj, integ, case_wall = t["jobs"]
+    print(f"   4. perturb --trials 0, {n} cases: --jobs 1 {pj[1]:.2f} s, --jobs 2 {pj[2]:.2f} s: "
+          f"{pj[1] / pj[2]:.2f}x   target >= 1.8x")
+    print(f"      sweep, {n} points: --jobs 1 {sj[1]:.2f} s, --jobs 2 {sj[2]:.2f} s: {sj[1] / sj[2]:.2f}x"
+          "   target >= 1.8x")
+    case = pj[1] / n
+    print(f"      a case at --jobs 1: {1e3 * case:.1f} ms of the batch's wall ({1e3 * case_wall:.1f} ms inside RunCase), "
+          f"its trial's integration {1e3 * integ:.1f} ms: overhead {100 * (case - integ) / case:.1f} % of a case "
+          "(the batch's)   target <= 5 %")
+    h = t["horizon"]
+    per = {k: v / k for k, v in h.items()}
+    print("   6. a learning run's CPU against its horizon: " + ", ".join(f"{k} s {v:.2f} s" for k, v in h.items()))
+    slope = (h[32] - h[8]) / 24.0
+    fixed = h[8] - 8 * slope
+    print("      per second of horizon: " + ", ".join(f"{k} s {v:.3f}" for k, v in per.items()) +
+          f"; 2 s and 8 s against 32 s: {per[2] / per[32]:.2f}x, {per[8] / per[32]:.2f}x   target within 10 %")
+    print(f"      as a + b H through 8 and 32 s: a = {fixed:.3f} s fixed, b = {slope:.4f} s per s; the 2 s run "
+          f"{100 * (h[2] - (fixed + 2 * slope)) / h[2]:+.1f} % off that line")
+    print("   1. against a plain program of the same plant on the system CVODE: no such program in bench/ yet")
+
+
 def only(args):
     build("release", "build/release")
     exe = os.path.join(ROOT, "build", "release", "gearsim")
@@ -295,6 +375,8 @@ def only(args):
     try:
         if args.only == "memory":
             print_memory(memory_table(exe, args.config, work, args.quick))
+        elif args.only == "targets":
+            print_targets(targets_table(exe, args.config, work, args.quick))
         else:
             print_drivetrains(drivetrain_table(exe, 3 if args.quick else args.repeats, work))
     finally:

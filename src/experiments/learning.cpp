@@ -115,11 +115,14 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
     if (!replay->rejected.empty()) replay_upto = static_cast<std::size_t>(replay->rejected.front());
   }
   const double x_bias = plant->x_bias_m();
-  learner::Supervisor sup(learner::UpdateOperators(o, n, problem.sampling.rate_Hz, plant->G_yu_kN_per_um()));
-  sup.Start(MeasuredFeedback(run.baseline.result.trace, x_bias, problem.noise, 0), MeasuresOf(run.baseline.metrics));
+  run.u_exec_kN.reserve(static_cast<std::size_t>(o.trials) + 1);
+  run.results.reserve(static_cast<std::size_t>(o.trials) + 1);
   run.u_exec_kN.push_back(std::vector<double>(n, 0.0));
   run.results.push_back(run.baseline.result);
   run.dropped.push_back(false);
+  if (o.trials == 0) return run;  // the baseline alone: no learner to build (its low-pass is an FFT design)
+  learner::Supervisor sup(learner::UpdateOperators(o, n, problem.sampling.rate_Hz, plant->G_yu_kN_per_um()));
+  sup.Start(MeasuredFeedback(run.baseline.result.trace, x_bias, problem.noise, 0), MeasuresOf(run.baseline.metrics));
   RecordBudget budget;
 
   // trials 1 .. J: propose, execute, judge

@@ -123,10 +123,11 @@ CaseRecord RunCase(const LearningProblem& base, const PerturbOptions& options, s
     // the full CF-ILC learning (its trial 0 is the paired baseline) ...
     cfg.learning.rollback = true;
     LearningRun rb = RunLearning(cfg);
-    // ... and the rollback-disabled audit on the same sampled plant
+    // ... and the rollback-disabled audit on the same sampled plant (without learning trials
+    // it has nothing to judge: its counts are the rollback run's zeros)
     LearningProblem nr_cfg = cfg;
     nr_cfg.learning.rollback = false;
-    const LearningRun nr = RunLearning(nr_cfg, false, &rb);
+    const LearningRun nr = cfg.learning.trials > 0 ? RunLearning(nr_cfg, false, &rb) : LearningRun{};
     const auto& b = rb.baseline.metrics;
     r.baseline = {b.dte_ac_rms_um, b.mesh_force_ac_rms_kN, b.contact_loss_pct, b.reengagements};
     r.selected_trial = rb.selection.tradeoff;

@@ -319,11 +319,13 @@ def targets_table(exe, cfg, work, quick):
             pj[j].append(run_timed([exe, "perturb", cfg, "--cases", str(n), "--trials", "0", "--jobs", str(j),
                                     "--out", d])[0])
             if j == 1:
-                walls = []
+                # each case's own share outside its trials' integration, timed inside the case
+                shares = []
                 for name in os.listdir(os.path.join(d, "cases")):
                     with open(os.path.join(d, "cases", name)) as f:
-                        walls.append(json.load(f)["record"]["wall_s"])
-                cases.append(median(walls))
+                        rec = json.load(f)["record"]
+                    shares.append((rec["wall_s"] - rec["integration_s"]) / rec["wall_s"])
+                cases.append(median(shares))
             sj[j].append(run_timed([exe, "sweep", cfg, "--param", f"contact.damping_N_s_per_m=3000:7000:{n}",
                                     "--jobs", str(j), "--out", os.path.join(work, f"t-sweep-{j}-{i}")])[0])
         d = os.path.join(work, f"t-trial-{i}")
@@ -347,15 +349,16 @@ def print_targets(t):
     base, r = t["steps"]
     print(f"   2. learning trials' steps / the baseline's ({base} steps): max {max(r):.2f}x, mean "
           f"{sum(r) / len(r):.2f}x   target <= 1.15x")
-    n, pj, sj, integ, case_wall = t["jobs"]
+    n, pj, sj, integ, share = t["jobs"]
     print(f"   4. perturb --trials 0, {n} cases: --jobs 1 {pj[1]:.2f} s, --jobs 2 {pj[2]:.2f} s: "
           f"{pj[1] / pj[2]:.2f}x   target >= 1.8x")
     print(f"      sweep, {n} points: --jobs 1 {sj[1]:.2f} s, --jobs 2 {sj[2]:.2f} s: {sj[1] / sj[2]:.2f}x"
           "   target >= 1.8x")
     case = pj[1] / n
-    print(f"      a case at --jobs 1: {1e3 * case:.1f} ms of the batch's wall ({1e3 * case_wall:.1f} ms inside RunCase), "
-          f"its trial's integration {1e3 * integ:.1f} ms: overhead {100 * (case - integ) / case:.1f} % of a case "
-          "(the batch's)   target <= 5 %")
+    print(f"      a case at --jobs 1: {1e3 * case:.1f} ms of the batch's wall; inside each case, {100 * share:.1f} % "
+          f"of its time is outside its trial's integration (median over cases)   target <= 5 %")
+    print(f"      (a separate run --trials 0 integrates in {1e3 * integ:.1f} ms: "
+          f"{100 * (case - integ) / case:.1f} % of the batch's per-case wall is outside it)")
     h = t["horizon"]
     per = {k: v / k for k, v in h.items()}
     print("   6. a learning run's CPU against its horizon: " + ", ".join(f"{k} s {v:.2f} s" for k, v in h.items()))

@@ -143,6 +143,10 @@ CaseRecord RunCase(const LearningProblem& base, const PerturbOptions& options, s
     r.unsafe_retained = rb.unsafe_retained;
     r.nr_unsafe_executed = nr.unsafe_executed;
     r.nr_unsafe_retained = nr.unsafe_retained;
+    // the rollback run's integration (the no-rollback audit replays its first trials, so its
+    // records' times are not all its own: a learning case's overhead reads high by its share)
+    r.integration_s = rb.results[0].stats.wall_s;
+    for (const auto& t : rb.trials) r.integration_s += t.stats.wall_s;
     if (observe) observe(r, cfg, rb);
   } catch (const SolverFailure& e) {
     r.failed = true;

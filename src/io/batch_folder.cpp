@@ -57,7 +57,8 @@ Json CaseToJson(const CaseRecord& r) {
           {"unsafe_retained", r.unsafe_retained},
           {"norollback_unsafe_executed", r.nr_unsafe_executed},
           {"norollback_unsafe_retained", r.nr_unsafe_retained},
-          {"wall_s", r.wall_s}};
+          {"wall_s", r.wall_s},
+          {"integration_s", r.integration_s}};
 }
 
 CaseRecord CaseFromJson(const Json& j) {
@@ -79,6 +80,7 @@ CaseRecord CaseFromJson(const Json& j) {
   r.nr_unsafe_executed = j.at("norollback_unsafe_executed");
   r.nr_unsafe_retained = j.at("norollback_unsafe_retained");
   r.wall_s = j.at("wall_s");
+  r.integration_s = j.value("integration_s", 0.0);  // journals before 0.2.0's issue 26 work have none
   return r;
 }
 
@@ -269,6 +271,7 @@ MergedBatch MergeFolders(const std::vector<std::string>& dirs, const Invocation&
       auto content = [](const CaseRecord& c) {
         auto j = CaseToJson(c);
         j.erase("wall_s");
+        j.erase("integration_s");
         return j.dump();
       };
       if (!fresh && content(it->second) != content(r))

@@ -66,6 +66,7 @@ struct CaseRecord {
   long unsafe_executed = 0, unsafe_retained = 0;        // with rollback
   long nr_unsafe_executed = 0, nr_unsafe_retained = 0;  // rollback disabled
   double wall_s = 0;  // not part of any statistic
+  double integration_s = 0;  // of wall_s, the rollback run's trials' integration (a timing, like it)
 };
 
 // what a case's learning run leaves besides its record (e.g. its traces), given the case's

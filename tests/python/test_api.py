@@ -55,8 +55,9 @@ def test_perturb_case_equals_the_batch_journal():
         with open(os.path.join(d, "p", "cases", "case_000000.json")) as f:
             journal = json.load(f)["record"]
     py = gearsim.perturb_case(gearsim.load_config(NOMINAL, **{"learning.trials": 2}), 2026, 0)
-    journal.pop("wall_s")
-    py.pop("wall_s")
+    for timing in ("wall_s", "integration_s"):  # timings, not results
+        journal.pop(timing)
+        py.pop(timing)
     assert dict(py) == journal
 
 

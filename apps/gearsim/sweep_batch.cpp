@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "gearilc/io/batch_folder.hpp"
 #include "gearilc/io/keys.hpp"
@@ -71,18 +72,36 @@ SweepBatch RunSweepBatch(const SweepBatchOptions& opt, const gearilc::SweepSpec&
     all.insert(all.end(), point.begin(), point.end());
     return opt.config.path.empty() ? LoadNominalConfig(all) : LoadConfigFromString(text, opt.config.path, all);
   };
-  // the points' configs are checked before anything runs: a bad value is exit 2 at once
-  for (long p : checks) {
-    try {
-      (void)make(spec.OverridesAt(p));
-    } catch (const ConfigError& e) {
-      throw CommandError{kExitBadInput, opt.command + " point " + std::to_string(p) + ": " + e.what()};
-    }
+  // the points' configs are checked before anything runs, on the workers' threads (a load is
+  // a few ms: serial, 40 points held a 2-job sweep to 1.7x); a bad value is exit 2 at once,
+  // the first bad point in order reported whatever the threads' timing
+  const int jobs = opt.jobs > 0 ? opt.jobs : UsableCores();
+  std::vector<std::string> problems(checks.size());
+  {
+    std::vector<std::thread> pool;
+    const std::size_t threads = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(jobs), checks.size()));
+    for (std::size_t t = 0; t < threads; ++t)
+      pool.emplace_back([&, t]() {
+        for (std::size_t i = t; i < checks.size(); i += threads) {
+          try {
+            (void)make(spec.OverridesAt(checks[i]));
+          } catch (const ConfigError& e) {
+            problems[i] = e.what();
+          } catch (const std::exception& e) {  // never let a thread end the process
+            problems[i] = std::string("error: ") + e.what();
+          }
+        }
+      });
+    for (auto& th : pool) th.join();
   }
+  for (std::size_t i = 0; i < checks.size(); ++i)
+    if (!problems[i].empty())
+      throw CommandError{problems[i].rfind("error: ", 0) == 0 ? kExitRuntime : kExitBadInput,
+                         opt.command + " point " + std::to_string(checks[i]) + ": " + problems[i]};
 
   EngineOptions e;
   e.items = spec.Items();
-  e.jobs = b.jobs = opt.jobs > 0 ? opt.jobs : UsableCores();
+  e.jobs = b.jobs = jobs;
   e.shard_index = b.shard_index;
   e.shard_count = b.shard_count;
   b.stage = std::make_unique<io::OutputStage>(opt.out, opt.command, io::OutputStage::Mode::kInPlace, opt.force);

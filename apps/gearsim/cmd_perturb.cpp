@@ -199,10 +199,7 @@ void SetupPerturb(CLI::App& app) {
   AddConfigOptions(cmd, &opt->config);
   cmd->add_option("--cases", opt->cases, "number of cases in the batch")->check(WholeNonNegative())->capture_default_str();
   cmd->add_option("--seed", opt->seed, "batch seed (default: perturb.seed)")->check(WholeNonNegative());
-  cmd->add_option("--jobs,-j", opt->jobs, "worker threads, at most 1024 (0 or omitted: the cores this process may use)")
-      ->check(CLI::Range(0, 1024));
-  cmd->add_option("--shard", opt->shard, "run only shard i of n (cases with case % n == i - 1)")->capture_default_str();
-  cmd->add_option("--out", opt->out, "output folder (re-running into it resumes)")->capture_default_str();
+  AddBatchFlags(cmd, &opt->jobs, &opt->shard, &opt->out, "cases with case % n == i - 1");
   cmd->add_flag("--save-traces", opt->save_traces,
                 "write DIR/traces/case_NNNNN.h5 per case: its baseline and selected trial (off: the statistics only)");
   cmd->add_option("--trials", opt->trials, "learning trials per case (default: learning.trials)")

@@ -230,11 +230,7 @@ void SetupSensitivity(CLI::App& app) {
   cmd->add_option("--model", opt->model, "plant | ishigami (the built-in test function, factors x1 x2 x3)")
       ->check(CLI::IsMember({"plant", "ishigami"}))
       ->capture_default_str();
-  cmd->add_option("--jobs,-j", opt->jobs, "worker threads, at most 1024 (0 or omitted: the cores this process may use)")
-      ->check(CLI::Range(0, 1024));
-  cmd->add_option("--shard", opt->shard, "run only shard i of n (rows with row % n == i - 1); gearsim merge joins them")
-      ->capture_default_str();
-  cmd->add_option("--out", opt->out, "output folder (re-running into it resumes)")->capture_default_str();
+  AddBatchFlags(cmd, &opt->jobs, &opt->shard, &opt->out, "rows with row % n == i - 1; gearsim merge joins them");
   AddForceFlag(cmd, &opt->force);
   cmd->callback([opt]() { Sensitivity(*opt); });
 }

@@ -213,10 +213,7 @@ void SetupSweep(CLI::App& app) {
                   "up | down | both: one key, each point from the previous point's final state")
       ->check(CLI::IsMember({"none", "up", "down", "both"}))
       ->capture_default_str();
-  cmd->add_option("--jobs,-j", opt->jobs, "worker threads, at most 1024 (0 or omitted: the cores this process may use)")
-      ->check(CLI::Range(0, 1024));
-  cmd->add_option("--shard", opt->shard, "run only shard i of n (items with item % n == i - 1)")->capture_default_str();
-  cmd->add_option("--out", opt->out, "output folder (re-running into it resumes)")->capture_default_str();
+  AddBatchFlags(cmd, &opt->jobs, &opt->shard, &opt->out, "items with item % n == i - 1");
   AddForceFlag(cmd, &opt->force);
   cmd->callback([opt]() { Sweep(*opt); });
 }

@@ -133,6 +133,15 @@ inline void AddForceFlag(CLI::App* cmd, bool* force) {
                 "its contents are replaced");
 }
 
+// the batch commands' --jobs, --shard and --out (resumable); shard_help: what a shard runs,
+// e.g. "cases with case % n == i - 1"
+inline void AddBatchFlags(CLI::App* cmd, int* jobs, std::string* shard, std::string* out, const std::string& shard_help) {
+  cmd->add_option("--jobs,-j", *jobs, "worker threads, at most 1024 (0 or omitted: the cores this process may use)")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_option("--shard", *shard, "run only shard i of n (" + shard_help + ")")->capture_default_str();
+  cmd->add_option("--out", *out, "output folder (re-running into it resumes)")->capture_default_str();
+}
+
 // subcommand registration, one per file
 void SetupRun(CLI::App& app);
 void SetupAblate(CLI::App& app);

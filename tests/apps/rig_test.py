@@ -12,9 +12,11 @@ usage: rig_test.py GEARSIM SOURCE_DIR (PYTHONPATH: the build's python folder)"""
 import json
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from testkit import Checks, table, text  # noqa: E402
 
 import h5py
 import numpy as np
@@ -24,20 +26,12 @@ import gearsim
 exe, src = sys.argv[1], sys.argv[2]
 nominal = os.path.join(src, "configs", "nominal.yaml")
 work = tempfile.mkdtemp(prefix="gearsim_rig_")
-failures = []
+_t = Checks(exe)
+check, run = _t.check, _t.run
 
 
-def check(name, ok, detail=""):
-    print(("ok   " if ok else "FAIL ") + name + ("" if ok else ": " + detail))
-    if not ok:
-        failures.append(name)
 
 
-def run(args, code=0):
-    p = subprocess.run([exe] + args, capture_output=True, text=True)
-    if p.returncode != code:
-        raise SystemExit(f"{args}: exit {p.returncode}, expected {code}\n{p.stdout[-1500:]}\n{p.stderr[-1500:]}")
-    return p
 
 
 def read_input(d):
@@ -157,5 +151,4 @@ p = run(["rig", "report", f"{work}/nowhere", "--measured", f"{work}/trial0.csv"]
 check("not a rig folder: exit 2", "not a rig folder" in p.stderr, p.stderr)
 
 shutil.rmtree(work)
-print(f"rig: {len(failures)} failed")
-sys.exit(1 if failures else 0)
+sys.exit(_t.finish("rig"))

@@ -9,15 +9,16 @@ merge and a killed-then-resumed run give the same samples.csv and indices.csv as
 bad input is exit 2 with nothing written. Skipped (exit 77) without SALib.
 
 usage: sensitivity_test.py GEARSIM SOURCE_DIR"""
-import csv
 import json
 import math
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import warnings
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from testkit import Checks, table, text  # noqa: E402
 
 try:
     import numpy as np
@@ -32,30 +33,16 @@ warnings.simplefilter("ignore")  # SALib's notes on N not a power of 2, constant
 gearsim, src = sys.argv[1], sys.argv[2]
 nominal = os.path.join(src, "configs", "nominal.yaml")
 work = tempfile.mkdtemp(prefix="gearsim_sensitivity_")
-failures = []
+_t = Checks(gearsim)
+check, run = _t.check, _t.run
 
 
-def check(name, ok, detail=""):
-    print(("ok   " if ok else "FAIL ") + name + ("" if ok else ": " + detail))
-    if not ok:
-        failures.append(name)
 
 
-def run(args, code=0):
-    p = subprocess.run([gearsim] + args, capture_output=True, text=True)
-    if p.returncode != code:
-        raise SystemExit(f"{args}: exit {p.returncode}, expected {code}\n{p.stdout[-2000:]}\n{p.stderr[-2000:]}")
-    return p
 
 
-def table(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
 
 
-def text(path):
-    with open(path) as f:
-        return f.read()
 
 
 def problem(summary):
@@ -222,5 +209,4 @@ for args, why in [(["--param", "contact.no_such_key=1:2"], "not a config key"),
     check(f"bad input ({why}): exit 2, named, nothing written", why in p.stderr and not os.path.exists(out), p.stderr)
 
 shutil.rmtree(work)
-print(f"sensitivity: {len(failures)} failed")
-sys.exit(1 if failures else 0)
+sys.exit(_t.finish("sensitivity"))

@@ -188,8 +188,6 @@ void Sensitivity(const SensitivityCmdOptions& opt) {
   batch.stage->WriteText("samples.csv", io::SamplesCsv(spec, batch.points));
   batch.stage->WriteText("summary.json", summary.dump(2) + "\n");
   batch.stage->Commit();
-  long failed = 0;
-  for (const auto& p : batch.points) failed += p.failed ? 1 : 0;
   if (whole) {
     std::vector<std::string> headline = {"dte_ac_rms_um", "mesh_force_ac_rms_kN", "contact_loss_pct", "reengagements"};
     if (opt.learning) headline.insert(headline.end(), {"dte_suppression_pct", "force_suppression_pct"});
@@ -204,9 +202,7 @@ void Sensitivity(const SensitivityCmdOptions& opt) {
                 ConfigLabel(opt.config).c_str(), opt.shard.c_str(), batch.points.size(), batch.run.resumed,
                 batch.run.wall_s, opt.out.c_str());
   }
-  if (failed) std::printf("%ld rows failed (the solver's reports are in samples.csv; their blocks are left out)\n", failed);
-  if (!batch.points.empty() && failed == static_cast<long>(batch.points.size()))
-    throw CommandError{kExitSolver, "every row failed (the solver's reports are in " + opt.out + "/samples.csv)"};
+  ReportFailedPoints(batch.points, "rows", opt.out + "/samples.csv", "; their blocks are left out");
 }
 
 }  // namespace

@@ -190,14 +190,10 @@ void Sweep(const SweepCmdOptions& opt) {
   if (shown < points.size()) std::printf("... %zu more points in sweep.csv\n", points.size() - shown);
   std::printf("DTE_ord1_um: DTE amplitude at the first mesh order (Z_p per pinion turn), mid window%s\n",
               spec.learning ? "; I_DTE%, I_F%: the trade-off trial's DTE and mesh-force AC RMS reductions" : "");
-  long failed = 0;
-  for (const auto& p : points) failed += p.failed ? 1 : 0;
   std::printf("gearsim sweep %s: %zu points (%ld items, %ld resumed) in %.1f s wall with %d jobs -> %s/sweep.csv\n",
               ConfigLabel(opt.config).c_str(), points.size(), static_cast<long>(run.records.size()), run.resumed,
               run.wall_s, batch.jobs, opt.out.c_str());
-  if (failed) std::printf("%ld points failed (the solver's reports are in sweep.csv)\n", failed);
-  if (!points.empty() && failed == static_cast<long>(points.size()))
-    throw CommandError{kExitSolver, "every point failed (the solver's reports are in " + opt.out + "/sweep.csv)"};
+  ReportFailedPoints(points, "points", opt.out + "/sweep.csv");
 }
 
 }  // namespace

@@ -50,6 +50,15 @@ gearilc::SweepAxis Axis(const std::string& flag, const std::string& text) {
   return a;
 }
 
+void ReportFailedPoints(const std::vector<gearilc::SweepPoint>& points, const std::string& noun, const std::string& where,
+                        const std::string& also) {
+  long failed = 0;
+  for (const auto& p : points) failed += p.failed ? 1 : 0;
+  if (failed) std::printf("%ld %s failed (the solver's reports are in %s%s)\n", failed, noun.c_str(), where.c_str(), also.c_str());
+  if (!points.empty() && failed == static_cast<long>(points.size()))
+    throw CommandError{kExitSolver, "every " + noun.substr(0, noun.size() - 1) + " failed (the solver's reports are in " + where + ")"};
+}
+
 SweepBatch RunSweepBatch(const SweepBatchOptions& opt, const gearilc::SweepSpec& spec, const std::vector<long>& checks) {
   using namespace gearilc;
   SweepBatch b;

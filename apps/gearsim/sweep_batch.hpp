@@ -39,6 +39,11 @@ double Number(const std::string& flag, const std::string& text, const std::strin
 // the values still empty
 gearilc::SweepAxis Axis(const std::string& flag, const std::string& text);
 
+// the closing lines: how many points failed (noun: "points", "rows"; where: the file with the
+// solver's reports; also: appended to the count's line), and exit 3 when every one did
+void ReportFailedPoints(const std::vector<gearilc::SweepPoint>& points, const std::string& noun, const std::string& where,
+                        const std::string& also = "");
+
 // checks: the points (by index) whose configs are loaded before anything runs (a bad value
 // is exit 2 at once, nothing written); then the folder is claimed and the items run
 SweepBatch RunSweepBatch(const SweepBatchOptions& opt, const gearilc::SweepSpec& spec, const std::vector<long>& checks);

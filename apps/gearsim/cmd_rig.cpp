@@ -111,7 +111,14 @@ bool RestoreInput(const std::string& dir, const Loaded& l) {
 void Init(const RigInitOptions& opt) {
   using namespace gearilc;
   const Config cfg = LoadOrFail(opt.config);
-  RigSession session(cfg);  // a config the rig learner cannot run is refused before anything is written
+  // a config the rig learner cannot run is refused before anything is written
+  std::unique_ptr<RigSession> made;
+  try {
+    made = std::make_unique<RigSession>(cfg);
+  } catch (const std::invalid_argument& e) {
+    throw CommandError{kExitBadInput, ConfigLabel(opt.config) + ": " + e.what()};
+  }
+  const RigSession& session = *made;
   io::OutputStage stage(opt.out, "rig", io::OutputStage::Mode::kReplace, opt.force);
   const std::string input = io::RigInputCsv(session.NextInput(), cfg.sampling.rate_Hz);
   const io::Json rig{{"gearsim_version", kVersion},
@@ -154,6 +161,8 @@ void Report(const RigReportOptions& opt) {
   try {
     t = l.session->Report(rec, measures);
   } catch (const std::invalid_argument& e) {
+    throw CommandError{kExitBadInput, opt.measured + ": " + e.what()};
+  } catch (const SolverFailure& e) {  // a figure of the record that is not finite (values near 1e308)
     throw CommandError{kExitBadInput, opt.measured + ": " + e.what()};
   }
   // the record as read, then the decision (fsynced), then the next input

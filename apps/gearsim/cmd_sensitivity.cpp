@@ -1,6 +1,7 @@
 // gearsim sensitivity CONFIG --method sobol|morris --param KEY=MIN:MAX[:log] ... --samples N:
 // global sensitivity over config keys, the design's rows run as a sweep on the batch engine
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -203,6 +204,11 @@ void Sensitivity(const SensitivityCmdOptions& opt) {
                 batch.run.wall_s, opt.out.c_str());
   }
   ReportFailedPoints(batch.points, "rows", opt.out + "/samples.csv", "; their blocks are left out");
+  // a study none of whose outputs has indices did not do its job (the rows are kept)
+  const bool any = std::any_of(indices.begin(), indices.end(), [](const OutputIndices& o) { return o.defined; });
+  if (whole && !indices.empty() && !any)
+    throw CommandError{kExitSolver, "no output has indices (" + indices.front().metric + ": " + indices.front().reason +
+                                        "); the rows are in " + opt.out + "/samples.csv"};
 }
 
 }  // namespace

@@ -38,62 +38,70 @@ struct Blocks {
   std::vector<std::vector<double>> AB, BA;  // per factor
 };
 
-Blocks Pick(const Blocks& all, const std::vector<long>& rows, bool second_order) {
-  Blocks b;
-  for (long i : rows) {
-    b.A.push_back(all.A[static_cast<std::size_t>(i)]);
-    b.B.push_back(all.B[static_cast<std::size_t>(i)]);
-  }
-  for (const auto& col : all.AB) {
-    b.AB.emplace_back();
-    for (long i : rows) b.AB.back().push_back(col[static_cast<std::size_t>(i)]);
-  }
-  if (second_order)
-    for (const auto& col : all.BA) {
-      b.BA.emplace_back();
-      for (long i : rows) b.BA.back().push_back(col[static_cast<std::size_t>(i)]);
-    }
-  return b;
-}
+// a resample of the blocks: the block indices it takes (nullptr: every block once, in order)
+using View = const std::vector<long>*;
+inline std::size_t Count(const Blocks& b, View v) { return v ? v->size() : b.A.size(); }
+inline std::size_t At(View v, std::size_t i) { return v ? static_cast<std::size_t>((*v)[i]) : i; }
 
 // the variance (ddof 0) of A and B together; 0 when their range is below machine epsilon
 // (SALib's guard: its estimators are 0 then)
-double VarAB(const Blocks& b) {
+double VarAB(const Blocks& b, View v) {
+  const std::size_t n = Count(b, v);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo, s = 0.0;
-  for (const auto* v : {&b.A, &b.B})
-    for (double x : *v) {
+  // A then B, as SALib concatenates them
+  for (const auto* col : {&b.A, &b.B})
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = (*col)[At(v, i)];
       lo = std::min(lo, x);
       hi = std::max(hi, x);
       s += x;
     }
   if (hi - lo <= std::numeric_limits<double>::epsilon()) return 0.0;
-  const double n = static_cast<double>(2 * b.A.size()), m = s / n;
+  const double m = s / static_cast<double>(2 * n);
   double q = 0.0;
-  for (const auto* v : {&b.A, &b.B})
-    for (double x : *v) q += (x - m) * (x - m);
-  const double var = q / n;
+  for (const auto* col : {&b.A, &b.B})
+    for (std::size_t i = 0; i < n; ++i) q += ((*col)[At(v, i)] - m) * ((*col)[At(v, i)] - m);
+  const double var = q / static_cast<double>(2 * n);
   return var > std::numeric_limits<double>::epsilon() ? var : 0.0;
 }
 
-double FirstOrder(const Blocks& b, std::size_t j, double var) {
+double FirstOrder(const Blocks& b, std::size_t j, double var, View v) {
   if (var == 0.0) return 0.0;
+  const std::size_t n = Count(b, v);
   double s = 0.0;
-  for (std::size_t i = 0; i < b.A.size(); ++i) s += b.B[i] * (b.AB[j][i] - b.A[i]);
-  return s / static_cast<double>(b.A.size()) / var;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = At(v, i);
+    s += b.B[k] * (b.AB[j][k] - b.A[k]);
+  }
+  return s / static_cast<double>(n) / var;
 }
 
-double TotalOrder(const Blocks& b, std::size_t j, double var) {
+double TotalOrder(const Blocks& b, std::size_t j, double var, View v) {
   if (var == 0.0) return 0.0;
+  const std::size_t n = Count(b, v);
   double s = 0.0;
-  for (std::size_t i = 0; i < b.A.size(); ++i) s += (b.A[i] - b.AB[j][i]) * (b.A[i] - b.AB[j][i]);
-  return 0.5 * s / static_cast<double>(b.A.size()) / var;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = At(v, i);
+    s += (b.A[k] - b.AB[j][k]) * (b.A[k] - b.AB[j][k]);
+  }
+  return 0.5 * s / static_cast<double>(n) / var;
 }
 
-double SecondOrder(const Blocks& b, std::size_t j, std::size_t k, double var) {
+double SecondOrder(const Blocks& b, std::size_t j, std::size_t c, double var, View v) {
   if (var == 0.0) return 0.0;
+  const std::size_t n = Count(b, v);
   double s = 0.0;
-  for (std::size_t i = 0; i < b.A.size(); ++i) s += b.BA[j][i] * b.AB[k][i] - b.A[i] * b.B[i];
-  return s / static_cast<double>(b.A.size()) / var - FirstOrder(b, j, var) - FirstOrder(b, k, var);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = At(v, i);
+    s += b.BA[j][k] * b.AB[c][k] - b.A[k] * b.B[k];
+  }
+  return s / static_cast<double>(n) / var - FirstOrder(b, j, var, v) - FirstOrder(b, c, var, v);
+}
+
+// one resample of n indices drawn with replacement, the next from the stream
+void Draw(Random* rng, long n, std::vector<long>* out) {
+  out->resize(static_cast<std::size_t>(n));
+  for (auto& i : *out) i = static_cast<long>(rng->Next() % static_cast<std::uint64_t>(n));
 }
 
 // R resamples of n indices drawn with replacement
@@ -144,37 +152,43 @@ void AnalyzeSobol(const SensitivityDesign& d, std::span<const double> y, const s
     }
   }
   const long N = static_cast<long>(used.size());
-  const double var = VarAB(all);
+  const double var = VarAB(all, nullptr);
   const double z = NormalQuantile(0.5 + d.conf_level / 2.0);
-  std::vector<Blocks> boot;
-  std::vector<double> boot_var;
-  for (const auto& r : Resamples(N, d)) {
-    boot.push_back(Pick(all, r, d.second_order));
-    boot_var.push_back(VarAB(boot.back()));
-  }
-  auto conf = [&](auto estimate) {
-    std::vector<double> e;
-    bool varies = false;
-    for (std::size_t k = 0; k < boot.size(); ++k) {
-      e.push_back(estimate(boot[k], boot_var[k]));
-      varies = varies || boot_var[k] != 0.0;
+  // the resamples one at a time, each estimator's values kept (memory: N indices and R
+  // values per estimator, not R copies of the blocks)
+  const std::size_t R = static_cast<std::size_t>(d.resamples);
+  std::vector<std::vector<double>> e1(D, std::vector<double>(R)), eT(D, std::vector<double>(R));
+  std::vector<std::vector<std::vector<double>>> e2;
+  if (d.second_order) e2.assign(D, std::vector<std::vector<double>>(D, std::vector<double>(R)));
+  bool varies = false;
+  Random rng(d.seed, kBootstrapStream);
+  std::vector<long> idx;
+  for (std::size_t r = 0; r < R; ++r) {
+    Draw(&rng, N, &idx);
+    const double v = VarAB(all, &idx);
+    varies = varies || v != 0.0;
+    for (std::size_t j = 0; j < D; ++j) {
+      e1[j][r] = FirstOrder(all, j, v, &idx);
+      eT[j][r] = TotalOrder(all, j, v, &idx);
+      if (d.second_order)
+        for (std::size_t k = j + 1; k < D; ++k) e2[j][k][r] = SecondOrder(all, j, k, v, &idx);
     }
-    return varies ? z * StdDdof1(e) : 0.0;
-  };
+  }
+  auto conf = [&](const std::vector<double>& e) { return varies ? z * StdDdof1(e) : 0.0; };
   auto& S = out->sobol;
   for (std::size_t j = 0; j < D; ++j) {
-    S.S1.push_back(FirstOrder(all, j, var));
-    S.S1_conf.push_back(conf([&](const Blocks& b, double v) { return FirstOrder(b, j, v); }));
-    S.ST.push_back(TotalOrder(all, j, var));
-    S.ST_conf.push_back(conf([&](const Blocks& b, double v) { return TotalOrder(b, j, v); }));
+    S.S1.push_back(FirstOrder(all, j, var, nullptr));
+    S.S1_conf.push_back(conf(e1[j]));
+    S.ST.push_back(TotalOrder(all, j, var, nullptr));
+    S.ST_conf.push_back(conf(eT[j]));
   }
   if (d.second_order) {
     S.S2.assign(D, std::vector<double>(D, 0.0));
     S.S2_conf.assign(D, std::vector<double>(D, 0.0));
     for (std::size_t j = 0; j < D; ++j)
       for (std::size_t k = j + 1; k < D; ++k) {
-        S.S2[j][k] = S.S2[k][j] = SecondOrder(all, j, k, var);
-        S.S2_conf[j][k] = S.S2_conf[k][j] = conf([&](const Blocks& b, double v) { return SecondOrder(b, j, k, v); });
+        S.S2[j][k] = S.S2[k][j] = SecondOrder(all, j, k, var, nullptr);
+        S.S2_conf[j][k] = S.S2_conf[k][j] = conf(e2[j][k]);
       }
   }
 }

@@ -73,17 +73,20 @@ PointOutputs OutputsOf(const SweepSpec& spec, const std::vector<SweepPoint>& poi
       for (const auto& mm : p.metrics.meshes) meshes.push_back(mm.name);
       break;
     }
-  using Get = std::function<double(const SweepPoint&)>;
+  // a figure of a mesh or set by its name (absent: the point has none of that name)
+  using Get = std::function<std::optional<double>(const SweepPoint&)>;
   std::vector<Get> get;
   auto add = [&](std::string name, Get g) {
     out.names.push_back(std::move(name));
     get.push_back(std::move(g));
   };
   for (const char* f : kSweepFigures) add(f, [f](const SweepPoint& p) { return MetricByName(p.metrics, f).value_or(0.0); });
-  for (std::size_t i = 0; i < meshes.size(); ++i)
+  for (const auto& mesh : meshes)
     for (const char* f : kSweepFigures)
-      add(meshes[i] + "." + f, [i, f](const SweepPoint& p) {
-        return i < p.metrics.meshes.size() ? MetricByName(p.metrics.meshes[i].metrics, f).value_or(0.0) : 0.0;
+      add(mesh + "." + f, [mesh, f](const SweepPoint& p) -> std::optional<double> {
+        for (const auto& mm : p.metrics.meshes)
+          if (mm.name == mesh) return MetricByName(mm.metrics, f);
+        return std::nullopt;
       });
   for (int k = 0; k < kSweepOrders; ++k)
     add("dte_order_" + std::to_string(k + 1) + "_um", [k](const SweepPoint& p) { return p.dte_order_um[static_cast<std::size_t>(k)]; });
@@ -95,9 +98,11 @@ PointOutputs OutputsOf(const SweepSpec& spec, const std::vector<SweepPoint>& poi
       for (const auto& ls : p.metrics.load_sharing) sets.push_back(ls.first);
       break;
     }
-  for (std::size_t i = 0; i < sets.size(); ++i)
-    add("load_sharing_factor." + sets[i], [i](const SweepPoint& p) {
-      return i < p.metrics.load_sharing.size() ? p.metrics.load_sharing[i].second : 0.0;
+  for (const auto& set : sets)
+    add("load_sharing_factor." + set, [set](const SweepPoint& p) -> std::optional<double> {
+      for (const auto& [name, factor] : p.metrics.load_sharing)
+        if (name == set) return factor;
+      return std::nullopt;
     });
   if (spec.learning) {
     add("selected_trial", [](const SweepPoint& p) { return static_cast<double>(p.selected_trial); });
@@ -109,9 +114,14 @@ PointOutputs OutputsOf(const SweepSpec& spec, const std::vector<SweepPoint>& poi
     add("force_suppression_pct", [](const SweepPoint& p) { return p.force_suppression_pct; });
   }
   out.values.assign(out.names.size(), std::vector<double>(points.size(), 0.0));
+  out.absent.assign(out.names.size(), std::vector<bool>(points.size(), false));
   for (std::size_t q = 0; q < points.size(); ++q) {
     out.failed.push_back(points[q].failed);
-    for (std::size_t n = 0; n < get.size(); ++n) out.values[n][q] = get[n](points[q]);
+    for (std::size_t n = 0; n < get.size(); ++n) {
+      const auto v = get[n](points[q]);
+      out.values[n][q] = v.value_or(0.0);
+      out.absent[n][q] = !v && !points[q].failed;
+    }
   }
   return out;
 }
@@ -120,7 +130,11 @@ std::vector<OutputIndices> AnalyzeSweep(const SweepSpec& spec, const std::vector
   if (!spec.design) throw std::logic_error("AnalyzeSweep: a sweep without a design");
   const PointOutputs o = OutputsOf(spec, points);
   std::vector<OutputIndices> out;
-  for (std::size_t n = 0; n < o.names.size(); ++n) out.push_back(Analyze(*spec.design, o.names[n], o.values[n], o.failed));
+  for (std::size_t n = 0; n < o.names.size(); ++n) {
+    std::vector<bool> missing = o.failed;
+    for (std::size_t q = 0; q < missing.size(); ++q) missing[q] = missing[q] || o.absent[n][q];
+    out.push_back(Analyze(*spec.design, o.names[n], o.values[n], missing));
+  }
   return out;
 }
 

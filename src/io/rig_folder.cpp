@@ -178,36 +178,42 @@ std::optional<RigMeasures> RigMeasuresOf(const Json& line) {
                      g.at("mesh_force_peak_kN").get<double>()};
 }
 
-std::vector<Json> ReadRigJournal(const std::string& dir) {
+namespace {
+
+// the journal's whole lines and where they end: only a last line without its newline is a
+// line cut by a crash (one write(2) of "json\n" stops short of the newline); any other line
+// that does not parse is damage, refused with its line number and nothing changed
+std::vector<Json> WholeLines(const std::string& path, std::size_t* whole_bytes) {
   std::vector<Json> out;
-  std::ifstream in((fs::path(dir) / kJournal).string(), std::ios::binary);
-  std::string line;
-  while (in && std::getline(in, line)) {
-    if (in.eof()) break;  // no newline: a line cut by a crash
-    try {
-      out.push_back(Json::parse(line));
-    } catch (const std::exception&) {
-      break;  // what follows a cut line is not trusted
-    }
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t pos = 0;
+  int line = 0;
+  while (true) {
+    const auto nl = text.find('\n', pos);
+    if (nl == std::string::npos) break;  // what is left is a cut line (or nothing)
+    ++line;
+    const std::string l = text.substr(pos, nl - pos);
+    if (!Json::accept(l))
+      throw std::runtime_error(path + ":" + std::to_string(line) +
+                               ": not a journal line (the journal is damaged; nothing was changed: restore it from a "
+                               "backup, or remove the lines from this one on to learn again from here)");
+    out.push_back(Json::parse(l));
+    pos = nl + 1;
   }
+  if (whole_bytes) *whole_bytes = pos;
   return out;
 }
+
+}  // namespace
+
+std::vector<Json> ReadRigJournal(const std::string& dir) { return WholeLines((fs::path(dir) / kJournal).string(), nullptr); }
 
 void AppendRigJournal(const std::string& dir, const Json& line) {
   const std::string path = (fs::path(dir) / kJournal).string();
   // drop a cut last line first: the journal ends at its last whole line
   std::size_t whole = 0;
-  {
-    std::ifstream in(path, std::ios::binary);
-    std::string l;
-    std::size_t pos = 0;
-    while (in && std::getline(in, l)) {
-      if (in.eof()) break;
-      pos += l.size() + 1;
-      if (!Json::accept(l)) break;
-      whole = pos;
-    }
-  }
+  (void)WholeLines(path, &whole);
   std::error_code ec;
   if (fs::exists(path, ec) && fs::file_size(path, ec) != whole) fs::resize_file(path, whole, ec);
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);

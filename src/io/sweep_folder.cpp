@@ -206,8 +206,26 @@ SweepItem SweepItemFromJson(const Json& j) {
   return item;
 }
 
+namespace {
+
+// what decides the points' figures: the spec without a design's analysis settings (the
+// bootstrap's resamples, confidence level and, for Sobol', seed), so a finished study can be
+// analysed again with other ones from its journal
+Json KeyJson(const SweepSpec& spec) {
+  Json j = SweepSpecToJson(spec);
+  if (j.contains("design")) {
+    Json& d = j["design"];
+    d.erase("resamples");
+    d.erase("conf_level");
+    if (d.at("method") == "sobol") d.erase("seed");
+  }
+  return j;
+}
+
+}  // namespace
+
 std::string SweepKey(const std::string& config_hash, const SweepSpec& spec, const std::string& version) {
-  return "sweep-" + config_hash + "-spec-" + Fnv1a(SweepSpecToJson(spec).dump()) + "-gearsim-" + version;
+  return "sweep-" + config_hash + "-spec-" + Fnv1a(KeyJson(spec).dump()) + "-gearsim-" + version;
 }
 
 std::vector<SweepPoint> PointsOf(const std::vector<SweepItem>& items) {
@@ -309,7 +327,7 @@ MergedSweep MergeSweepFolders(const std::vector<std::string>& dirs, const Invoca
       throw BatchMismatch(dir + ": the summary of a '" + s.value("command", std::string("?")) + "' folder, not of a " +
                           first.value("command", std::string("sweep")));
     if (s.at("config_hash") != hash || s.at("gearsim_version") != version ||
-        SweepSpecToJson(SweepSpecFromJson(s.at("sweep"))).dump() != SweepSpecToJson(spec).dump())
+        KeyJson(SweepSpecFromJson(s.at("sweep"))).dump() != KeyJson(spec).dump())
       throw BatchMismatch(dir + ": the config hash, the sweep or the gearsim version differs from " + dirs.front() +
                           " (another sweep)");
     for (const auto& j : ReadJsonJournal(dir, "items", key, Corrupt::kFail, [](const Json& r) { (void)SweepItemFromJson(r); })) {

@@ -147,6 +147,10 @@ with open(f"{work}/bad.json", "w") as f:
 p = run(["rig", "report", d, "--measured", f"{work}/trial0.csv", "--measures", f"{work}/bad.json"], code=2)
 check("bad measures: exit 2, named", "contact_loss_pct" in p.stderr, p.stderr)
 check("nothing changed", open(f"{d}/trials.jsonl").read() == before)
+p = run(["rig", "init", os.path.join(src, "configs", "examples", "two_stage_learning.yaml"), "--out", f"{work}/multi"],
+        code=2)
+check("several learning channels: exit 2, nothing written", "several channels" in p.stderr and
+      not os.path.exists(f"{work}/multi"), p.stderr)
 p = run(["rig", "report", f"{work}/nowhere", "--measured", f"{work}/trial0.csv"], code=2)
 check("not a rig folder: exit 2", "not a rig folder" in p.stderr, p.stderr)
 

@@ -199,6 +199,17 @@ check("a resumed run re-runs only the rows it lost",
 for f in ("samples.csv", "indices.csv"):
     check(f"resumed: {f} equals one run's", text(f"{work}/resumed/{f}") == text(f"{work}/p/{f}"))
 
+# the analysis settings are not the study's identity: other resamples re-analyse its rows
+shutil.copytree(f"{work}/p", f"{work}/reanalysed")
+p = run(["sensitivity", nominal, "--method", "sobol", *keys3, "--samples", "16", "--resamples", "50",
+         "--out", f"{work}/reanalysed"])
+again = {(r["metric"], r["key"]): r for r in table(f"{work}/reanalysed/indices.csv")}
+first = {(r["metric"], r["key"]): r for r in table(f"{work}/p/indices.csv")}
+check("--resamples 50 on a finished study: every row resumed, the same S1 and ST, other half-widths",
+      "(80 resumed)" in p.stdout and all(again[k]["S1"] == first[k]["S1"] and again[k]["ST"] == first[k]["ST"]
+                                         for k in first) and any(again[k]["S1_conf"] != first[k]["S1_conf"] for k in first),
+      p.stdout[-300:])
+
 # --- bad input: exit 2, nothing written
 for args, why in [(["--param", "contact.no_such_key=1:2"], "not a config key"),
                   (["--param", "contact.damping_N_s_per_m=0:7000:log"], "MIN > 0"),

@@ -68,6 +68,19 @@ TEST_CASE("the journal drops a cut line, and the next append truncates it away",
   CHECK(lines[2].at("retained") == true);
 }
 
+TEST_CASE("a damaged line inside the journal is refused, and nothing is changed", "[rig_folder]") {
+  const std::string dir = fs::path(Temp("j")).parent_path() / "damaged";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string text = "{\"trial\": 0, \"retained\": true}\nnot json\n{\"trial\": 2, \"retained\": true}\n";
+  Write((fs::path(dir) / "trials.jsonl").string(), text);
+  CHECK_THROWS_WITH(io::ReadRigJournal(dir), Catch::Contains("trials.jsonl:2: not a journal line"));
+  CHECK_THROWS(io::AppendRigJournal(dir, io::Json{{"trial", 3}}));
+  std::ifstream in(fs::path(dir) / "trials.jsonl");
+  const std::string after((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(after == text);
+}
+
 TEST_CASE("measures are checked, each named", "[rig_folder]") {
   const std::string path = Temp("m.json");
   Write(path, R"({"contact_loss_pct": 3.1, "reengagements": 30, "mesh_force_peak_kN": 6.4})");

@@ -66,6 +66,9 @@ struct PointOutputs {
   std::vector<std::string> names;
   std::vector<std::vector<double>> values;  // per name, per point
   std::vector<bool> failed;
+  // per name, per point: the point has no such figure (a mesh or set it lacks: 0 in the CSV,
+  // left out of a study's estimators like a failed row)
+  std::vector<std::vector<bool>> absent;
 };
 PointOutputs OutputsOf(const SweepSpec& spec, const std::vector<SweepPoint>& points);
 // a sensitivity study's indices, one entry per output of OutputsOf (spec.design set)

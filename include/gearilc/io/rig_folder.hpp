@@ -3,8 +3,8 @@
 // learns with), rig.json (its identity), next_input.csv (t_s,u_kN on the learning grid: what
 // the rig runs next), records/trial_NNNN.csv (each reported trial's record on the grid, as
 // the learner read it) and trials.jsonl (one line per judged trial, flushed and fsynced
-// before the next input is written, so a crash never loses a decision; a line cut by a crash
-// is dropped when the journal is read). Every file but the journal is written to a temporary
+// before the next input is written, so a crash never loses a decision; a last line cut by a
+// crash is dropped when the journal is read, a damaged line elsewhere refused). Every file but the journal is written to a temporary
 // name, fsynced and renamed.
 
 #include <optional>
@@ -35,7 +35,9 @@ Json RigTrialJson(const RigTrial& t, const std::optional<RigMeasures>& measures,
 // the measures a journal line was reported with (none: estimated)
 std::optional<RigMeasures> RigMeasuresOf(const Json& line);
 
-// the journal's whole lines (a cut last line is dropped, and truncated away by the next append)
+// the journal's whole lines: a last line without its newline (cut by a crash) is dropped, and
+// truncated away by the next append; any other line that does not parse is damage, and a
+// std::runtime_error names it (nothing is changed)
 std::vector<Json> ReadRigJournal(const std::string& dir);
 // append one line, flushed and fsynced
 void AppendRigJournal(const std::string& dir, const Json& line);

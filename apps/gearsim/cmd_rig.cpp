@@ -231,8 +231,8 @@ void Select(const RigDirOptions& opt) {
                 opt.dir.c_str());
     return;
   }
-  const learner::Selection s = l.session->Select();
   const auto scores = l.session->Scores();
+  const learner::Selection s = l.session->Select(scores);
   auto line = [&](const char* what, int j) {
     if (j == 0) {
       std::printf("%-12s 0 (no retained trial qualifies: the baseline)\n", what);

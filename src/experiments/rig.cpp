@@ -18,12 +18,11 @@ namespace {
 // 50); 15 um and 7000 N s/m 0 against 0. The estimate errs on the safe side.
 constexpr double kContactShareOfLoad = 0.05;
 
-learner::Supervisor MakeSupervisor(const LearningProblem& p, std::size_t n) {
+learner::Supervisor MakeSupervisor(const LearningProblem& p, std::size_t n, double G_yu_kN_per_um) {
   if (p.MultiChannel())
     throw std::invalid_argument("the rig learner runs one line-of-action channel on one mesh; this config has several "
                                 "channels (learning.channels)");
-  return learner::Supervisor(
-      learner::UpdateOperators(p.learning, n, p.sampling.rate_Hz, MakeSystem(p)->G_yu_kN_per_um()));
+  return learner::Supervisor(learner::UpdateOperators(p.learning, n, p.sampling.rate_Hz, G_yu_kN_per_um));
 }
 
 std::size_t GridSamples(const LearningProblem& p) {
@@ -40,9 +39,11 @@ void CheckSeries(const char* what, const std::vector<double>& v, std::size_t n) 
 
 }  // namespace
 
-RigSession::RigSession(const LearningProblem& problem)
-    : problem_(problem), n_(GridSamples(problem)), x_bias_m_(MakeSystem(problem)->x_bias_m()),
-      sup_(MakeSupervisor(problem, n_)) {
+RigSession::RigSession(const LearningProblem& problem) : RigSession(problem, *MakeSystem(problem)) {}
+
+RigSession::RigSession(const LearningProblem& problem, const HybridSystem& system)
+    : problem_(problem), n_(GridSamples(problem)), x_bias_m_(system.x_bias_m()),
+      sup_(MakeSupervisor(problem, n_, system.G_yu_kN_per_um())) {
   RequireValid(problem_);
   next_.assign(n_, 0.0);
 }
@@ -82,18 +83,6 @@ TrialMetrics RigSession::MetricsOf(const RigRecord& rec, const std::optional<Rig
     out.contact_loss_pct = m->contact_loss_pct;
     out.reengagements = m->reengagements;
     out.mesh_force_peak_kN = m->mesh_force_peak_kN;
-  } else if (!rec.force_kN.empty()) {
-    // contact from the measured force: out of contact where it is not positive
-    long lost = 0, reeng = 0;
-    const SampleRange w = SamplesBetween(problem_.windows.Effective(problem_.task).mid_start_s,
-                                         problem_.windows.Effective(problem_.task).mid_end_s, problem_.sampling,
-                                         static_cast<long>(n_));
-    for (long k = w.begin; k <= w.end; ++k) {
-      lost += t.F_mesh_N[static_cast<std::size_t>(k)] > 0.0 ? 0 : 1;
-      if (k > 0 && t.F_mesh_N[static_cast<std::size_t>(k - 1)] <= 0.0 && t.F_mesh_N[static_cast<std::size_t>(k)] > 0.0) ++reeng;
-    }
-    out.contact_loss_pct = 100.0 * static_cast<double>(lost) / static_cast<double>(w.count());
-    out.reengagements = reeng;
   }
   return out;
 }
@@ -143,8 +132,7 @@ std::vector<learner::Scores> RigSession::Scores() const {
   return s;
 }
 
-learner::Selection RigSession::Select() const {
-  const auto s = Scores();
+learner::Selection RigSession::Select(const std::vector<learner::Scores>& s) const {
   std::vector<int> ids;
   std::vector<learner::Scores> cand;
   for (std::size_t j = 1; j < trials_.size(); ++j)

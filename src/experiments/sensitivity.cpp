@@ -104,15 +104,6 @@ void Draw(Random* rng, long n, std::vector<long>* out) {
   for (auto& i : *out) i = static_cast<long>(rng->Next() % static_cast<std::uint64_t>(n));
 }
 
-// R resamples of n indices drawn with replacement
-std::vector<std::vector<long>> Resamples(long n, const SensitivityDesign& d) {
-  Random rng(d.seed, kBootstrapStream);
-  std::vector<std::vector<long>> r(static_cast<std::size_t>(d.resamples), std::vector<long>(static_cast<std::size_t>(n)));
-  for (auto& one : r)
-    for (auto& i : one) i = static_cast<long>(rng.Next() % static_cast<std::uint64_t>(n));
-  return r;
-}
-
 // the blocks whose every row ran
 std::vector<long> CompleteBlocks(const SensitivityDesign& d, const std::vector<bool>& failed) {
   std::vector<long> out;
@@ -212,23 +203,27 @@ void AnalyzeMorris(const SensitivityDesign& d, std::span<const double> y, const 
   }
   const long T = static_cast<long>(used.size());
   const double z = NormalQuantile(0.5 + d.conf_level / 2.0);
-  const auto boot = Resamples(T, d);
   auto& M = out->morris;
+  std::vector<std::vector<double>> abs_ee(D), star(D);  // |ee|, and mu* of each resample
   for (std::size_t c = 0; c < D; ++c) {
     const auto& e = ee[c];
-    std::vector<double> a(e.size());
-    for (std::size_t t = 0; t < e.size(); ++t) a[t] = std::fabs(e[t]);
+    for (double x : e) abs_ee[c].push_back(std::fabs(x));
     M.mu.push_back(MeanOf(e));
-    M.mu_star.push_back(MeanOf(a));
+    M.mu_star.push_back(MeanOf(abs_ee[c]));
     M.sigma.push_back(StdDdof1(e));
-    std::vector<double> star;
-    for (const auto& r : boot) {
-      double s = 0.0;
-      for (long i : r) s += a[static_cast<std::size_t>(i)];
-      star.push_back(s / static_cast<double>(r.size()));
-    }
-    M.mu_star_conf.push_back(z * StdDdof1(star));
   }
+  // the resamples one at a time, as for Sobol'
+  Random rng(d.seed, kBootstrapStream);
+  std::vector<long> idx;
+  for (int r = 0; r < d.resamples; ++r) {
+    Draw(&rng, T, &idx);
+    for (std::size_t c = 0; c < D; ++c) {
+      double s = 0.0;
+      for (long i : idx) s += abs_ee[c][static_cast<std::size_t>(i)];
+      star[c].push_back(s / static_cast<double>(idx.size()));
+    }
+  }
+  for (std::size_t c = 0; c < D; ++c) M.mu_star_conf.push_back(z * StdDdof1(star[c]));
 }
 
 }  // namespace

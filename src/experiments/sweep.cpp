@@ -66,13 +66,18 @@ const char* const kSweepFigures[10] = {"dte_ac_rms_um",       "mesh_force_ac_rms
 
 PointOutputs OutputsOf(const SweepSpec& spec, const std::vector<SweepPoint>& points) {
   PointOutputs out;
-  // the mesh names of a point that ran, as sweep.csv takes them
-  std::vector<std::string> meshes;
-  for (const auto& p : points)
-    if (!p.failed && !p.metrics.meshes.empty()) {
-      for (const auto& mm : p.metrics.meshes) meshes.push_back(mm.name);
-      break;
-    }
+  // the names (of meshes, of planetary sets) of the first point that ran and has any, as
+  // sweep.csv takes them
+  auto first_names = [&](std::vector<std::string> (*names)(const TrialMetrics&)) {
+    for (const auto& p : points)
+      if (!p.failed && !names(p.metrics).empty()) return names(p.metrics);
+    return std::vector<std::string>{};
+  };
+  const auto meshes = first_names([](const TrialMetrics& m) {
+    std::vector<std::string> n;
+    for (const auto& mm : m.meshes) n.push_back(mm.name);
+    return n;
+  });
   // a figure of a mesh or set by its name (absent: the point has none of that name)
   using Get = std::function<std::optional<double>(const SweepPoint&)>;
   std::vector<Get> get;
@@ -92,12 +97,11 @@ PointOutputs OutputsOf(const SweepSpec& spec, const std::vector<SweepPoint>& poi
     add("dte_order_" + std::to_string(k + 1) + "_um", [k](const SweepPoint& p) { return p.dte_order_um[static_cast<std::size_t>(k)]; });
   for (int k = 0; k < kSweepOrders; ++k)
     add("force_order_" + std::to_string(k + 1) + "_kN", [k](const SweepPoint& p) { return p.force_order_kN[static_cast<std::size_t>(k)]; });
-  std::vector<std::string> sets;
-  for (const auto& p : points)
-    if (!p.failed && !p.metrics.load_sharing.empty()) {
-      for (const auto& ls : p.metrics.load_sharing) sets.push_back(ls.first);
-      break;
-    }
+  const auto sets = first_names([](const TrialMetrics& m) {
+    std::vector<std::string> n;
+    for (const auto& ls : m.load_sharing) n.push_back(ls.first);
+    return n;
+  });
   for (const auto& set : sets)
     add("load_sharing_factor." + set, [set](const SweepPoint& p) -> std::optional<double> {
       for (const auto& [name, factor] : p.metrics.load_sharing)

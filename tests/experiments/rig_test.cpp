@@ -54,7 +54,7 @@ TEST_CASE("fed the plant's own records, the rig makes gearsim run's decisions an
     const TrialMetrics est = s.MetricsOf(RecordOf(r.trace, false), std::nullopt, run.u_exec_kN[ju]);
     CHECK(est.mesh_force_ac_rms_kN == Approx(run.MetricsOf(j).mesh_force_ac_rms_kN).epsilon(0.03));
   }
-  CHECK(s.Select().tradeoff == run.selection.tradeoff);
+  CHECK(s.Select(s.Scores()).tradeoff == run.selection.tradeoff);
 }
 
 TEST_CASE("contact from a measured force is the plant's; the estimate from the DTE alone errs safe", "[rig]") {

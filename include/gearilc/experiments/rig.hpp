@@ -58,13 +58,14 @@ class RigSession {
   // the scores of every trial j >= 1 against the baseline and the representatives, as
   // `gearsim run` picks them among the retained trials
   std::vector<learner::Scores> Scores() const;
-  learner::Selection Select() const;
+  learner::Selection Select(const std::vector<learner::Scores>& scores) const;  // scores: Scores()
 
   // the window metrics of a record that ran the input u_kN (and of the measures, where given)
   TrialMetrics MetricsOf(const RigRecord& record, const std::optional<RigMeasures>& measures,
                          const std::vector<double>& u_kN) const;
 
  private:
+  RigSession(const LearningProblem& problem, const HybridSystem& system);
   LearningProblem problem_;
   std::size_t n_ = 0;
   double x_bias_m_ = 0;

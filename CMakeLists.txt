@@ -73,6 +73,15 @@ find_path(GEARSIM_LIBDEFLATE_INCLUDE libdeflate.h REQUIRED)
 find_library(GEARSIM_LIBDEFLATE NAMES deflate REQUIRED)
 # gearsim calibrate: NLopt (LGPL, Debian libnlopt-cxx-dev): its C library and the nlopt.hpp wrapper
 find_package(NLopt 2.7 REQUIRED CONFIG)
+# Debian ships two configs of that name (libnlopt-dev: NLopt::nlopt, libnlopt-cxx-dev:
+# NLopt::nlopt_cxx, the same C API with the C++ wrapper's symbols) and CMake may find either
+if(TARGET NLopt::nlopt)
+  set(GEARSIM_NLOPT NLopt::nlopt)
+elseif(TARGET NLopt::nlopt_cxx)
+  set(GEARSIM_NLOPT NLopt::nlopt_cxx)
+else()
+  message(FATAL_ERROR "NLopt at ${NLopt_DIR} defines neither NLopt::nlopt nor NLopt::nlopt_cxx")
+endif()
 
 set(GEARSIM_WARNINGS -Wall -Wextra -Wpedantic)
 if(GEARSIM_WERROR)
@@ -148,7 +157,7 @@ target_include_directories(gearilc SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS} ${GEARSIM
 # is the implementation's
 target_link_libraries(gearilc
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE ${GEARSIM_SUNDIALS_LIBS} yaml-cpp ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES} ${GEARSIM_LIBDEFLATE} NLopt::nlopt
+  PRIVATE ${GEARSIM_SUNDIALS_LIBS} yaml-cpp ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES} ${GEARSIM_LIBDEFLATE} ${GEARSIM_NLOPT}
           Threads::Threads)
 target_compile_options(gearilc PRIVATE ${GEARSIM_WARNINGS})
 configure_file(include/gearilc/version.hpp.in generated/gearilc/version.hpp @ONLY)

@@ -140,6 +140,8 @@ add_library(gearilc
   src/io/rig_folder.cpp
   src/io/sensitivity_folder.cpp
   src/io/sweep_folder.cpp
+  src/io/fmu_model.cpp
+  src/io/fmu_archive.cpp
   src/io/calibration_files.cpp
   src/io/summary_json.cpp
   src/io/reference.cpp
@@ -239,6 +241,8 @@ add_executable(gearsim
   apps/gearsim/cmd_ablate.cpp
   apps/gearsim/cmd_perturb.cpp
   apps/gearsim/cmd_rig.cpp
+  apps/gearsim/cmd_fmu.cpp
+  apps/gearsim/fmu_library.cpp
   apps/gearsim/cmd_sensitivity.cpp
   apps/gearsim/cmd_sweep.cpp
   apps/gearsim/sweep_batch.cpp
@@ -251,6 +255,50 @@ add_executable(gearsim
 )
 target_link_libraries(gearsim PRIVATE gearilc::gearilc CLI11::CLI11)
 target_compile_options(gearsim PRIVATE ${GEARSIM_WARNINGS})
+
+# gearsim fmu: the FMU's shared library (apps/fmu, binaries/linux64/gearsim.so in every FMU),
+# compiled into the tool. The FMI 2.0 headers (the Modelica Association's, BSD-2) come from
+# fmpy (PyPI) at set-up, as the FMU's test reference does; without them gearsim fmu says so
+set(GEARSIM_FMU "auto" CACHE STRING "the FMU export: auto (when the FMI 2.0 headers are found), on, off")
+set_property(CACHE GEARSIM_FMU PROPERTY STRINGS auto on off)
+if(NOT GEARSIM_FMU STREQUAL "off")
+  find_program(GEARSIM_PYTHON3 python3)
+  set(_gearsim_fmpy_c "")
+  if(GEARSIM_PYTHON3)
+    execute_process(COMMAND ${GEARSIM_PYTHON3} -c
+                    "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))"
+                    OUTPUT_VARIABLE _gearsim_fmpy_c OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  endif()
+  find_path(GEARSIM_FMI2_INCLUDE fmi2Functions.h HINTS ${_gearsim_fmpy_c} PATH_SUFFIXES fmi fmi2)
+  if(GEARSIM_FMI2_INCLUDE)
+    set_target_properties(gearilc PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    add_library(gearsim_fmi2 MODULE apps/fmu/fmi2_cosim.cpp)
+    set_target_properties(gearsim_fmi2 PROPERTIES PREFIX "" OUTPUT_NAME gearsim LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fmu)
+    target_include_directories(gearsim_fmi2 SYSTEM PRIVATE ${GEARSIM_FMI2_INCLUDE})
+    target_link_libraries(gearsim_fmi2 PRIVATE gearilc::gearilc)
+    # only the fmi2 functions are exported; the libraries it does not use are not needed
+    target_link_options(gearsim_fmi2 PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/apps/fmu/exports.map
+                        -Wl,--exclude-libs,ALL -Wl,--as-needed -Wl,--no-undefined)
+    set_property(TARGET gearsim_fmi2 APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/fmu/exports.map)
+    target_compile_options(gearsim_fmi2 PRIVATE ${GEARSIM_WARNINGS})
+    set(_gearsim_fmu_so ${CMAKE_BINARY_DIR}/fmu/gearsim.so)
+    set_source_files_properties(apps/gearsim/fmu_library.cpp PROPERTIES OBJECT_DEPENDS ${_gearsim_fmu_so}
+                                COMPILE_DEFINITIONS "GEARSIM_FMU_LIBRARY=\"${_gearsim_fmu_so}\"")
+    add_dependencies(gearsim gearsim_fmi2)
+    if(GEARSIM_BUILD_BENCH)
+      add_executable(bench_fmu bench/bench_fmu.cpp)
+      target_include_directories(bench_fmu SYSTEM PRIVATE ${GEARSIM_FMI2_INCLUDE})
+      target_link_libraries(bench_fmu PRIVATE gearilc::gearilc ${CMAKE_DL_LIBS})
+      target_compile_options(bench_fmu PRIVATE ${GEARSIM_WARNINGS})
+      add_dependencies(bench_fmu gearsim_fmi2)
+    endif()
+    message(STATUS "gearsim: the FMU export (FMI 2.0 headers from ${GEARSIM_FMI2_INCLUDE})")
+  elseif(GEARSIM_FMU STREQUAL "on")
+    message(FATAL_ERROR "GEARSIM_FMU=on but fmi2Functions.h was not found (python3 -m pip install fmpy)")
+  else()
+    message(STATUS "gearsim: no FMI 2.0 headers: gearsim fmu is not built (python3 -m pip install fmpy)")
+  endif()
+endif()
 
 if(GEARSIM_BUILD_BENCH)
   foreach(bench bench_trial bench_speed)

@@ -20,12 +20,13 @@ fi
 
 # plotting (scripts/plot.py) and the trace.h5 and summary tests: numpy, matplotlib, h5py, xarray,
 # h5netcdf, jsonschema; the Python package (import gearsim): pybind11 and scikit-build-core;
-# the sensitivity test's reference: SALib (test-only); for the machine's python3, from PyPI
+# the sensitivity test's reference: SALib (test-only); the FMU's FMI 2.0 headers and its test
+# reference: fmpy; for the machine's python3, from PyPI
 if command -v python3 > /dev/null; then
-  if ! python3 -c "import numpy, matplotlib, h5py, xarray, h5netcdf, jsonschema, pybind11, scikit_build_core, SALib" 2> /dev/null; then
-    echo "bootstrap: installing numpy matplotlib h5py xarray h5netcdf jsonschema pybind11 scikit-build-core SALib with pip"
+  if ! python3 -c "import numpy, matplotlib, h5py, xarray, h5netcdf, jsonschema, pybind11, scikit_build_core, SALib, fmpy" 2> /dev/null; then
+    echo "bootstrap: installing numpy matplotlib h5py xarray h5netcdf jsonschema pybind11 scikit-build-core SALib fmpy with pip"
     # a Debian-managed python3 refuses pip (PEP 668): take Debian's packages there instead
-    python3 -m pip install --quiet numpy matplotlib h5py xarray h5netcdf jsonschema pybind11 scikit-build-core SALib ||
+    python3 -m pip install --quiet numpy matplotlib h5py xarray h5netcdf jsonschema pybind11 scikit-build-core SALib fmpy ||
       DEBIAN_FRONTEND=noninteractive ${sudo:-} apt-get install -y --no-install-recommends \
         python3-numpy python3-matplotlib python3-h5py python3-xarray python3-h5netcdf python3-jsonschema ||
       echo "bootstrap: warning: could not install numpy, matplotlib, h5py, xarray, h5netcdf; plotting will not work"

@@ -7,11 +7,11 @@ _gearsim() {
   local cur prev sub i
   cur="${COMP_WORDS[COMP_CWORD]}"
   prev="${COMP_WORDS[COMP_CWORD-1]}"
-  local subcommands="run ablate compare modes perturb sweep sensitivity calibrate merge keys config rig"
+  local subcommands="run ablate compare modes perturb sweep sensitivity calibrate merge keys config rig fmu"
   sub=""
   for ((i = 1; i < COMP_CWORD; i++)); do
     case "${COMP_WORDS[i]}" in
-      run|ablate|compare|modes|perturb|sweep|sensitivity|calibrate|merge|keys|config|rig) sub="${COMP_WORDS[i]}"; break ;;
+      run|ablate|compare|modes|perturb|sweep|sensitivity|calibrate|merge|keys|config|rig|fmu) sub="${COMP_WORDS[i]}"; break ;;
     esac
   done
   if [[ -z "$sub" ]]; then
@@ -20,7 +20,11 @@ _gearsim() {
   fi
   # values of flags
   case "$prev" in
-    --out) COMPREPLY=($(compgen -d -- "$cur")); return ;;
+    --out)
+      # a folder; gearsim fmu writes a file
+      if [[ "$sub" == fmu ]]; then COMPREPLY=($(compgen -f -X '!*.fmu' -- "$cur") $(compgen -d -- "$cur"))
+      else COMPREPLY=($(compgen -d -- "$cur")); fi
+      return ;;
     --targets) COMPREPLY=($(compgen -f -X '!*.yaml' -- "$cur") $(compgen -d -- "$cur")); return ;;
     --format) COMPREPLY=($(compgen -W "h5 csv" -- "$cur")); return ;;
     --save-trials) COMPREPLY=($(compgen -W "selected tradeoff all" -- "$cur")); return ;;
@@ -70,6 +74,7 @@ _gearsim() {
       if [[ "$cur" != -* && -n "$verb" && "$verb" != init ]]; then COMPREPLY=($(compgen -d -- "$cur")); return; fi ;;
     calibrate) flags="--set --strict --targets --out --jobs -j --allow-unconverged --force" ;;
     merge) flags="--out --force" ;;
+    fmu) flags="--set --strict --out --force" ;;
     keys) flags="--markdown --schema" ;;
     config) flags="--set --strict --resolved" ;;
   esac

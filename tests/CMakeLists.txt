@@ -24,6 +24,7 @@ add_executable(gearsim_tests
   integrate/integrator_test.cpp
   integrate/input_response_test.cpp
   integrate/segment_driver_test.cpp
+  integrate/stepped_trial_test.cpp
   integrate/cvode_stepper_test.cpp
   integrate/rk4_stepper_test.cpp
   integrate/trace_test.cpp
@@ -67,6 +68,8 @@ add_executable(gearsim_tests
   io/rig_folder_test.cpp
   io/sensitivity_folder_test.cpp
   io/sweep_folder_test.cpp
+  io/fmu_model_test.cpp
+  io/fmu_archive_test.cpp
   io/calibration_files_test.cpp
   io/output_stage_test.cpp
   io/reference_test.cpp
@@ -178,6 +181,10 @@ if(GEARSIM_PYTHON)
     add_test(NAME rig_cli
       COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/rig_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
     set_tests_properties(rig_cli PROPERTIES ENVIRONMENT "${_gearsim_py_env}")
+    # the FMU in fmpy (PyPI) against gearsim.simulate; skipped without fmpy or the FMI headers
+    add_test(NAME fmu_cli
+      COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/fmu_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(fmu_cli PROPERTIES ENVIRONMENT "${_gearsim_py_env}" SKIP_RETURN_CODE 77)
   endif()
   add_test(NAME summary_schema
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/summary_schema_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})

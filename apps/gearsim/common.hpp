@@ -152,6 +152,7 @@ void SetupModes(CLI::App& app);
 void SetupSweep(CLI::App& app);
 void SetupSensitivity(CLI::App& app);
 void SetupRig(CLI::App& app);
+void SetupFmu(CLI::App& app);
 void SetupCalibrate(CLI::App& app);
 void SetupKeys(CLI::App& app);
 void SetupConfig(CLI::App& app);

@@ -206,6 +206,7 @@ int gearsim::Main(int argc, char** argv) {
   gearsim::SetupSweep(app);
   gearsim::SetupSensitivity(app);
   gearsim::SetupRig(app);
+  gearsim::SetupFmu(app);
   gearsim::SetupCalibrate(app);
   gearsim::SetupMerge(app);
   gearsim::SetupKeys(app);

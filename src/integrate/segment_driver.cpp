@@ -3,6 +3,7 @@
 // there and the stepper restarted. Samples of the grid come from the stepper's dense output.
 
 #include "gearilc/integrate/segment_driver.hpp"
+#include "gearilc/integrate/stepped_trial.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -210,8 +211,19 @@ class Driver {
   }
 
   TrialResult Run(const std::vector<Segment>& segments) {
-    if (input_.controller) input_.controller->Reset();
+    Begin();
     for (const auto& seg : segments) RunSegment(seg);
+    return Finish();
+  }
+
+  // a trial run piecewise (SteppedTrial): Begin, RunSegment in order, then Finish
+  void Begin() {
+    if (input_.controller) input_.controller->Reset();
+  }
+  // the record so far
+  const TrialResult& partial() const { return result_; }
+
+  TrialResult Finish() {
     // the applied force's shaft torques; the commanded force is the applied one unless an
     // actuator stands between them (the trial layer then overwrites it)
     auto& tr = result_.trace;
@@ -229,26 +241,6 @@ class Driver {
     stepper_->AddStats(&result_.stats);
     result_.stats.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     return std::move(result_);
-  }
-
- private:
-  double GridTime(long k) const { return static_cast<double>(k) / fs_; }
-  double InputForce(long k) const {
-    return input_.u_kN.empty() ? 0.0 : 1000.0 * input_.u_kN[static_cast<std::size_t>(k)];
-  }
-  long next_sample() const { return static_cast<long>(result_.trace.size()); }
-  void Emit(long k, const StateVector& x) { plant_.Record(GridTime(k), x, sys_.modes, InputForce(k), &result_.trace); }
-  void EmitThrough(long k_last, const StateVector& x) {
-    while (next_sample() <= k_last) Emit(next_sample(), x);
-  }
-  [[noreturn]] void Fail(const std::string& what) const { Throw(what, sys_.modes); }
-  [[noreturn]] void Throw(const std::string& what, const Modes& modes) const {
-    throw SolverFailure(what, t_, x_, modes, plant_.Describe(x_, modes));
-  }
-  // the directions watched in the current modes
-  const std::vector<Direction>& Armed() {
-    plant_.Directions(sys_.modes, dir_);
-    return dir_;
   }
 
   // a segment: its stage and held input, a restart where the equations jump, then steps
@@ -284,6 +276,29 @@ class Driver {
     if (input_.controller && seg.k_begin >= 0) PatchHeld(seg.k_begin, sys_.held);
     while (!StepOnce(seg, t_end)) {
     }
+  }
+
+ private:
+  double GridTime(long k) const { return static_cast<double>(k) / fs_; }
+  double InputForce(long k) const {
+    return input_.u_kN.empty() ? 0.0 : 1000.0 * input_.u_kN[static_cast<std::size_t>(k)];
+  }
+  long next_sample() const { return static_cast<long>(result_.trace.size()); }
+  // with a controller the held input (its decision is patched into the sample it takes)
+  void Emit(long k, const StateVector& x) {
+    plant_.Record(GridTime(k), x, sys_.modes, input_.controller ? sys_.held.F_c_N : InputForce(k), &result_.trace);
+  }
+  void EmitThrough(long k_last, const StateVector& x) {
+    while (next_sample() <= k_last) Emit(next_sample(), x);
+  }
+  [[noreturn]] void Fail(const std::string& what) const { Throw(what, sys_.modes); }
+  [[noreturn]] void Throw(const std::string& what, const Modes& modes) const {
+    throw SolverFailure(what, t_, x_, modes, plant_.Describe(x_, modes));
+  }
+  // the directions watched in the current modes
+  const std::vector<Direction>& Armed() {
+    plant_.Directions(sys_.modes, dir_);
+    return dir_;
   }
 
   // restart at (t, x) in the current mode: settled, witnesses re-armed, stop time set
@@ -524,5 +539,109 @@ TrialResult DriveTrial(const HybridSystem& plant, const Sampling& sampling, cons
            use_split && online ? &response : nullptr);
   return d.Run(segments);
 }
+
+// a stepped trial: the driver in its online-controller form, run a communication step at a
+// time. The trial's own stops (stage switches, disturbance edges) cut its segments as in
+// DriveTrial, and each advance cuts one more at its end sample: the input is constant over an
+// advance, so inside one the stepper never stops for it. The controller is the input its
+// caller last set; in split coordinates the reference response is extended sample by sample
+struct SteppedTrial::Impl : OnlineController {
+  Impl(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics)
+      : fs(sampling.rate_Hz), u(std::max<std::size_t>(plant.input_count(), 1), 0.0) {
+    const StepperEntry& e = Steppers().at(static_cast<std::size_t>(numerics.integrator));
+    stepper = e.make(sampling, numerics);
+    const SplitReference ref = plant.Reference();
+    // one actuator on a stepper that takes split coordinates: the held input needs no
+    // restart (as DriveTrial's online controller); several: direct coordinates
+    split = e.split && numerics.zoh_split && u.size() == 1 && ref.m_kg > 0.0;
+    if (split) {
+      response = InputResponse(sampling.rate_Hz, ref.m_kg, ref.k_N_per_m, ref.c_N_s_per_m);
+      response.Reserve(static_cast<std::size_t>(std::lround(plant.task().horizon_s * sampling.rate_Hz)) + 1);
+    }
+    input.controller = this;
+    segments = BuildSegments(plant, sampling, {}, false);
+    driver = std::make_unique<Driver>(plant, sampling, numerics, input, stepper.get(), split ? &response : nullptr,
+                                      nullptr);
+    driver->Begin();
+    // sample 0 before any advance: the initial state in its classified mode
+    const StateVector x0 = plant.InitialState();
+    plant.ReserveRecord(1, &initial);
+    plant.Record(0.0, x0, plant.ClassifyModes(x0), 0.0, &initial);
+  }
+  void Reset() override {}
+  void Act(long, double, const MeshState&, HeldInput* held) override {
+    held->F_c_N = 1000.0 * u[0];
+    held->a_extra_rad_per_s2 = 0.0;
+    for (std::size_t i = 1; i < u.size() && i - 1 < held->more.size(); ++i) held->more[i - 1] = 1000.0 * u[i];
+  }
+
+  // integrate from sample k_from through sample k_to with the input held
+  void Advance(long k_from, long k_to) {
+    if (split)
+      for (long j = k_from; j < k_to; ++j) response.Append(1000.0 * u[0], 0.0);
+    while (next < segments.size()) {
+      Segment seg = segments[next];
+      if (cut) {  // the rest of a segment the last advance ended inside
+        seg.t_begin_s = static_cast<double>(k_from) / fs;
+        seg.k_begin = k_from;
+      }
+      // the segment ends after this advance: cut it at k_to
+      const bool beyond = seg.k_end >= 0 ? seg.k_end > k_to : seg.k_last_inside >= k_to;
+      if (beyond) {
+        seg.t_end_s = static_cast<double>(k_to) / fs;
+        seg.k_end = k_to;
+        seg.k_last_inside = k_to - 1;
+      }
+      driver->RunSegment(seg);
+      cut = beyond;
+      if (beyond) return;
+      ++next;
+      if (seg.k_end == k_to) return;
+    }
+  }
+
+  double fs;
+  std::vector<double> u;  // the held input, kilo-units per actuator
+  bool split = false;
+  std::unique_ptr<Stepper> stepper;
+  InputResponse response;
+  TrialInput input;
+  std::vector<Segment> segments;  // the trial's own segments
+  std::size_t next = 0;           // the next one to run
+  bool cut = false;               // the last advance ended inside it
+  std::unique_ptr<Driver> driver;
+  Trace initial;
+  bool started = false;
+};
+
+SteppedTrial::SteppedTrial(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics)
+    : impl_(std::make_unique<Impl>(plant, sampling, numerics)),
+      n_last_(std::lround(plant.task().horizon_s * sampling.rate_Hz)),
+      fs_(sampling.rate_Hz) {}
+
+SteppedTrial::~SteppedTrial() = default;
+
+std::size_t SteppedTrial::input_count() const { return impl_->u.size(); }
+
+void SteppedTrial::SetInput(std::span<const double> u_kN) {
+  if (u_kN.size() != impl_->u.size())
+    throw std::invalid_argument("the input has " + std::to_string(u_kN.size()) + " actuators' values, the model takes " +
+                                std::to_string(impl_->u.size()));
+  for (std::size_t i = 0; i < u_kN.size(); ++i)
+    if (!std::isfinite(u_kN[i])) throw std::invalid_argument("actuator " + std::to_string(i) + "'s input is not finite");
+  for (std::size_t i = 0; i < u_kN.size(); ++i) impl_->u[i] = u_kN[i];
+}
+
+void SteppedTrial::AdvanceTo(long k) {
+  if (k <= k_ || k > n_last_)
+    throw std::invalid_argument("cannot advance from sample " + std::to_string(k_) + " to " + std::to_string(k) +
+                                " (the grid ends at " + std::to_string(n_last_) + ")");
+  impl_->started = true;
+  impl_->Advance(k_, k);
+  k_ = k;
+}
+
+const Trace& SteppedTrial::trace() const { return impl_->started ? impl_->driver->partial().trace : impl_->initial; }
+const std::vector<Event>& SteppedTrial::events() const { return impl_->driver->partial().events; }
 
 }  // namespace gearilc

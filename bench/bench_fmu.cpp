@@ -2,16 +2,16 @@
 // FMU's library loaded as an importer loads it (dlopen, the fmi2 functions), driven at one
 // sample per communication step with its outputs read at every step, beside one trial of
 // the same plant and input (the target: a co-simulation step at most 1.5x the same
-// interval in simulate). Prints median wall times over repeats, one thread, and the DTE AC
+// interval in simulate). Prints median CPU times of the thread over repeats, and the DTE AC
 // RMS of both at the communication points so accuracy is read beside cost. online_ms is
 // SimulateTrial with the input decided sample by sample (an OnlineController), as a master
 // decides it: the stepper stops at every decision there too.
 //   build/release/bench_fmu build/release/fmu/gearsim.so [configs/nominal.yaml] [repeats]
 
 #include <dlfcn.h>
+#include <time.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -28,6 +28,13 @@
 using namespace gearilc;
 
 namespace {
+
+// this thread's CPU time: a shared machine's other load does not enter it
+double CpuNow() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -122,7 +129,7 @@ int main(int argc, char** argv) {
     if (t >= 0.2 && t <= 1.6) sine[static_cast<std::size_t>(k)] = 0.3 * std::sin(2 * M_PI * 300.0 * t);
   }
   std::printf("co-simulation (%s, %ld steps of %g s, outputs read at every step) against SimulateTrial, "
-              "median of %d runs, one thread\n", path.c_str(), n, 1.0 / cfg.sampling.rate_Hz, repeats);
+              "median thread CPU time of %d runs\n", path.c_str(), n, 1.0 / cfg.sampling.rate_Hz, repeats);
   std::printf("%-18s %9s %9s %11s %9s %8s %8s %14s %14s\n", "input, step", "init_ms", "steps_ms", "simulate_ms",
               "online_ms", "ratio", "ratio_on", "fmu_DTE_AC_um", "sim_DTE_AC_um");
   const auto system = MakeSystem(cfg);
@@ -132,12 +139,12 @@ int main(int argc, char** argv) {
     std::vector<double> t_fmu, t_sim, t_init_all, t_online;
     double ac_fmu = 0, ac_sim = 0;
     for (int r = 0; r < repeats; ++r) {
-      auto t0 = std::chrono::steady_clock::now();
+      const double t0 = CpuNow();
       fmi2Component c = instantiate("bench", fmi2CoSimulation, guid.c_str(), uri.c_str(), &cb, fmi2False, fmi2False);
       if (!c || setup(c, fmi2False, 0.0, 0.0, fmi2True, cfg.task.horizon_s) != fmi2OK || enter(c) != fmi2OK ||
           exit_init(c) != fmi2OK)
         return 1;
-      auto t_init = std::chrono::steady_clock::now();
+      const double t_init = CpuNow();
       std::vector<double> dte;
       dte.reserve(static_cast<std::size_t>(n) + 1);
       double out[2];
@@ -152,24 +159,24 @@ int main(int argc, char** argv) {
         dte.push_back(out[0]);
       }
       free_instance(c);
-      auto t1 = std::chrono::steady_clock::now();
+      const double t1 = CpuNow();
       TrialInput in;
       if (held) {
         in.u_kN = sine;
         for (long k = 0; k <= n; ++k) in.u_kN[static_cast<std::size_t>(k)] = sine[static_cast<std::size_t>(k - k % every)];
       }
       const TrialResult res = SimulateTrial(*system, cfg.sampling, cfg.numerics, in);
-      auto t2 = std::chrono::steady_clock::now();
+      const double t2 = CpuNow();
       static const std::vector<double> none;
       Replay replay(held ? &in.u_kN : &none);
       TrialInput online;
       online.controller = &replay;
-      auto t3 = std::chrono::steady_clock::now();
+      const double t3 = CpuNow();
       SimulateTrial(*system, cfg.sampling, cfg.numerics, online);
-      t_online.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t3).count());
-      t_fmu.push_back(std::chrono::duration<double>(t1 - t0).count());
-      t_init_all.push_back(std::chrono::duration<double>(t_init - t0).count());
-      t_sim.push_back(std::chrono::duration<double>(t2 - t1).count());
+      t_online.push_back(CpuNow() - t3);
+      t_fmu.push_back(t1 - t0);
+      t_init_all.push_back(t_init - t0);
+      t_sim.push_back(t2 - t1);
       ac_fmu = AcRms(dte);
       // both at the communication points
       std::vector<double> d;

@@ -488,6 +488,25 @@ MUTANTS = [
      "[rig_folder]"),
     ("rig record resampled at the midpoint", "src/io/rig_folder.cpp",
      "const double w = std::clamp((tk - a[0]) / (b[0] - a[0]), 0.0, 1.0);", "const double w = 0.5;", "[rig_folder]"),
+    # the stepped trial and the FMU (issue 27, part 2)
+    ("stepped trial: the rest of a cut segment keeps its old start", "src/integrate/segment_driver.cpp",
+     "        seg.k_begin = k_from;\n", "", "[stepped_trial]"),
+    ("stepped trial: the reference response a sample short", "src/integrate/segment_driver.cpp",
+     "for (long j = k_from; j < k_to; ++j) response.Append(", "for (long j = k_from + 1; j < k_to; ++j) response.Append(",
+     "[stepped_trial]"),
+    ("fmu: a step off the grid taken", "src/io/fmu_model.cpp",
+     "if (!(h_s > 0.0) || std::fabs(k1 - static_cast<double>(k_to)) > tol || k_to <= k_now)",
+     "if (!(h_s > 0.0) || k_to <= k_now)", "[fmu_model]"),
+    ("fmu: parameters not applied", "src/io/fmu_model.cpp",
+     "if (v.causality == FmuCausality::kParameter && values_[v.value_reference] != v.start)",
+     "if (v.causality == FmuCausality::kParameter && false)", "[fmu_model]"),
+    ("fmu: ModelStructure indices from 0", "src/io/fmu_archive.cpp",
+     "feed-through)\n  for (const auto& v : variables)\n    if (v.causality == FmuCausality::kOutput)\n"
+     "      x << \"      <Unknown index=\\\"\" << v.value_reference + 1",
+     "feed-through)\n  for (const auto& v : variables)\n    if (v.causality == FmuCausality::kOutput)\n"
+     "      x << \"      <Unknown index=\\\"\" << v.value_reference", "[fmu_archive]"),
+    ("zip: central directory points at the first entry", "src/io/fmu_archive.cpp",
+     "    Put32(&central, offset);\n", "    Put32(&central, 0);\n", "[fmu_archive]"),
 ]
 
 # survivors that are equivalent or out of the suite's reach, with the reason

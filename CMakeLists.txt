@@ -275,7 +275,10 @@ if(NOT GEARSIM_FMU STREQUAL "off")
     add_library(gearsim_fmi2 MODULE apps/fmu/fmi2_cosim.cpp)
     set_target_properties(gearsim_fmi2 PROPERTIES PREFIX "" OUTPUT_NAME gearsim LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fmu)
     target_include_directories(gearsim_fmi2 SYSTEM PRIVATE ${GEARSIM_FMI2_INCLUDE})
+    # CVODE is linked in; it needs the C and C++ runtimes and libyaml-cpp 0.7 of the machine
+    # (Debian's libyaml-cpp.a is not position-independent), and no build-host run path
     target_link_libraries(gearsim_fmi2 PRIVATE gearilc::gearilc)
+    set_target_properties(gearsim_fmi2 PROPERTIES SKIP_BUILD_RPATH ON)
     # only the fmi2 functions are exported; the libraries it does not use are not needed
     target_link_options(gearsim_fmi2 PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/apps/fmu/exports.map
                         -Wl,--exclude-libs,ALL -Wl,--as-needed -Wl,--no-undefined)

@@ -19,46 +19,80 @@
 
 namespace {
 
-enum class State { kInstantiated, kInitialisation, kStepping, kTerminated, kError };
+// the co-simulation states of FMI 2.0 (section 4.2.4), as bits so a function names the ones
+// it may be called in
+enum State : unsigned {
+  kInstantiated = 1u << 0,
+  kInitialisation = 1u << 1,
+  kStepping = 1u << 2,  // stepComplete
+  kTerminated = 1u << 3,
+  kError = 1u << 4,
+};
+constexpr unsigned kAny = kInstantiated | kInitialisation | kStepping | kTerminated | kError;
 
 struct Instance {
   std::string name;
   fmi2CallbackFunctions callbacks{};
   bool logging = false;
   std::unique_ptr<gearilc::FmuModel> model;
-  State state = State::kInstantiated;
+  State state = kInstantiated;
   double stop_time_s = 0.0;
 };
 
-void Log(const fmi2CallbackFunctions* cb, const char* name, fmi2Status status, const std::string& message) {
-  if (cb && cb->logger)
-    cb->logger(cb->componentEnvironment, name, status, status == fmi2OK ? "logAll" : "logStatusError", "%s",
-               message.c_str());
+// the importer's logger; '#' escaped as FMI 2.0 asks (section 2.1.5); never throws
+void Log(const fmi2CallbackFunctions* cb, const char* name, fmi2Status status, const std::string& message) noexcept {
+  if (!cb || !cb->logger) return;
+  try {
+    std::string m;
+    for (char c : message) m += c == '#' ? std::string("##") : std::string(1, c);
+    cb->logger(cb->componentEnvironment, name, status, status == fmi2OK ? "logAll" : "logStatusError", "%s", m.c_str());
+  } catch (...) {
+    cb->logger(cb->componentEnvironment, name, status, "logStatusError", "%s", "(a message that could not be formed)");
+  }
+}
+
+const char* StateName(State s) {
+  switch (s) {
+    case kInstantiated: return "instantiated";
+    case kInitialisation: return "initialization mode";
+    case kStepping: return "step complete";
+    case kTerminated: return "terminated";
+    case kError: return "error";
+  }
+  return "?";
 }
 
 Instance* Of(fmi2Component c) { return static_cast<Instance*>(c); }
 
-// run body; an exception becomes fmi2Error with the reason logged (and the instance in error)
+// run body in the states allowed; an exception becomes fmi2Error with the reason logged (a
+// solver failure puts the instance in error)
 template <class F>
-fmi2Status Guard(fmi2Component c, const char* what, F&& body) {
+fmi2Status Guard(fmi2Component c, const char* what, unsigned allowed, F&& body) noexcept {
   Instance* in = Of(c);
   if (!in) return fmi2Error;
-  if (in->state == State::kError) {
-    Log(&in->callbacks, in->name.c_str(), fmi2Error, std::string(what) + ": the instance is in error (free or reset it)");
+  if (!(in->state & allowed)) {
+    Log(&in->callbacks, in->name.c_str(), fmi2Error,
+        std::string(what) + " is not allowed in the state " + StateName(in->state) +
+            (in->state == kError ? " (reset or free the instance)" : ""));
     return fmi2Error;
   }
   try {
     return body(*in);
   } catch (const gearilc::SolverFailure& e) {
-    in->state = State::kError;
+    in->state = kError;
     Log(&in->callbacks, in->name.c_str(), fmi2Error, std::string(what) + ": solver failure: " + e.what());
-  } catch (const gearilc::ConfigError& e) {
-    Log(&in->callbacks, in->name.c_str(), fmi2Error, std::string(what) + ": " + e.what());
   } catch (const std::exception& e) {
     Log(&in->callbacks, in->name.c_str(), fmi2Error, std::string(what) + ": " + e.what());
+  } catch (...) {
+    Log(&in->callbacks, in->name.c_str(), fmi2Error, std::string(what) + ": an unknown error");
   }
   return fmi2Error;
 }
+
+// the states a value may be read or set in: reads from initialisation on (also after an
+// error, for diagnosis), sets before terminating
+constexpr unsigned kGetStates = kInitialisation | kStepping | kTerminated | kError;
+constexpr unsigned kSetStates = kInstantiated | kInitialisation | kStepping;
 
 // a file: URI's path ("file:///a/b%20c", "file:/a/b")
 std::string UriPath(const std::string& uri) {
@@ -87,7 +121,8 @@ fmi2Status Refuse(Instance& in, const std::string& message) {
 template <class T>
 fmi2Status GetValues(fmi2Component c, const fmi2ValueReference vr[], size_t n, T value[], gearilc::FmuType type,
                      const char* what) {
-  return Guard(c, what, [&](Instance& in) {
+  return Guard(c, what, kGetStates, [&](Instance& in) {
+    if (n > 0 && (!vr || !value)) return Refuse(in, std::string(what) + ": a null array");
     const auto& vars = in.model->variables();
     for (size_t i = 0; i < n; ++i) {
       if (vr[i] >= vars.size() || vars[vr[i]].type != type)
@@ -101,20 +136,29 @@ fmi2Status GetValues(fmi2Component c, const fmi2ValueReference vr[], size_t n, T
 template <class T>
 fmi2Status SetValues(fmi2Component c, const fmi2ValueReference vr[], size_t n, const T value[], gearilc::FmuType type,
                      const char* what) {
-  return Guard(c, what, [&](Instance& in) {
+  return Guard(c, what, kSetStates, [&](Instance& in) {
+    if (n > 0 && (!vr || !value)) return Refuse(in, std::string(what) + ": a null array");
     const auto& vars = in.model->variables();
     for (size_t i = 0; i < n; ++i) {
       if (vr[i] >= vars.size() || vars[vr[i]].type != type)
         return Refuse(in, std::string(what) + ": value reference " + std::to_string(vr[i]) + " is not a variable of this type");
+      if (vars[vr[i]].causality == gearilc::FmuCausality::kParameter && in.state == kStepping)
+        return Refuse(in, std::string(what) + ": " + vars[vr[i]].name + " is a fixed parameter: set it before "
+                                                                          "initialisation ends");
       in.model->Set(vr[i], static_cast<double>(value[i]));
     }
     return fmi2OK;
   });
 }
 
-fmi2Status Unsupported(fmi2Component c, const char* what) {
+fmi2Status Unsupported(fmi2Component c, const char* what) noexcept {
   Instance* in = Of(c);
-  if (in) Log(&in->callbacks, in->name.c_str(), fmi2Error, std::string(what) + " is not supported by this FMU");
+  if (in) {
+    try {
+      Log(&in->callbacks, in->name.c_str(), fmi2Error, std::string(what) + " is not supported by this FMU");
+    } catch (...) {
+    }
+  }
   return fmi2Error;
 }
 
@@ -153,21 +197,23 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     return in.release();
   } catch (const std::exception& e) {
     Log(functions, name, fmi2Error, std::string("fmi2Instantiate: ") + e.what());
-    return nullptr;
+  } catch (...) {
+    Log(functions, name, fmi2Error, "fmi2Instantiate: an unknown error");
   }
+  return nullptr;
 }
 
 void fmi2FreeInstance(fmi2Component c) { delete Of(c); }
 
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t, const fmi2String[]) {
-  if (!Of(c)) return fmi2Error;
+  if (!Of(c)) return fmi2Error;  // (any state)
   Of(c)->logging = loggingOn != fmi2False;
   return fmi2OK;
 }
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean /*toleranceDefined*/, fmi2Real /*tolerance*/,
                                fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
-  return Guard(c, "fmi2SetupExperiment", [&](Instance& in) {
+  return Guard(c, "fmi2SetupExperiment", kInstantiated, [&](Instance& in) {
     // the integrator's tolerances are the config's numerics (parameters), not the master's
     if (startTime != 0.0)
       return Refuse(in, "fmi2SetupExperiment: the task starts at t = 0, the start time " + std::to_string(startTime) +
@@ -178,33 +224,34 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean /*toleranceDefined*/
 }
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
-  return Guard(c, "fmi2EnterInitializationMode", [&](Instance& in) {
-    in.state = State::kInitialisation;
+  return Guard(c, "fmi2EnterInitializationMode", kInstantiated, [&](Instance& in) {
+    in.state = kInitialisation;
     return fmi2OK;
   });
 }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
-  return Guard(c, "fmi2ExitInitializationMode", [&](Instance& in) {
+  return Guard(c, "fmi2ExitInitializationMode", kInitialisation, [&](Instance& in) {
     in.model->Initialize(in.stop_time_s);
-    in.state = State::kStepping;
+    in.state = kStepping;
     return fmi2OK;
   });
 }
 
 fmi2Status fmi2Terminate(fmi2Component c) {
-  return Guard(c, "fmi2Terminate", [&](Instance& in) {
-    in.state = State::kTerminated;
+  return Guard(c, "fmi2Terminate", kStepping | kError, [&](Instance& in) {
+    in.state = kTerminated;
     return fmi2OK;
   });
 }
 
 fmi2Status fmi2Reset(fmi2Component c) {
-  Instance* in = Of(c);
-  if (!in) return fmi2Error;
-  in->model->Reset();
-  in->state = State::kInstantiated;
-  return fmi2OK;
+  return Guard(c, "fmi2Reset", kAny, [&](Instance& in) {
+    in.model->Reset();
+    in.stop_time_s = 0.0;
+    in.state = kInstantiated;
+    return fmi2OK;
+  });
 }
 
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
@@ -260,32 +307,33 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReferenc
 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
                       fmi2Boolean /*noSetFMUStatePriorToCurrentPoint*/) {
-  return Guard(c, "fmi2DoStep", [&](Instance& in) {
-    if (in.state != State::kStepping) return Refuse(in, "fmi2DoStep: the FMU is not initialised (or is terminated)");
+  return Guard(c, "fmi2DoStep", kStepping, [&](Instance& in) {
     in.model->DoStep(currentCommunicationPoint, communicationStepSize);
     return fmi2OK;
   });
 }
 fmi2Status fmi2CancelStep(fmi2Component c) { return Unsupported(c, "fmi2CancelStep (doStep is synchronous)"); }
 
-fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind, fmi2Status*) {
-  return Unsupported(c, "fmi2GetStatus (doStep is synchronous)");
-}
+// the status of an asynchronous step: doStep is synchronous, so the kinds that ask about a
+// pending step are fmi2Discard (as the Reference FMUs answer)
+fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind, fmi2Status*) { return Of(c) ? fmi2Discard : fmi2Error; }
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real* value) {
-  if (s != fmi2LastSuccessfulTime || !Of(c)) return Unsupported(c, "fmi2GetRealStatus of this kind");
+  if (!Of(c) || !value) return fmi2Error;
+  if (s != fmi2LastSuccessfulTime) return fmi2Discard;
   *value = Of(c)->model->time_s();
   return fmi2OK;
 }
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind, fmi2Integer*) {
-  return Unsupported(c, "fmi2GetIntegerStatus");
+  return Of(c) ? fmi2Discard : fmi2Error;
 }
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean* value) {
-  if (s != fmi2Terminated || !Of(c)) return Unsupported(c, "fmi2GetBooleanStatus of this kind");
-  *value = fmi2False;
+  if (!Of(c) || !value) return fmi2Error;
+  if (s != fmi2Terminated) return fmi2Discard;
+  *value = fmi2False;  // the FMU never ends a simulation on its own
   return fmi2OK;
 }
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind, fmi2String*) {
-  return Unsupported(c, "fmi2GetStringStatus");
+  return Of(c) ? fmi2Discard : fmi2Error;
 }
 
 }  // extern "C"

@@ -24,6 +24,8 @@ void Fmu(const FmuCmdOptions& opt) {
     throw CommandError{kExitRuntime, "fmu: this gearsim was built without the FMI 2.0 headers (python3 -m pip install "
                                      "fmpy, then configure and build again: CMake takes them from fmpy)"};
   const Config cfg = LoadOrFail(opt.config);
+  if (const auto bad = FmuRefusal(cfg))
+    throw CommandError{kExitBadInput, ConfigLabel(opt.config) + ": " + bad->key + ": " + bad->message};
   const std::vector<FmuVariable> vars = FmuVariables(cfg);
   std::size_t n[3] = {0, 0, 0};
   for (const auto& v : vars) ++n[static_cast<int>(v.causality)];

@@ -87,9 +87,31 @@ void RenameTables(YAML::Node node, const std::string& path, FmuResources* out) {
   }
 }
 
+// an FMU gearsim wrote: its first zip entry is a stored modelDescription.xml whose tool is gearsim
+bool IsGearsimFmu(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(30, '\0');
+  if (!in.read(head.data(), 30)) return false;
+  auto u16 = [&](std::size_t at) {
+    return static_cast<unsigned>(static_cast<unsigned char>(head[at])) |
+           (static_cast<unsigned>(static_cast<unsigned char>(head[at + 1])) << 8);
+  };
+  auto u32 = [&](std::size_t at) { return static_cast<unsigned long>(u16(at)) | (static_cast<unsigned long>(u16(at + 2)) << 16); };
+  if (u32(0) != 0x04034b50UL || u16(8) != 0) return false;  // a local header, stored
+  const std::size_t name_len = u16(26), extra_len = u16(28), size = u32(18);
+  if (size > (std::size_t{1} << 24)) return false;
+  std::string rest(name_len + extra_len + size, '\0');
+  if (!in.read(rest.data(), static_cast<std::streamsize>(rest.size()))) return false;
+  if (rest.substr(0, name_len) != "modelDescription.xml") return false;
+  return rest.find("generationTool=\"gearsim ", name_len + extra_len) != std::string::npos;
+}
+
 }  // namespace
 
-std::string FmuGuid(const Config& config) { return std::string(kFmuModelIdentifier) + "-" + ConfigHash(config); }
+std::string FmuGuid(const Config& config) {
+  // the config and the gearsim that describes it (a release may describe the same config otherwise)
+  return std::string(kFmuModelIdentifier) + "-" + ConfigHash(config) + "-" + Fnv1a(kVersion);
+}
 
 unsigned long Crc32(const std::string& bytes) {
   static const std::array<unsigned long, 256> table = [] {
@@ -112,7 +134,7 @@ std::string ZipStored(const std::vector<std::pair<std::string, std::string>>& fi
   std::string zip, central;
   const unsigned kTime = 0, kDate = (0 << 9) | (1 << 5) | 1;
   for (const auto& [name, data] : files) {
-    if (data.size() >= 0xFFFFFFFFUL || zip.size() >= 0xFFFFFFFFUL)
+    if (data.size() >= 0xFFFFFFFFUL || zip.size() >= 0xFFFFFFFFUL || name.size() > 0xFFFF)
       throw std::runtime_error("an FMU entry over 4 GiB needs Zip64, which gearsim does not write");
     const unsigned long crc = Crc32(data), offset = zip.size();
     Put32(&zip, 0x04034b50UL);
@@ -149,6 +171,8 @@ std::string ZipStored(const std::vector<std::pair<std::string, std::string>>& fi
     central += name;
   }
   const unsigned long central_offset = zip.size();
+  if (files.size() > 0xFFFF || central_offset + central.size() >= 0xFFFFFFFFUL)
+    throw std::runtime_error("an FMU of more than 65535 entries or 4 GiB needs Zip64, which gearsim does not write");
   zip += central;
   Put32(&zip, 0x06054b50UL);
   Put16(&zip, 0);
@@ -186,7 +210,7 @@ std::string FmuModelDescription(const Config& config, const std::vector<FmuVaria
     << "\"\n  description=\"gearsim: nonsmooth spur-gear contact vibration under variable speed; the input is held "
        "on the sampling grid (a communication step is a whole number of "
     << Num(1.0 / fs) << " s samples) and every contact event is located inside doStep\"\n"
-    << "  generationTool=\"gearsim " << kVersion << "\" variableNamingConvention=\"structured\" "
+    << "  generationTool=\"gearsim " << kVersion << "\" variableNamingConvention=\"flat\" "
     << "numberOfEventIndicators=\"0\">\n"
     << "  <CoSimulation modelIdentifier=\"" << kFmuModelIdentifier << "\" needsExecutionTool=\"false\" "
     << "canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" "
@@ -229,10 +253,10 @@ std::string FmuModelDescription(const Config& config, const std::vector<FmuVaria
   for (const auto& v : variables)
     if (v.causality == FmuCausality::kOutput)
       x << "      <Unknown index=\"" << v.value_reference + 1 << "\" dependencies=\"\"/>\n";
+  // at initialisation they depend on the parameters (no dependencies attribute: on all)
   x << "    </Outputs>\n    <InitialUnknowns>\n";
   for (const auto& v : variables)
-    if (v.causality == FmuCausality::kOutput)
-      x << "      <Unknown index=\"" << v.value_reference + 1 << "\" dependencies=\"\"/>\n";
+    if (v.causality == FmuCausality::kOutput) x << "      <Unknown index=\"" << v.value_reference + 1 << "\"/>\n";
   x << "    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n";
   return x.str();
 }
@@ -242,14 +266,8 @@ void WriteFmu(const Config& config, const std::string& library_bytes, const std:
   std::error_code ec;
   const auto st = fs::symlink_status(out, ec);
   if (fs::exists(st)) {
-    if (fs::is_directory(st) || fs::is_symlink(st)) throw OutputRefused(path + ": is a folder or a link, not an FMU file");
-    // an FMU gearsim wrote: its model description (stored, first) names gearsim as its tool
-    std::ifstream in(path, std::ios::binary);
-    std::string head(65536, '\0');
-    in.read(head.data(), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<std::size_t>(in.gcount()));
-    const bool ours = head.rfind("PK", 0) == 0 && head.find("generationTool=\"gearsim ") != std::string::npos;
-    if (!ours && !force)
+    if (!fs::is_regular_file(st)) throw OutputRefused(path + ": is not a regular file (a folder, a link, a device)");
+    if (!IsGearsimFmu(path) && !force)
       throw OutputRefused(path + ": exists and is not an FMU gearsim wrote (--force replaces it)");
   }
   const FmuResources res = CarriedResources(config);
@@ -261,9 +279,16 @@ void WriteFmu(const Config& config, const std::string& library_bytes, const std:
   const std::string zip = ZipStored(files);
   // beside the path, fsynced, renamed over it, the folder fsynced
   const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  const std::string tmp = (dir / ("." + out.filename().string() + ".tmp" + std::to_string(::getpid()))).string();
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(tmp + ": cannot create (" + std::strerror(errno) + ")");
+  // a name of its own: created exclusively, never through a link or over a file there
+  std::string tmp;
+  int fd = -1;
+  for (int attempt = 0; fd < 0; ++attempt) {
+    tmp = (dir / ("." + out.filename().string() + ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(attempt)))
+              .string();
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0 && (errno != EEXIST || attempt >= 100))
+      throw std::runtime_error(tmp + ": cannot create (" + std::strerror(errno) + ")");
+  }
   std::size_t done = 0;
   while (done < zip.size()) {
     const ssize_t n = ::write(fd, zip.data() + done, zip.size() - done);

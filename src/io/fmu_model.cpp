@@ -66,6 +66,23 @@ static FmuVariable Var(std::string name, FmuCausality causality, FmuType type, s
   return v;
 }
 
+std::optional<Invalid> FmuRefusal(const Config& config) {
+  // the FMU's input is the applied force: an actuator model or a feedback law between the
+  // learner and the plant (experiments/control) is not run inside doStep
+  if (config.control.feedback.law != FeedbackLaw::kNone)
+    return Invalid{"control.feedback.law", "the FMU's input is the applied force and a feedback law is not run inside "
+                                           "it: close the loop in the importer, or set control.feedback.law: none"};
+  if (!config.control.actuator.ideal())
+    return Invalid{"control.actuator", "the FMU's input is the applied force and the actuator's delay, lag and rate "
+                                       "limit are not run inside it: model them in the importer, or set them to 0"};
+  for (std::size_t i = 0; i < config.control.actuators.size(); ++i)
+    if (!config.control.actuators[i].dynamics.ideal())
+      return Invalid{"actuators[" + std::to_string(i) + "]",
+                     "the FMU's inputs are the applied forces and torques and an actuator's delay, lag and rate limit "
+                     "are not run inside it: model them in the importer, or set them to 0"};
+  return std::nullopt;
+}
+
 std::vector<FmuVariable> FmuVariables(const Config& config) {
   std::vector<FmuVariable> vars;
   auto add = [&](FmuVariable v) {
@@ -87,7 +104,9 @@ std::vector<FmuVariable> FmuVariables(const Config& config) {
       FmuVariable v;
       v.name = p;
       v.causality = FmuCausality::kParameter;
-      v.type = key->kind == config::Kind::kInteger ? FmuType::kInteger : FmuType::kReal;
+      // an integer beyond fmi2Integer (32 bits) is a Real, exact to 2^53
+      v.type = key->kind == config::Kind::kInteger && std::fabs(*value) <= 2147483647.0 ? FmuType::kInteger
+                                                                                         : FmuType::kReal;
       v.unit = key->unit == "1" ? "" : key->unit;
       v.description = key->doc;
       v.start = *value;
@@ -137,6 +156,7 @@ std::vector<FmuVariable> FmuVariables(const Config& config) {
 
 // an initialised instance: the plant, its stepped trial and the events counted so far
 struct FmuModel::Session {
+  Config config;  // the carried config with the parameters applied
   std::unique_ptr<const HybridSystem> system;
   std::unique_ptr<SteppedTrial> trial;
   std::size_t events_seen = 0;
@@ -146,7 +166,7 @@ struct FmuModel::Session {
 FmuModel::FmuModel(std::string yaml_text, std::string source_name)
     : yaml_(std::move(yaml_text)), source_(std::move(source_name)) {
   carried_ = LoadConfigFromString(yaml_, source_);
-  config_ = carried_;
+  if (const auto bad = FmuRefusal(carried_)) throw ConfigError(bad->key + ": " + bad->message);
   vars_ = FmuVariables(carried_);
   Reset();
 }
@@ -155,7 +175,7 @@ FmuModel::~FmuModel() = default;
 
 void FmuModel::Reset() {
   trial_.reset();
-  config_ = carried_;
+  initialized_ = false;
   values_.assign(vars_.size(), 0.0);
   for (const auto& v : vars_) values_[v.value_reference] = v.start;
 }
@@ -169,6 +189,7 @@ void FmuModel::Set(unsigned vr, double value) {
   if (!std::isfinite(value)) throw std::invalid_argument(v.name + ": " + Num(value) + " is not a finite number");
   if (v.type == FmuType::kInteger && value != std::round(value))
     throw std::invalid_argument(v.name + ": " + Num(value) + " is not an integer");
+  if (v.causality == FmuCausality::kParameter && values_[vr] != value) trial_.reset();  // a preview is stale
   values_[vr] = value;
   if (v.causality == FmuCausality::kInput && trial_) {
     std::vector<double> u;
@@ -182,7 +203,8 @@ double FmuModel::Get(unsigned vr) const {
   if (vr >= vars_.size()) throw std::invalid_argument("no variable has value reference " + std::to_string(vr));
   const FmuVariable& v = vars_[vr];
   if (v.causality != FmuCausality::kOutput) return values_[vr];
-  if (!trial_) throw std::invalid_argument(v.name + " is an output: it has a value once the FMU is initialised");
+  // before initialisation: sample 0 of the trial the parameters set so far describe
+  if (!trial_) trial_ = Build();
   const Trace& t = trial_->trial->trace();
   const std::size_t k = t.size() - 1;
   const bool flat = v.mesh < 0;
@@ -198,52 +220,62 @@ double FmuModel::Get(unsigned vr) const {
   return 0.0;
 }
 
-void FmuModel::Initialize(double stop_time_s) {
+std::unique_ptr<FmuModel::Session> FmuModel::Build() const {
   // the parameters changed from the carried config, applied as --set overrides
   std::vector<std::string> overrides;
   for (const auto& v : vars_)
     if (v.causality == FmuCausality::kParameter && values_[v.value_reference] != v.start)
       overrides.push_back(v.name + "=" + Num(values_[v.value_reference]));
-  Config c = LoadConfigFromString(yaml_, source_, overrides);
+  auto s = std::make_unique<Session>();
+  s->config = overrides.empty() ? carried_ : LoadConfigFromString(yaml_, source_, overrides);
   // a parameter may change values, not the variables (a mesh more or less)
-  const std::vector<FmuVariable> now = FmuVariables(c);
+  const std::vector<FmuVariable> now = FmuVariables(s->config);
   bool same = now.size() == vars_.size();
   for (std::size_t i = 0; same && i < now.size(); ++i) same = now[i].name == vars_[i].name;
   if (!same) throw ConfigError("the parameters set change the model's variables (its meshes or actuators): " +
                                std::string("an FMU's structure is fixed when it is written"));
-  const double horizon = c.task.horizon_s;
-  if (stop_time_s > horizon * (1.0 + 1e-12))
-    throw ConfigError("task.horizon_s: the experiment's stop time " + Num(stop_time_s) + " s is past the task's horizon " +
-                      Num(horizon) + " s");
-  config_ = std::move(c);
-  auto s = std::make_unique<Session>();
-  s->system = MakeSystem(config_);
-  s->trial = std::make_unique<SteppedTrial>(*s->system, config_.sampling, config_.numerics);
+  s->system = MakeSystem(s->config);
+  s->trial = std::make_unique<SteppedTrial>(*s->system, s->config.sampling, s->config.numerics);
   const std::size_t n_mesh = std::max<std::size_t>(1, s->system->mesh_count());
   s->losses.assign(n_mesh, 0);
   s->reengagements.assign(n_mesh, 0);
-  trial_ = std::move(s);
   std::vector<double> u;
   for (const auto& w : vars_)
     if (w.causality == FmuCausality::kInput) u.push_back(values_[w.value_reference] * w.to_kilo);
-  trial_->trial->SetInput(u);
+  s->trial->SetInput(u);
+  return s;
 }
 
+void FmuModel::Initialize(double stop_time_s) {
+  if (!trial_) trial_ = Build();  // (or the preview the outputs were read from)
+  const double horizon = trial_->config.task.horizon_s;
+  if (stop_time_s > horizon * (1.0 + 1e-12)) {
+    trial_.reset();
+    throw ConfigError("task.horizon_s: the experiment's stop time " + Num(stop_time_s) +
+                      " s is past the task's horizon " + Num(horizon) + " s");
+  }
+  initialized_ = true;
+}
+
+const Config& FmuModel::config() const { return trial_ ? trial_->config : carried_; }
+
 double FmuModel::time_s() const {
-  return trial_ ? static_cast<double>(trial_->trial->sample()) / trial_->trial->rate_Hz() : 0.0;
+  return initialized_ ? static_cast<double>(trial_->trial->sample()) / trial_->trial->rate_Hz() : 0.0;
 }
 
 void FmuModel::DoStep(double t_s, double h_s) {
-  if (!trial_) throw std::invalid_argument("doStep before the FMU is initialised");
+  if (!initialized_) throw std::invalid_argument("doStep before the FMU is initialised");
   SteppedTrial& tr = *trial_->trial;
   const double fs = tr.rate_Hz();
-  // the master's time and step in samples, allowing the round-off of a summed time
-  const double k0 = t_s * fs, k1 = (t_s + h_s) * fs;
-  const long k_now = tr.sample(), k_to = std::lround(k1);
-  const double tol = 1e-6;
-  if (std::fabs(k0 - static_cast<double>(k_now)) > tol)
+  // the master's time and step in samples; its time may be a sum of steps, whose round-off
+  // grows with the number of steps: a relative tolerance
+  const long k_now = tr.sample();
+  const double steps = h_s * fs;
+  const long k_step = std::lround(steps);
+  const long k_to = k_now + k_step;
+  if (std::fabs(t_s * fs - static_cast<double>(k_now)) > 1e-9 * std::max(1.0, static_cast<double>(k_now)) + 1e-6)
     throw std::invalid_argument("doStep at t = " + Num(t_s) + " s, but the FMU is at " + Num(time_s()) + " s");
-  if (!(h_s > 0.0) || std::fabs(k1 - static_cast<double>(k_to)) > tol || k_to <= k_now)
+  if (!(h_s > 0.0) || std::fabs(steps - static_cast<double>(k_step)) > 1e-9 * std::max(1.0, steps) || k_step < 1)
     throw std::invalid_argument("communication step " + Num(h_s) + " s is not a whole number of sampling periods (" +
                                 Num(1.0 / fs) + " s, sampling.rate_Hz " + Num(fs) + ")");
   if (k_to > tr.last_sample())

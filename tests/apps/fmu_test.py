@@ -8,6 +8,8 @@ input is exit 2 with nothing written, and a file gearsim did not write is never 
 
 usage: fmu_test.py GEARSIM SOURCE_DIR (PYTHONPATH: the build's python folder); exit 77 (skip)
 without fmpy or when gearsim was built without the FMI headers"""
+import contextlib
+import io
 import os
 import shutil
 import subprocess
@@ -20,6 +22,7 @@ from testkit import Checks  # noqa: E402
 
 try:
     import fmpy
+    from fmpy.fmi2 import FMU2Slave
     from fmpy.validation import validate_fmu
 except ImportError:
     print("fmu: fmpy is not installed (python3 -m pip install fmpy): skipped")
@@ -148,22 +151,86 @@ check("1 ms steps: the DTE at each communication point as simulate's (1e-3 um)",
 check("1 ms steps: the same located events", (int(r["contact_losses"][-1]), int(r["reengagements"][-1])) ==
       counts(s.events))
 
-# refusals
-try:
-    cosim(fmu, step=1.5e-4)
-    check("a step that is not whole samples is refused", False)
-except Exception as e:  # fmpy raises FMICallException on fmi2Error
-    check("a step that is not whole samples is refused", "doStep" in str(e) or "fmi2DoStep" in str(e), e)
-try:
-    fmpy.simulate_fmu(fmu, step_size=1e-4, stop_time=2.5)
-    check("a stop time past the horizon is refused", False)
-except Exception as e:
-    check("a stop time past the horizon is refused", "ExitInitializationMode" in str(e), e)
-try:
-    cosim(fmu, {"contact.half_backlash_um": -5.0})
-    check("a bad parameter is refused", False)
-except Exception as e:
-    check("a bad parameter is refused", "ExitInitializationMode" in str(e), e)
+# refusals, each for its own reason (the FMU's message through fmpy's logger)
+def refused(label, call, reason):
+    log = io.StringIO()
+    try:
+        with contextlib.redirect_stdout(log):
+            call()
+        check(label, False, "taken")
+    except Exception as e:  # fmpy raises FMICallException on fmi2Error
+        check(label, reason in log.getvalue(), (str(e), log.getvalue()[-400:]))
+
+
+refused("a step that is not whole samples is refused", lambda: cosim(fmu, step=1.5e-4),
+        "not a whole number of sampling periods")
+refused("a stop time past the horizon is refused", lambda: fmpy.simulate_fmu(fmu, step_size=1e-4, stop_time=2.5),
+        "past the task's horizon")
+refused("a bad parameter is refused with the config's message",
+        lambda: cosim(fmu, {"contact.half_backlash_um": -5.0}), "contact.half_backlash_um")
+
+# the FMI 2.0 state machine, called as other importers call it (fmpy's FMU2Slave)
+unzipped = fmpy.extract(fmu)
+vr = {v.name: v.valueReference for v in md.modelVariables}
+
+
+def slave():
+    s = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="gearsim", instanceName="t")
+    s.instantiate()
+    return s
+
+
+def fails(call, reason="not allowed in the state"):
+    log = io.StringIO()
+    try:
+        with contextlib.redirect_stdout(log):
+            call()
+        return False
+    except Exception:
+        return reason in log.getvalue()
+
+
+a = slave()
+check("exitInitializationMode before enterInitializationMode is refused", fails(a.exitInitializationMode))
+a.setupExperiment(startTime=0.0)
+a.enterInitializationMode()
+check("setupExperiment in initialization mode is refused", fails(lambda: a.setupExperiment(startTime=0.0)))
+a.setReal([vr["contact.damping_N_s_per_m"]], [7000.0])
+init_dte = a.getReal([vr["dte_um"]])[0]
+damped_dte0 = float(gearsim.simulate(damped).trace["dte_um"][0])
+check("outputs are read in initialization mode (x_rel(0))", abs(init_dte - damped_dte0) < 1e-12, (init_dte, damped_dte0))
+a.exitInitializationMode()
+check("the output at t = 0 is the one read in initialization mode", a.getReal([vr["dte_um"]])[0] == init_dte)
+check("enterInitializationMode while stepping is refused", fails(a.enterInitializationMode))
+check("a fixed parameter cannot be set while stepping", fails(lambda: a.setReal([vr["contact.damping_N_s_per_m"]], [1.0]), "is a fixed parameter"))
+for k in range(500):
+    a.setReal([vr["u_kN"]], [float(sine[k])])
+    a.doStep(currentCommunicationPoint=k * 1e-4, communicationStepSize=1e-4)
+first = a.getReal([vr["dte_um"]])[0]
+a.terminate()
+check("setReal after terminate is refused", fails(lambda: a.setReal([vr["u_kN"]], [0.0])))
+check("doStep after terminate is refused", fails(lambda: a.doStep(currentCommunicationPoint=0.05, communicationStepSize=1e-4)))
+a.reset()
+a.setupExperiment(startTime=0.0)
+a.enterInitializationMode()
+a.setReal([vr["contact.damping_N_s_per_m"]], [7000.0])
+a.exitInitializationMode()
+for k in range(500):
+    a.setReal([vr["u_kN"]], [float(sine[k])])
+    a.doStep(currentCommunicationPoint=k * 1e-4, communicationStepSize=1e-4)
+check("after reset the same run gives the same numbers", a.getReal([vr["dte_um"]])[0] == first)
+a.terminate()
+a.freeInstance()
+
+# the library needs the C and C++ runtimes and yaml-cpp, nothing of the build machine's
+so = os.path.join(unzipped, "binaries", "linux64", "gearsim.so")
+if shutil.which("readelf"):
+    dyn = subprocess.run(["readelf", "-d", so], capture_output=True, text=True).stdout
+    needed = sorted(line.split("[")[1].rstrip("]") for line in dyn.splitlines() if "(NEEDED)" in line)
+    allowed = {"libc.so.6", "libm.so.6", "libstdc++.so.6", "libgcc_s.so.1", "ld-linux-x86-64.so.2", "libyaml-cpp.so.0.7"}
+    check("the library needs only the runtimes and yaml-cpp", set(needed) <= allowed, needed)
+    check("no run path of the build machine", "RPATH" not in dyn and "RUNPATH" not in dyn, dyn)
+shutil.rmtree(unzipped, ignore_errors=True)
 
 # a drivetrain: an input per actuator, outputs per mesh, the events per mesh
 two = os.path.join(src, "configs", "examples", "two_stage_learning.yaml")
@@ -181,6 +248,12 @@ for m in ("stage1", "stage2"):
     check(f"{m}: its located events", (int(r2[f"{m}.contact_losses"][-1]), int(r2[f"{m}.reengagements"][-1])) ==
           counts(s2.events, m), ((int(r2[f"{m}.contact_losses"][-1]), int(r2[f"{m}.reengagements"][-1])),
                                  counts(s2.events, m)))
+
+# an actuator model or a feedback law would not run inside the FMU: refused, not ignored
+for name, key in (("actuator.yaml", "control.actuator"), ("feedback_pd.yaml", "control.feedback.law")):
+    p = run(["fmu", os.path.join(src, "configs", "examples", name), "--out", f"{work}/ctl.fmu"], code=2)
+    check(f"{name}: refused, naming {key}, nothing written", key in p.stderr and not os.path.exists(f"{work}/ctl.fmu"),
+          p.stderr)
 
 # bad input and files that are not ours
 p = run(["fmu", nominal, "--set", "contact.half_backlash_um=-1", "--out", f"{work}/bad.fmu"], code=2)

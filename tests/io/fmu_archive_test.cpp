@@ -82,6 +82,8 @@ TEST_CASE("the model description lists every variable once", "[fmu_archive]") {
     if (v.causality == FmuCausality::kOutput)
       CHECK(Occurrences(xml, "<Unknown index=\"" + std::to_string(v.value_reference + 1) + "\"") == 2);
   }
+  // at initialisation the outputs depend on the parameters: no empty dependency list there
+  CHECK(Occurrences(xml, "dependencies=\"\"") == Occurrences(xml, "causality=\"output\""));
   CHECK(xml.find("<Unit name=\"um\"/>") != std::string::npos);
 }
 
@@ -119,6 +121,17 @@ TEST_CASE("writing an FMU never replaces a file gearsim did not write", "[fmu_ar
   CHECK(Slurp(dir / "notes.fmu") == "a user's file");
   io::WriteFmu(c, "ELF-bytes", (dir / "notes.fmu").string(), true);  // --force
   CHECK(Slurp(dir / "notes.fmu") == first);
+  // a zip that is not gearsim's FMU, and another tool's FMU: refused, kept
+  const std::string other = io::ZipStored({{"readme.txt", "generationTool=\"gearsim 0.2\""}});
+  std::ofstream(dir / "other.zip", std::ios::binary) << other;
+  CHECK_THROWS_AS(io::WriteFmu(c, "ELF-bytes", (dir / "other.zip").string(), false), io::OutputRefused);
+  const std::string foreign =
+      io::ZipStored({{"modelDescription.xml", "<fmiModelDescription generationTool=\"Dymola\"/>"}});
+  std::ofstream(dir / "dymola.fmu", std::ios::binary) << foreign;
+  CHECK_THROWS_AS(io::WriteFmu(c, "ELF-bytes", (dir / "dymola.fmu").string(), false), io::OutputRefused);
+  CHECK(Slurp(dir / "dymola.fmu") == foreign);
+  fs::remove(dir / "other.zip");
+  fs::remove(dir / "dymola.fmu");
   CHECK_THROWS_AS(io::WriteFmu(c, "ELF-bytes", dir.string(), true), io::OutputRefused);  // a folder
   std::size_t entries = 0;
   for (const auto& e : fs::directory_iterator(dir)) entries += e.is_regular_file();

@@ -87,10 +87,16 @@ TEST_CASE("an instance: parameters, steps and outputs", "[fmu_model]") {
   const std::string yaml = testing::ReadSource("configs/nominal.yaml");
   FmuModel m(yaml, testing::SourcePath("configs/nominal.yaml"));
   const unsigned damping = Vr(m, "contact.damping_N_s_per_m"), u = Vr(m, "u_kN"), dte = Vr(m, "dte_um");
-  CHECK_THROWS_AS(m.Get(dte), std::invalid_argument);  // no output before initialisation
+  // before initialisation an output is sample 0 of the trial the parameters describe
+  const double dte0 = m.Get(dte);
+  CHECK(dte0 == Approx(1e6 * MakeSystem(testing::Nominal())->InitialState()[0]).margin(1e-12));
   CHECK_THROWS_AS(m.Set(dte, 1.0), std::invalid_argument);
   CHECK_THROWS_AS(m.Set(Vr(m, "gear.teeth_pinion"), 25.5), std::invalid_argument);
   CHECK_THROWS_AS(m.Set(999999, 1.0), std::invalid_argument);
+  m.Set(Vr(m, "contact.half_backlash_um"), 140.0);
+  CHECK(m.Get(dte) != dte0);  // the preview follows the parameters: x_rel(0) sits on the shifted flank
+  m.Set(Vr(m, "contact.half_backlash_um"), 150.0);
+  CHECK(m.Get(dte) == dte0);
   m.Set(damping, 6000.0);
   CHECK(m.Get(damping) == 6000.0);
   m.Initialize(2.0);
@@ -112,8 +118,9 @@ TEST_CASE("an instance: parameters, steps and outputs", "[fmu_model]") {
   double worst = 0;
   for (long k = 0; k < n; ++k) {
     m.Set(u, in.u_kN[static_cast<std::size_t>(k)]);
-    // the master's time as a sum of steps: round-off is allowed
-    m.DoStep(static_cast<double>(k) * 1e-4 * (1 + 1e-13), 1e-4);
+    // the master's time as a sum of steps: its round-off grows with the steps (1e-10 relative
+    // is 2e-6 samples at the end, past an absolute tolerance of 1e-6)
+    m.DoStep(static_cast<double>(k) * 1e-4 * (1 + 1e-10), 1e-4 * (1 + 1e-12));
     worst = std::max(worst, std::fabs(m.Get(dte) - 1e6 * ref.trace.x_rel_m[static_cast<std::size_t>(k + 1)]));
   }
   CHECK(worst < 2e-3);  // um
@@ -150,4 +157,41 @@ TEST_CASE("a bad parameter is the config's error, with its key path", "[fmu_mode
   CHECK(!m.initialized());
   FmuModel late(testing::ReadSource("configs/nominal.yaml"), "nominal.yaml");
   CHECK_THROWS_AS(late.Initialize(3.0), ConfigError);  // a stop time past task.horizon_s
+}
+
+TEST_CASE("a torque input is in N m, a force input in kN", "[fmu_model]") {
+  const std::vector<std::string> shorter = {"task.horizon_s=0.6", "task.accel_end_s=0.2", "task.brake_end_s=0.4",
+                                            "windows.mid_start_s=0.2", "windows.mid_end_s=0.3",
+                                            "windows.steady_start_s=0.45", "learning.window_start_s=0.1",
+                                            "learning.window_end_s=0.55"};
+  const std::string path = testing::SourcePath("configs/examples/two_stage_learning.yaml");
+  Config c = LoadConfig(path, shorter);
+  FmuModel m(ToYaml(c), path);
+  const unsigned motor = Vr(m, "motor.T_N_m"), loa2 = Vr(m, "loa2.u_kN"), dte2 = Vr(m, "stage2.dte_um");
+  m.Initialize(0.0);
+  const long n = 6000;
+  TrialInput in;  // the same inputs in the held input's kilo-units: loa1, then loa2, motor, aux2
+  in.u_kN.assign(n + 1, 0.0);
+  in.more_inputs.assign(3, std::vector<double>(n + 1, 0.0));
+  for (long k = 1000; k <= n; ++k) in.more_inputs[1][static_cast<std::size_t>(k)] = 0.010;  // 10 N m
+  for (long k = 3000; k <= n; ++k) in.more_inputs[0][static_cast<std::size_t>(k)] = 0.1;    // 0.1 kN
+  const TrialResult ref = SimulateTrial(*MakeSystem(c), c.sampling, c.numerics, in);
+  double worst = 0;
+  for (long k = 0; k < n; k += 10) {
+    m.Set(motor, k >= 1000 ? 10.0 : 0.0);
+    m.Set(loa2, k >= 3000 ? 0.1 : 0.0);
+    m.DoStep(k * 1e-4, 1e-3);
+    worst = std::max(worst, std::fabs(m.Get(dte2) - 1e6 * ref.trace.meshes[1].x_rel_m[static_cast<std::size_t>(k + 10)]));
+  }
+  CHECK(worst < 1e-3);  // um; the torque's effect on stage2 is ~1 um here, N m taken as kN m: 1000 times it
+}
+
+TEST_CASE("an actuator model or a feedback law is refused, not ignored", "[fmu_model]") {
+  for (const char* cfg : {"configs/examples/actuator.yaml", "configs/examples/feedback_pd.yaml"}) {
+    INFO(cfg);
+    const Config c = LoadConfig(testing::SourcePath(cfg));
+    REQUIRE(FmuRefusal(c));
+    CHECK_THROWS_AS(FmuModel(ToYaml(c), cfg), ConfigError);
+  }
+  CHECK(!FmuRefusal(testing::Nominal()));
 }

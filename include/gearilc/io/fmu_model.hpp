@@ -10,6 +10,7 @@
 // locates every contact event, as in gearsim run.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,22 +43,30 @@ struct FmuVariable {
 // each prefixed by its mesh's name in a drivetrain of several meshes)
 std::vector<FmuVariable> FmuVariables(const Config& config);
 
+// why a config cannot be an FMU (nullopt: it can): a feedback law or an actuator's dynamics
+// between the input and the plant (the FMU's input is the applied force)
+std::optional<Invalid> FmuRefusal(const Config& config);
+
 // one FMU instance
 class FmuModel {
  public:
-  // the config the FMU carries; throws ConfigError
+  // the config the FMU carries; throws ConfigError (also for FmuRefusal)
   FmuModel(std::string yaml_text, std::string source_name);
   ~FmuModel();
   const std::vector<FmuVariable>& variables() const { return vars_; }
-  const Config& config() const { return config_; }
+  // the carried config, with the parameters set applied once they have been (Initialize, or
+  // an output read before it)
+  const Config& config() const;
 
   // a parameter before Initialize, an input at any time; throws std::invalid_argument
   void Set(unsigned value_reference, double value);
+  // an output before Initialize is sample 0 of the trial the parameters set so far describe
+  // (throws ConfigError for a bad parameter)
   double Get(unsigned value_reference) const;
   // apply the parameters set (as --set overrides, checked as a file is) and build the plant
   // at t = 0; stop_time_s > 0 is checked against the task's horizon; throws ConfigError
   void Initialize(double stop_time_s);
-  bool initialized() const { return trial_ != nullptr; }
+  bool initialized() const { return initialized_; }
   // one communication step from t_s (the current time) over h_s (whole samples); throws
   // std::invalid_argument for a step off the grid or past the horizon, SolverFailure
   void DoStep(double t_s, double h_s);
@@ -67,12 +76,14 @@ class FmuModel {
 
  private:
   struct Session;
+  std::unique_ptr<Session> Build() const;  // the plant and trial of the parameters set
+
   std::string yaml_, source_;
-  Config config_;      // the carried config; after Initialize, with the parameters applied
   Config carried_;
   std::vector<FmuVariable> vars_;
   std::vector<double> values_;  // parameters' and inputs' values, by value reference
-  std::unique_ptr<Session> trial_;
+  mutable std::unique_ptr<Session> trial_;  // built at Initialize, or earlier for an output read
+  bool initialized_ = false;
 };
 
 }  // namespace gearilc

@@ -45,6 +45,7 @@ add_executable(gearsim_tests
   experiments/trial_test.cpp
   experiments/ablate_test.cpp
   experiments/learning_test.cpp
+  experiments/angle_domain_test.cpp
   experiments/multichannel_test.cpp
   experiments/random_test.cpp
   experiments/perturb_test.cpp

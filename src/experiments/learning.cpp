@@ -1,5 +1,8 @@
 #include "gearilc/experiments/learning.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "gearilc/experiments/control.hpp"
 #include "gearilc/experiments/multichannel.hpp"
 
@@ -29,7 +32,71 @@ std::vector<double> MeasuredFeedback(const Trace& tr, double x_bias_m, const Noi
   return y;
 }
 
+Task TrialTask(const LearningProblem& problem, int trial) {
+  Task t = problem.task;
+  const TaskVariation& v = problem.variation;
+  if (!v.on()) return t;
+  Random rng(v.seed, static_cast<std::uint64_t>(trial));
+  // a factor 1 + sigma N(0, 1), within four sigma (and never below a half)
+  auto factor = [&] {
+    const double n = std::clamp(rng.Normal(), -4.0, 4.0);
+    return std::max(0.5, 1.0 + v.speed_sigma * n);
+  };
+  const double fs = problem.sampling.rate_Hz;
+  auto on_grid = [&](double t_s) { return std::round(t_s * fs) / fs; };
+  if (t.profile == SpeedProfile::kThreeStage) {
+    t.high_speed_rad_per_s *= factor();
+    t.low_speed_rad_per_s *= factor();
+    // the stage times on the grid, in order, within the horizon
+    const double dt = 1.0 / fs;
+    t.accel_end_s = std::clamp(on_grid(t.accel_end_s * factor()), dt, t.horizon_s - dt);
+    t.brake_end_s = std::clamp(on_grid(t.brake_end_s * factor()), t.accel_end_s + dt, t.horizon_s);
+  } else if (t.profile == SpeedProfile::kConstant) {
+    t.speed_rad_per_s *= factor();
+  }
+  return t;
+}
+
+std::vector<double> TaskAngles(const Task& task, const Sampling& sampling, std::size_t n) {
+  std::vector<double> theta(n);
+  for (std::size_t k = 0; k < n; ++k) theta[k] = task.AngleAt(static_cast<double>(k) / sampling.rate_Hz);
+  return theta;
+}
+
+std::vector<double> ResampleByAngle(const std::vector<double>& values, const std::vector<double>& angles,
+                                    const std::vector<double>& at) {
+  std::vector<double> out(at.size());
+  std::size_t i = 0;  // angles[i] <= a < angles[i + 1], walked forward (both increase)
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    const double a = at[k];
+    if (a <= angles.front()) {
+      out[k] = values.front();
+      continue;
+    }
+    if (a >= angles.back()) {
+      out[k] = values.back();
+      continue;
+    }
+    if (angles[i] > a) i = 0;  // a query that went back (never for increasing `at`)
+    while (i + 1 < angles.size() && angles[i + 1] <= a) ++i;
+    const double w = (a - angles[i]) / (angles[i + 1] - angles[i]);
+    out[k] = values[i] + w * (values[i + 1] - values[i]);
+  }
+  return out;
+}
+
 namespace {
+
+// the learner's angle-indexed input as trial j executes it: at each time sample the value at
+// the trial's angle, its increments kept within du_max (a faster trial crosses more angle per
+// sample than the nominal one the learner's projection bounded)
+std::vector<double> InputAtTrialAngles(const std::vector<double>& u_angle, const std::vector<double>& theta_ref,
+                                       const std::vector<double>& theta_trial, double du_max_kN) {
+  std::vector<double> u = ResampleByAngle(u_angle, theta_ref, theta_trial);
+  for (std::size_t k = 1; k < u.size(); ++k)
+    if (std::fabs(u[k] - u[k - 1]) > du_max_kN) u[k] = u[k - 1] + std::copysign(du_max_kN, u[k] - u[k - 1]);
+  return u;
+}
 
 
 // scores against the baseline; the input cost is normalised over the retained trials,
@@ -107,8 +174,17 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
   LearningRun run;
   run.rollback = o.rollback;
 
+  // a varied task: each trial's own problem; the angle domain: the nominal task's angles
+  const bool varied = problem.variation.on(), angle = problem.domain == LearningDomain::kAngle;
+  auto problem_of = [&](int j) {
+    TrialProblem p = problem;
+    p.task = TrialTask(problem, j);
+    return p;
+  };
+  const std::vector<double> theta_ref = angle ? TaskAngles(problem.task, problem.sampling, n) : std::vector<double>{};
+
   // trial 0: the same-initial-condition baseline
-  run.baseline = replay ? replay->baseline : RunTrial(problem, "baseline", check);
+  run.baseline = replay ? replay->baseline : RunTrial(varied ? problem_of(0) : TrialProblem(problem), "baseline", check);
   std::size_t replay_upto = 0;
   if (replay) {
     replay_upto = replay->trials.size();
@@ -122,28 +198,51 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
   run.dropped.push_back(false);
   if (o.trials == 0) return run;  // the baseline alone: no learner to build (its low-pass is an FFT design)
   learner::Supervisor sup(learner::UpdateOperators(o, n, problem.sampling.rate_Hz, plant->G_yu_kN_per_um()));
-  sup.Start(MeasuredFeedback(run.baseline.result.trace, x_bias, problem.noise, 0), MeasuresOf(run.baseline.metrics));
+  // the feedback as the learner sees it: on the grid, or on the nominal task's angles
+  auto feedback = [&](const Trace& trace, double bias, int j, const Task& task) {
+    std::vector<double> y = MeasuredFeedback(trace, bias, problem.noise, j);
+    return angle ? ResampleByAngle(y, TaskAngles(task, problem.sampling, n), theta_ref) : y;
+  };
+  const TrialProblem p0 = varied ? problem_of(0) : TrialProblem{};
+  sup.Start(varied || angle ? feedback(run.baseline.result.trace, varied ? MakeSystem(p0)->x_bias_m() : x_bias, 0,
+                                       varied ? p0.task : problem.task)
+                            : MeasuredFeedback(run.baseline.result.trace, x_bias, problem.noise, 0),
+            MeasuresOf(run.baseline.metrics));
   RecordBudget budget;
 
   // trials 1 .. J: propose, execute, judge
   for (int j = 1; j <= o.trials; ++j) {
+    // a varied task: this trial's problem and plant (else the run's)
+    const TrialProblem pj = varied ? problem_of(j) : TrialProblem{};
+    const TrialProblem& tp = varied ? pj : problem;
+    const std::unique_ptr<const HybridSystem> plant_j = varied ? MakeSystem(tp) : nullptr;
+    const HybridSystem& pl = varied ? *plant_j : *plant;
     TrialInput in;
     in.u_kN = sup.Propose();
+    // the angle domain: the learner's input at this trial's angles
+    if (angle) in.u_kN = InputAtTrialAngles(in.u_kN, theta_ref, TaskAngles(tp.task, problem.sampling, n), o.du_max_kN);
     LearningTrial lt;
     lt.trial = j;
     const auto ju = static_cast<std::size_t>(j);
     const bool replayed = ju <= replay_upto && !replay->Dropped(j) && replay->u_exec_kN[ju] == in.u_kN;
-    TrialResult r = replayed ? replay->results[ju] : SimulateWithChannel(*plant, problem.sampling, problem.numerics, problem.control, in);
-    lt.metrics = MetricsOf(r, problem);
+    TrialResult r = replayed ? replay->results[ju] : SimulateWithChannel(pl, problem.sampling, problem.numerics, problem.control, in);
+    lt.metrics = MetricsOf(r, tp);
     lt.stats = r.stats;
     lt.input_peak_kN = learner::MaxAbs(in.u_kN);
     lt.input_max_step_kN = learner::MaxIncrement(in.u_kN);
     lt.bounds_ok = lt.input_peak_kN <= std::max(-o.u_min_kN, o.u_max_kN) + 1e-12 &&
                    lt.input_max_step_kN <= o.du_max_kN + 1e-12;
-    lt.decision = sup.Report(MeasuredFeedback(r.trace, x_bias, problem.noise, j), MeasuresOf(lt.metrics));
+    lt.decision = sup.Report(varied || angle ? feedback(r.trace, pl.x_bias_m(), j, tp.task)
+                                             : MeasuredFeedback(r.trace, x_bias, problem.noise, j),
+                             MeasuresOf(lt.metrics));
     if (check) {
-      const TrialResult rt = SimulateTightened(*plant, problem, in);
-      lt.check = CompareMetrics(lt.metrics, MetricsOf(rt, problem), problem.check);
+      const TrialResult rt = SimulateTightened(pl, tp, in);
+      lt.check = CompareMetrics(lt.metrics, MetricsOf(rt, tp), problem.check);
+    }
+    if (varied) {
+      // the same task without an input: what this trial's input is judged against
+      lt.task = tp.task;
+      lt.uncontrolled = MetricsOf(SimulateWithChannel(pl, problem.sampling, problem.numerics, problem.control, {}), tp);
     }
     run.u_exec_kN.push_back(std::move(in.u_kN));
     const std::size_t bytes = RecordBytes(r);

@@ -261,7 +261,11 @@ std::size_t RecordBytes(const TrialResult& r) {
 }  // namespace
 
 TrialResult SimulateRecord(const LearningProblem& problem, const LearningRun& run, int j) {
-  if (run.channels.empty()) return SimulateRecord(static_cast<const TrialProblem&>(problem), run.u_exec_kN[static_cast<std::size_t>(j)]);
+  if (run.channels.empty()) {
+    TrialProblem p = problem;
+    p.task = TrialTask(problem, j);  // a varied task's trial j (the problem's own task otherwise)
+    return SimulateRecord(p, run.u_exec_kN[static_cast<std::size_t>(j)]);
+  }
   const Drivetrain plant(DrivetrainOf(problem), problem.task);
   learner::Signals u;
   for (const auto& c : run.channels) u.push_back(c.u_exec[static_cast<std::size_t>(j)]);

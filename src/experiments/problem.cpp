@@ -120,6 +120,25 @@ std::optional<Invalid> LearningProblem::Check() const {
                   static_cast<long long>(samples), samples * (learning.trials + 1) * 8.0 / 1073741824.0);
     return Invalid{"learning.trials", msg};
   }
+  // the task's variation and the angle domain: one channel, a task whose angle keeps growing
+  if (variation.on() && task.profile == SpeedProfile::kTable)
+    return Invalid{"task.variation.speed_sigma", "varies the three_stage and constant profiles (a table is the "
+                                                 "user's own profile: vary it in the table)"};
+  if ((variation.on() || domain == LearningDomain::kAngle) && MultiChannel())
+    return Invalid{variation.on() ? "task.variation.speed_sigma" : "learning.domain",
+                   "takes the single-channel learner (several channels, listed actuators or encoders are not "
+                   "varied or angle-indexed yet)"};
+  if (domain == LearningDomain::kAngle) {
+    const bool forward = task.profile == SpeedProfile::kThreeStage
+                             ? task.high_speed_rad_per_s > 0.0 && task.low_speed_rad_per_s > 0.0
+                         : task.profile == SpeedProfile::kConstant
+                             ? task.speed_rad_per_s > 0.0
+                             : std::all_of(task.table.begin() + (task.table.empty() ? 0 : 1), task.table.end(),
+                                           [](const SpeedPoint& p) { return p.speed_rad_per_s > 0.0; });
+    if (!forward)
+      return Invalid{"learning.domain", "angle: the task's speed must stay above 0 after the start, so the angle "
+                                        "grows and indexes the trial"};
+  }
   return std::nullopt;
 }
 

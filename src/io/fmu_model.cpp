@@ -98,6 +98,7 @@ std::vector<FmuVariable> FmuVariables(const Config& config) {
     std::vector<std::string> paths;
     NumericLeaves(kv.second, section, &paths);
     for (const std::string& p : paths) {
+      if (p.rfind("task.variation.", 0) == 0) continue;  // the experiment's trial-to-trial variation
       const config::Key* key = config::NumericKeyAt(p);
       const std::optional<double> value = key ? config::FileValue(config, p) : std::nullopt;
       if (!value) continue;

@@ -520,6 +520,12 @@ std::vector<Key> TaskKeys() {
           .Doc("constant task: every window (mid, steady) starts this much later, so the metrics see the "
                "steady state; the horizon must cover the shifted windows")
           .From("A: 0"),
+      Bind("task.variation.speed_sigma", M(variation.speed_sigma)).In(0, 0.2)
+          .Doc("trial-to-trial variation: each trial scales the speed levels and stage times by its own factors "
+               "1 + sigma N(0, 1) (three_stage, constant); 0: the task is repeated identically")
+          .From("A: 0, the paper's identically repeated task"),
+      Bind("task.variation.seed", M(variation.seed))
+          .Doc("seed of the task's variation; trial j draws from the stream (seed, j)").From("A: 1"),
       Bind("task.horizon_s", M(task.horizon_s)).Unit("s").Symbol("T").Positive().AtLeastSane(1e-3, "a millisecond holds less than one mesh period at any speed modelled").AtMost(3600, "an hour of trial at the grid rate is already gigabytes of trace").Required()
           .Doc("trial length T; the trial covers [0, T], a whole number of samples (Sec. 2.1.5)")
           .From("P: 2.0 s"),
@@ -730,6 +736,12 @@ std::vector<Key> LearningKeys() {
            Bind("learning.channels[].feedback_mesh", M(channels.channels[i].feedback_mesh)).Word()
                .Doc("the mesh whose DTE the channel learns from (parallel coordination); empty: the actuator's own "
                     "mesh, or the learning mesh for a torque actuator").From("A: the actuator's mesh")}),
+      Bind("learning.domain", M(domain)).Choices({"time", "angle"})
+          .Doc("what the learner's record and input are indexed by: time, the sample (the paper); angle, the "
+               "drive's rigid angle, each trial's record resampled onto the nominal task's angles and the input "
+               "mapped back to the trial's time through its angle, so the input follows the mesh phase when "
+               "the speed varies from trial to trial")
+          .From("A: time, the paper's repeated task"),
       Bind("learning.coordination", M(channels.coordination)).Choices({"parallel", "joint"})
           .Doc("parallel: each channel is CF-ILC on its own mesh with the gain 1 / H of its actuator on that mesh; "
                "joint: one multivariable update with the regularised least-squares inverse of the actuator-to-mesh "

@@ -38,6 +38,23 @@ Json LearningTrialJson(const LearningTrial& t) {
   j.update(ScoresJson(t.scores));
   j["solver"] = StatsJson(t.stats);
   if (t.check) j["check"] = CheckJson(*t.check);
+  if (t.task) {
+    // a varied task: the trial's own task, its uncontrolled twin, and the reductions against it
+    const Task& k = *t.task;
+    constexpr double kRpm = 60.0 / (2.0 * 3.141592653589793);
+    j["task"] = k.profile == SpeedProfile::kConstant
+                    ? Json{{"speed_rpm", k.speed_rad_per_s * kRpm}}
+                    : Json{{"high_speed_rpm", k.high_speed_rad_per_s * kRpm}, {"low_speed_rpm", k.low_speed_rad_per_s * kRpm},
+                           {"accel_end_s", k.accel_end_s}, {"brake_end_s", k.brake_end_s}};
+  }
+  if (t.uncontrolled) {
+    const TrialMetrics& u = *t.uncontrolled;
+    j["uncontrolled"] = Json{{"dte_ac_rms_um", u.dte_ac_rms_um}, {"mesh_force_ac_rms_kN", u.mesh_force_ac_rms_kN},
+                             {"contact_loss_pct", u.contact_loss_pct}, {"reengagements", u.reengagements}};
+    auto cut = [](double with, double without) { return without > 0.0 ? 100.0 * (1.0 - with / without) : 0.0; };
+    j["I_dte_rms_own_pct"] = cut(t.metrics.dte_ac_rms_um, u.dte_ac_rms_um);
+    j["I_mesh_force_rms_own_pct"] = cut(t.metrics.mesh_force_ac_rms_kN, u.mesh_force_ac_rms_kN);
+  }
   return j;
 }
 

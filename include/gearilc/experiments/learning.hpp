@@ -32,6 +32,10 @@ struct LearningTrial {
   };
   std::vector<ChannelActivity> channels;
   std::vector<learner::Scores> mesh_scores;  // several channels: every mesh's scores against its baseline
+  // a varied task (task.variation): the trial's own task, and the metrics of that task run
+  // without an input (its uncontrolled twin: what the input is judged against in a study)
+  std::optional<Task> task;
+  std::optional<TrialMetrics> uncontrolled;
 };
 
 // The memory rule: a learning run keeps what the learner and the selection need for every
@@ -98,6 +102,15 @@ void RestoreRecords(const LearningProblem& problem, const std::vector<int>& tria
 // noise uniform in +-noise.amplitude_um drawn from the stream (noise.seed, j)
 std::vector<double> MeasuredFeedback(const Trace& trace, double x_bias_m, const NoiseOptions& noise, int trial);
 
+// trial j's task (0: the baseline): the problem's, varied by problem.variation (the same
+// factors for the same seed and j; the problem's own task when the variation is off)
+Task TrialTask(const LearningProblem& problem, int trial);
+// the drive's rigid angle of a task at every grid sample 0 .. n - 1
+std::vector<double> TaskAngles(const Task& task, const Sampling& sampling, std::size_t n);
+// values given at increasing angles, linearly interpolated at the angles `at` (held beyond
+// the ends): a record resampled from one trial's angles onto another's
+std::vector<double> ResampleByAngle(const std::vector<double>& values, const std::vector<double>& angles,
+                                    const std::vector<double>& at);
 // performance measures of a trial in the learner's terms
 learner::Performance PerformanceOf(const TrialMetrics& m);
 learner::TrialMeasures MeasuresOf(const TrialMetrics& m);

@@ -19,6 +19,21 @@ struct NoiseOptions {
   std::uint64_t seed = 1;     // stream seed; trial j draws from the stream (seed, j)
 };
 
+// trial-to-trial variation of the task: on a rig the speed profile is not repeated exactly.
+// Trial j (0: the baseline) scales each speed level and stage time by its own factor
+// 1 + speed_sigma N(0, 1) drawn from the stream (seed, j), the times kept on the grid and in
+// order; 0: the paper's identically repeated task
+struct TaskVariation {
+  double speed_sigma = 0.0;
+  std::uint64_t seed = 1;
+  bool on() const { return speed_sigma > 0.0; }
+};
+
+// what the learner's record and input are indexed by: the time sample (the paper), or the
+// drive's rigid angle (the mesh phase is proportional to it), mapped to each trial's time
+// with that trial's angle so the learned input follows the mesh when the speed varies
+enum class LearningDomain { kTime, kAngle };
+
 // convergence check settings for --check
 struct CheckOptions {
   double tighten_factor = 10.0;    // tolerances divided by this for the repeat

@@ -54,6 +54,8 @@ struct LearningProblem : TrialProblem {
   NoiseOptions noise;
   ChannelsOptions channels;        // several channels and their coordination (default: one)
   MeasurementOptions measurement;  // the true DTE, or encoders
+  TaskVariation variation;         // the task's trial-to-trial variation (default: none)
+  LearningDomain domain = LearningDomain::kTime;
 
   // several channels, listed actuators or encoders: the multi-channel learner (else today's)
   bool MultiChannel() const {

@@ -412,9 +412,11 @@ MUTANTS = [
      "  if (learning.trials > 0) {\n    char window[96];", "  if (true) {\n    char window[96];", "[config],[problem]"),
     # the memory rule (issue 26)
     ("a dropped record restored from the wrong trial's input", "src/experiments/multichannel.cpp",
-     "return SimulateRecord(static_cast<const TrialProblem&>(problem), run.u_exec_kN[static_cast<std::size_t>(j)]);",
-     "return SimulateRecord(static_cast<const TrialProblem&>(problem), run.u_exec_kN[static_cast<std::size_t>(j - 1)]);",
+     "return SimulateRecord(p, run.u_exec_kN[static_cast<std::size_t>(j)]);",
+     "return SimulateRecord(p, run.u_exec_kN[static_cast<std::size_t>(j - 1)]);",
      "[memory]"),
+    ("a varied trial's record restored on the nominal task", "src/experiments/multichannel.cpp",
+     "    p.task = TrialTask(problem, j);  // a varied task's trial j", "    // (mutant)", "[angle_domain]"),
     ("every record kept past the rule", "src/experiments/learning.cpp",
      "const bool keep = budget->kept < kKeptRecords && budget->bytes + bytes <= kKeptRecordBytes;",
      "const bool keep = true;",

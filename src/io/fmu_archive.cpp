@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -220,9 +221,28 @@ std::string FmuModelDescription(const Config& config, const std::vector<FmuVaria
   std::set<std::string> units;
   for (const auto& v : variables)
     if (!v.unit.empty()) units.insert(v.unit);
+  // each unit with its SI base where it is one of these (an importer converts a kN input
+  // against a port in N by it); FMI 2.0 section 2.2.2
+  static const std::map<std::string, std::string> kBase = {
+      {"um", "m=\"1\" factor=\"1e-06\""},           {"mm", "m=\"1\" factor=\"0.001\""},
+      {"m", "m=\"1\""},                               {"s", "s=\"1\""},
+      {"Hz", "s=\"-1\""},                             {"N", "kg=\"1\" m=\"1\" s=\"-2\""},
+      {"kN", "kg=\"1\" m=\"1\" s=\"-2\" factor=\"1000\""}, {"N m", "kg=\"1\" m=\"2\" s=\"-2\""},
+      {"kg", "kg=\"1\""},                             {"kg m2", "kg=\"1\" m=\"2\""},
+      {"N/m", "kg=\"1\" s=\"-2\""},                   {"N s/m", "kg=\"1\" s=\"-1\""},
+      {"rad", "rad=\"1\""},                           {"deg", "rad=\"1\" factor=\"0.017453292519943295\""},
+      {"rpm", "rad=\"1\" s=\"-1\" factor=\"0.10471975511965977\""}};
   x << "  <UnitDefinitions>\n";
-  for (const auto& u : units) x << "    <Unit name=\"" << Xml(u) << "\"/>\n";
+  for (const auto& u : units) {
+    const auto b = kBase.find(u);
+    if (b == kBase.end()) x << "    <Unit name=\"" << Xml(u) << "\"/>\n";
+    else x << "    <Unit name=\"" << Xml(u) << "\"><BaseUnit " << b->second << "/></Unit>\n";
+  }
   x << "  </UnitDefinitions>\n";
+  x << "  <LogCategories>\n"
+    << "    <Category name=\"logStatusError\" description=\"a call refused, with why\"/>\n"
+    << "    <Category name=\"logAll\" description=\"everything logged\"/>\n"
+    << "  </LogCategories>\n";
   x << "  <DefaultExperiment startTime=\"0\" stopTime=\"" << Num(config.task.horizon_s) << "\" stepSize=\""
     << Num(1.0 / fs) << "\"/>\n";
   x << "  <ModelVariables>\n";

@@ -84,7 +84,8 @@ TEST_CASE("the model description lists every variable once", "[fmu_archive]") {
   }
   // at initialisation the outputs depend on the parameters: no empty dependency list there
   CHECK(Occurrences(xml, "dependencies=\"\"") == Occurrences(xml, "causality=\"output\""));
-  CHECK(xml.find("<Unit name=\"um\"/>") != std::string::npos);
+  CHECK(xml.find("<Unit name=\"um\"><BaseUnit m=\"1\" factor=\"1e-06\"/></Unit>") != std::string::npos);
+  CHECK(xml.find("<Unit name=\"kN\"><BaseUnit kg=\"1\" m=\"1\" s=\"-2\" factor=\"1000\"/></Unit>") != std::string::npos);
 }
 
 TEST_CASE("the carried config is the config, its tables inside", "[fmu_archive]") {

@@ -22,6 +22,7 @@
 
 #include "fmi2Functions.h"
 #include "gearilc/experiments/trial.hpp"
+#include "gearilc/metrics/metrics.hpp"
 #include "gearilc/io/config.hpp"
 #include "gearilc/io/fmu_archive.hpp"
 
@@ -41,13 +42,6 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-double AcRms(const std::vector<double>& x) {
-  double m = 0, s = 0;
-  for (double v : x) m += v;
-  m /= static_cast<double>(x.size());
-  for (double v : x) s += (v - m) * (v - m);
-  return std::sqrt(s / static_cast<double>(x.size()));
-}
 
 void Logger(fmi2ComponentEnvironment, fmi2String name, fmi2Status, fmi2String, fmi2String message, ...) {
   va_list ap;

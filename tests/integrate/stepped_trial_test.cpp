@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "gearilc/experiments/trial.hpp"
+#include "gearilc/metrics/metrics.hpp"
 #include "gearilc/integrate/stepped_trial.hpp"
 #include "test_support.hpp"
 
@@ -21,14 +22,6 @@ const std::vector<std::string> kShort = {"task.horizon_s=0.6", "task.accel_end_s
                                          "windows.mid_start_s=0.2", "windows.mid_end_s=0.3",
                                          "windows.steady_start_s=0.45", "learning.window_start_s=0.1",
                                          "learning.window_end_s=0.55"};
-
-double AcRms(const std::vector<double>& x) {
-  double m = 0, s = 0;
-  for (double v : x) m += v;
-  m /= static_cast<double>(x.size());
-  for (double v : x) s += (v - m) * (v - m);
-  return std::sqrt(s / static_cast<double>(x.size()));
-}
 
 double MaxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
   REQUIRE(a.size() == b.size());

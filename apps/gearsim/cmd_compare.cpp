@@ -20,6 +20,7 @@ struct CompareCmdOptions {
 void Compare(const CompareCmdOptions& opt) {
   using namespace gearilc;
   const Config cfg = LoadOrFail(opt.config);
+  RefuseVariation(cfg, "compare");
   io::OutputStage stage(opt.out, "compare", io::OutputStage::Mode::kReplace, opt.force);  // checked before simulating
   const CompareResult res = RunCompare(cfg, cfg.compare);
 

@@ -136,6 +136,7 @@ void Perturb(const PerturbCmdOptions& opt) {
   std::vector<std::string> flags;
   if (opt.trials >= 0) flags.push_back("learning.trials=" + std::to_string(opt.trials));
   const Config cfg = LoadOrFail(opt.config, flags);
+  RefuseVariation(cfg, "perturb");
   const auto [si, sn] = ParseShard(opt.shard);
   if (opt.cases < 1) throw CommandError{kExitBadInput, "--cases: must be at least 1"};
   BatchOptions b;

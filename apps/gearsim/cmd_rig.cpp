@@ -111,6 +111,10 @@ bool RestoreInput(const std::string& dir, const Loaded& l) {
 void Init(const RigInitOptions& opt) {
   using namespace gearilc;
   const Config cfg = LoadOrFail(opt.config);
+  RefuseVariation(cfg, "rig");
+  if (cfg.domain == gearilc::LearningDomain::kAngle)
+    throw CommandError{kExitBadInput, "rig: learning.domain: angle is not offered on a rig yet (its records would need "
+                                      "each trial's measured angle): use time"};
   // a config the rig learner cannot run is refused before anything is written
   std::unique_ptr<RigSession> made;
   try {

@@ -154,7 +154,10 @@ void TraceSelection(const gearilc::Config& cfg, const gearilc::LearningRun& run,
       // dropped by the memory rule: simulated again as its group is written, then freed
       const std::vector<double>& u = u_rows[static_cast<std::size_t>(j)];
       named->push_back({group(j), nullptr, what, [&cfg, &u, &run, j] {
-        return run.channels.empty() ? gearilc::SimulateRecord(cfg, u) : gearilc::SimulateRecord(cfg, run, j);
+        if (!run.channels.empty()) return gearilc::SimulateRecord(cfg, run, j);
+        gearilc::TrialProblem p = cfg;
+        p.task = gearilc::TrialTask(cfg, j);  // a varied task's own (the config's otherwise)
+        return gearilc::SimulateRecord(p, u);
       }});
     } else {
       named->push_back({group(j), &run.results[static_cast<std::size_t>(j)], what});

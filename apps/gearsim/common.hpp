@@ -126,6 +126,15 @@ inline std::pair<int, int> ParseShard(const std::string& text) {
   return {i, n};
 }
 
+// the commands whose rows or cases are judged against one task: a varied task
+// (task.variation) would mix the task's change into their figures; refused, exit 2
+inline void RefuseVariation(const gearilc::Config& cfg, const std::string& command) {
+  if (cfg.variation.on())
+    throw CommandError{kExitBadInput, command + ": task.variation.speed_sigma: varies the learning trials' task, and " +
+                                          command + "'s figures are judged against one task: set it to 0 (gearsim run "
+                                          "takes it)"};
+}
+
 // --force: an --out that holds other files, or another command's output, is replaced
 inline void AddForceFlag(CLI::App* cmd, bool* force) {
   cmd->add_flag("--force", *force,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gearilc/config/error.hpp"
 #include "gearilc/experiments/control.hpp"
 #include "gearilc/experiments/multichannel.hpp"
 
@@ -36,7 +37,8 @@ Task TrialTask(const LearningProblem& problem, int trial) {
   Task t = problem.task;
   const TaskVariation& v = problem.variation;
   if (!v.on()) return t;
-  Random rng(v.seed, static_cast<std::uint64_t>(trial));
+  // a stream of its own: the measurement noise draws from (noise.seed, j), and both seeds default to 1
+  Random rng(v.seed ^ 0x5441534B56415259ULL, static_cast<std::uint64_t>(trial));
   // a factor 1 + sigma N(0, 1), within four sigma (and never below a half)
   auto factor = [&] {
     const double n = std::clamp(rng.Normal(), -4.0, 4.0);
@@ -47,13 +49,18 @@ Task TrialTask(const LearningProblem& problem, int trial) {
   if (t.profile == SpeedProfile::kThreeStage) {
     t.high_speed_rad_per_s *= factor();
     t.low_speed_rad_per_s *= factor();
-    // the stage times on the grid, in order, within the horizon
-    const double dt = 1.0 / fs;
-    t.accel_end_s = std::clamp(on_grid(t.accel_end_s * factor()), dt, t.horizon_s - dt);
-    t.brake_end_s = std::clamp(on_grid(t.brake_end_s * factor()), t.accel_end_s + dt, t.horizon_s);
+    // the stages' durations scaled (so braking never collapses), the times on the grid and
+    // within the horizon
+    const double t1 = t.accel_end_s, braking = t.brake_end_s - t.accel_end_s;
+    t.accel_end_s = std::min(on_grid(t1 * factor()), t.horizon_s);
+    t.brake_end_s = std::min(on_grid(t.accel_end_s + braking * factor()), t.horizon_s);
   } else if (t.profile == SpeedProfile::kConstant) {
     t.speed_rad_per_s *= factor();
   }
+  // a draw that is not a valid task is refused, naming the trial
+  if (const auto bad = t.Check())
+    throw ConfigError("task.variation.speed_sigma: trial " + std::to_string(trial) + "'s task is not valid (" +
+                      bad->key + ": " + bad->message + "): take a smaller variation");
   return t;
 }
 
@@ -80,7 +87,7 @@ std::vector<double> ResampleByAngle(const std::vector<double>& values, const std
     if (angles[i] > a) i = 0;  // a query that went back (never for increasing `at`)
     while (i + 1 < angles.size() && angles[i + 1] <= a) ++i;
     const double w = (a - angles[i]) / (angles[i + 1] - angles[i]);
-    out[k] = values[i] + w * (values[i + 1] - values[i]);
+    out[k] = w == 0.0 ? values[i] : values[i] + w * (values[i + 1] - values[i]);  // (an angle of the grid: its value, -0 kept)
   }
   return out;
 }
@@ -199,9 +206,16 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
   if (o.trials == 0) return run;  // the baseline alone: no learner to build (its low-pass is an FFT design)
   learner::Supervisor sup(learner::UpdateOperators(o, n, problem.sampling.rate_Hz, plant->G_yu_kN_per_um()));
   // the feedback as the learner sees it: on the grid, or on the nominal task's angles
+  // (a trial slower than the nominal one never reaches the last nominal angles: no error
+  // there, so the learner does not learn from a held value)
   auto feedback = [&](const Trace& trace, double bias, int j, const Task& task) {
     std::vector<double> y = MeasuredFeedback(trace, bias, problem.noise, j);
-    return angle ? ResampleByAngle(y, TaskAngles(task, problem.sampling, n), theta_ref) : y;
+    if (!angle) return y;
+    const std::vector<double> theta = TaskAngles(task, problem.sampling, n);
+    std::vector<double> r = ResampleByAngle(y, theta, theta_ref);
+    for (std::size_t k = 0; k < n; ++k)
+      if (theta_ref[k] > theta.back()) r[k] = 0.0;
+    return r;
   };
   const TrialProblem p0 = varied ? problem_of(0) : TrialProblem{};
   sup.Start(varied || angle ? feedback(run.baseline.result.trace, varied ? MakeSystem(p0)->x_bias_m() : x_bias, 0,

@@ -133,8 +133,9 @@ std::optional<Invalid> LearningProblem::Check() const {
                              ? task.high_speed_rad_per_s > 0.0 && task.low_speed_rad_per_s > 0.0
                          : task.profile == SpeedProfile::kConstant
                              ? task.speed_rad_per_s > 0.0
-                             : std::all_of(task.table.begin() + (task.table.empty() ? 0 : 1), task.table.end(),
-                                           [](const SpeedPoint& p) { return p.speed_rad_per_s > 0.0; });
+                             : !task.table.empty() && task.table.front().speed_rad_per_s >= 0.0 &&
+                                   std::all_of(task.table.begin() + 1, task.table.end(),
+                                               [](const SpeedPoint& p) { return p.speed_rad_per_s > 0.0; });
     if (!forward)
       return Invalid{"learning.domain", "angle: the task's speed must stay above 0 after the start, so the angle "
                                         "grows and indexes the trial"};

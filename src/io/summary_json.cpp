@@ -23,6 +23,14 @@ std::string UtcNow() {
   return buf;
 }
 
+// a varied trial's task: its speed levels and stage times
+Json TaskJson(const Task& k) {
+  constexpr double kRpm = 60.0 / (2.0 * 3.141592653589793);
+  if (k.profile == SpeedProfile::kConstant) return Json{{"speed_rpm", k.speed_rad_per_s * kRpm}};
+  return Json{{"high_speed_rpm", k.high_speed_rad_per_s * kRpm}, {"low_speed_rpm", k.low_speed_rad_per_s * kRpm},
+              {"accel_end_s", k.accel_end_s}, {"brake_end_s", k.brake_end_s}};
+}
+
 // a learning trial j >= 1 as the run summary lists it
 Json LearningTrialJson(const LearningTrial& t) {
   Json j{{"name", "trial_" + std::to_string(t.trial)}, {"trial", t.trial}};
@@ -38,15 +46,7 @@ Json LearningTrialJson(const LearningTrial& t) {
   j.update(ScoresJson(t.scores));
   j["solver"] = StatsJson(t.stats);
   if (t.check) j["check"] = CheckJson(*t.check);
-  if (t.task) {
-    // a varied task: the trial's own task, its uncontrolled twin, and the reductions against it
-    const Task& k = *t.task;
-    constexpr double kRpm = 60.0 / (2.0 * 3.141592653589793);
-    j["task"] = k.profile == SpeedProfile::kConstant
-                    ? Json{{"speed_rpm", k.speed_rad_per_s * kRpm}}
-                    : Json{{"high_speed_rpm", k.high_speed_rad_per_s * kRpm}, {"low_speed_rpm", k.low_speed_rad_per_s * kRpm},
-                           {"accel_end_s", k.accel_end_s}, {"brake_end_s", k.brake_end_s}};
-  }
+  if (t.task) j["task"] = TaskJson(*t.task);  // a varied task: the trial's own
   if (t.uncontrolled) {
     const TrialMetrics& u = *t.uncontrolled;
     j["uncontrolled"] = Json{{"dte_ac_rms_um", u.dte_ac_rms_um}, {"mesh_force_ac_rms_kN", u.mesh_force_ac_rms_kN},
@@ -308,6 +308,7 @@ Json RunSummary(const Invocation& inv, const Config& cfg, const LearningRun& run
   Json summary = SummaryHeader(inv, cfg);
   Json base = TrialJson(run.baseline);
   base["trial"] = 0;
+  if (cfg.variation.on()) base["task"] = TaskJson(TrialTask(cfg, 0));  // the baseline's own task
   Json trials = Json::array({base});
   for (const auto& t : run.trials) {
     trials.push_back(LearningTrialJson(t));

@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 
 #include "gearilc/config/error.hpp"
 #include "gearilc/experiments/learning.hpp"
@@ -75,19 +76,57 @@ TEST_CASE("the angle maps: linear in the angle, held past the ends, the identity
 }
 
 TEST_CASE("on the repeated task the angle domain is the time domain, bit for bit", "[angle_domain]") {
-  const LearningRun time = RunLearning(Varied(0.0, LearningDomain::kTime, 4));
-  const LearningRun angle = RunLearning(Varied(0.0, LearningDomain::kAngle, 4));
-  REQUIRE(angle.trials.size() == 4);
-  CHECK(angle.u_exec_kN == time.u_exec_kN);
-  for (std::size_t j = 0; j < 4; ++j) {
+  // all ten trials: the late ones ride the bounds, where the increment clip would act
+  const LearningRun time = RunLearning(Varied(0.0, LearningDomain::kTime, 10));
+  const LearningRun angle = RunLearning(Varied(0.0, LearningDomain::kAngle, 10));
+  REQUIRE(angle.trials.size() == 10);
+  for (std::size_t j = 0; j < angle.u_exec_kN.size(); ++j) {
+    const auto& a = angle.u_exec_kN[j];
+    const auto& b = time.u_exec_kN[j];
+    REQUIRE(a.size() == b.size());
+    CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);  // the bits, signed zeros too
+  }
+  for (std::size_t j = 0; j < 10; ++j) {
     CHECK(angle.trials[j].decision.retained == time.trials[j].decision.retained);
     CHECK(angle.trials[j].metrics.mesh_force_ac_rms_kN == time.trials[j].metrics.mesh_force_ac_rms_kN);
+    CHECK(angle.trials[j].metrics.dte_p2p_um == time.trials[j].metrics.dte_p2p_um);
   }
 }
 
+TEST_CASE("the stage times vary and braking keeps its length", "[angle_domain]") {
+  LearningProblem p = testing::Nominal();
+  p.variation.speed_sigma = 0.2;  // the key's largest
+  int moved = 0;
+  for (int j = 0; j < 200; ++j) {
+    const Task t = TrialTask(p, j);
+    moved += t.accel_end_s != p.task.accel_end_s;
+    CHECK(t.brake_end_s - t.accel_end_s >= 0.5 * (p.task.brake_end_s - p.task.accel_end_s) - 1e-4);
+    CHECK(!t.Check());
+  }
+  CHECK(moved > 190);
+}
+
+TEST_CASE("a trial's uncontrolled twin is its own task without an input", "[angle_domain]") {
+  const LearningProblem p = Varied(0.02, LearningDomain::kAngle, 2);
+  const LearningRun run = RunLearning(p);
+  for (int j = 1; j <= 2; ++j) {
+    TrialProblem own = p;
+    own.task = TrialTask(p, j);
+    const TrialOutcome twin = RunTrial(own, "twin", false);
+    const auto& t = run.trials[static_cast<std::size_t>(j - 1)];
+    REQUIRE(t.uncontrolled);
+    CHECK(t.uncontrolled->mesh_force_ac_rms_kN == twin.metrics.mesh_force_ac_rms_kN);
+    CHECK(t.task->high_speed_rad_per_s == own.task.high_speed_rad_per_s);
+  }
+  // and the baseline ran trial 0's task
+  TrialProblem zero = p;
+  zero.task = TrialTask(p, 0);
+  CHECK(run.baseline.metrics.mesh_force_ac_rms_kN == RunTrial(zero, "zero", false).metrics.mesh_force_ac_rms_kN);
+}
+
 TEST_CASE("on a varied task the angle-domain input follows the mesh", "[angle_domain]") {
-  // docs/angle-domain.md: at 2 % the angle domain keeps 92 % of its 25.3 % reduction, the time
-  // domain keeps 1 %; six trials reach the angle domain's fifth, its best nominally
+  // docs/angle-domain.md: at 2 % the angle domain keeps 98 % of its 25.3 % reduction, the time
+  // domain 0.1 %; six trials reach the angle domain's fifth, its best nominally
   const LearningRun angle = RunLearning(Varied(0.02, LearningDomain::kAngle, 6));
   const LearningRun time = RunLearning(Varied(0.02, LearningDomain::kTime, 6));
   CHECK(OwnForceReduction(angle) > 15.0);
@@ -118,6 +157,11 @@ TEST_CASE("what the angle domain and the variation refuse", "[angle_domain]") {
   p.task.low_speed_rad_per_s = 0.0;
   REQUIRE(p.Check());
   CHECK(p.Check()->key == "learning.domain");
+  LearningProblem neg = Varied(0.0, LearningDomain::kAngle, 2);  // a table that starts backwards
+  neg.task.profile = SpeedProfile::kTable;
+  neg.task.table = {{0.0, -60.0}, {0.4, 60.0}, {2.0, 60.0}};
+  REQUIRE(neg.Check());
+  CHECK(neg.Check()->key == "learning.domain");
   LearningProblem t = Varied(0.02, LearningDomain::kTime, 2);
   t.task.profile = SpeedProfile::kTable;
   t.task.table = {{0.0, 10.0}, {2.0, 10.0}};
@@ -129,4 +173,35 @@ TEST_CASE("what the angle domain and the variation refuse", "[angle_domain]") {
   } catch (const ConfigError& e) {
     CHECK(std::string(e.what()).find("learning.domain") != std::string::npos);
   }
+}
+
+TEST_CASE("the angles a slower trial never reached teach the learner nothing", "[angle_domain]") {
+  // a seed whose baseline and trial 1 end (2 s) short of the nominal task's angle at 1.6 s,
+  // inside the learning window, and whose trial 2 goes past them: the learner saw no error
+  // past their last angles, so trial 2's input there is 0, not a held DTE sample's push
+  LearningProblem p = Varied(0.2, LearningDomain::kAngle, 2);
+  const std::size_t n = 20001;
+  const auto ref = TaskAngles(p.task, p.sampling, n);
+  // (the baseline teaches trial 1's input, trial 1 trial 2's: both must stop short)
+  double reach = 0;
+  for (std::uint64_t seed = 1; seed < 2000; ++seed) {
+    p.variation.seed = seed;
+    reach = std::max(TaskAngles(TrialTask(p, 0), p.sampling, n).back(), TaskAngles(TrialTask(p, 1), p.sampling, n).back());
+    if (reach + 1.0 < ref[16000] && TaskAngles(TrialTask(p, 2), p.sampling, n).back() > reach + 1.0) break;
+  }
+  REQUIRE(reach + 1.0 < ref[16000]);
+  const LearningRun run = RunLearning(p);
+  // trial 2's executed input at its own angles beyond both reaches and inside the window
+  const auto theta2 = TaskAngles(TrialTask(p, 2), p.sampling, n);
+  double beyond = 0, inside = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) / p.sampling.rate_Hz;
+    if (t > p.learning.window_end_s - p.learning.window_ramp_s) continue;
+    const double u = std::fabs(run.u_exec_kN[2][k]);
+    if (theta2[k] > reach + 0.5) beyond = std::max(beyond, u);
+    else inside = std::max(inside, u);
+  }
+  INFO("max |u| of trial 2: " << inside << " kN where trial 1 reached, " << beyond << " kN beyond");
+  CHECK(inside > 0.01);
+  CHECK(beyond < 0.1 * inside);
 }

@@ -67,7 +67,7 @@ SweepBatch RunSweepBatch(const SweepBatchOptions& opt, const gearilc::SweepSpec&
   // exactly as `gearsim run --set KEY=VALUE` would load it. The header and the journal's key
   // take the first point's config (a swept key may be one the file lacks)
   b.base = LoadOrFail(opt.config, spec.OverridesAt(0));
-  RefuseVariation(b.base, "sweep");
+  RefuseVariation(b.base, opt.command);
   std::string text;
   if (!opt.config.path.empty() && opt.config.path != "-") {
     std::ifstream in(opt.config.path);

@@ -126,13 +126,11 @@ inline std::pair<int, int> ParseShard(const std::string& text) {
   return {i, n};
 }
 
-// the commands whose rows or cases are judged against one task: a varied task
-// (task.variation) would mix the task's change into their figures; refused, exit 2
+// the commands whose rows or cases are judged against one task refuse a varied task
+// (gearilc::CheckOneTask, which their experiments apply too) before they claim --out: exit 2
 inline void RefuseVariation(const gearilc::Config& cfg, const std::string& command) {
-  if (cfg.variation.on())
-    throw CommandError{kExitBadInput, command + ": task.variation.speed_sigma: varies the learning trials' task, and " +
-                                          command + "'s figures are judged against one task: set it to 0 (gearsim run "
-                                          "takes it)"};
+  if (const auto bad = gearilc::CheckOneTask(cfg, command))
+    throw CommandError{kExitBadInput, command + ": " + bad->key + ": " + bad->message};
 }
 
 // --force: an --out that holds other files, or another command's output, is replaced

@@ -21,6 +21,7 @@ double MaxSpeedDeviation(const Trace& tr, const Task& task) {
 CompareResult RunCompare(const LearningProblem& problem, const CompareOptions& o) {
   RequireValid(problem);
   RequireValid(o.Check());
+  RequireValid(CheckOneTask(problem, "compare"));
   CompareResult out;
   const double x_bias = MakeSystem(problem)->x_bias_m();
 

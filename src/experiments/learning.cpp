@@ -190,8 +190,9 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
   };
   const std::vector<double> theta_ref = angle ? TaskAngles(problem.task, problem.sampling, n) : std::vector<double>{};
 
-  // trial 0: the same-initial-condition baseline
-  run.baseline = replay ? replay->baseline : RunTrial(varied ? problem_of(0) : TrialProblem(problem), "baseline", check);
+  // trial 0: the same-initial-condition baseline (on its own task when the task varies)
+  const TrialProblem p0 = varied ? problem_of(0) : TrialProblem(problem);
+  run.baseline = replay ? replay->baseline : RunTrial(p0, "baseline", check);
   std::size_t replay_upto = 0;
   if (replay) {
     replay_upto = replay->trials.size();
@@ -205,22 +206,19 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
   run.dropped.push_back(false);
   if (o.trials == 0) return run;  // the baseline alone: no learner to build (its low-pass is an FFT design)
   learner::Supervisor sup(learner::UpdateOperators(o, n, problem.sampling.rate_Hz, plant->G_yu_kN_per_um()));
-  // the feedback as the learner sees it: on the grid, or on the nominal task's angles
-  // (a trial slower than the nominal one never reaches the last nominal angles: no error
-  // there, so the learner does not learn from a held value)
-  auto feedback = [&](const Trace& trace, double bias, int j, const Task& task) {
+  // the feedback as the learner sees it: on the grid, or, from the trial's angles theta, on
+  // the nominal task's (a trial slower than the nominal one never reaches the last nominal
+  // angles: no error there, so the learner does not learn from a held value)
+  auto feedback = [&](const Trace& trace, double bias, int j, const std::vector<double>& theta) {
     std::vector<double> y = MeasuredFeedback(trace, bias, problem.noise, j);
     if (!angle) return y;
-    const std::vector<double> theta = TaskAngles(task, problem.sampling, n);
     std::vector<double> r = ResampleByAngle(y, theta, theta_ref);
     for (std::size_t k = 0; k < n; ++k)
       if (theta_ref[k] > theta.back()) r[k] = 0.0;
     return r;
   };
-  const TrialProblem p0 = varied ? problem_of(0) : TrialProblem{};
-  sup.Start(varied || angle ? feedback(run.baseline.result.trace, varied ? MakeSystem(p0)->x_bias_m() : x_bias, 0,
-                                       varied ? p0.task : problem.task)
-                            : MeasuredFeedback(run.baseline.result.trace, x_bias, problem.noise, 0),
+  sup.Start(feedback(run.baseline.result.trace, varied ? MakeSystem(p0)->x_bias_m() : x_bias, 0,
+                     angle ? TaskAngles(p0.task, problem.sampling, n) : std::vector<double>{}),
             MeasuresOf(run.baseline.metrics));
   RecordBudget budget;
 
@@ -234,7 +232,8 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
     TrialInput in;
     in.u_kN = sup.Propose();
     // the angle domain: the learner's input at this trial's angles
-    if (angle) in.u_kN = InputAtTrialAngles(in.u_kN, theta_ref, TaskAngles(tp.task, problem.sampling, n), o.du_max_kN);
+    const std::vector<double> theta = angle ? TaskAngles(tp.task, problem.sampling, n) : std::vector<double>{};
+    if (angle) in.u_kN = InputAtTrialAngles(in.u_kN, theta_ref, theta, o.du_max_kN);
     LearningTrial lt;
     lt.trial = j;
     const auto ju = static_cast<std::size_t>(j);
@@ -246,9 +245,7 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
     lt.input_max_step_kN = learner::MaxIncrement(in.u_kN);
     lt.bounds_ok = lt.input_peak_kN <= std::max(-o.u_min_kN, o.u_max_kN) + 1e-12 &&
                    lt.input_max_step_kN <= o.du_max_kN + 1e-12;
-    lt.decision = sup.Report(varied || angle ? feedback(r.trace, pl.x_bias_m(), j, tp.task)
-                                             : MeasuredFeedback(r.trace, x_bias, problem.noise, j),
-                             MeasuresOf(lt.metrics));
+    lt.decision = sup.Report(feedback(r.trace, pl.x_bias_m(), j, theta), MeasuresOf(lt.metrics));
     if (check) {
       const TrialResult rt = SimulateTightened(pl, tp, in);
       lt.check = CompareMetrics(lt.metrics, MetricsOf(rt, tp), problem.check);

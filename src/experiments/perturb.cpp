@@ -114,6 +114,7 @@ LearningProblem ApplyDraw(const LearningProblem& base, const CaseDraw& d, std::u
 
 CaseRecord RunCase(const LearningProblem& base, const PerturbOptions& options, std::uint64_t seed, long case_index, const CaseObserver& observe) {
   RequireValid(options.Check());
+  RequireValid(CheckOneTask(base, "perturb"));
   const auto start = std::chrono::steady_clock::now();
   CaseRecord r;
   r.index = case_index;

@@ -143,6 +143,13 @@ std::optional<Invalid> LearningProblem::Check() const {
   return std::nullopt;
 }
 
+std::optional<Invalid> CheckOneTask(const LearningProblem& problem, const std::string& experiment) {
+  if (!problem.variation.on()) return std::nullopt;
+  return Invalid{"task.variation.speed_sigma", "varies the learning trials' task, and " + experiment +
+                                                   "'s figures are judged against one task: set it to 0 (gearsim run "
+                                                   "takes it)"};
+}
+
 std::optional<Invalid> LearningProblem::CheckChannels() const {
   if (!MultiChannel()) return std::nullopt;
   if (drivetrain.empty()) {

@@ -45,6 +45,7 @@ RigSession::RigSession(const LearningProblem& problem, const HybridSystem& syste
     : problem_(problem), n_(GridSamples(problem)), x_bias_m_(system.x_bias_m()),
       sup_(MakeSupervisor(problem, n_, system.G_yu_kN_per_um())) {
   RequireValid(problem_);
+  RequireValid(CheckOneTask(problem_, "rig"));
   next_.assign(n_, 0.0);
 }
 

@@ -162,6 +162,7 @@ std::optional<StateVector> RunPoint(const ProblemMaker& make, const SweepSpec& s
   std::optional<StateVector> end;
   try {
     const LearningProblem c = make(spec.OverridesAt(p));
+    RequireValid(CheckOneTask(c, "sweep"));
     if (spec.learning) {
       const LearningRun run = RunLearning(c, false);
       pt->metrics = run.baseline.metrics;

@@ -192,12 +192,14 @@ void FmuModel::Set(unsigned vr, double value) {
     throw std::invalid_argument(v.name + ": " + Num(value) + " is not an integer");
   if (v.causality == FmuCausality::kParameter && values_[vr] != value) trial_.reset();  // a preview is stale
   values_[vr] = value;
-  if (v.causality == FmuCausality::kInput && trial_) {
-    std::vector<double> u;
-    for (const auto& w : vars_)
-      if (w.causality == FmuCausality::kInput) u.push_back(values_[w.value_reference] * w.to_kilo);
-    trial_->trial->SetInput(u);
-  }
+  if (v.causality == FmuCausality::kInput && trial_) trial_->trial->SetInput(HeldInputs());
+}
+
+std::vector<double> FmuModel::HeldInputs() const {
+  std::vector<double> u;
+  for (const auto& w : vars_)
+    if (w.causality == FmuCausality::kInput) u.push_back(values_[w.value_reference] * w.to_kilo);
+  return u;
 }
 
 double FmuModel::Get(unsigned vr) const {
@@ -229,21 +231,21 @@ std::unique_ptr<FmuModel::Session> FmuModel::Build() const {
       overrides.push_back(v.name + "=" + Num(values_[v.value_reference]));
   auto s = std::make_unique<Session>();
   s->config = overrides.empty() ? carried_ : LoadConfigFromString(yaml_, source_, overrides);
-  // a parameter may change values, not the variables (a mesh more or less)
-  const std::vector<FmuVariable> now = FmuVariables(s->config);
-  bool same = now.size() == vars_.size();
-  for (std::size_t i = 0; same && i < now.size(); ++i) same = now[i].name == vars_[i].name;
-  if (!same) throw ConfigError("the parameters set change the model's variables (its meshes or actuators): " +
-                               std::string("an FMU's structure is fixed when it is written"));
+  // a parameter may change values, not the variables (a mesh more or less); the carried
+  // config's are vars_ themselves
+  if (!overrides.empty()) {
+    const std::vector<FmuVariable> now = FmuVariables(s->config);
+    bool same = now.size() == vars_.size();
+    for (std::size_t i = 0; same && i < now.size(); ++i) same = now[i].name == vars_[i].name;
+    if (!same) throw ConfigError("the parameters set change the model's variables (its meshes or actuators): " +
+                                 std::string("an FMU's structure is fixed when it is written"));
+  }
   s->system = MakeSystem(s->config);
   s->trial = std::make_unique<SteppedTrial>(*s->system, s->config.sampling, s->config.numerics);
   const std::size_t n_mesh = std::max<std::size_t>(1, s->system->mesh_count());
   s->losses.assign(n_mesh, 0);
   s->reengagements.assign(n_mesh, 0);
-  std::vector<double> u;
-  for (const auto& w : vars_)
-    if (w.causality == FmuCausality::kInput) u.push_back(values_[w.value_reference] * w.to_kilo);
-  s->trial->SetInput(u);
+  s->trial->SetInput(HeldInputs());
   return s;
 }
 

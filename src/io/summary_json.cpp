@@ -1,5 +1,7 @@
 #include "gearilc/io/summary_json.hpp"
 
+#include "gearilc/config/key_table.hpp"
+
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -25,9 +27,9 @@ std::string UtcNow() {
 
 // a varied trial's task: its speed levels and stage times
 Json TaskJson(const Task& k) {
-  constexpr double kRpm = 60.0 / (2.0 * 3.141592653589793);
-  if (k.profile == SpeedProfile::kConstant) return Json{{"speed_rpm", k.speed_rad_per_s * kRpm}};
-  return Json{{"high_speed_rpm", k.high_speed_rad_per_s * kRpm}, {"low_speed_rpm", k.low_speed_rad_per_s * kRpm},
+  auto rpm = [](double rad_per_s) { return config::ToFile(config::Conversion::kRpm, rad_per_s); };
+  if (k.profile == SpeedProfile::kConstant) return Json{{"speed_rpm", rpm(k.speed_rad_per_s)}};
+  return Json{{"high_speed_rpm", rpm(k.high_speed_rad_per_s)}, {"low_speed_rpm", rpm(k.low_speed_rad_per_s)},
               {"accel_end_s", k.accel_end_s}, {"brake_end_s", k.brake_end_s}};
 }
 

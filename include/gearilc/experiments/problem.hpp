@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <string>
 
 #include "gearilc/experiments/channel_options.hpp"
 #include "gearilc/experiments/control_options.hpp"
@@ -69,6 +70,11 @@ struct LearningProblem : TrialProblem {
   // the channels' actuators and meshes, and what several channels or encoders need
   std::optional<Invalid> CheckChannels() const;
 };
+
+// the experiments whose figures are judged against one task (compare, perturb, sweep,
+// sensitivity, rig): a varied task (task.variation) would mix the task's change into them;
+// the named experiment's refusal, or nullopt
+std::optional<Invalid> CheckOneTask(const LearningProblem& problem, const std::string& experiment);
 
 // throws ConfigError ("key.path: message") when a check found a problem: the guard of every
 // experiment's entry point, on its problem and on its own options

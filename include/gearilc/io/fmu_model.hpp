@@ -77,6 +77,7 @@ class FmuModel {
  private:
   struct Session;
   std::unique_ptr<Session> Build() const;  // the plant and trial of the parameters set
+  std::vector<double> HeldInputs() const;  // the inputs' values in the held input's kilo-units
 
   std::string yaml_, source_;
   Config carried_;

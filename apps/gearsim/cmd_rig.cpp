@@ -87,8 +87,9 @@ Loaded Load(const std::string& dir) {
     if (j != l.session->next_trial())
       throw CommandError{kExitRuntime, In(dir, "trials.jsonl") + ": trial " + std::to_string(j) + " where trial " +
                                            std::to_string(l.session->next_trial()) + " was expected"};
-    const RigRecord rec = io::ReadRigRecord(In(dir, line.at("record").get<std::string>()), l.session->samples(), fs_Hz, nullptr);
-    const RigTrial& t = l.session->Report(rec, io::RigMeasuresOf(line));
+    const RigRecord rec = io::ReadRigRecord(In(dir, line.at("record").get<std::string>()), l.session->samples(), fs_Hz,
+                                            l.session->meshes(), nullptr);
+    const RigTrial& t = l.session->Report(rec, io::RigMeasuresOf(line, l.session->meshes()));
     if ((t.trial == 0 || t.decision.retained) != line.at("retained").get<bool>())
       throw CommandError{kExitRuntime, In(dir, "trials.jsonl") + ": trial " + std::to_string(j) +
                                            "'s decision differs on replay (a folder of another gearsim version?)"};
@@ -99,13 +100,24 @@ Loaded Load(const std::string& dir) {
 // next_input.csv is the session's next input, or it is written again (a crash between the
 // journal line and the input leaves the previous one); returns whether it had to be
 bool RestoreInput(const std::string& dir, const Loaded& l) {
-  const std::string want = gearilc::io::RigInputCsv(l.session->NextInput(), l.config.sampling.rate_Hz);
+  const std::string want =
+      gearilc::io::RigInputCsv(l.session->NextInputs(), l.session->input_columns(), l.config.sampling.rate_Hz);
   const std::string path = In(dir, "next_input.csv");
   std::string have;
   if (fs::exists(path)) have = Text(path);
   if (have == want) return false;
   gearilc::io::WriteDurably(path, want);
   return true;
+}
+
+// a drivetrain's trial: every mesh's window figures (the lines above are the learning mesh's)
+void PrintMeshes(const gearilc::RigTrial& t) {
+  if (t.metrics.meshes.size() < 2) return;
+  for (const auto& mm : t.metrics.meshes) {
+    const auto& m = mm.metrics;
+    std::printf("  %-12s DTE AC RMS %.4f um, force AC RMS %.4f kN, contact loss %.3f %%, %ld re-engagements\n",
+                mm.name.c_str(), m.dte_ac_rms_um, m.mesh_force_ac_rms_kN, m.contact_loss_pct, m.reengagements);
+  }
 }
 
 void Init(const RigInitOptions& opt) {
@@ -124,22 +136,27 @@ void Init(const RigInitOptions& opt) {
   }
   const RigSession& session = *made;
   io::OutputStage stage(opt.out, "rig", io::OutputStage::Mode::kReplace, opt.force);
-  const std::string input = io::RigInputCsv(session.NextInput(), cfg.sampling.rate_Hz);
+  const std::string input = io::RigInputCsv(session.NextInputs(), session.input_columns(), cfg.sampling.rate_Hz);
   const io::Json rig{{"gearsim_version", kVersion},
                      {"config_hash", ConfigHash(cfg)},
                      {"config_source", ConfigLabel(opt.config)},
                      {"samples", session.samples()},
                      {"rate_Hz", cfg.sampling.rate_Hz},
-                     {"horizon_s", cfg.task.horizon_s}};
+                     {"horizon_s", cfg.task.horizon_s},
+                     {"inputs", session.input_columns()},
+                     {"meshes", session.meshes()}};
   stage.WriteText("config.yaml", ToYaml(cfg));
   stage.WriteText("rig.json", rig.dump(2) + "\n");
   stage.WriteText("next_input.csv", input);
   stage.Commit();
   fs::create_directories(In(opt.out, "records"));
-  std::printf("gearsim rig init %s -> %s: run the baseline (trial 0) with %s/next_input.csv (%zu samples at %g Hz, all 0), "
-              "then gearsim rig report %s --measured TRIAL.csv\n",
-              ConfigLabel(opt.config).c_str(), opt.out.c_str(), opt.out.c_str(), session.samples(), cfg.sampling.rate_Hz,
-              opt.out.c_str());
+  std::string inputs, records;
+  for (const auto& c : session.input_columns()) inputs += (inputs.empty() ? "" : ",") + c;
+  for (const auto& m : session.meshes()) records += (records.empty() ? "" : ",") + (m.empty() ? "" : m + ".") + "dte_um";
+  std::printf("gearsim rig init %s -> %s: run the baseline (trial 0) with %s/next_input.csv (%s; %zu samples at %g Hz, "
+              "all 0), then gearsim rig report %s --measured TRIAL.csv (t_s,%s)\n",
+              ConfigLabel(opt.config).c_str(), opt.out.c_str(), opt.out.c_str(), inputs.c_str(), session.samples(),
+              cfg.sampling.rate_Hz, opt.out.c_str(), records.c_str());
 }
 
 void Report(const RigReportOptions& opt) {
@@ -153,10 +170,10 @@ void Report(const RigReportOptions& opt) {
                                           std::to_string(l.session->next_trial()) + " with it, then report"};
   std::string warning;
   RigRecord rec;
-  std::optional<RigMeasures> measures;
+  std::vector<RigMeasures> measures;
   try {
-    rec = io::ReadRigRecord(opt.measured, l.session->samples(), l.config.sampling.rate_Hz, &warning);
-    if (!opt.measures.empty()) measures = io::ReadRigMeasures(opt.measures);
+    rec = io::ReadRigRecord(opt.measured, l.session->samples(), l.config.sampling.rate_Hz, l.session->meshes(), &warning);
+    if (!opt.measures.empty()) measures = io::ReadRigMeasures(opt.measures, l.session->meshes());
   } catch (const ConfigError& e) {
     throw CommandError{kExitBadInput, e.what()};
   }
@@ -172,15 +189,16 @@ void Report(const RigReportOptions& opt) {
   // the record as read, then the decision (fsynced), then the next input
   const std::string name = RecordName(t.trial);
   fs::create_directories(In(opt.dir, "records"));
-  io::WriteDurably(In(opt.dir, name), io::RigRecordCsv(rec, l.config.sampling.rate_Hz));
-  const std::string next = io::RigInputCsv(l.session->NextInput(), l.config.sampling.rate_Hz);
-  io::AppendRigJournal(opt.dir, io::RigTrialJson(t, measures, name, Fnv1a(next)));
+  io::WriteDurably(In(opt.dir, name), io::RigRecordCsv(rec, l.session->meshes(), l.config.sampling.rate_Hz));
+  const std::string next =
+      io::RigInputCsv(l.session->NextInputs(), l.session->input_columns(), l.config.sampling.rate_Hz);
+  io::AppendRigJournal(opt.dir, io::RigTrialJson(t, measures, l.session->meshes(), name, Fnv1a(next)));
   io::WriteDurably(In(opt.dir, "next_input.csv"), next);
   const auto& m = t.metrics;
   if (t.trial == 0) {
     std::printf("trial 0 (baseline): DTE AC RMS %.4f um, force AC RMS %.4f kN, contact loss %.3f %%, %ld re-engagements%s\n",
                 m.dte_ac_rms_um, m.mesh_force_ac_rms_kN, m.contact_loss_pct, m.reengagements,
-                measures ? "" : " (contact and force estimated from the DTE)");
+                measures.empty() ? " (contact and force estimated from the DTE)" : "");
   } else {
     std::string failed;
     for (const auto& f : t.decision.failed) failed += (failed.empty() ? "" : ", ") + f;
@@ -190,6 +208,7 @@ void Report(const RigReportOptions& opt) {
                 m.dte_ac_rms_um, m.mesh_force_ac_rms_kN, m.contact_loss_pct, m.reengagements, t.decision.gamma_used,
                 t.decision.gamma_next);
   }
+  PrintMeshes(t);
   std::printf("next: trial %d with %s\n", l.session->next_trial(), In(opt.dir, "next_input.csv").c_str());
 }
 
@@ -211,7 +230,7 @@ void Status(const RigDirOptions& opt) {
   for (const auto& t : trials) {
     const auto& m = t.metrics;
     std::string est;
-    if (!t.force_measured) est = "force";
+    if (!t.AllForcesMeasured()) est = "force";
     if (!t.measures_given) est += est.empty() ? "contact" : ", contact";
     if (t.trial == 0) {
       std::printf("%-5d %-11s %10.4f %11.4f %8.3f %6ld %8s %8s %9s  %s\n", 0, "baseline", m.dte_ac_rms_um,
@@ -222,6 +241,24 @@ void Status(const RigDirOptions& opt) {
     std::printf("%-5d %-11s %10.4f %11.4f %8.3f %6ld %8.2f %8.2f %9.4g  %s\n", t.trial,
                 t.decision.retained ? "retained" : "rolled back", m.dte_ac_rms_um, m.mesh_force_ac_rms_kN,
                 m.contact_loss_pct, m.reengagements, s.I_dte_rms, s.I_force_rms, t.decision.gamma_used, est.c_str());
+  }
+  if (l.session->meshes().size() > 1) {
+    // as gearsim run's table: the learning mesh above, the means over the meshes in I_DTE% and I_F%
+    std::printf("\nper mesh, mid window: DTE AC RMS [um] / mesh-force AC RMS [kN] / contact loss [%%] / re-engagements\n");
+    std::printf("%-5s", "trial");
+    for (const auto& m : l.session->meshes()) std::printf("  %-32s", m.c_str());
+    std::printf("\n");
+    for (const auto& t : trials) {
+      std::printf("%-5d", t.trial);
+      for (const auto& mm : t.metrics.meshes) {
+        char cell[64];
+        std::snprintf(cell, sizeof cell, "%.3f / %.4f / %.2f / %ld", mm.metrics.dte_ac_rms_um, mm.metrics.mesh_force_ac_rms_kN,
+                      mm.metrics.contact_loss_pct, mm.metrics.reengagements);
+        std::printf("  %-32s", cell);
+      }
+      std::printf("\n");
+    }
+    std::printf("DTE_AC_um .. reeng above: the learning mesh's; I_DTE%%, I_F%%: the means over the meshes\n");
   }
   std::printf("next: trial %d with %s\n", l.session->next_trial(), In(opt.dir, "next_input.csv").c_str());
 }
@@ -270,10 +307,10 @@ void SetupRig(CLI::App& app) {
   auto report = std::make_shared<RigReportOptions>();
   auto* cr = rig->add_subcommand("report", "Judge the trial that ran DIR/next_input.csv and write the next input");
   cr->add_option("dir", report->dir, "the session's folder")->required();
-  cr->add_option("--measured", report->measured, "the trial's record: t_s,dte_um[,mesh_force_kN] (CSV)")->required();
+  cr->add_option("--measured", report->measured, "the trial's record: t_s,dte_um[,mesh_force_kN] (CSV; several meshes: t_s,<mesh>.dte_um[,<mesh>.mesh_force_kN] per mesh)")->required();
   cr->add_option("--measures", report->measures,
-                 "its contact measures: {contact_loss_pct, reengagements, mesh_force_peak_kN} (JSON; without: "
-                 "estimated from the DTE)");
+                 "its contact measures: {contact_loss_pct, reengagements, mesh_force_peak_kN} (JSON; several meshes: one "
+                 "such object per mesh, by name; without: estimated from the DTE)");
   cr->callback([report]() { Report(*report); });
   auto status = std::make_shared<RigDirOptions>();
   auto* cs = rig->add_subcommand("status", "The learning table so far");

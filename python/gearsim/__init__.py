@@ -216,7 +216,7 @@ def _as_config(cfg):
     return cfg if isinstance(cfg, Config) else load_config(cfg)
 
 
-def simulate(cfg, u_kN=None, integrator="cvode", controller=None):
+def simulate(cfg, u_kN=None, integrator="cvode", controller=None, inputs=None):
     """One trial of cfg with the held line-of-action input u_kN (kN, one value per grid
     sample; None: uncontrolled), integrated by "cvode" or "rk4". The GIL is released while
     it runs. u_kN of another length than the grid (task.horizon_s x sampling.rate_Hz + 1),
@@ -227,9 +227,14 @@ def simulate(cfg, u_kN=None, integrator="cvode", controller=None):
     returning a force in N, added to u_kN (held over the sample). It runs in Python at the
     sampling rate (20001 calls for the nominal trial): expect seconds, not milliseconds. A
     return that is not a number (float, int, NumPy scalar) raises TypeError naming it; NaN or
-    inf raises ValueError."""
+    inf raises ValueError.
+
+    inputs: for a drivetrain with an actuators section, {actuator name: command} instead of
+    u_kN, each command on the grid in its actuator's unit (kN on a line of action, N m on a
+    body) and through its control.actuators dynamics, as `gearsim run` drives a channel; an
+    actuator not named stays 0 (the rig's next_input.csv columns, run as the rig would)."""
     cfg = _as_config(cfg)
-    return Result(_core.simulate(cfg._core, u_kN, integrator, controller))
+    return Result(_core.simulate(cfg._core, u_kN, integrator, controller, inputs))
 
 
 def learner_options(cfg):

@@ -1,6 +1,6 @@
 # Type stubs of the gearsim package (docs/python.md).
 from os import PathLike
-from typing import Any, Callable, Dict, List, Optional, Sequence, SupportsFloat, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, SupportsFloat, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -49,7 +49,8 @@ ConfigLike = Union[Config, None, str, PathLike, Dict[str, Any]]
 # controller); a controller's return: TypeError when not a number, ValueError when NaN or inf
 def simulate(cfg: ConfigLike, u_kN: Optional[Union[Sequence[float], npt.NDArray[np.float64]]] = ...,
              integrator: str = ...,
-             controller: Optional[Callable[[int, float, float, float, float, float], SupportsFloat]] = ...) -> Result: ...
+             controller: Optional[Callable[[int, float, float, float, float, float], SupportsFloat]] = ...,
+             inputs: Optional[Mapping[str, Union[Sequence[float], npt.NDArray[np.float64]]]] = ...) -> Result: ...
 def learner_options(cfg: ConfigLike) -> learner.Options: ...
 def derived(cfg: ConfigLike) -> Dict[str, float]: ...
 def signals() -> List[Dict[str, Any]]: ...

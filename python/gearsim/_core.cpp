@@ -17,6 +17,7 @@
 #include "gearilc/io/nominal.hpp"
 #include "gearilc/experiments/ablate.hpp"
 #include "gearilc/experiments/compare.hpp"
+#include "gearilc/experiments/control.hpp"
 #include "gearilc/experiments/learning.hpp"
 #include "gearilc/experiments/perturb.hpp"
 #include "gearilc/experiments/trial.hpp"
@@ -120,23 +121,49 @@ void AddSignalRows(const char* scope, const std::vector<Signal<Owner>>& table, p
                           py::arg("optional") = s.optional));
 }
 
-py::dict Simulate(const Config& c, const std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>>& u,
-                  const std::string& integrator, const std::optional<py::function>& controller) {
+using PyArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// one finite value per grid sample, checked here: with a controller the driver never sees u_kN
+std::vector<double> GridSeries(const Config& cfg, const std::string& what, const PyArray& u) {
+  if (u.ndim() != 1) throw py::value_error(what + ": expected a 1-D array, got " + std::to_string(u.ndim()) + " dimensions");
+  const auto n = static_cast<py::ssize_t>(std::lround(cfg.task.horizon_s * cfg.sampling.rate_Hz)) + 1;
+  if (u.size() != n)
+    throw py::value_error(what + " has " + std::to_string(u.size()) + " samples, the trial's grid has " +
+                          std::to_string(n) + " (task.horizon_s x sampling.rate_Hz + 1)");
+  const double* p = u.data();
+  for (py::ssize_t k = 0; k < n; ++k)
+    if (!std::isfinite(p[k])) throw py::value_error(what + "[" + std::to_string(k) + "] is " + PyName(p[k]));
+  return std::vector<double>(p, p + n);
+}
+
+py::dict Simulate(const Config& c, const std::optional<PyArray>& u, const std::string& integrator,
+                  const std::optional<py::function>& controller, const std::optional<py::dict>& inputs) {
   Config cfg = c;
   if (integrator == "rk4") cfg.numerics.integrator = IntegratorKind::kRk4;
   else if (integrator != "cvode") throw std::invalid_argument("integrator: expected 'cvode' or 'rk4', got '" + integrator + "'");
   TrialInput in;
-  if (u) {
-    // one finite value per grid sample, checked here: with a controller the driver never sees u_kN
-    if (u->ndim() != 1) throw py::value_error("u_kN: expected a 1-D array, got " + std::to_string(u->ndim()) + " dimensions");
-    const auto n = static_cast<py::ssize_t>(std::lround(cfg.task.horizon_s * cfg.sampling.rate_Hz)) + 1;
-    if (u->size() != n)
-      throw py::value_error("u_kN has " + std::to_string(u->size()) + " samples, the trial's grid has " +
-                            std::to_string(n) + " (task.horizon_s x sampling.rate_Hz + 1)");
-    const double* p = u->data();
-    for (py::ssize_t k = 0; k < n; ++k)
-      if (!std::isfinite(p[k])) throw py::value_error("u_kN[" + std::to_string(k) + "] is " + PyName(p[k]));
-    in.u_kN.assign(p, p + n);
+  if (u) in.u_kN = GridSeries(cfg, "u_kN", *u);
+  bool by_actuator = false;
+  if (inputs && !inputs->empty()) {
+    // each named actuator's command in its unit, through its dynamics, as gearsim run drives a channel
+    const auto& d = cfg.drivetrain;
+    if (d.actuators.empty()) throw py::value_error("inputs: the config has no actuators section (give u_kN)");
+    if (u || controller) throw py::value_error("inputs: give the actuators' inputs alone (no u_kN, no controller)");
+    in.more_inputs.assign(d.actuators.size() - 1, {});
+    for (const auto& [key, value] : *inputs) {
+      const std::string name = py::str(key);
+      const int a = d.ActuatorIndex(name);
+      if (a < 0) throw py::value_error("inputs: '" + name + "' is not an actuator of the actuators section");
+      const auto& act = d.actuators[static_cast<std::size_t>(a)];
+      const bool torque = act.kind == DrivetrainActuator::Kind::kTorque;
+      std::vector<double> applied = Actuate(cfg.control.actuators[static_cast<std::size_t>(a)].dynamics, cfg.sampling.rate_Hz,
+                                            GridSeries(cfg, "inputs['" + name + "']", value.cast<PyArray>()));
+      if (torque)
+        for (double& v : applied) v /= 1000.0;  // N m -> kN m, the inputs' kilo-units
+      if (a == 0) in.u_kN = std::move(applied);
+      else in.more_inputs[static_cast<std::size_t>(a - 1)] = std::move(applied);
+    }
+    by_actuator = true;
   }
   std::unique_ptr<PythonController> ctrl;
   if (controller) {
@@ -147,7 +174,15 @@ py::dict Simulate(const Config& c, const std::optional<py::array_t<double, py::a
   TrialOutcome o;
   {
     py::gil_scoped_release free;  // other Python threads run while the trial integrates
-    o = RunTrial(cfg, "python", false, in);
+    if (by_actuator) {
+      RequireValid(cfg);
+      const auto plant = MakeSystem(cfg);
+      o.name = "python";
+      o.result = SimulateTrial(*plant, cfg.sampling, cfg.numerics, in);
+      o.metrics = MetricsOf(o.result, cfg);
+    } else {
+      o = RunTrial(cfg, "python", false, in);
+    }
   }
   Trace& t = o.result.trace;
   const std::size_t n = t.size();
@@ -219,7 +254,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("load_path", [](const std::string& path, const std::vector<std::string>& sets) { return LoadConfig(path, sets); });
   m.def("load_nominal", [](const std::vector<std::string>& sets) { return LoadNominalConfig(sets); });
   m.def("simulate", &Simulate, py::arg("config"), py::arg("u_kN") = py::none(), py::arg("integrator") = "cvode",
-        py::arg("controller") = py::none());
+        py::arg("controller") = py::none(), py::arg("inputs") = py::none());
   m.def("learner_options", [](const Config& c) { return c.learning; }, "the config's learner options");
   m.def("plausibility", [](const Config& c) {
     // the CLI's warnings (model/plausibility.hpp) as (key, message) pairs

@@ -106,7 +106,9 @@ std::vector<double> MeshFeedback(const LearningProblem& p, const Drivetrain& pla
     const bool net = p.measurement.dte == DteSource::kDeflection;
     Random rng(p.noise.seed, static_cast<std::uint64_t>(trial) + (static_cast<std::uint64_t>(m) << 32));
     for (std::size_t k = 0; k < y.size(); ++k) {
-      y[k] = (mt.x_rel_m[k] - (net ? mt.e_m[k] : 0.0) - bias) * 1e6;
+      // the true DTE as a rig records it and as the single-channel feedback forms it: dte_um less
+      // the bias in um (so a rig session fed the records gives these numbers to the bit)
+      y[k] = net ? (mt.x_rel_m[k] - mt.e_m[k] - bias) * 1e6 : mt.x_rel_m[k] * 1e6 - bias * 1e6;
       if (p.noise.amplitude_um > 0.0) y[k] += p.noise.amplitude_um * (2.0 * rng.Uniform() - 1.0);
     }
     return y;
@@ -194,25 +196,58 @@ std::vector<const TrialMetrics*> PerMesh(const TrialMetrics& m) {
   return out;
 }
 
-// the joint scores: each mesh against its own baseline, then the mean over the meshes; the
-// input cost per channel, normalised over the retained trials channel by channel, then the
-// mean over the channels; the representatives picked on them as for one channel
+// the joint scores of a run's trials (ScoreJointly), written into the run
 void ScoreJoint(const LearningProblem& problem, const learner::LowPass& lp, LearningRun* run_out) {
   LearningRun& run = *run_out;
-  const auto& o = problem.learning;
-  const auto base = PerMesh(run.baseline.metrics);
-  const std::size_t M = base.size(), C = run.channels.size();
-  const auto steady = SamplesBetween(problem.windows.Effective(problem.task).steady_start_s, problem.task.horizon_s,
-                                     problem.sampling, static_cast<long>(run.u_exec_kN[0].size()));
-  std::vector<std::vector<learner::Scores>> quality(C, std::vector<learner::Scores>(run.trials.size()));
+  std::vector<const TrialMetrics*> metrics;
+  std::vector<std::vector<const std::vector<double>*>> inputs;
+  std::vector<int> ids;
+  std::vector<bool> retained;
+  for (const LearningTrial& lt : run.trials) {
+    metrics.push_back(&lt.metrics);
+    inputs.emplace_back();
+    for (const auto& c : run.channels) inputs.back().push_back(&c.u_exec[static_cast<std::size_t>(lt.trial)]);
+    ids.push_back(lt.trial);
+    retained.push_back(lt.decision.retained);
+  }
+  JointScores js = ScoreJointly(problem, lp, run.baseline.metrics, metrics, ids, inputs, retained);
   for (std::size_t t = 0; t < run.trials.size(); ++t) {
-    LearningTrial& lt = run.trials[t];
-    const auto mesh = PerMesh(lt.metrics);
-    lt.mesh_scores.clear();
+    run.trials[t].scores = js.joint[t];
+    run.trials[t].mesh_scores = std::move(js.per_mesh[t]);
+  }
+  run.selection = js.selection;
+}
+
+std::size_t RecordBytes(const TrialResult& r) {
+  std::size_t signals = 20 + 12 * r.trace.meshes.size() + 4 * r.trace.bodies.size() + r.trace.shafts.size();
+  return r.trace.size() * signals * sizeof(double) + r.events.size() * sizeof(Event);
+}
+
+}  // namespace
+
+// each mesh against its own baseline, then the mean over the meshes; the input cost per
+// channel, normalised over the retained trials channel by channel, then the mean over the
+// channels; the representatives picked on them as for one channel
+JointScores ScoreJointly(const LearningProblem& problem, const learner::LowPass& lp, const TrialMetrics& baseline,
+                         const std::vector<const TrialMetrics*>& trials, const std::vector<int>& ids,
+                         const std::vector<std::vector<const std::vector<double>*>>& inputs,
+                         const std::vector<bool>& retained) {
+  const auto& o = problem.learning;
+  const auto base = PerMesh(baseline);
+  const std::size_t M = base.size(), T = trials.size(), C = T == 0 ? 0 : inputs[0].size();
+  JointScores out;
+  out.joint.resize(T);
+  out.per_mesh.resize(T);
+  if (T == 0) return out;
+  const auto steady = SamplesBetween(problem.windows.Effective(problem.task).steady_start_s, problem.task.horizon_s,
+                                     problem.sampling, static_cast<long>(inputs[0][0]->size()));
+  std::vector<std::vector<learner::Scores>> quality(C, std::vector<learner::Scores>(T));
+  for (std::size_t t = 0; t < T; ++t) {
+    const auto mesh = PerMesh(*trials[t]);
     learner::Scores joint;
     for (std::size_t m = 0; m < M; ++m) {
       const learner::Scores s = learner::Score(PerformanceOf(*base[m]), PerformanceOf(*mesh[m]), o.epsilon);
-      lt.mesh_scores.push_back(s);
+      out.per_mesh[t].push_back(s);
       const double wgt = 1.0 / static_cast<double>(M);
       joint.I_dte_rms += wgt * s.I_dte_rms;
       joint.I_force_rms += wgt * s.I_force_rms;
@@ -223,42 +258,36 @@ void ScoreJoint(const LearningProblem& problem, const learner::LowPass& lp, Lear
       joint.J_mid += wgt * s.J_mid;
     }
     for (std::size_t c = 0; c < C; ++c)
-      learner::InputQuality(run.channels[c].u_exec[static_cast<std::size_t>(lt.trial)], lp,
-                            static_cast<std::size_t>(steady.begin), problem.sampling.rate_Hz, &quality[c][t]);
-    lt.scores = joint;
+      learner::InputQuality(*inputs[t][c], lp, static_cast<std::size_t>(steady.begin), problem.sampling.rate_Hz,
+                            &quality[c][t]);
+    out.joint[t] = joint;
   }
   for (std::size_t c = 0; c < C; ++c) {
     std::vector<learner::Scores*> candidates, all;
-    for (std::size_t t = 0; t < run.trials.size(); ++t) {
+    for (std::size_t t = 0; t < T; ++t) {
       all.push_back(&quality[c][t]);
-      if (run.trials[t].decision.retained) candidates.push_back(&quality[c][t]);
+      if (retained[t]) candidates.push_back(&quality[c][t]);
     }
     learner::NormaliseCost(candidates, all);
   }
-  std::vector<int> ids;
+  std::vector<int> chosen;
   std::vector<learner::Scores> cand;
-  for (std::size_t t = 0; t < run.trials.size(); ++t) {
-    LearningTrial& lt = run.trials[t];
+  for (std::size_t t = 0; t < T; ++t) {
+    learner::Scores& s = out.joint[t];
     double cu = 0.0, hf = 0.0, jerk = 0.0;
     for (std::size_t c = 0; c < C; ++c) {
       cu += quality[c][t].C_u / static_cast<double>(C);
       hf = std::max(hf, quality[c][t].u_hf_rms_kN);
       jerk = std::max(jerk, quality[c][t].jerk_rms_kN_per_s2);
     }
-    lt.scores.C_u = cu;
-    lt.scores.u_hf_rms_kN = C == 1 ? quality[0][t].u_hf_rms_kN : hf;  // several units: the largest, for show
-    lt.scores.jerk_rms_kN_per_s2 = C == 1 ? quality[0][t].jerk_rms_kN_per_s2 : jerk;
-    if (lt.decision.retained) ids.push_back(lt.trial), cand.push_back(lt.scores);
+    s.C_u = cu;
+    s.u_hf_rms_kN = C == 1 ? quality[0][t].u_hf_rms_kN : hf;  // several units: the largest, for show
+    s.jerk_rms_kN_per_s2 = C == 1 ? quality[0][t].jerk_rms_kN_per_s2 : jerk;
+    if (retained[t]) chosen.push_back(ids[t]), cand.push_back(s);
   }
-  run.selection = learner::Select(ids, cand, o.selection_rms_fraction);
+  out.selection = learner::Select(chosen, cand, o.selection_rms_fraction);
+  return out;
 }
-
-std::size_t RecordBytes(const TrialResult& r) {
-  std::size_t signals = 20 + 12 * r.trace.meshes.size() + 4 * r.trace.bodies.size() + r.trace.shafts.size();
-  return r.trace.size() * signals * sizeof(double) + r.events.size() * sizeof(Event);
-}
-
-}  // namespace
 
 TrialResult SimulateRecord(const LearningProblem& problem, const LearningRun& run, int j) {
   if (run.channels.empty()) {

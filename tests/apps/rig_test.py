@@ -147,10 +147,92 @@ with open(f"{work}/bad.json", "w") as f:
 p = run(["rig", "report", d, "--measured", f"{work}/trial0.csv", "--measures", f"{work}/bad.json"], code=2)
 check("bad measures: exit 2, named", "contact_loss_pct" in p.stderr, p.stderr)
 check("nothing changed", open(f"{d}/trials.jsonl").read() == before)
-p = run(["rig", "init", os.path.join(src, "configs", "examples", "two_stage_learning.yaml"), "--out", f"{work}/multi"],
-        code=2)
-check("several learning channels: exit 2, nothing written", "several channels" in p.stderr and
-      not os.path.exists(f"{work}/multi"), p.stderr)
+
+# --- a two-stage drivetrain, two channels (loa1 on stage1, loa2 on stage2): one input column
+# per actuator, a DTE and force column pair per mesh, the measures per mesh; the rig's
+# decisions, gains and inputs are gearsim run's
+two = os.path.join(src, "configs", "examples", "two_stage_learning.yaml")
+ts_trials = 4
+run(["run", two, "--set", f"learning.trials={ts_trials}", "--out", f"{work}/ts_run"])
+ts_summary = json.load(open(f"{work}/ts_run/summary.json"))
+with h5py.File(f"{work}/ts_run/trace.h5") as h:
+    ts_u = {c: h["u_exec"][c][()] for c in ("loa1", "loa2")}
+ts_cfg = gearsim.load_config(two, **{"learning.trials": ts_trials})
+ts = f"{work}/two_stage"
+p = run(["rig", "init", two, "--set", f"learning.trials={ts_trials}", "--out", ts])
+head = open(f"{ts}/next_input.csv").readline().strip()
+check("two stages: next_input.csv has a column per actuator", head == "t_s,loa1.u_kN,loa2.u_kN,motor.T_N_m,aux2.T_N_m", head)
+ts_inputs = []
+
+
+def ts_rig_trial(d, j, measures=True, force=True):
+    a = np.loadtxt(f"{d}/next_input.csv", delimiter=",", skiprows=1)
+    names = open(f"{d}/next_input.csv").readline().strip().split(",")[1:]
+    u = {n.split(".")[0]: a[:, 1 + i] for i, n in enumerate(names)}
+    r = gearsim.simulate(ts_cfg, inputs=u)
+    cols, header = [a[:, 0]], ["t_s"]
+    for m in ("stage1", "stage2"):
+        cols.append(np.asarray(r.trace["meshes"][m]["dte_um"]))
+        header.append(f"{m}.dte_um")
+        if force:
+            cols.append(np.asarray(r.trace["meshes"][m]["mesh_force_kN"]))
+            header.append(f"{m}.mesh_force_kN")
+    np.savetxt(f"{work}/ts{j}.csv", np.column_stack(cols), delimiter=",", header=",".join(header), comments="", fmt="%.17g")
+    args = ["rig", "report", d, "--measured", f"{work}/ts{j}.csv"]
+    if measures:
+        per = {m["name"]: {k: m[k] for k in ("contact_loss_pct", "reengagements", "mesh_force_peak_kN")}
+               for m in r.metrics["meshes"]}
+        with open(f"{work}/tsm{j}.json", "w") as f:
+            json.dump(per, f)
+        args += ["--measures", f"{work}/tsm{j}.json"]
+    return run(args), u, r
+
+
+for j in range(ts_trials + 1):
+    p, u, _ = ts_rig_trial(ts, j)
+    ts_inputs.append(u)
+tj = [json.loads(line) for line in open(f"{ts}/trials.jsonl")]
+check("two stages: the decisions are gearsim run's",
+      [x["retained"] for x in tj[1:]] == [t["retained"] for t in ts_summary["trials"][1:]], [x["retained"] for x in tj])
+check("two stages: the gains are gearsim run's",
+      all(x["decision"]["gamma_used"] == t["gamma"] for x, t in zip(tj[1:], ts_summary["trials"][1:])))
+worst = max(float(np.max(np.abs(ts_inputs[j][c] - ts_u[c][j]))) for j in range(ts_trials + 1) for c in ts_u)
+learned = max(float(np.max(np.abs(ts_inputs[ts_trials][c]))) for c in ts_u)
+check(f"two stages: both channels' inputs are gearsim run's to 1e-12 kN (worst {worst:.1e}; the last peaks at "
+      f"{learned:.3f} kN)", worst <= 1e-12 and learned > 0.05)
+check("two stages: the motor and aux2 columns stay 0",
+      all(np.max(np.abs(ts_inputs[j][c])) == 0 for j in range(ts_trials + 1) for c in ("motor", "aux2")))
+check("two stages: every mesh's metrics in the journal",
+      all(set(x["mesh_metrics"]) == {"stage1", "stage2"} and set(x["given"]) == {"stage1", "stage2"} for x in tj))
+p = run(["rig", "select", ts])
+sel = json.load(open(f"{ts}/selection.json"))
+check("two stages: the representatives are gearsim run's",
+      all(sel[k] == ts_summary["selected"][k]["trial"] for k in ("performance", "p2p", "tradeoff")), p.stdout)
+p = run(["rig", "status", ts])
+check("two stages: status prints every mesh", "per mesh, mid window" in p.stdout and "stage2" in p.stdout, p.stdout)
+
+# estimated from the DTE alone: each mesh's contact law at the task's mesh phase
+te = f"{work}/two_stage_estimated"
+run(["rig", "init", two, "--out", te])
+_, _, r0 = ts_rig_trial(te, 0, measures=False, force=False)
+est = {m: v for m, v in json.loads(open(f"{te}/trials.jsonl").readline())["mesh_metrics"].items()}
+for m in r0.metrics["meshes"]:
+    e = est[m["name"]]
+    check(f"two stages, {m['name']} estimated: force AC RMS {e['mesh_force_ac_rms_kN']:.4f} against "
+          f"{m['mesh_force_ac_rms_kN']:.4f} kN, contact loss {e['contact_loss_pct']:.2f} against "
+          f"{m['contact_loss_pct']:.2f} %, re-engagements {e['reengagements']} against {m['reengagements']}",
+          abs(e["mesh_force_ac_rms_kN"] / m["mesh_force_ac_rms_kN"] - 1) < 0.01 and
+          abs(e["contact_loss_pct"] - m["contact_loss_pct"]) <= 0.2 and abs(e["reengagements"] - m["reengagements"]) <= 1)
+# a record without stage2's DTE: exit 2, named, nothing written
+with open(f"{work}/ts_bad.csv", "w") as f:
+    f.write("t_s,stage1.dte_um\n0,1\n")
+before = open(f"{te}/trials.jsonl").read()
+p = run(["rig", "report", te, "--measured", f"{work}/ts_bad.csv"], code=2)
+check("two stages: a mesh's column missing is exit 2, named", "stage2.dte_um" in p.stderr and
+      open(f"{te}/trials.jsonl").read() == before, p.stderr)
+enc = run(["rig", "init", two, "--set", "measurement.dte=encoders", "--out", f"{work}/enc"], code=2)
+check("a simulated sensor (measurement.dte: encoders): exit 2, nothing written",
+      "measurement.dte" in enc.stderr and not os.path.exists(f"{work}/enc"), enc.stderr)
 p = run(["rig", "report", f"{work}/nowhere", "--measured", f"{work}/trial0.csv"], code=2)
 check("not a rig folder: exit 2", "not a rig folder" in p.stderr, p.stderr)
 

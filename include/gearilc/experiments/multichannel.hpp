@@ -54,6 +54,21 @@ TrialResult SimulateChannels(const LearningProblem& problem, const HybridSystem&
 std::vector<double> MeshFeedback(const LearningProblem& problem, const Drivetrain& plant, const Trace& trace, int mesh,
                                  int trial);
 
+// the joint scores of learning trials t = 0 .. T-1 (trial numbers ids[t]) against the
+// baseline, as `gearsim run` scores a multi-channel run: each mesh's scores against its own
+// baseline, their mean over the meshes, the channels' mean input cost (inputs[t][c]: channel
+// c's executed input in trial t, normalised over the retained trials channel by channel), and
+// the representatives among the retained trials
+struct JointScores {
+  std::vector<learner::Scores> joint;                  // per trial
+  std::vector<std::vector<learner::Scores>> per_mesh;  // per trial, per mesh
+  learner::Selection selection;
+};
+JointScores ScoreJointly(const LearningProblem& problem, const learner::LowPass& lowpass, const TrialMetrics& baseline,
+                         const std::vector<const TrialMetrics*>& trials, const std::vector<int>& ids,
+                         const std::vector<std::vector<const std::vector<double>*>>& inputs,
+                         const std::vector<bool>& retained);
+
 LearningRun RunMultiChannelLearning(const LearningProblem& problem, bool check);
 
 }  // namespace gearilc

@@ -162,6 +162,8 @@ class Drivetrain final : public HybridSystem {
   // the mesh's rolling angle per unit task angle: its pinion's rigid-motion ratio, relative to
   // the planet's carrier when the mesh has a planet (the angle its TVMS and TE run on)
   double MeshPhaseRatio(int m) const { return meshes_[static_cast<std::size_t>(m)].phase_ratio; }
+  // the rolling angle's offset at task angle 0 (a planet's mesh phasing; 0 otherwise)
+  double MeshPhaseOffset(int m) const { return meshes_[static_cast<std::size_t>(m)].phase_offset_rad; }
   // the mesh's equivalent mass on its line of action, 1 / (D M^-1 D')
   double EquivalentMass(int m) const { return meshes_[static_cast<std::size_t>(m)].m_eq_kg; }
 

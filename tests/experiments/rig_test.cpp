@@ -1,6 +1,7 @@
 // The rig learner against gearsim's own learning run: fed the plant's own records (the DTE
 // as trace.h5 holds it, the mesh force, the contact measures), a session makes the run's
-// decisions and proposes the run's inputs bit for bit; a record's DTE and force figures are
+// decisions and proposes the run's inputs bit for bit, for the pair and for a two-stage
+// drivetrain's two channels (the loop closed through the plant); a record's DTE and force figures are
 // the plant's, its contact from the force close to the plant's contact state, and the
 // estimates from the DTE alone near the plant's and on the safe side; bad records are
 // refused with the sample named.
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <limits>
 
+#include "gearilc/experiments/multichannel.hpp"
 #include "gearilc/experiments/rig.hpp"
 #include "gearilc/io/config.hpp"
 #include "test_support.hpp"
@@ -133,30 +135,36 @@ TEST_CASE("a rig session refuses what it cannot learn from", "[rig]") {
 
 TEST_CASE("on a two-stage drivetrain, two channels: the rig makes gearsim run's decisions and inputs to 1e-12",
           "[rig]") {
-  // parallel and joint coordination: each mesh's record and measures from the plant's own trial
-  for (const auto coordination : {learner::Coordination::kParallel, learner::Coordination::kJoint}) {
+  // parallel and joint coordination, and the channels listed against the actuators' order:
+  // the loop closed through the plant, each trial run with the rig's own proposal (its
+  // columns back to the channels), each mesh's record and measures from that trial
+  for (int variant = 0; variant < 3; ++variant) {
     LearningProblem p = LoadConfig(testing::SourcePath("configs/examples/two_stage_learning.yaml"));
     p.learning.trials = 4;
-    p.channels.coordination = coordination;
+    p.channels.coordination = variant == 1 ? learner::Coordination::kJoint : learner::Coordination::kParallel;
+    if (variant == 2) std::swap(p.channels.channels[0], p.channels.channels[1]);  // loa2 first
     const LearningRun run = RunLearning(p);
     RigSession s(p);
     REQUIRE(run.channels.size() == 2);
+    const auto channels = ResolveChannels(p);
+    const Drivetrain plant(DrivetrainOf(p), p.task);
     for (int j = 0; j <= 4; ++j) {
       const auto ju = static_cast<std::size_t>(j);
-      // loa1 and loa2 are the channels' columns; the motor and aux2 columns stay 0
+      // the channels' actuators' columns (loa1, loa2 in the actuators' order) move; motor and aux2 stay 0
       REQUIRE(s.NextInputs().size() == 4);
+      learner::Signals u;
+      for (const auto& c : channels) u.push_back(s.NextInputs()[static_cast<std::size_t>(c.input)]);
       // to 1e-12 kN: the run's feedback is (x_rel - bias) 1e6, the rig's dte_um - 1e6 bias
       for (std::size_t c = 0; c < 2; ++c) {
-        REQUIRE(s.NextInputs()[c].size() == run.channels[c].u_exec[ju].size());
+        REQUIRE(u[c].size() == run.channels[c].u_exec[ju].size());
         double worst = 0.0;
-        for (std::size_t k = 0; k < s.samples(); ++k)
-          worst = std::max(worst, std::fabs(s.NextInputs()[c][k] - run.channels[c].u_exec[ju][k]));
+        for (std::size_t k = 0; k < s.samples(); ++k) worst = std::max(worst, std::fabs(u[c][k] - run.channels[c].u_exec[ju][k]));
         CHECK(worst <= 1e-12);
-        if (j == 4) CHECK(learner::MaxAbs(s.NextInputs()[c]) > 0.05);  // the channels learned
+        if (j == 4) CHECK(learner::MaxAbs(u[c]) > 0.05);  // the channels learned
       }
       CHECK(learner::MaxAbs(s.NextInputs()[2]) == 0.0);
       CHECK(learner::MaxAbs(s.NextInputs()[3]) == 0.0);
-      const TrialResult r = SimulateRecord(p, run, j);
+      const TrialResult r = SimulateChannels(p, plant, channels, u, p.numerics);
       const RigTrial& t = s.Report(MeshRecordsOf(r.trace, true), MeshMeasuresFrom(run.MetricsOf(j)));
       if (j > 0) {
         const auto& d = run.trials[ju - 1].decision;

@@ -61,7 +61,34 @@ else()
 endif()
 message(STATUS "gearsim: CVODE ${SUNDIALS_VERSION} (${GEARSIM_SUNDIALS_KIND}) from ${SUNDIALS_DIR}")
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(yaml-cpp REQUIRED)
+# yaml-cpp: the static position-independent build that scripts/build_yaml_cpp.sh makes from
+# Debian's source package (the same version as the system one), so the FMU's library carries
+# its YAML reader and loads on a machine without libyaml-cpp; or the system library
+set(GEARSIM_YAML_CPP "auto" CACHE STRING "yaml-cpp to link: auto | pic | system")
+set_property(CACHE GEARSIM_YAML_CPP PROPERTY STRINGS auto pic system)
+set(GEARSIM_YAML_CPP_PREFIX "${CMAKE_CURRENT_SOURCE_DIR}/build/yaml-cpp" CACHE PATH
+    "Prefix of the position-independent yaml-cpp (scripts/build_yaml_cpp.sh)")
+if(NOT GEARSIM_YAML_CPP MATCHES "^(auto|pic|system)$")
+  message(FATAL_ERROR "GEARSIM_YAML_CPP must be auto, pic or system, not '${GEARSIM_YAML_CPP}'")
+endif()
+set(_gearsim_yaml_config "${GEARSIM_YAML_CPP_PREFIX}/lib/cmake/yaml-cpp/yaml-cpp-config.cmake")
+if(GEARSIM_YAML_CPP STREQUAL "pic" AND NOT EXISTS "${_gearsim_yaml_config}")
+  message(FATAL_ERROR "GEARSIM_YAML_CPP=pic but ${GEARSIM_YAML_CPP_PREFIX} has no yaml-cpp: "
+                      "run scripts/build_yaml_cpp.sh (or scripts/bootstrap.sh)")
+endif()
+if(NOT GEARSIM_YAML_CPP STREQUAL "system" AND EXISTS "${_gearsim_yaml_config}")
+  # yaml-cpp_DIR is cached: point it here, so a tree that once took the system one switches
+  set(yaml-cpp_DIR "${GEARSIM_YAML_CPP_PREFIX}/lib/cmake/yaml-cpp" CACHE PATH "" FORCE)
+  find_package(yaml-cpp 0.7 REQUIRED NO_DEFAULT_PATH)
+  set(GEARSIM_YAML_CPP_KIND "static, position-independent")
+else()
+  if(yaml-cpp_DIR MATCHES "^${GEARSIM_YAML_CPP_PREFIX}")
+    unset(yaml-cpp_DIR CACHE)
+  endif()
+  find_package(yaml-cpp REQUIRED)
+  set(GEARSIM_YAML_CPP_KIND "system")
+endif()
+message(STATUS "gearsim: yaml-cpp ${yaml-cpp_VERSION} (${GEARSIM_YAML_CPP_KIND}) from ${yaml-cpp_DIR}")
 find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS CXX HL)  # HL: dimension scales
 find_package(nlohmann_json 3 REQUIRED)
@@ -275,8 +302,9 @@ if(NOT GEARSIM_FMU STREQUAL "off")
     add_library(gearsim_fmi2 MODULE apps/fmu/fmi2_cosim.cpp)
     set_target_properties(gearsim_fmi2 PROPERTIES PREFIX "" OUTPUT_NAME gearsim LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fmu)
     target_include_directories(gearsim_fmi2 SYSTEM PRIVATE ${GEARSIM_FMI2_INCLUDE})
-    # CVODE is linked in; it needs the C and C++ runtimes and libyaml-cpp 0.7 of the machine
-    # (Debian's libyaml-cpp.a is not position-independent), and no build-host run path
+    # CVODE is linked in, and yaml-cpp where scripts/build_yaml_cpp.sh made the
+    # position-independent one (else it needs libyaml-cpp 0.7 of the machine: Debian's
+    # libyaml-cpp.a is not position-independent); the C and C++ runtimes; no build-host run path
     target_link_libraries(gearsim_fmi2 PRIVATE gearilc::gearilc)
     set_target_properties(gearsim_fmi2 PROPERTIES SKIP_BUILD_RPATH ON)
     # only the fmi2 functions are exported; the libraries it does not use are not needed

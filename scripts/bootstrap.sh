@@ -37,6 +37,8 @@ fi
 
 # an optimised CVODE from Debian's sundials source package (Debian's binary is unoptimised)
 scripts/build_sundials.sh
+# a position-independent yaml-cpp from Debian's source package, so the FMU loads without it
+scripts/build_yaml_cpp.sh
 
 cmake --preset release
 cmake --build --preset release

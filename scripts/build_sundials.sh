@@ -7,8 +7,8 @@
 #
 # what: the source of the sundials version that apt would install (so headers, behaviour and
 # the Debian patches match the system library), fetched with `apt-get source` through a
-# private apt state under build/ (no change to the machine's apt sources), built as static
-# position-independent libraries, CVODE only, with -ffp-contract=off so no platform fuses
+# private apt state under build/ (no change to the machine's apt sources:
+# scripts/debian_source.sh), built as static position-independent libraries, CVODE only, with -ffp-contract=off so no platform fuses
 # multiply-adds that the unoptimised system library does not (the results stay identical).
 # Nothing of it is kept in the repository: it is fetched at set-up time.
 #
@@ -27,43 +27,14 @@ if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$recipe" ]; then
   exit 0
 fi
 
-for tool in apt-get dpkg-source cmake ninja; do
+for tool in cmake ninja; do
   command -v "$tool" > /dev/null || { echo "build_sundials: needs $tool" >&2; exit 1; }
 done
 
-# a private apt state: one deb-src entry for the suite the machine runs, signed by Debian's key
-suite="$(. /etc/os-release && echo "${VERSION_CODENAME:-bookworm}")"
-keyring=/usr/share/keyrings/debian-archive-keyring.gpg
-rm -rf "$work"
-mkdir -p "$work/apt/lists/partial" "$work/apt/cache/archives/partial" "$work/apt/parts" "$work/src"
-cat > "$work/apt/parts/debian-src.sources" << EOF
-Types: deb-src
-URIs: http://deb.debian.org/debian
-Suites: $suite
-Components: main
-Signed-By: $keyring
-EOF
-: > "$work/apt/none.list"
-apt_opts=(-o "Dir::Etc::SourceList=$work/apt/none.list" -o "Dir::Etc::SourceParts=$work/apt/parts"
-          -o "Dir::State::Lists=$work/apt/lists" -o "Dir::Cache=$work/apt/cache"
-          -o "Debug::NoLocking=1" -o "APT::Sandbox::User=root")
-[ "$(id -u)" -eq 0 ] || apt_opts+=(-o "APT::Sandbox::User=$(id -un)")
-
-# the version apt installs (the system library), so the optimised one is its twin
-version="$(dpkg-query -W -f='${Version}' libsundials-dev 2> /dev/null || true)"
-echo "build_sundials: fetching the sundials source ${version:+$version }for $suite"
-apt-get "${apt_opts[@]}" -q update > "$work/apt-update.log" 2>&1 ||
-  { cat "$work/apt-update.log" >&2; echo "build_sundials: apt-get update of the source index failed" >&2; exit 1; }
-# a binary rebuild (+bN) has no source of its own version: then the suite's current one
-(cd "$work/src" && { apt-get "${apt_opts[@]}" -q source --download-only "sundials${version:+=${version%+b*}}" ||
-                     apt-get "${apt_opts[@]}" -q source --download-only sundials; }) \
-  > "$work/apt-source.log" 2>&1 ||
-  { cat "$work/apt-source.log" >&2; echo "build_sundials: apt-get source sundials failed" >&2; exit 1; }
-dsc="$(ls "$work"/src/sundials_*.dsc)"
-# apt checked every file's hash against the signed Sources index; dpkg-source's own look for
-# the uploader's key (not on the machine) only warns, so its words go to the log
-dpkg-source -q -x "$dsc" "$work/src/sundials" > "$work/unpack.log" 2>&1 ||
-  { cat "$work/unpack.log" >&2; echo "build_sundials: unpacking $dsc failed" >&2; exit 1; }
+. scripts/debian_source.sh
+debian_source sundials libsundials-dev "$work" build_sundials
+version="$DEBIAN_SOURCE_VERSION"
+dsc="$DEBIAN_SOURCE_DSC"
 
 echo "build_sundials: building CVODE (-O3) into $prefix"
 cmake -S "$work/src/sundials" -B "$work/build" -G Ninja \
@@ -82,5 +53,5 @@ rm -rf "$prefix"
 cmake --install "$work/build" > "$work/install.log" 2>&1 ||
   { tail -30 "$work/install.log" >&2; echo "build_sundials: install failed" >&2; exit 1; }
 echo "$recipe" > "$stamp"
-echo "sundials ${version:-(version apt chose)} from Debian's source package $(basename "$dsc")" > "$prefix/SOURCE"
+echo "sundials ${version:-(version apt chose)} from Debian's source package $dsc" > "$prefix/SOURCE"
 echo "build_sundials: done"

@@ -188,7 +188,13 @@ if(GEARSIM_PYTHON)
     # the FMU in fmpy (PyPI) against gearsim.simulate; skipped without fmpy or the FMI headers
     add_test(NAME fmu_cli
       COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/fmu_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
-    set_tests_properties(fmu_cli PROPERTIES ENVIRONMENT "${_gearsim_py_env}" SKIP_RETURN_CODE 77)
+    # the yaml-cpp the build linked: inside the library (pic) or the machine's (system)
+    set(_gearsim_yaml_kind system)
+    if(GEARSIM_YAML_CPP_KIND MATCHES "position-independent")
+      set(_gearsim_yaml_kind pic)
+    endif()
+    set_tests_properties(fmu_cli PROPERTIES ENVIRONMENT "${_gearsim_py_env};GEARSIM_YAML_CPP_KIND=${_gearsim_yaml_kind}"
+                         SKIP_RETURN_CODE 77)
   endif()
   add_test(NAME summary_schema
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/summary_schema_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})

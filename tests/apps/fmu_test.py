@@ -222,13 +222,18 @@ check("after reset the same run gives the same numbers", a.getReal([vr["dte_um"]
 a.terminate()
 a.freeInstance()
 
-# the library needs the C and C++ runtimes and yaml-cpp, nothing of the build machine's
+# the library needs the C and C++ runtimes alone when the build has the position-independent
+# yaml-cpp (scripts/build_yaml_cpp.sh; ctest says which: GEARSIM_YAML_CPP_KIND), else yaml-cpp
+# too; nothing of the build machine's
 so = os.path.join(unzipped, "binaries", "linux64", "gearsim.so")
 if shutil.which("readelf"):
     dyn = subprocess.run(["readelf", "-d", so], capture_output=True, text=True).stdout
     needed = sorted(line.split("[")[1].rstrip("]") for line in dyn.splitlines() if "(NEEDED)" in line)
-    allowed = {"libc.so.6", "libm.so.6", "libstdc++.so.6", "libgcc_s.so.1", "ld-linux-x86-64.so.2", "libyaml-cpp.so.0.7"}
-    check("the library needs only the runtimes and yaml-cpp", set(needed) <= allowed, needed)
+    allowed = {"libc.so.6", "libm.so.6", "libstdc++.so.6", "libgcc_s.so.1", "ld-linux-x86-64.so.2"}
+    inside = os.environ.get("GEARSIM_YAML_CPP_KIND", "pic") == "pic"
+    if not inside:
+        allowed.add("libyaml-cpp.so.0.7")
+    check("the library needs only the runtimes" + ("" if inside else " and yaml-cpp"), set(needed) <= allowed, needed)
     check("no run path of the build machine", "RPATH" not in dyn and "RUNPATH" not in dyn, dyn)
 shutil.rmtree(unzipped, ignore_errors=True)
 

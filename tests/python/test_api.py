@@ -486,3 +486,30 @@ if __name__ == "__main__":
                 print("FAIL", name, repr(e)[:300])
     print(f"python api: {failed} failed")
     sys.exit(1 if failed else 0)
+
+
+def test_simulate_drives_a_drivetrains_actuators_by_name():
+    # inputs={actuator: command}: loa1 (actuator 0) by name is the u_kN path's trial; an
+    # unknown name, a wrong length, inputs beside u_kN and a config without actuators raise
+    two = gearsim.load_config(os.path.join(SRC, "configs", "examples", "two_stage_learning.yaml"))
+    n = 20001
+    u = 0.3 * np.sin(2 * np.pi * 50 * np.arange(n) / 1e4)
+    by_name = gearsim.simulate(two, inputs={"loa1": u})
+    flat = gearsim.simulate(two, u)
+    assert np.array_equal(by_name.trace["meshes"]["stage1"]["dte_um"], flat.trace["meshes"]["stage1"]["dte_um"])
+    assert by_name.metrics["dte_ac_rms_um"] != gearsim.simulate(two).metrics["dte_ac_rms_um"]
+    # loa2 by name is the channel gearsim run drives (tests/apps/rig_test.py: the rig's loop)
+    for bad, words in [({"nope": u}, "'nope' is not an actuator"), ({"loa1": u[:10]}, "inputs['loa1'] has 10 samples")]:
+        try:
+            gearsim.simulate(two, inputs=bad)
+            raise AssertionError("no error for " + words)
+        except ValueError as e:
+            assert words in str(e), str(e)
+    for call, words in [(lambda: gearsim.simulate(two, u, inputs={"loa1": u}), "alone"),
+                        (lambda: gearsim.simulate(gearsim.load_config(None), inputs={"loa1": np.zeros(20001)}),
+                         "no actuators")]:
+        try:
+            call()
+            raise AssertionError("no error: " + words)
+        except ValueError as e:
+            assert words in str(e), str(e)

@@ -172,6 +172,18 @@ void RecordJudgedTrial(LearningTrial lt, TrialResult r, std::size_t bytes, Recor
   run->trials.push_back(std::move(lt));
 }
 
+void KeepBaselineRecord(LearningRun* run, const LearningRun* replay) {
+  // the record moves to results[0]; the baseline keeps the rest (a replay's is its results[0])
+  TrialResult& r = run->results.emplace_back();
+  if (replay) r.trace = replay->results[0].trace;
+  else r.trace = std::move(run->baseline.result.trace);
+  run->baseline.result.trace = Trace{};
+  r.events = run->baseline.result.events;
+  r.stats = run->baseline.result.stats;
+  r.final_state = run->baseline.result.final_state;
+  run->dropped.push_back(false);
+}
+
 LearningRun RunLearning(const LearningProblem& problem, bool check, const LearningRun* replay) {
   RequireValid(problem);
   if (problem.MultiChannel()) return RunMultiChannelLearning(problem, check);  // (a replay is not reused there)
@@ -192,7 +204,10 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
 
   // trial 0: the same-initial-condition baseline (on its own task when the task varies)
   const TrialProblem p0 = varied ? problem_of(0) : TrialProblem(problem);
-  run.baseline = replay ? replay->baseline : RunTrial(p0, "baseline", check);
+  // (not `replay ? replay->baseline : RunTrial(...)`: the conditional's type is a const
+  // prvalue then, and the assignment copies the whole trace instead of moving it)
+  if (replay) run.baseline = replay->baseline;
+  else run.baseline = RunTrial(p0, "baseline", check);
   std::size_t replay_upto = 0;
   if (replay) {
     replay_upto = replay->trials.size();
@@ -202,8 +217,7 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
   run.u_exec_kN.reserve(static_cast<std::size_t>(o.trials) + 1);
   run.results.reserve(static_cast<std::size_t>(o.trials) + 1);
   run.u_exec_kN.push_back(std::vector<double>(n, 0.0));
-  run.results.push_back(run.baseline.result);
-  run.dropped.push_back(false);
+  KeepBaselineRecord(&run, replay);
   if (o.trials == 0) return run;  // the baseline alone: no learner to build (its low-pass is an FFT design)
   learner::Supervisor sup(learner::UpdateOperators(o, n, problem.sampling.rate_Hz, plant->G_yu_kN_per_um()));
   // the feedback as the learner sees it: on the grid, or, from the trial's angles theta, on
@@ -217,7 +231,7 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
       if (theta_ref[k] > theta.back()) r[k] = 0.0;
     return r;
   };
-  sup.Start(feedback(run.baseline.result.trace, varied ? MakeSystem(p0)->x_bias_m() : x_bias, 0,
+  sup.Start(feedback(run.results[0].trace, varied ? MakeSystem(p0)->x_bias_m() : x_bias, 0,
                      angle ? TaskAngles(p0.task, problem.sampling, n) : std::vector<double>{}),
             MeasuresOf(run.baseline.metrics));
   RecordBudget budget;

@@ -353,8 +353,7 @@ LearningRun RunMultiChannelLearning(const LearningProblem& problem, bool check) 
   }
   sup.Start(feedback_of(run.baseline.result.trace, 0), measures_of(run.baseline.metrics));
   run.u_exec_kN.push_back(std::vector<double>(n, 0.0));
-  run.results.push_back(run.baseline.result);
-  run.dropped.push_back(false);
+  KeepBaselineRecord(&run, nullptr);
   RecordBudget budget;
 
   for (int j = 1; j <= o.trials; ++j) {

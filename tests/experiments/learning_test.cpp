@@ -92,3 +92,24 @@ TEST_CASE("the memory rule: records past the first ten are dropped and come back
   }
   CHECK(run.Dropped(kKeptRecords + 2));  // only the ones asked for
 }
+
+TEST_CASE("a run holds one copy of the baseline's record: results[0]", "[learning][memory]") {
+  // the baseline's trace is results[0]'s alone (it was copied there, twice the memory and a
+  // copy per perturbation case); its stats and events stay with the baseline; a replayed
+  // run (perturb's no-rollback audit) takes the replayed run's
+  Config c = testing::Nominal();
+  c.learning.trials = 1;
+  const LearningRun run = RunLearning(c);
+  const TrialOutcome alone = RunTrial(c, "baseline", false);
+  CHECK(run.baseline.result.trace.size() == 0);
+  REQUIRE(run.results[0].trace.size() == alone.result.trace.size());
+  CHECK(run.results[0].trace.x_rel_m == alone.result.trace.x_rel_m);
+  CHECK(run.results[0].events.size() == alone.result.events.size());
+  CHECK(run.baseline.result.events.size() == alone.result.events.size());
+  CHECK(run.baseline.result.stats.steps == alone.result.stats.steps);
+  Config nr = c;
+  nr.learning.rollback = false;
+  const LearningRun replayed = RunLearning(nr, false, &run);
+  CHECK(replayed.results[0].trace.x_rel_m == alone.result.trace.x_rel_m);
+  CHECK(replayed.baseline.result.trace.size() == 0);
+}

@@ -148,6 +148,20 @@ TEST_CASE("two parallel channels on the two-stage example: no retained trial bre
       }
       last = t.trial;
     }
+    // the joint scores are the means over the meshes of each mesh's improvement against its own
+    // baseline, I = 100 (M_0 - M_j) / max(|M_0|, eps), computed here from the metrics alone
+    for (const auto& t : run.trials) {
+      double dte = 0.0, force = 0.0;
+      for (std::size_t m = 0; m < 2; ++m) {
+        const TrialMetrics& b0 = run.baseline.metrics.meshes[m].metrics;
+        const TrialMetrics& bj = t.metrics.meshes[m].metrics;
+        dte += 0.5 * 100.0 * (b0.dte_ac_rms_um - bj.dte_ac_rms_um) / std::max(std::fabs(b0.dte_ac_rms_um), o.epsilon);
+        force += 0.5 * 100.0 * (b0.mesh_force_ac_rms_kN - bj.mesh_force_ac_rms_kN) /
+                 std::max(std::fabs(b0.mesh_force_ac_rms_kN), o.epsilon);
+      }
+      CHECK(t.scores.I_dte_rms == Approx(dte).epsilon(1e-12));
+      CHECK(t.scores.I_force_rms == Approx(force).epsilon(1e-12));
+    }
     // both meshes' mesh-force AC RMS fall at the trade-off pick
     const int pick = run.selection.tradeoff;
     REQUIRE(pick > 0);

@@ -63,7 +63,7 @@ TEST_CASE("fed the plant's own records, the rig makes gearsim run's decisions an
     const auto ju = static_cast<std::size_t>(j);
     REQUIRE(s.NextInputs().size() == 1);
     REQUIRE(s.NextInputs()[0] == run.u_exec_kN[ju]);
-    const TrialResult r = j == 0 ? run.baseline.result : SimulateRecord(p, run.u_exec_kN[ju]);
+    const TrialResult r = j == 0 ? run.results[0] : SimulateRecord(p, run.u_exec_kN[ju]);
     const RigTrial& t = s.Report(RecordOf(r.trace, true), {MeasuresFrom(run.MetricsOf(j))});
     CHECK(t.trial == j);
     if (j > 0) {

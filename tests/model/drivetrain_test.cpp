@@ -53,8 +53,10 @@ TEST_CASE("the paper's pair spelled as a drivetrain is the paper's pair, bit for
     const LearningRun a = RunLearning(paper), b = RunLearning(dt);
     REQUIRE(a.trials.size() == b.trials.size());
     CHECK(MetricValues(a.baseline.metrics) == MetricValues(b.baseline.metrics));
-    CHECK(a.baseline.result.trace.x_rel_m == b.baseline.result.trace.x_rel_m);
-    CHECK(a.baseline.result.trace.F_mesh_N == b.baseline.result.trace.F_mesh_N);
+    REQUIRE(a.results[0].trace.size() == b.results[0].trace.size());
+    REQUIRE(a.results[0].trace.size() > 0);
+    CHECK(a.results[0].trace.x_rel_m == b.results[0].trace.x_rel_m);
+    CHECK(a.results[0].trace.F_mesh_N == b.results[0].trace.F_mesh_N);
     CHECK(a.baseline.result.events.size() == b.baseline.result.events.size());
     for (std::size_t j = 0; j < a.trials.size(); ++j) {
       CHECK(MetricValues(a.trials[j].metrics) == MetricValues(b.trials[j].metrics));

@@ -49,6 +49,8 @@ inline constexpr int kKeptRecords = 10;
 inline constexpr std::size_t kKeptRecordBytes = std::size_t{256} << 20;
 
 struct LearningRun {
+  // the baseline's metrics, check, stats and events; its trace is results[0]'s (a run holds
+  // one copy of the baseline's record, not two)
   TrialOutcome baseline;
   std::vector<LearningTrial> trials;            // j = 1 .. trials
   std::vector<std::vector<double>> u_exec_kN;   // [j] the executed input of trial j ([0] = 0)
@@ -88,6 +90,9 @@ struct RecordBudget {
   int kept = 0;
   std::size_t bytes = 0;
 };
+// the baseline's record as results[0]: its trace moved out of run->baseline.result (or a
+// replay's results[0]), its events and stats copied
+void KeepBaselineRecord(LearningRun* run, const LearningRun* replay);
 void RecordJudgedTrial(LearningTrial trial, TrialResult record, std::size_t record_bytes, RecordBudget* budget,
                        LearningRun* run);
 

@@ -27,7 +27,9 @@ CompareResult RunCompare(const LearningProblem& problem, const CompareOptions& o
 
   // CF-ILC first: its baseline is the no-control row
   out.learning = RunLearning(problem);
-  const TrialOutcome& none = out.learning.baseline;
+  // the baseline with its record (a learning run holds the trace once, in results[0])
+  TrialOutcome none = out.learning.baseline;
+  none.result = out.learning.results[0];
   const auto& m0 = none.metrics;
   auto suppression = [&](ControllerOutcome* c) {
     c->dte_suppression_pct = learner::Improvement(m0.dte_ac_rms_um, c->trial.metrics.dte_ac_rms_um, 1e-12);

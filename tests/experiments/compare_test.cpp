@@ -34,6 +34,15 @@ TEST_CASE("compare: the no-control row is the learning run's baseline, suppressi
   const double expect = 100.0 * (r.rows[0].trial.metrics.dte_ac_rms_um - pid.trial.metrics.dte_ac_rms_um) /
                         r.rows[0].trial.metrics.dte_ac_rms_um;
   CHECK(pid.dte_suppression_pct == Approx(expect).epsilon(1e-12));
+  // every row carries its whole record (trace.h5 writes them): the no-control row the
+  // baseline's, which the learning run holds once, in results[0]
+  const TrialOutcome alone = RunTrial(c, "baseline", false);
+  for (const auto& row : r.rows) {
+    INFO(row.key);
+    CHECK(row.trial.result.trace.size() == alone.result.trace.size());
+  }
+  CHECK(r.rows[0].trial.result.trace.x_rel_m == alone.result.trace.x_rel_m);
+  CHECK(r.rows[0].trial.result.events.size() == alone.result.events.size());
   Config bad = c;
   bad.compare.accel_bound_rad_per_s2 = -1.0;
   CHECK_THROWS_AS(Validate(bad), ConfigError);  // the key's range

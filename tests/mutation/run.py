@@ -486,6 +486,9 @@ MUTANTS = [
      "const double f = load + u_kN[k] * 1e3 - m_eq * a;", "const double f = load - m_eq * a;", "[rig]"),
     ("rig contact where the estimate is positive at all", "src/experiments/rig.cpp",
      "F[k] = f > kContactShareOfLoad * std::fabs(load) ? f : 0.0;", "F[k] = f > 0.0 ? f : 0.0;", "[rig]"),
+    # a learning run holds the baseline's record once, in results[0]
+    ("compare's no-control row without the baseline's record", "src/experiments/compare.cpp",
+     "  none.result = out.learning.results[0];\n", "\n", "[compare]"),
     # several actuators and meshes on the rig
     ("rig channel written to its own index, not its actuator's column", "src/experiments/rig.cpp",
      "next_[static_cast<std::size_t>(channel_column_[c])] = u[c];", "next_[c] = u[c];", "[rig]"),

@@ -18,40 +18,18 @@ cd "$(dirname "$0")/.."
 root="$PWD"
 prefix="${1:-$root/build/sundials}"
 work="$root/build/sundials-work"
-stamp="$prefix/.gearsim-build-stamp"
 # the recipe's own version: bump it when the flags below change, so a rebuild happens
 recipe="2 Release -O3 -ffp-contract=off cvode static pic"
 
-if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$recipe" ]; then
-  echo "build_sundials: $prefix is up to date"
-  exit 0
-fi
-
-for tool in cmake ninja; do
-  command -v "$tool" > /dev/null || { echo "build_sundials: needs $tool" >&2; exit 1; }
-done
-
 . scripts/debian_source.sh
+up_to_date build_sundials "$prefix" "$recipe" && exit 0
 debian_source sundials libsundials-dev "$work" build_sundials
-version="$DEBIAN_SOURCE_VERSION"
-dsc="$DEBIAN_SOURCE_DSC"
 
 echo "build_sundials: building CVODE (-O3) into $prefix"
-cmake -S "$work/src/sundials" -B "$work/build" -G Ninja \
+cmake_install build_sundials sundials "$work" "$prefix" "$recipe" \
   -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_FLAGS="-ffp-contract=off" \
-  -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_INSTALL_LIBDIR=lib \
   -DBUILD_CVODE=ON -DBUILD_ARKODE=OFF -DBUILD_CVODES=OFF -DBUILD_IDA=OFF -DBUILD_IDAS=OFF \
   -DBUILD_KINSOL=OFF -DBUILD_SHARED_LIBS=OFF -DBUILD_STATIC_LIBS=ON \
   -DCMAKE_POSITION_INDEPENDENT_CODE=ON -DBUILD_FORTRAN_MODULE_INTERFACE=OFF \
   -DEXAMPLES_ENABLE_C=OFF -DEXAMPLES_ENABLE_CXX=OFF -DEXAMPLES_INSTALL=OFF \
-  -DENABLE_MPI=OFF -DENABLE_OPENMP=OFF -DENABLE_PTHREAD=OFF -DENABLE_LAPACK=OFF \
-  > "$work/configure.log" 2>&1 ||
-  { tail -30 "$work/configure.log" >&2; echo "build_sundials: configure failed" >&2; exit 1; }
-cmake --build "$work/build" --parallel "$(nproc)" > "$work/build.log" 2>&1 ||
-  { tail -30 "$work/build.log" >&2; echo "build_sundials: build failed" >&2; exit 1; }
-rm -rf "$prefix"
-cmake --install "$work/build" > "$work/install.log" 2>&1 ||
-  { tail -30 "$work/install.log" >&2; echo "build_sundials: install failed" >&2; exit 1; }
-echo "$recipe" > "$stamp"
-echo "sundials ${version:-(version apt chose)} from Debian's source package $dsc" > "$prefix/SOURCE"
-echo "build_sundials: done"
+  -DENABLE_MPI=OFF -DENABLE_OPENMP=OFF -DENABLE_PTHREAD=OFF -DENABLE_LAPACK=OFF

@@ -18,34 +18,15 @@ cd "$(dirname "$0")/.."
 root="$PWD"
 prefix="${1:-$root/build/yaml-cpp}"
 work="$root/build/yaml-cpp-work"
-stamp="$prefix/.gearsim-build-stamp"
 # the recipe's own version: bump it when the flags below change, so a rebuild happens
 recipe="1 Release static pic"
 
-if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$recipe" ]; then
-  echo "build_yaml_cpp: $prefix is up to date"
-  exit 0
-fi
-for tool in cmake ninja; do
-  command -v "$tool" > /dev/null || { echo "build_yaml_cpp: needs $tool" >&2; exit 1; }
-done
-
 . scripts/debian_source.sh
+up_to_date build_yaml_cpp "$prefix" "$recipe" && exit 0
 debian_source yaml-cpp libyaml-cpp-dev "$work" build_yaml_cpp
 
 echo "build_yaml_cpp: building a static position-independent yaml-cpp into $prefix"
-cmake -S "$work/src/yaml-cpp" -B "$work/build" -G Ninja \
-  -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_INSTALL_LIBDIR=lib \
-  -DCMAKE_POLICY_VERSION_MINIMUM=3.5 \
+cmake_install build_yaml_cpp yaml-cpp "$work" "$prefix" "$recipe" \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_POLICY_VERSION_MINIMUM=3.5 \
   -DYAML_BUILD_SHARED_LIBS=OFF -DCMAKE_POSITION_INDEPENDENT_CODE=ON \
-  -DYAML_CPP_BUILD_TESTS=OFF -DYAML_CPP_BUILD_TOOLS=OFF -DYAML_CPP_BUILD_CONTRIB=OFF \
-  > "$work/configure.log" 2>&1 ||
-  { tail -30 "$work/configure.log" >&2; echo "build_yaml_cpp: configure failed" >&2; exit 1; }
-cmake --build "$work/build" --parallel "$(nproc)" > "$work/build.log" 2>&1 ||
-  { tail -30 "$work/build.log" >&2; echo "build_yaml_cpp: build failed" >&2; exit 1; }
-rm -rf "$prefix"
-cmake --install "$work/build" > "$work/install.log" 2>&1 ||
-  { tail -30 "$work/install.log" >&2; echo "build_yaml_cpp: install failed" >&2; exit 1; }
-echo "$recipe" > "$stamp"
-echo "yaml-cpp ${DEBIAN_SOURCE_VERSION:-(version apt chose)} from Debian's source package $DEBIAN_SOURCE_DSC" > "$prefix/SOURCE"
-echo "build_yaml_cpp: done"
+  -DYAML_CPP_BUILD_TESTS=OFF -DYAML_CPP_BUILD_TOOLS=OFF -DYAML_CPP_BUILD_CONTRIB=OFF

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fetch and unpack a Debian source package, for the build scripts that compile a library
+# Fetch, unpack and build a Debian source package, for the build scripts that compile a library
 # from Debian's own source (scripts/build_sundials.sh, scripts/build_yaml_cpp.sh). Sourced:
 #
 #   . scripts/debian_source.sh
@@ -48,4 +48,37 @@ SOURCES
     { cat "$work/unpack.log" >&2; echo "$tag: unpacking $dsc failed" >&2; return 1; }
   DEBIAN_SOURCE_DSC="$(basename "$dsc")"
   DEBIAN_SOURCE_VERSION="$version"
+}
+
+# whether PREFIX holds the build of RECIPE already (its stamp); says so
+#   up_to_date TAG PREFIX RECIPE
+up_to_date() {
+  local tag="$1" prefix="$2" recipe="$3"
+  if [ -f "$prefix/.gearsim-build-stamp" ] && [ "$(cat "$prefix/.gearsim-build-stamp")" = "$recipe" ]; then
+    echo "$tag: $prefix is up to date"
+    return 0
+  fi
+  for tool in cmake ninja; do
+    command -v "$tool" > /dev/null || { echo "$tag: needs $tool" >&2; exit 1; }
+  done
+  return 1
+}
+
+# configure, build and install WORK/src/SOURCE_PACKAGE into PREFIX with the CMake arguments
+# given, then stamp it with RECIPE and note its source (DEBIAN_SOURCE_*, from debian_source)
+#   cmake_install TAG SOURCE_PACKAGE WORK PREFIX RECIPE CMAKE_ARG...
+cmake_install() {
+  local tag="$1" src="$2" work="$3" prefix="$4" recipe="$5"
+  shift 5
+  cmake -S "$work/src/$src" -B "$work/build" -G Ninja -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_INSTALL_LIBDIR=lib "$@" \
+    > "$work/configure.log" 2>&1 ||
+    { tail -30 "$work/configure.log" >&2; echo "$tag: configure failed" >&2; exit 1; }
+  cmake --build "$work/build" --parallel "$(nproc)" > "$work/build.log" 2>&1 ||
+    { tail -30 "$work/build.log" >&2; echo "$tag: build failed" >&2; exit 1; }
+  rm -rf "$prefix"
+  cmake --install "$work/build" > "$work/install.log" 2>&1 ||
+    { tail -30 "$work/install.log" >&2; echo "$tag: install failed" >&2; exit 1; }
+  echo "$recipe" > "$prefix/.gearsim-build-stamp"
+  echo "$src ${DEBIAN_SOURCE_VERSION:-(version apt chose)} from Debian's source package $DEBIAN_SOURCE_DSC" > "$prefix/SOURCE"
+  echo "$tag: done"
 }

@@ -312,7 +312,7 @@ def targets_table(exe, cfg, work, quick):
     # case costs beyond its trial's integration (config load, hashing, journal, fsync)
     # (medians of interleaved repeats: the machine is shared, so each ratio is of one run)
     n, reps = (10, 1) if quick else (40, 3)
-    pj, sj, integ, cases = {1: [], 2: []}, {1: [], 2: []}, [], []
+    pj, sj, integ, cases, batch = {1: [], 2: []}, {1: [], 2: []}, [], [], []
     for i in range(reps):
         for j in (1, 2):
             d = os.path.join(work, f"t-perturb-{j}-{i}")
@@ -320,12 +320,16 @@ def targets_table(exe, cfg, work, quick):
                                     "--out", d])[0])
             if j == 1:
                 # each case's own share outside its trials' integration, timed inside the case
-                shares = []
+                shares, integrated = [], 0.0
                 for name in os.listdir(os.path.join(d, "cases")):
                     with open(os.path.join(d, "cases", name)) as f:
                         rec = json.load(f)["record"]
                     shares.append((rec["wall_s"] - rec["integration_s"]) / rec["wall_s"])
+                    integrated += rec["integration_s"]
                 cases.append(median(shares))
+                # the whole command's wall against its own cases' integration: start-up, config,
+                # the case records and their renames, cases.csv and the summary
+                batch.append((pj[1][-1] - integrated) / pj[1][-1])
             sj[j].append(run_timed([exe, "sweep", cfg, "--param", f"contact.damping_N_s_per_m=3000:7000:{n}",
                                     "--jobs", str(j), "--out", os.path.join(work, f"t-sweep-{j}-{i}")])[0])
         d = os.path.join(work, f"t-trial-{i}")
@@ -333,7 +337,7 @@ def targets_table(exe, cfg, work, quick):
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         integ.append(summary_of(d)["trials"][0]["solver"]["wall_s"])
     t["jobs"] = (n, {j: median(v) for j, v in pj.items()}, {j: median(v) for j, v in sj.items()}, median(integ),
-                 median(cases))
+                 median(cases), median(batch))
     # 6: a learning run's CPU against its horizon
     h = {2: [], 8: [], 32: []}
     for i in range(reps):
@@ -349,7 +353,7 @@ def print_targets(t):
     base, r = t["steps"]
     print(f"   2. learning trials' steps / the baseline's ({base} steps): max {max(r):.2f}x, mean "
           f"{sum(r) / len(r):.2f}x   target <= 1.15x")
-    n, pj, sj, integ, share = t["jobs"]
+    n, pj, sj, integ, share, batch = t["jobs"]
     print(f"   4. perturb --trials 0, {n} cases: --jobs 1 {pj[1]:.2f} s, --jobs 2 {pj[2]:.2f} s: "
           f"{pj[1] / pj[2]:.2f}x   target >= 1.8x")
     print(f"      sweep, {n} points: --jobs 1 {sj[1]:.2f} s, --jobs 2 {sj[2]:.2f} s: {sj[1] / sj[2]:.2f}x"
@@ -357,8 +361,10 @@ def print_targets(t):
     case = pj[1] / n
     print(f"      a case at --jobs 1: {1e3 * case:.1f} ms of the batch's wall; inside each case, {100 * share:.1f} % "
           f"of its time is outside its trial's integration (median over cases)   target <= 5 %")
-    print(f"      (a separate run --trials 0 integrates in {1e3 * integ:.1f} ms: "
-          f"{100 * (case - integ) / case:.1f} % of the batch's per-case wall is outside it)")
+    print(f"      the whole command at --jobs 1: {100 * batch:.1f} % of its wall is outside its own cases' integration "
+          "(start-up, config, case records, cases.csv, summary)   target <= 5 %")
+    print(f"      (a separate run --trials 0 integrates in {1e3 * integ:.1f} ms, another process's figure: "
+          f"{100 * (case - integ) / case:.1f} % of the batch's per-case wall would be outside it)")
     h = t["horizon"]
     per = {k: v / k for k, v in h.items()}
     print("   6. a learning run's CPU against its horizon: " + ", ".join(f"{k} s {v:.2f} s" for k, v in h.items()))

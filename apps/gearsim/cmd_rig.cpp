@@ -243,7 +243,8 @@ void Status(const RigDirOptions& opt) {
                 m.contact_loss_pct, m.reengagements, s.I_dte_rms, s.I_force_rms, t.decision.gamma_used, est.c_str());
   }
   if (l.session->meshes().size() > 1) {
-    // as gearsim run's table: the learning mesh above, the means over the meshes in I_DTE% and I_F%
+    // as gearsim run's table: the learning mesh above (several channels: the means over the
+    // meshes in I_DTE% and I_F%)
     std::printf("\nper mesh, mid window: DTE AC RMS [um] / mesh-force AC RMS [kN] / contact loss [%%] / re-engagements\n");
     std::printf("%-5s", "trial");
     for (const auto& m : l.session->meshes()) std::printf("  %-32s", m.c_str());
@@ -258,7 +259,9 @@ void Status(const RigDirOptions& opt) {
       }
       std::printf("\n");
     }
-    std::printf("DTE_AC_um .. reeng above: the learning mesh's; I_DTE%%, I_F%%: the means over the meshes\n");
+    std::printf(l.session->multi_channel()
+                    ? "DTE_AC_um .. reeng above: the learning mesh's; I_DTE%%, I_F%%: the means over the meshes\n"
+                    : "the table above: the learning mesh's (the learner's); the other meshes are reported\n");
   }
   std::printf("next: trial %d with %s\n", l.session->next_trial(), In(opt.dir, "next_input.csv").c_str());
 }

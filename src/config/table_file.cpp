@@ -39,12 +39,8 @@ std::vector<std::pair<std::string, int>> Split(const std::string& line) {
   throw ConfigError(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + key + ": " + msg);
 }
 
-}  // namespace
-
-CsvTable ReadCsv(const std::string& path, const std::vector<std::string>& columns, const std::string& key) {
-  CsvTable t;
-  t.path = path;
-  t.columns = columns;
+// the file's lines, bounded, a UTF-8 byte-order mark skipped; \n, \r\n and a lone \r end a line
+std::vector<std::string> Lines(const std::string& path, const std::string& key) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": " + key + ": cannot open the table");  // no position to show
   // the whole file, bounded: a table is rows of a few numbers, not a data dump
@@ -73,6 +69,27 @@ CsvTable ReadCsv(const std::string& path, const std::vector<std::string>& column
     start = i + 1;
   }
   if (!lines.empty() && lines.back().empty()) lines.pop_back();
+  return lines;
+}
+
+}  // namespace
+
+std::vector<std::string> CsvHeader(const std::string& path, const std::string& key) {
+  for (const auto& line : Lines(path, key)) {
+    const std::string trimmed = Trim(line);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    std::vector<std::string> names;
+    for (const auto& f : Split(line)) names.push_back(f.first);
+    return names;
+  }
+  return {};
+}
+
+CsvTable ReadCsv(const std::string& path, const std::vector<std::string>& columns, const std::string& key) {
+  CsvTable t;
+  t.path = path;
+  t.columns = columns;
+  const std::vector<std::string> lines = Lines(path, key);
   std::size_t next_line = 0;
   std::string wanted;
   for (const auto& c : columns) wanted += (wanted.empty() ? "" : ",") + c;

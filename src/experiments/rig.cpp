@@ -51,6 +51,7 @@ RigSession::RigSession(const LearningProblem& problem)
                                 "measurement.dte models a simulated sensor (set it to true: the rig's own encoders or "
                                 "sensors make the record)");
   const auto& d = problem_.drivetrain;
+  if (!d.empty()) plant_ = std::make_shared<const Drivetrain>(DrivetrainOf(problem_), problem_.task);
   // the record's meshes: unnamed for one mesh, by name for several
   if (d.meshes.size() > 1)
     for (const auto& m : d.meshes) mesh_names_.push_back(m.name);
@@ -64,8 +65,8 @@ RigSession::RigSession(const LearningProblem& problem)
     input_columns_ = {"u_kN"};
     channel_column_ = {0};
   } else {
-    // as RunMultiChannelLearning builds its supervisor
-    const Drivetrain plant(DrivetrainOf(problem_), problem_.task);
+    // as RunMultiChannelLearning builds its supervisor (MultiChannel() implies a drivetrain)
+    const Drivetrain& plant = *plant_;
     for (std::size_t m = 0; m < plant.mesh_count(); ++m) bias_um_.push_back(plant.MeshBias(static_cast<int>(m)) * 1e6);
     const auto channels = ResolveChannels(problem_);
     if (d.actuators.empty()) {
@@ -112,9 +113,8 @@ void RigSession::EstimatedMeshForce(int m, const std::vector<double>& dte_um, st
                                     std::vector<int>* I_c) const {
   // the mesh's contact law at the recorded DTE, its rate the record's central difference, the
   // stiffness and TE at the task's mesh phase (the drivetrain's meshes run on the task's angle)
-  const Drivetrain plant(DrivetrainOf(problem_), problem_.task);
-  const MeshModel& model = plant.mesh(m);
-  const double fs = problem_.sampling.rate_Hz, ratio = plant.MeshPhaseRatio(m), offset = plant.MeshPhaseOffset(m);
+  const MeshModel& model = plant_->mesh(m);
+  const double fs = problem_.sampling.rate_Hz, ratio = plant_->MeshPhaseRatio(m), offset = plant_->MeshPhaseOffset(m);
   F_N->resize(n_);
   I_c->resize(n_);
   for (std::size_t k = 0; k < n_; ++k) {

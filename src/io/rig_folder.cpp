@@ -34,24 +34,11 @@ std::string Num(double v) {
   return buf;
 }
 
-// the header's column names (the first line that is not blank or a comment)
+// the header's column names, read as ReadCsv reads them (so a force column is never missed)
 std::vector<std::string> Header(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the measured record: " + std::strerror(errno));
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cols;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) {
-      while (!c.empty() && c.front() == ' ') c.erase(c.begin());
-      while (!c.empty() && c.back() == ' ') c.pop_back();
-      cols.push_back(c);
-    }
-    return cols;
-  }
-  throw ConfigError(path + ":1:1: the measured record is empty (expected the header t_s,dte_um)");
+  std::vector<std::string> cols = config::CsvHeader(path, "--measured");
+  if (cols.empty()) throw ConfigError(path + ":1:1: the measured record is empty (expected the header t_s,dte_um)");
+  return cols;
 }
 
 }  // namespace

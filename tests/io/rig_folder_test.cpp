@@ -74,6 +74,12 @@ TEST_CASE("several meshes: a column pair per mesh by name, a force column where 
   CHECK(any.meshes[1].dte_um == std::vector<double>{4, 5, 6});
   Write(path, "t_s,stage1.dte_um\n0,1\n1,2\n2,3\n");
   CHECK_THROWS_WITH(io::ReadRigRecord(path, 3, 1.0, two, nullptr), Catch::Contains("stage2.dte_um"));
+  // the force columns are found by the table reader's own rules: an indented comment before
+  // the header, a tab after a name, lone CR line ends (they were missed, the force estimated)
+  Write(path, "  # rig export\rt_s,stage1.dte_um,stage1.mesh_force_kN\t,stage2.dte_um\r0,1,7,4\r1,2,8,5\r2,3,9,6\r");
+  const RigRecord cr = io::ReadRigRecord(path, 3, 1.0, two, nullptr);
+  CHECK(cr.meshes[0].force_kN == std::vector<double>{7, 8, 9});
+  CHECK(cr.meshes[1].dte_um == std::vector<double>{4, 5, 6});
   CHECK(io::RigInputCsv({{0.5}, {-2.0}}, {"loa1.u_kN", "motor.T_N_m"}, 10.0) == "t_s,loa1.u_kN,motor.T_N_m\n0,0.5,-2\n");
   // measures: one object per mesh by name, every mesh's
   const std::string mpath = Temp("m2.json");

@@ -21,6 +21,9 @@ struct CsvTable {
   std::vector<std::vector<int>> at;       // the 1-based character column of each value
 };
 
+// the header's column names by ReadCsv's own rules (the first line that is not blank or a
+// comment; empty for a file without one)
+std::vector<std::string> CsvHeader(const std::string& path, const std::string& key);
 // reads the columns named, in that order; key names the config key in messages
 CsvTable ReadCsv(const std::string& path, const std::vector<std::string>& columns, const std::string& key);
 

@@ -24,6 +24,7 @@
 // is positive, or where the drivetrain mesh's contact law puts it (on either flank), and the
 // peak of the force.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,8 @@
 #include "gearilc/learner/multichannel.hpp"
 
 namespace gearilc {
+
+class Drivetrain;
 
 // one mesh's record on the learning grid (task.horizon_s x rate + 1 samples)
 struct RigMeshRecord {
@@ -75,6 +78,9 @@ class RigSession {
   // actuator of the config ("<name>.u_kN" on a line of action, "<name>.T_N_m" on a body);
   // an actuator no channel drives stays 0
   const std::vector<std::string>& input_columns() const { return input_columns_; }
+  // the multi-channel learner (a drivetrain with actuators or several channels), else the
+  // single-channel one on the learning mesh
+  bool multi_channel() const { return multi_; }
   // the input the rig runs next, per column: zeros for the baseline, then the learner's proposal
   const learner::Signals& NextInputs() const { return next_; }
   // judge the trial that ran NextInputs(); measures: none (estimated) or one per mesh
@@ -83,8 +89,9 @@ class RigSession {
   const RigTrial& Report(const RigRecord& record, const std::vector<RigMeasures>& measures);
   const std::vector<RigTrial>& trials() const { return trials_; }
   // the scores of every trial j >= 1 against the baseline and the representatives, as
-  // `gearsim run` picks them among the retained trials (several meshes: the means over the
-  // meshes of each mesh's scores against its own baseline, as `gearsim run` gives them)
+  // `gearsim run` picks them among the retained trials (the multi-channel learner: the means
+  // over the meshes of each mesh's scores against its own baseline, as `gearsim run` gives
+  // them; the single-channel one: the learning mesh's)
   std::vector<learner::Scores> Scores() const;
   learner::Selection Select(const std::vector<learner::Scores>& scores) const;  // scores: Scores()
 
@@ -105,6 +112,7 @@ class RigSession {
   std::vector<std::string> mesh_names_, input_columns_;
   std::vector<int> channel_column_;  // the multi-channel learner's channel c drives column channel_column_[c]
   std::vector<double> bias_um_;      // per mesh: the zero of its DTE feedback
+  std::shared_ptr<const Drivetrain> plant_;  // a drivetrain's model (its meshes' contact laws)
   std::optional<learner::Supervisor> single_;
   std::optional<learner::MultiSupervisor> multi_sup_;
   std::vector<RigTrial> trials_;

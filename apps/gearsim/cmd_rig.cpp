@@ -110,16 +110,6 @@ bool RestoreInput(const std::string& dir, const Loaded& l) {
   return true;
 }
 
-// a drivetrain's trial: every mesh's window figures (the lines above are the learning mesh's)
-void PrintMeshes(const gearilc::RigTrial& t) {
-  if (t.metrics.meshes.size() < 2) return;
-  for (const auto& mm : t.metrics.meshes) {
-    const auto& m = mm.metrics;
-    std::printf("  %-12s DTE AC RMS %.4f um, force AC RMS %.4f kN, contact loss %.3f %%, %ld re-engagements\n",
-                mm.name.c_str(), m.dte_ac_rms_um, m.mesh_force_ac_rms_kN, m.contact_loss_pct, m.reengagements);
-  }
-}
-
 void Init(const RigInitOptions& opt) {
   using namespace gearilc;
   const Config cfg = LoadOrFail(opt.config);
@@ -208,7 +198,7 @@ void Report(const RigReportOptions& opt) {
                 m.dte_ac_rms_um, m.mesh_force_ac_rms_kN, m.contact_loss_pct, m.reengagements, t.decision.gamma_used,
                 t.decision.gamma_next);
   }
-  PrintMeshes(t);
+  PrintMeshTable({{std::to_string(t.trial), &t.metrics}}, "trial");  // a drivetrain: every mesh's figures
   std::printf("next: trial %d with %s\n", l.session->next_trial(), In(opt.dir, "next_input.csv").c_str());
 }
 
@@ -245,20 +235,9 @@ void Status(const RigDirOptions& opt) {
   if (l.session->meshes().size() > 1) {
     // as gearsim run's table: the learning mesh above (several channels: the means over the
     // meshes in I_DTE% and I_F%)
-    std::printf("\nper mesh, mid window: DTE AC RMS [um] / mesh-force AC RMS [kN] / contact loss [%%] / re-engagements\n");
-    std::printf("%-5s", "trial");
-    for (const auto& m : l.session->meshes()) std::printf("  %-32s", m.c_str());
-    std::printf("\n");
-    for (const auto& t : trials) {
-      std::printf("%-5d", t.trial);
-      for (const auto& mm : t.metrics.meshes) {
-        char cell[64];
-        std::snprintf(cell, sizeof cell, "%.3f / %.4f / %.2f / %ld", mm.metrics.dte_ac_rms_um, mm.metrics.mesh_force_ac_rms_kN,
-                      mm.metrics.contact_loss_pct, mm.metrics.reengagements);
-        std::printf("  %-32s", cell);
-      }
-      std::printf("\n");
-    }
+    std::vector<std::pair<std::string, const gearilc::TrialMetrics*>> rows;
+    for (const auto& t : trials) rows.emplace_back(std::to_string(t.trial), &t.metrics);
+    PrintMeshTable(rows, "trial");
     std::printf(l.session->multi_channel()
                     ? "DTE_AC_um .. reeng above: the learning mesh's; I_DTE%%, I_F%%: the means over the meshes\n"
                     : "the table above: the learning mesh's (the learner's); the other meshes are reported\n");

@@ -17,7 +17,7 @@
 #include "gearilc/io/nominal.hpp"
 #include "gearilc/experiments/ablate.hpp"
 #include "gearilc/experiments/compare.hpp"
-#include "gearilc/experiments/control.hpp"
+#include "gearilc/experiments/multichannel.hpp"
 #include "gearilc/experiments/learning.hpp"
 #include "gearilc/experiments/perturb.hpp"
 #include "gearilc/experiments/trial.hpp"
@@ -149,20 +149,16 @@ py::dict Simulate(const Config& c, const std::optional<PyArray>& u, const std::s
     const auto& d = cfg.drivetrain;
     if (d.actuators.empty()) throw py::value_error("inputs: the config has no actuators section (give u_kN)");
     if (u || controller) throw py::value_error("inputs: give the actuators' inputs alone (no u_kN, no controller)");
-    in.more_inputs.assign(d.actuators.size() - 1, {});
+    std::vector<int> actuators;
+    learner::Signals commands;
     for (const auto& [key, value] : *inputs) {
       const std::string name = py::str(key);
       const int a = d.ActuatorIndex(name);
       if (a < 0) throw py::value_error("inputs: '" + name + "' is not an actuator of the actuators section");
-      const auto& act = d.actuators[static_cast<std::size_t>(a)];
-      const bool torque = act.kind == DrivetrainActuator::Kind::kTorque;
-      std::vector<double> applied = Actuate(cfg.control.actuators[static_cast<std::size_t>(a)].dynamics, cfg.sampling.rate_Hz,
-                                            GridSeries(cfg, "inputs['" + name + "']", value.cast<PyArray>()));
-      if (torque)
-        for (double& v : applied) v /= 1000.0;  // N m -> kN m, the inputs' kilo-units
-      if (a == 0) in.u_kN = std::move(applied);
-      else in.more_inputs[static_cast<std::size_t>(a - 1)] = std::move(applied);
+      actuators.push_back(a);
+      commands.push_back(GridSeries(cfg, "inputs['" + name + "']", value.cast<PyArray>()));
     }
+    in = ActuatorInputs(cfg, actuators, commands);
     by_actuator = true;
   }
   std::unique_ptr<PythonController> ctrl;

@@ -44,7 +44,6 @@ std::vector<ResolvedChannel> ResolveChannels(const LearningProblem& p) {
       c.actuator = "loa";
       c.feedback_mesh = controlled;
       c.bounds = {o.u_min_kN, o.u_max_kN, o.du_max_kN};
-      c.dynamics = p.control.actuator;
     } else {
       const DrivetrainActuator& act = d.actuators[static_cast<std::size_t>(a)];
       const ActuatorChannelOptions& ao = p.control.actuators[static_cast<std::size_t>(a)];
@@ -53,7 +52,6 @@ std::vector<ResolvedChannel> ResolveChannels(const LearningProblem& p) {
       c.feedback_mesh = c.torque ? controlled : d.MeshIndex(act.mesh);
       c.bounds = c.torque ? learner::ChannelBounds{ao.u_min_N_m, ao.u_max_N_m, ao.du_max_N_m}
                           : learner::ChannelBounds{ao.u_min_kN, ao.u_max_kN, ao.du_max_kN};
-      c.dynamics = ao.dynamics;
     }
     if (!feedback.empty()) c.feedback_mesh = d.MeshIndex(feedback);
     return c;
@@ -77,23 +75,32 @@ learner::Matrix GainMatrix(const Drivetrain& plant, const std::vector<ResolvedCh
 TrialResult SimulateChannels(const LearningProblem& problem, const HybridSystem& plant,
                              const std::vector<ResolvedChannel>& channels, const learner::Signals& u,
                              const Numerics& numerics) {
-  const double fs = problem.sampling.rate_Hz;
   if (problem.drivetrain.actuators.empty()) {
     // the default actuator: the force channel as the single-channel learner drives it
     TrialInput in;
     in.u_kN = u[0];
     return SimulateWithChannel(plant, problem.sampling, numerics, problem.control, in);
   }
+  std::vector<int> actuators;
+  for (const auto& c : channels) actuators.push_back(c.input);
+  return SimulateTrial(plant, problem.sampling, numerics, ActuatorInputs(problem, actuators, u));
+}
+
+TrialInput ActuatorInputs(const LearningProblem& problem, const std::vector<int>& actuators,
+                          const learner::Signals& commands) {
+  const auto& listed = problem.drivetrain.actuators;
   TrialInput in;
-  in.more_inputs.assign(plant.input_count() > 0 ? plant.input_count() - 1 : 0, {});
-  for (std::size_t c = 0; c < channels.size(); ++c) {
-    std::vector<double> applied = Actuate(channels[c].dynamics, fs, u[c]);  // in the channel's unit
-    if (channels[c].torque)
+  in.more_inputs.assign(listed.empty() ? 0 : listed.size() - 1, {});
+  for (std::size_t i = 0; i < actuators.size(); ++i) {
+    const auto a = static_cast<std::size_t>(actuators[i]);
+    std::vector<double> applied =
+        Actuate(problem.control.actuators[a].dynamics, problem.sampling.rate_Hz, commands[i]);  // in its unit
+    if (listed[a].kind == DrivetrainActuator::Kind::kTorque)
       for (double& v : applied) v /= 1000.0;  // N m -> kN m, the inputs' kilo-units
-    if (channels[c].input == 0) in.u_kN = std::move(applied);
-    else in.more_inputs[static_cast<std::size_t>(channels[c].input - 1)] = std::move(applied);
+    if (a == 0) in.u_kN = std::move(applied);
+    else in.more_inputs[a - 1] = std::move(applied);
   }
-  return SimulateTrial(plant, problem.sampling, numerics, in);
+  return in;
 }
 
 std::vector<double> MeshFeedback(const LearningProblem& p, const Drivetrain& plant, const Trace& tr, int m, int trial) {

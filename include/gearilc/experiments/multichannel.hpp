@@ -15,14 +15,13 @@
 namespace gearilc {
 
 // a channel resolved against the drivetrain: its actuator's input index and kind, its
-// feedback mesh, bounds and dynamics in the actuator's unit
+// feedback mesh and bounds in the actuator's unit (its dynamics: control.actuators[], ActuatorInputs)
 struct ResolvedChannel {
   std::string actuator;
   int input = 0;        // the model's input index (the actuator's place in actuators)
   bool torque = false;  // a torque actuator (N m), else a line-of-action force (kN)
   int feedback_mesh = 0;
   learner::ChannelBounds bounds;
-  ActuatorOptions dynamics;
   const char* unit() const { return torque ? "N m" : "kN"; }
 };
 std::vector<ResolvedChannel> ResolveChannels(const LearningProblem& problem);
@@ -39,6 +38,12 @@ learner::Matrix GainMatrix(const Drivetrain& plant, const std::vector<ResolvedCh
 // learning window's raised cosine; H[m][c] = the in-phase part of the change of mesh m's DTE
 // over the window's plateau, sum(dy cos) / (amplitude sum(w cos^2))
 learner::Matrix IdentifyGains(const LearningProblem& problem, const std::vector<double>& amplitude, double f_Hz);
+
+// the trial input that drives actuator actuators[i] of the actuators section with commands[i]
+// (in its unit: kN on a line of action, N m on a body), each through its control.actuators[]
+// dynamics; the actuators not named stay 0 (a drivetrain with an actuators section)
+TrialInput ActuatorInputs(const LearningProblem& problem, const std::vector<int>& actuators,
+                          const learner::Signals& commands);
 
 // the trial input of every channel's input (each through its actuator's dynamics)
 TrialResult SimulateChannels(const LearningProblem& problem, const HybridSystem& plant,

@@ -337,6 +337,21 @@ if(GEARSIM_BUILD_BENCH)
     target_link_libraries(${bench} PRIVATE gearilc::gearilc)
     target_compile_options(${bench} PRIVATE ${GEARSIM_WARNINGS})
   endforeach()
+  # the plain program of the pair (issue 26's first target): the system CVODE as Debian
+  # ships it and yaml-cpp, none of gearsim's library or its optimised CVODE
+  find_library(GEARSIM_SYSTEM_CVODE sundials_cvode PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} /usr/lib
+               NO_DEFAULT_PATH)
+  find_library(GEARSIM_SYSTEM_NVECSERIAL sundials_nvecserial PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} /usr/lib
+               NO_DEFAULT_PATH)
+  find_path(GEARSIM_SYSTEM_CVODE_INCLUDE cvode/cvode.h PATHS /usr/include NO_DEFAULT_PATH)
+  if(GEARSIM_SYSTEM_CVODE AND GEARSIM_SYSTEM_NVECSERIAL AND GEARSIM_SYSTEM_CVODE_INCLUDE)
+    add_executable(bench_plain_cvode bench/plain_cvode.cpp)
+    target_include_directories(bench_plain_cvode SYSTEM PRIVATE ${GEARSIM_SYSTEM_CVODE_INCLUDE})
+    target_link_libraries(bench_plain_cvode PRIVATE ${GEARSIM_SYSTEM_CVODE} ${GEARSIM_SYSTEM_NVECSERIAL} yaml-cpp)
+    target_compile_options(bench_plain_cvode PRIVATE ${GEARSIM_WARNINGS})
+  else()
+    message(STATUS "gearsim: no system CVODE found: bench_plain_cvode is not built")
+  endif()
 endif()
 
 # the man page, from --help and --version (help2man, where it is installed), with a section

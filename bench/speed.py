@@ -13,7 +13,8 @@ ratios are fair even when the machine is noisy):
   6. calibrate: the paper fit (7 parameters, 6 uncontrolled cases);
   7. memory: peak RSS of run --trials 10 and 100, and of one 200 s trial and 10 of them;
   8. drivetrains: one trial's integration of the pair, the two-stage train, the planetary set;
-  9. issue 26's targets beside today's figures: learning trials' steps against the baseline's,
+  9. issue 26's targets beside today's figures: a perturbation case against a plain program of
+     the same plant on the system CVODE (bench_plain_cvode), learning trials' steps against the baseline's,
      perturb and sweep throughput at --jobs 2 against --jobs 1, the per-case overhead outside
      integration, a learning run's cost against its horizon (2, 8, 32 s);
 and whether the two builds' figures agree (every figure bench_speed prints, every number
@@ -298,9 +299,51 @@ def summary_of(d):
         return json.load(f)
 
 
+def plain_table(exe, cfg, work, quick):
+    """Issue 26's target 1: a perturbation case against the plain program of the same plant
+    on the system CVODE (bench_plain_cvode), interleaved; and whether the two integrate the
+    same trial (the plain program's figures beside gearsim's run --trials 0)."""
+    plain = os.path.join(os.path.dirname(exe), "bench_plain_cvode")
+    if not os.path.exists(plain):
+        return None
+    n, reps = (10, 3) if quick else (20, 5)
+    case, trial, out = [], [], ""
+    for i in range(reps):
+        r = subprocess.run([plain, cfg, "3"], cwd=ROOT, check=True, capture_output=True, text=True)
+        out = r.stdout
+        trial.append(float(re.search(r"^plain_trial_cpu_ms (\S+)", out, re.M).group(1)) / 1e3)
+        cpu = run_timed([exe, "perturb", cfg, "--cases", str(n), "--trials", "0", "--jobs", "1",
+                         "--out", os.path.join(work, f"t-plain-{i}")])[1]
+        case.append(cpu / n)
+    figures = {k: float(v) for k, v in re.findall(r"^figure trial\.(\S+) (\S+)", out, re.M)}
+    d = os.path.join(work, "t-plain-run")
+    subprocess.run([exe, "run", cfg, "--trials", "0", "--out", d], cwd=ROOT, check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    base = summary_of(d)["trials"][0]
+    agree = {k: abs(v - base[k]) / max(abs(base[k]), 1e-300) for k, v in figures.items()}
+    steps = int(re.search(r"^plain_trial_steps (\d+)", out, re.M).group(1))
+    ratios = [c / p for c, p in zip(case, trial)]
+    return {"n": n, "case": median(case), "plain": median(trial), "ratio": median(ratios),
+            "ratios": (min(ratios), max(ratios)), "agree": agree, "steps": (steps, base["solver"]["steps"])}
+
+
+def print_plain(p):
+    if p is None:
+        print("   1. against a plain program of the same plant on the system CVODE: bench_plain_cvode was not "
+              "built (no system CVODE)")
+        return
+    lo, hi = p["ratios"]
+    print(f"   1. perturb --trials 0 --jobs 1, {p['n']} cases: {1e3 * p['case']:.1f} ms CPU per case (start-up "
+          f"shared); the plain program of the same plant on the system CVODE: {1e3 * p['plain']:.1f} ms per trial: "
+          f"{p['ratio']:.2f}x (pairs {lo:.2f}-{hi:.2f}x)   target <= 0.40x")
+    worst = max(p["agree"].values())
+    print(f"      the same trial: {p['steps'][0]} steps against gearsim's {p['steps'][1]}; figures agree to "
+          f"{worst:.1e} relative (" + ", ".join(f"{k} {v:.1e}" for k, v in p["agree"].items()) + ")")
+
+
 def targets_table(exe, cfg, work, quick):
-    """Issue 26's targets 2, 4 and 6, each measured in this run (target 5 is table 8)."""
-    t = {}
+    """Issue 26's targets 1, 2, 4 and 6, each measured in this run (target 5 is table 8)."""
+    t = {"plain": plain_table(exe, cfg, work, quick)}
     # 2: a learning trial's steps against the baseline's, on the nominal run
     d = os.path.join(work, "t-run")
     subprocess.run([exe, "run", cfg, "--out", d], cwd=ROOT, check=True, stdout=subprocess.DEVNULL,
@@ -350,6 +393,7 @@ def targets_table(exe, cfg, work, quick):
 
 def print_targets(t):
     print("\n9. issue 26's targets (optimised, build/release)")
+    print_plain(t["plain"])
     base, r = t["steps"]
     print(f"   2. learning trials' steps / the baseline's ({base} steps): max {max(r):.2f}x, mean "
           f"{sum(r) / len(r):.2f}x   target <= 1.15x")
@@ -374,7 +418,6 @@ def print_targets(t):
           f"; 2 s and 8 s against 32 s: {per[2] / per[32]:.2f}x, {per[8] / per[32]:.2f}x   target within 10 %")
     print(f"      as a + b H through 8 and 32 s: a = {fixed:.3f} s fixed, b = {slope:.4f} s per s; the 2 s run "
           f"{100 * (h[2] - (fixed + 2 * slope)) / h[2]:+.1f} % off that line")
-    print("   1. against a plain program of the same plant on the system CVODE: no such program in bench/ yet")
 
 
 def only(args):

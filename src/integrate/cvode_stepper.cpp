@@ -19,9 +19,9 @@ namespace gearilc {
 
 namespace {
 
-StateVector ToState(N_Vector y, std::size_t n) {
+void ToState(N_Vector y, std::size_t n, StateVector* out) {
   const double* p = N_VGetArrayPointer(y);
-  return StateVector(p, p + n);
+  out->assign(p, p + n);
 }
 
 class CvodeStepper : public Stepper {
@@ -62,24 +62,24 @@ class CvodeStepper : public Stepper {
 
   void SetStopTime(double t_stop) override { Check(CVodeSetStopTime(mem_, t_stop), "CVodeSetStopTime"); }
 
-  StepResult Step(double t_stop) override {
-    StepResult r;
-    const int flag = CVode(mem_, t_stop, y_, &r.t, CV_ONE_STEP);
+  void Step(double t_stop, StepResult* r) override {
+    const int flag = CVode(mem_, t_stop, y_, &r->t, CV_ONE_STEP);
     Check(flag, "CVode");
-    r.y = ToState(y_, n_);
-    r.at_stop = flag == CV_TSTOP_RETURN || r.t >= t_stop;
-    if (flag == CV_ROOT_RETURN) {
+    ToState(y_, n_, &r->y);
+    r->at_stop = flag == CV_TSTOP_RETURN || r->t >= t_stop;
+    r->root = flag == CV_ROOT_RETURN;
+    if (r->root) {
       Check(CVodeGetRootInfo(mem_, found_.data()), "CVodeGetRootInfo");
-      r.root = true;
-      r.roots.resize(n_g_);
-      for (std::size_t i = 0; i < n_g_; ++i) r.roots[i] = found_[i] != 0;
+      r->roots.resize(n_g_);
+      for (std::size_t i = 0; i < n_g_; ++i) r->roots[i] = found_[i] != 0;
+    } else {
+      r->roots.clear();
     }
-    return r;
   }
 
-  StateVector StateAt(double t) override {
+  void StateAt(double t, StateVector* y) override {
     Check(CVodeGetDky(mem_, t, 0, dky_), "CVodeGetDky");
-    return ToState(dky_, n_);
+    ToState(dky_, n_, y);
   }
 
   void AddStats(SolverStats* s) override {

@@ -31,24 +31,27 @@ class Rk4Stepper : public Stepper {
   }
   void SetStopTime(double t_stop) override { t_stop_ = t_stop; }
 
-  StepResult Step(double t_stop) override {
+  void Step(double t_stop, StepResult* r) override {
     t0_ = t1_;
     y0_ = y1_;
     const double target = FineTime(next_);
-    StepResult r;
-    r.at_stop = target >= std::min(t_stop, t_stop_);
-    r.t = r.at_stop ? std::min(t_stop, t_stop_) : target;
-    r.y = Advance(y0_, r.t - t0_);
+    r->at_stop = target >= std::min(t_stop, t_stop_);
+    r->t = r->at_stop ? std::min(t_stop, t_stop_) : target;
+    Advance(y0_, r->t - t0_, &r->y);
+    r->root = false;
+    r->roots.clear();
     ++steps_;
-    if (!r.at_stop || target <= r.t) ++next_;
-    t1_ = r.t;
-    y1_ = r.y;
-    return r;
+    if (!r->at_stop || target <= r->t) ++next_;
+    t1_ = r->t;
+    y1_ = r->y;
   }
 
-  StateVector StateAt(double t) override {
-    if (t == t1_) return y1_;
-    return Advance(y0_, t - t0_);
+  void StateAt(double t, StateVector* y) override {
+    if (t == t1_) {
+      *y = y1_;
+      return;
+    }
+    Advance(y0_, t - t0_, y);
   }
 
   void AddStats(SolverStats* s) override {
@@ -63,7 +66,7 @@ class Rk4Stepper : public Stepper {
     return (static_cast<double>(j / n_sub_) + static_cast<double>(j % n_sub_) / static_cast<double>(n_sub_)) / fs_;
   }
 
-  StateVector Advance(const StateVector& x, double h) {
+  void Advance(const StateVector& x, double h, StateVector* out) {
     const std::size_t n = x.size();
     system_->Rhs(t0_, x, k1_);
     for (std::size_t i = 0; i < n; ++i) tmp_[i] = x[i] + 0.5 * h * k1_[i];
@@ -72,10 +75,9 @@ class Rk4Stepper : public Stepper {
     system_->Rhs(t0_ + 0.5 * h, tmp_, k3_);
     for (std::size_t i = 0; i < n; ++i) tmp_[i] = x[i] + h * k3_[i];
     system_->Rhs(t0_ + h, tmp_, k4_);
-    StateVector out(n);
-    for (std::size_t i = 0; i < n; ++i) out[i] = x[i] + h / 6.0 * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
+    out->resize(n);
+    for (std::size_t i = 0; i < n; ++i) (*out)[i] = x[i] + h / 6.0 * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
     rhs_ += 4;
-    return out;
   }
 
   double fs_;

@@ -125,11 +125,12 @@ class SegmentSystem : public OdeSystem {
     Shift(y, Reference(t), +1.0, shifted_);
     plant_.EvalWitnesses(shifted_, modes, g);
   }
-  StateVector ToPlant(double t, const StateVector& y) const {
+  // the plant state of y: y itself in direct coordinates, else shifted into *scratch
+  const StateVector& ToPlant(double t, const StateVector& y, StateVector* scratch) const {
     if (!split_) return y;
-    StateVector x(n_);
-    Shift(y, Reference(t), +1.0, x);
-    return x;
+    scratch->resize(n_);
+    Shift(y, Reference(t), +1.0, *scratch);
+    return *scratch;
   }
   StateVector FromPlant(double t, const StateVector& x) const {
     if (!split_) return x;
@@ -322,9 +323,9 @@ class Driver {
       return true;
     }
     if (!stepper_->LocatesRoots()) plant_.EvalWitnesses(x_, sys_.modes, g0_);
-    StepResult r;
+    StepResult& r = step_;
     try {
-      r = stepper_->Step(t_end);
+      stepper_->Step(t_end, &r);
     } catch (const StepperError& e) {
       Fail(e.what());
     }
@@ -333,16 +334,15 @@ class Driver {
     const long k_hi = r.at_stop || seg.k_end < 0 ? seg.k_last_inside : seg.k_end;
     while (next_sample() <= k_hi && GridTime(next_sample()) <= r.t) {
       const double tk = GridTime(next_sample());
-      StateVector yk;
       try {
-        yk = stepper_->StateAt(tk);
+        stepper_->StateAt(tk, &yk_);
       } catch (const StepperError& e) {
         Fail(e.what());
       }
-      Emit(next_sample(), sys_.ToPlant(tk, yk));
+      Emit(next_sample(), sys_.ToPlant(tk, yk_, &xk_));
     }
     t_ = r.at_stop ? t_end : r.t;
-    x_ = sys_.ToPlant(t_, r.y);
+    x_ = sys_.ToPlant(t_, r.y, &xk_);
     for (double v : x_)
       if (!std::isfinite(v)) Fail("the state is no longer finite (the model diverged)");
     if (++steps_ > numerics_.max_steps)
@@ -368,7 +368,7 @@ class Driver {
   // for a stepper that locates no roots: bisect the step for the earliest watched crossing
   void Isolate(StepResult* r) {
     const auto& dir = Armed();
-    plant_.EvalWitnesses(sys_.ToPlant(r->t, r->y), sys_.modes, g1_);
+    plant_.EvalWitnesses(sys_.ToPlant(r->t, r->y, &xk_), sys_.modes, g1_);
     result_.stats.witness_evals += 2;
     std::vector<char> crossed = Crossed(g0_, g1_, dir);
     if (!Any(crossed)) return;
@@ -378,7 +378,7 @@ class Driver {
     while (hi - lo > numerics_.event_time_tol_s) {
       const double mid = 0.5 * (lo + hi);
       const StateVector ym = stepper_->StateAt(t0 + mid);
-      plant_.EvalWitnesses(sys_.ToPlant(t0 + mid, ym), sys_.modes, g1_);
+      plant_.EvalWitnesses(sys_.ToPlant(t0 + mid, ym, &xk_), sys_.modes, g1_);
       ++result_.stats.witness_evals;
       std::vector<char> c = Crossed(g0_, g1_, dir);
       if (Any(c)) {
@@ -509,6 +509,8 @@ class Driver {
   std::size_t n_g_ = 0;            // witnesses
   std::vector<double> g0_, g1_;    // witness values at a step's ends (bisection)
   std::vector<Direction> dir_;     // the armed directions
+  StepResult step_;                // scratch reused by every step: the stepper's result,
+  StateVector yk_, xk_;            // a sample's integrated state and its plant state
   std::deque<double> recent_;  // times of the latest events, for the chattering guard
   std::chrono::steady_clock::time_point start_;
   TrialResult result_;

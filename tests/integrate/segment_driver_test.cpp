@@ -50,16 +50,15 @@ class Midpoint : public Stepper {
     sys_ = s, t0_ = t1_ = t, y0_.assign(y.begin(), y.end()), y1_ = y0_;
   }
   void SetStopTime(double t) override { stop_ = t; }
-  StepResult Step(double t_stop) override {
+  void Step(double t_stop, StepResult* r) override {
     t0_ = t1_, y0_ = y1_;
     const double t = std::min({t0_ + h_, t_stop, stop_});
     y1_ = Advance(t - t0_);
     t1_ = t;
-    StepResult r;
-    r.t = t, r.y = y1_, r.at_stop = t >= std::min(t_stop, stop_);
-    return r;
+    *r = StepResult{};
+    r->t = t, r->y = y1_, r->at_stop = t >= std::min(t_stop, stop_);
   }
-  StateVector StateAt(double t) override { return t == t1_ ? y1_ : Advance(t - t0_); }
+  void StateAt(double t, StateVector* y) override { *y = t == t1_ ? y1_ : Advance(t - t0_); }
   void AddStats(SolverStats* s) override { s->steps += 1; }
 
  private:

@@ -53,10 +53,21 @@ class Stepper {
   // (re)start at (t, y) on system: history discarded, the witnesses armed in directions dir
   virtual void Restart(const OdeSystem* system, double t, std::span<const double> y, std::span<const Direction> dir) = 0;
   virtual void SetStopTime(double t_stop) = 0;
-  // one step toward t_stop, never past it
-  virtual StepResult Step(double t_stop) = 0;
-  // the integrated state at t inside the last step (dense output)
-  virtual StateVector StateAt(double t) = 0;
+  // one step toward t_stop, never past it, into r (its vectors' storage reused: the driver
+  // steps without allocating)
+  virtual void Step(double t_stop, StepResult* r) = 0;
+  StepResult Step(double t_stop) {
+    StepResult r;
+    Step(t_stop, &r);
+    return r;
+  }
+  // the integrated state at t inside the last step (dense output), into y
+  virtual void StateAt(double t, StateVector* y) = 0;
+  StateVector StateAt(double t) {
+    StateVector y;
+    StateAt(t, &y);
+    return y;
+  }
   // add the stepper's counters (steps, right-hand sides, witnesses, restarts) to stats
   virtual void AddStats(SolverStats* stats) = 0;
 };

@@ -244,9 +244,13 @@ class Driver {
     return std::move(result_);
   }
 
-  // a segment: its stage and held input, a restart where the equations jump, then steps
-  void RunSegment(const Segment& seg) {
+  // a segment: its stage and held input, a restart where the equations jump, then steps.
+  // With a sample limit (a stepped trial running ahead) the steps end at the first one that
+  // reaches the limit's time: one that goes past it is held (pending()) until the caller
+  // says whether its input stayed (Resume) or not (RollBack). True when the segment is done
+  bool RunSegment(const Segment& seg, long sample_limit = -1) {
     const double t_end = seg.t_end_s;
+    seg_ = seg;
     const Piece prev_piece = sys_.piece;
     const HeldInput prev_held = sys_.held;
     if (seg.stage != sys_.piece.stage && seg.t_begin_s > 0.0)
@@ -275,9 +279,40 @@ class Driver {
     // sample 0 in the settled mode; a controller's decision written into its sample
     if (seg.k_begin == 0) Emit(0, x_);
     if (input_.controller && seg.k_begin >= 0) PatchHeld(seg.k_begin, sys_.held);
-    while (!StepOnce(seg, t_end)) {
-    }
+    return StepThrough(sample_limit);
   }
+
+  // a step held past the last advance's limit: the input stayed, so it stands; take it and go
+  // on through sample_limit in the same segment. True when the segment is done
+  bool Resume(long sample_limit) {
+    pending_ = false;
+    limit_ = sample_limit;
+    const Status s = Absorb(seg_, seg_.t_end_s);
+    if (s != Status::kStep) {
+      limit_ = -1;
+      return s == Status::kDone;
+    }
+    return StepThrough(sample_limit);
+  }
+
+  // a step held past sample k, whose input then changed: it does not stand. Back to the state
+  // at k (the held step's dense output; the grid was filled through k from it), in the modes
+  // of then, and a restart there
+  void RollBack(long k) {
+    const double t = GridTime(k);
+    try {
+      stepper_->StateAt(t, &yk_);
+    } catch (const StepperError& e) {
+      Fail(e.what());
+    }
+    t_ = t;
+    x_ = sys_.ToPlant(t, yk_, &xk_);
+    pending_ = false;
+    dirty_ = true;
+    ++rollbacks_;
+  }
+  bool pending() const { return pending_; }
+  long rollbacks() const { return rollbacks_; }
 
  private:
   double GridTime(long k) const { return static_cast<double>(k) / fs_; }
@@ -315,12 +350,25 @@ class Driver {
     }
   }
 
-  // one step; true when the segment is done
-  bool StepOnce(const Segment& seg, double t_end) {
+  // what a step left: go on, the segment done, or the sample limit reached (the step
+  // held if it went past the limit's time)
+  enum class Status { kStep, kDone, kLimit };
+
+  bool StepThrough(long sample_limit) {
+    limit_ = sample_limit;
+    Status s;
+    while ((s = StepOnce(seg_, seg_.t_end_s)) == Status::kStep) {
+    }
+    limit_ = -1;
+    return s == Status::kDone;
+  }
+
+  // one step and what it left
+  Status StepOnce(const Segment& seg, double t_end) {
     // a stop time within round-off of t: a stepper would refuse it; bridge it explicitly
     if (t_end - t_ < 1e-12 * std::max(1.0, std::fabs(t_))) {
       Bridge(seg, t_end);
-      return true;
+      return Status::kDone;
     }
     if (!stepper_->LocatesRoots()) plant_.EvalWitnesses(x_, sys_.modes, g0_);
     StepResult& r = step_;
@@ -330,8 +378,16 @@ class Driver {
       Fail(e.what());
     }
     if (!stepper_->LocatesRoots()) Isolate(&r);
+    return Absorb(seg, t_end);
+  }
+
+  // the step just taken (step_): the grid filled from its dense output, its end made the
+  // state, a located switch handled; past the sample limit's time it is held instead
+  Status Absorb(const Segment& seg, double t_end) {
+    StepResult& r = step_;
     // fill the grid up to the time reached from the dense output of this step
-    const long k_hi = r.at_stop || seg.k_end < 0 ? seg.k_last_inside : seg.k_end;
+    long k_hi = r.at_stop || seg.k_end < 0 ? seg.k_last_inside : seg.k_end;
+    if (limit_ >= 0) k_hi = std::min(k_hi, limit_);
     while (next_sample() <= k_hi && GridTime(next_sample()) <= r.t) {
       const double tk = GridTime(next_sample());
       try {
@@ -340,6 +396,10 @@ class Driver {
         Fail(e.what());
       }
       Emit(next_sample(), sys_.ToPlant(tk, yk_, &xk_));
+    }
+    if (limit_ >= 0 && r.t > GridTime(limit_)) {
+      pending_ = true;
+      return Status::kLimit;
     }
     t_ = r.at_stop ? t_end : r.t;
     x_ = sys_.ToPlant(t_, r.y, &xk_);
@@ -353,17 +413,19 @@ class Driver {
       if (r.at_stop) {
         if (seg.k_end >= 0) EmitThrough(seg.k_end, x_);
         dirty_ = true;  // the new mode is not armed in the stepper yet
-        return true;
+        return Status::kDone;
       }
       Restart(t_end);
-      return false;
+      return AtLimit() ? Status::kLimit : Status::kStep;
     }
     if (r.at_stop) {
       if (seg.k_end >= 0) Emit(seg.k_end, x_);
-      return true;
+      return Status::kDone;
     }
-    return false;
+    return AtLimit() ? Status::kLimit : Status::kStep;
   }
+  // the state has reached the sample limit's time (the limit's sample is emitted)
+  bool AtLimit() const { return limit_ >= 0 && t_ >= GridTime(limit_); }
 
   // for a stepper that locates no roots: bisect the step for the earliest watched crossing
   void Isolate(StepResult* r) {
@@ -509,6 +571,10 @@ class Driver {
   std::size_t n_g_ = 0;            // witnesses
   std::vector<double> g0_, g1_;    // witness values at a step's ends (bisection)
   std::vector<Direction> dir_;     // the armed directions
+  Segment seg_{};                  // the segment being run
+  long limit_ = -1;                // the last sample of this advance (-1: none)
+  bool pending_ = false;           // step_ went past limit_'s time and waits for the caller
+  long rollbacks_ = 0;             // held steps that did not stand
   StepResult step_;                // scratch reused by every step: the stepper's result,
   StateVector yk_, xk_;            // a sample's integrated state and its plant state
   std::deque<double> recent_;  // times of the latest events, for the chattering guard
@@ -544,12 +610,16 @@ TrialResult DriveTrial(const HybridSystem& plant, const Sampling& sampling, cons
 
 // a stepped trial: the driver in its online-controller form, run a communication step at a
 // time. The trial's own stops (stage switches, disturbance edges) cut its segments as in
-// DriveTrial, and each advance cuts one more at its end sample: the input is constant over an
-// advance, so inside one the stepper never stops for it. The controller is the input its
-// caller last set; in split coordinates the reference response is extended sample by sample
+// DriveTrial. An advance whose input differs from the last one's cuts one more at its end
+// sample: the input is constant over an advance, so inside one the stepper never stops for it.
+// An advance whose input stayed runs ahead instead: no stop at its end, the step that passes
+// it held until the next advance; if that one's input stays too the step stands (the trial
+// then steps as SimulateTrial's with the input known), else the trial goes back to the end
+// sample's state and restarts there. The controller is the input its caller last set; in split
+// coordinates the reference response is extended sample by sample
 struct SteppedTrial::Impl : OnlineController {
   Impl(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics)
-      : fs(sampling.rate_Hz), u(std::max<std::size_t>(plant.input_count(), 1), 0.0) {
+      : fs(sampling.rate_Hz), u(std::max<std::size_t>(plant.input_count(), 1), 0.0), u_last(u) {
     const StepperEntry& e = Steppers().at(static_cast<std::size_t>(numerics.integrator));
     stepper = e.make(sampling, numerics);
     const SplitReference ref = plant.Reference();
@@ -581,20 +651,34 @@ struct SteppedTrial::Impl : OnlineController {
   void Advance(long k_from, long k_to) {
     if (split)
       for (long j = k_from; j < k_to; ++j) response.Append(1000.0 * u[0], 0.0);
+    const bool stayed = u == u_last;
+    u_last = u;
+    if (driver->pending()) {
+      if (!stayed) {
+        driver->RollBack(k_from);
+      } else {
+        // the held step stands: on through k_to in its segment
+        const bool done = driver->Resume(k_to);
+        cut = !done;
+        if (!done) return;
+        ++next;
+        if (segments[next - 1].k_end == k_to) return;
+      }
+    }
     while (next < segments.size()) {
       Segment seg = segments[next];
       if (cut) {  // the rest of a segment the last advance ended inside
         seg.t_begin_s = static_cast<double>(k_from) / fs;
         seg.k_begin = k_from;
       }
-      // the segment ends after this advance: cut it at k_to
+      // the segment ends after this advance: run ahead if the input stayed, else cut it at k_to
       const bool beyond = seg.k_end >= 0 ? seg.k_end > k_to : seg.k_last_inside >= k_to;
-      if (beyond) {
+      if (beyond && !stayed) {
         seg.t_end_s = static_cast<double>(k_to) / fs;
         seg.k_end = k_to;
         seg.k_last_inside = k_to - 1;
       }
-      driver->RunSegment(seg);
+      driver->RunSegment(seg, beyond && stayed ? k_to : -1);
       cut = beyond;
       if (beyond) return;
       ++next;
@@ -603,7 +687,8 @@ struct SteppedTrial::Impl : OnlineController {
   }
 
   double fs;
-  std::vector<double> u;  // the held input, kilo-units per actuator
+  std::vector<double> u;       // the held input, kilo-units per actuator
+  std::vector<double> u_last;  // the last advance's (0 before the first, as the initial hold)
   bool split = false;
   std::unique_ptr<Stepper> stepper;
   InputResponse response;
@@ -645,5 +730,6 @@ void SteppedTrial::AdvanceTo(long k) {
 
 const Trace& SteppedTrial::trace() const { return impl_->started ? impl_->driver->partial().trace : impl_->initial; }
 const std::vector<Event>& SteppedTrial::events() const { return impl_->driver->partial().events; }
+long SteppedTrial::rollbacks() const { return impl_->driver->rollbacks(); }
 
 }  // namespace gearilc

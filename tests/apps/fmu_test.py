@@ -121,16 +121,26 @@ def compare(label, r, s, tol_force):
 # difference), and tightening rtol does not lower it; the DTE's agree to ~1e-8
 # no input
 cfg = gearsim.load_config(nominal)
-compare("no input", cosim(fmu), gearsim.simulate(cfg), 1e-6)
+r_none, s_none = cosim(fmu), gearsim.simulate(cfg)
+compare("no input", r_none, s_none, 1e-6)
+# an input that stays from one step to the next lets the FMU's stepper run on past the
+# communication point: with none at all its trial is simulate's, to round-off
+dmax = float(np.max(np.abs(r_none["dte_um"] - s_none.trace["dte_um"])))
+check(f"no input: simulate's trial, to round-off ({dmax:.2g} um)", dmax < 1e-9, dmax)
 # a held input: 0.3 kN at 300 Hz. The FMU's trial is simulate's with the input decided sample by
 # sample, which stops at every sample: that differs from simulate given the whole input by 1.7e-6
 # in the force at rtol 1e-8 (tests/integrate/stepped_trial_test.cpp); at rtol 1e-9, 6e-7
 r_sine = cosim(fmu, u=sine)
 compare("held sine", r_sine, gearsim.simulate(cfg, u_kN=sine), 3e-6)
-# ... and it is simulate's trial with the input decided sample by sample (a controller, in N)
-online = gearsim.simulate(cfg, controller=lambda k, *state: 1000.0 * sine[k])
-dmax = float(np.max(np.abs(r_sine["dte_um"] - online.trace["dte_um"])))
-check(f"held sine: simulate with the input decided per sample, to round-off ({dmax:.2g} um)", dmax < 1e-9, dmax)
+# ... and an input new at every sample gives simulate's trial with the input decided sample by
+# sample (a controller, in N): a sine over the whole task, no two samples alike (the sine
+# above stays at 0 outside 0.2-1.6 s, where the FMU runs on as simulate given the input does)
+every = 0.3 * np.sin(2 * np.pi * 300.0 * t + 0.5)
+r_every = cosim(fmu, u=every)
+online = gearsim.simulate(cfg, controller=lambda k, *state: 1000.0 * every[k])
+dmax = float(np.max(np.abs(r_every["dte_um"] - online.trace["dte_um"])))
+check(f"an input new at every step: simulate with it decided per sample, to round-off ({dmax:.2g} um)",
+      dmax < 1e-9, dmax)
 tight = gearsim.load_config(nominal, **{"numerics.rtol": 1e-9})
 compare("held sine, numerics.rtol 1e-9 set through fmpy", cosim(fmu, {"numerics.rtol": 1e-9}, u=sine),
         gearsim.simulate(tight, u_kN=sine), 3e-6)

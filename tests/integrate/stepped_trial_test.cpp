@@ -111,10 +111,15 @@ class Replay : public OnlineController {
   const std::vector<double>* u_;
 };
 
-TEST_CASE("stepped a sample at a time, a trial is the online controller's, bit for bit", "[stepped_trial]") {
+TEST_CASE("stepped a sample at a time with a new input at each, a trial is the online controller's, bit for bit",
+          "[stepped_trial]") {
   const Config c = testing::Nominal();
   const auto system = MakeSystem(c);
-  const std::vector<double> u = Sine(c);
+  // a sine over the whole task, no two samples alike (an input that stays runs ahead: the
+  // next test)
+  std::vector<double> u(static_cast<std::size_t>(std::lround(c.task.horizon_s * c.sampling.rate_Hz)) + 1);
+  for (std::size_t k = 0; k < u.size(); ++k)
+    u[k] = 0.3 * std::sin(2 * M_PI * 300.0 * static_cast<double>(k) / c.sampling.rate_Hz + 0.5);
   Replay replay(&u);
   TrialInput in;
   in.controller = &replay;
@@ -125,6 +130,58 @@ TEST_CASE("stepped a sample at a time, a trial is the online controller's, bit f
   CHECK(s.trace().F_mesh_N == ref.trace.F_mesh_N);
   REQUIRE(s.events().size() == ref.events.size());
   for (std::size_t i = 0; i < ref.events.size(); ++i) CHECK(s.events()[i].t_s == ref.events[i].t_s);
+  CHECK(s.rollbacks() == 0);
+}
+
+TEST_CASE("while its input stays, a stepped trial does not stop between advances", "[stepped_trial]") {
+  const Config c = testing::Nominal();
+  const auto system = MakeSystem(c);
+  SECTION("no input: SimulateTrial's trial, bit for bit, whatever the communication step") {
+    // the steps cross the advances' ends as SimulateTrial's do; a trial that stopped at each
+    // end would take other steps (41,610 against 29,002 at one sample) and other bits
+    const TrialResult ref = SimulateTrial(*system, c.sampling, c.numerics, TrialInput{});
+    for (long every : {1L, 7L, 100L}) {
+      INFO("every " << every << " samples");
+      SteppedTrial s(*system, c.sampling, c.numerics);
+      Drive(&s, {}, every);
+      CHECK(s.trace().x_rel_m == ref.trace.x_rel_m);
+      CHECK(s.trace().F_mesh_N == ref.trace.F_mesh_N);
+      REQUIRE(s.events().size() == ref.events.size());
+      for (std::size_t i = 0; i < ref.events.size(); ++i) CHECK(s.events()[i].t_s == ref.events[i].t_s);
+      CHECK(s.rollbacks() == 0);
+    }
+  }
+  SECTION("an input held over 200 samples, set every 10: back to the advance's end at each change") {
+    const std::vector<double> u = HeldEvery(Sine(c), 200);
+    TrialInput in;
+    in.u_kN = u;
+    const TrialResult ref = SimulateTrial(*system, c.sampling, c.numerics, in);
+    SteppedTrial s(*system, c.sampling, c.numerics);
+    Drive(&s, u, 10);
+    // an advance rolls back the step held past its start when its input changed and the last
+    // advance's had stayed (the first advance's "last" is the initial 0), unless that one ended
+    // at a stage switch (0.5 and 0.8 s), where the stepper stops anyway
+    const long k_accel = std::lround(c.task.accel_end_s * c.sampling.rate_Hz);
+    const long k_brake = std::lround(c.task.brake_end_s * c.sampling.rate_Hz);
+    long expected = 0;
+    double before = 0.0, last = 0.0;
+    for (long k = 0; k < s.last_sample(); k += 10) {
+      const double v = u[static_cast<std::size_t>(k)];
+      if (v != last && last == before && k > 0 && k != k_accel && k != k_brake) ++expected;
+      before = last, last = v;
+    }
+    REQUIRE(expected > 50);  // the sine's 70 levels and its two ends, less the two switches
+    CHECK(s.rollbacks() == expected);
+    const Trace& t = s.trace();
+    REQUIRE(t.size() == ref.trace.size());
+    CHECK(MaxAbsDiff(t.x_rel_m, ref.trace.x_rel_m) < 2e-9);
+    CHECK(std::fabs(AcRms(t.x_rel_m) / AcRms(ref.trace.x_rel_m) - 1.0) < 1e-6);
+    CHECK(std::fabs(AcRms(t.F_mesh_N) / AcRms(ref.trace.F_mesh_N) - 1.0) < 3e-6);
+    CHECK(t.I_c == ref.trace.I_c);
+    CHECK(MaxAbsDiff(t.F_c_N, ref.trace.F_c_N) == 0.0);
+    for (EventKind k : {EventKind::kContactLoss, EventKind::kReengagement, EventKind::kStageSwitch})
+      CHECK(Count(s.events(), k) == Count(ref.events, k));
+  }
 }
 
 TEST_CASE("a stepped trial drives several actuators in direct coordinates", "[stepped_trial]") {

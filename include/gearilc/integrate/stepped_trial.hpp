@@ -3,7 +3,9 @@
 // advance: what a co-simulation master (an FMU's doStep) or a hardware-in-the-loop bench
 // drives. The same segment driver as SimulateTrial integrates it, with the same event
 // location, settle step and budgets; the input is held on the sampling grid as an online
-// controller's is (split coordinates for one actuator on a stepper that takes them).
+// controller's is (split coordinates for one actuator on a stepper that takes them). While the
+// input stays from one advance to the next the stepper does not stop between them: a trial
+// driven with an unchanged input steps as SimulateTrial's does.
 
 #include <memory>
 #include <span>
@@ -36,6 +38,10 @@ class SteppedTrial {
   // events located, the state at sample()
   const Trace& trace() const;
   const std::vector<Event>& events() const;
+  // advances whose input stayed run ahead: the step past their end sample is kept for the
+  // next advance, and stands if its input stays too. Steps that did not (their trial went back
+  // to the end sample and restarted there) so far:
+  long rollbacks() const;
 
  private:
   struct Impl;

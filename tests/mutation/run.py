@@ -519,7 +519,7 @@ MUTANTS = [
      "      if (!stayed) {\n        driver->RollBack(k_from);", "      if (false) {\n        driver->RollBack(k_from);",
      "[stepped_trial]"),
     ("stepped trial: never runs ahead", "src/integrate/segment_driver.cpp",
-     "driver->RunSegment(seg, beyond && stayed ? k_to : -1);", "driver->RunSegment(seg, -1);", "[stepped_trial]"),
+     "      if (beyond && !stayed) {\n", "      if (beyond) {\n", "[stepped_trial]"),
     ("stepped trial: rolled back to the held step's end", "src/integrate/segment_driver.cpp",
      "    const double t = GridTime(k);\n    try {\n      stepper_->StateAt(t, &yk_);",
      "    const double t = GridTime(k);\n    try {\n      stepper_->StateAt(step_.t, &yk_);", "[stepped_trial]"),

@@ -87,6 +87,12 @@ class InputResponse {
       return;
     }
     const std::size_t i = SampleOf(t);
+    // at rest with no force (before an input starts, or an FMU's master holding 0): the
+    // closed form's value, 0, without its exp, cos and sin
+    if (F_[i] == 0.0 && X_[i] == 0.0 && V_[i] == 0.0) {
+      *x = *v = 0.0;
+      return;
+    }
     Step(i, t - static_cast<double>(i) / fs_, x, v);
   }
   // theta_c and omega_c at time t

@@ -138,7 +138,7 @@ TEST_CASE("while its input stays, a stepped trial does not stop between advances
   const auto system = MakeSystem(c);
   SECTION("no input: SimulateTrial's trial, bit for bit, whatever the communication step") {
     // the steps cross the advances' ends as SimulateTrial's do; a trial that stopped at each
-    // end would take other steps (41,610 against 29,002 at one sample) and other bits
+    // end would take other steps and give other bits (the mutant "never runs ahead")
     const TrialResult ref = SimulateTrial(*system, c.sampling, c.numerics, TrialInput{});
     for (long every : {1L, 7L, 100L}) {
       INFO("every " << every << " samples");

@@ -127,8 +127,9 @@ compare("no input", r_none, s_none, 1e-6)
 # communication point: with none at all its trial is simulate's, to round-off
 dmax = float(np.max(np.abs(r_none["dte_um"] - s_none.trace["dte_um"])))
 check(f"no input: simulate's trial, to round-off ({dmax:.2g} um)", dmax < 1e-9, dmax)
-# a held input: 0.3 kN at 300 Hz. The FMU's trial is simulate's with the input decided sample by
-# sample, which stops at every sample: that differs from simulate given the whole input by 1.7e-6
+# a held input: 0.3 kN at 300 Hz. Where it changes at every sample the FMU's stepper stops at
+# every sample, as simulate's with the input decided sample by sample does: that differs from
+# simulate given the whole input by 1.7e-6
 # in the force at rtol 1e-8 (tests/integrate/stepped_trial_test.cpp); at rtol 1e-9, 6e-7
 r_sine = cosim(fmu, u=sine)
 compare("held sine", r_sine, gearsim.simulate(cfg, u_kN=sine), 3e-6)

@@ -110,7 +110,7 @@ class SegmentSystem : public OdeSystem {
     const Ref r = Reference(t);
     Shift(y, r, +1.0, shifted_);
     plant_.Rhs(t, shifted_, modes, piece, HeldInput{}, dx);
-    const double push = (split_->k() * r.x + split_->c() * r.v) / split_->m();
+    const double push = (r.k * r.x + split_->c() * r.v) / split_->m();
     for (const auto& [p, coef] : direction_) {
       dx[2 * p] = y[2 * p + 1];
       dx[2 * p + 1] += coef * push;
@@ -145,11 +145,11 @@ class SegmentSystem : public OdeSystem {
  private:
   // the reference at t: x_c, v_c, theta_c, omega_c (the last two 0 without a speed input)
   struct Ref {
-    double x = 0.0, v = 0.0, theta = 0.0, omega = 0.0;
+    double x = 0.0, v = 0.0, theta = 0.0, omega = 0.0, k = 0.0;  // k: the reference's stiffness
   };
   Ref Reference(double t) const {
     Ref r;
-    split_->At(t, &r.x, &r.v);
+    split_->At(t, &r.x, &r.v, &r.k);
     if (split_->has_speed()) split_->SpeedAt(t, &r.theta, &r.omega);
     return r;
   }
@@ -584,6 +584,14 @@ class Driver {
 
 }  // namespace
 
+// the split reference of a plant: its stiffness following the task where it can and the
+// numerics ask for it
+static InputResponse MakeResponse(const SplitReference& ref, const Sampling& sampling, const Numerics& numerics) {
+  if (numerics.split_follows_stiffness && !ref.along.empty())
+    return InputResponse(sampling.rate_Hz, ref.m_kg, ref.k_N_per_m, ref.c_N_s_per_m, ref.along);
+  return InputResponse(sampling.rate_Hz, ref.m_kg, ref.k_N_per_m, ref.c_N_s_per_m);
+}
+
 TrialResult DriveTrial(const HybridSystem& plant, const Sampling& sampling, const Numerics& numerics,
                        const TrialInput& input, Stepper* stepper, bool split) {
   // with the split coordinates the held input needs no stop times: only the stages do (and,
@@ -593,7 +601,7 @@ TrialResult DriveTrial(const HybridSystem& plant, const Sampling& sampling, cons
   // several actuators, or a first one without a reference oscillator: direct coordinates
   const bool use_split = split && (!input.u_kN.empty() || online) && input.more_inputs.empty() && ref.m_kg > 0.0;
   // (without a reference the response is never used: any oscillator will do)
-  InputResponse response = ref.m_kg > 0.0 ? InputResponse(sampling.rate_Hz, ref.m_kg, ref.k_N_per_m, ref.c_N_s_per_m)
+  InputResponse response = ref.m_kg > 0.0 ? MakeResponse(ref, sampling, numerics)
                                           : InputResponse(sampling.rate_Hz, 1.0, 1.0, 0.0);
   if (use_split) {
     response.Reserve(static_cast<std::size_t>(std::lround(plant.task().horizon_s * sampling.rate_Hz)) + 1);
@@ -627,7 +635,7 @@ struct SteppedTrial::Impl : OnlineController {
     // restart (as DriveTrial's online controller); several: direct coordinates
     split = e.split && numerics.zoh_split && u.size() == 1 && ref.m_kg > 0.0;
     if (split) {
-      response = InputResponse(sampling.rate_Hz, ref.m_kg, ref.k_N_per_m, ref.c_N_s_per_m);
+      response = MakeResponse(ref, sampling, numerics);
       response.Reserve(static_cast<std::size_t>(std::lround(plant.task().horizon_s * sampling.rate_Hz)) + 1);
     }
     input.controller = this;

@@ -607,6 +607,13 @@ std::vector<Key> NumericsKeys() {
                "speed-channel acceleration integrated), so a held input needs no restart per sample; "
                "false: stop and restart at every input change")
           .From("default"),
+      Bind("numerics.split_follows_stiffness", M(numerics.split_follows_stiffness))
+          .Doc("with zoh_split, the paper's pair with harmonic stiffness: x_c from a reference oscillator "
+               "whose stiffness follows the task's mesh phase (k_m + sum a_n cos(n Z_p (theta_task + "
+               "x_bias / (r_bp + r_bg)) + psi_n), by its Taylor series per sample), so a learning trial's "
+               "held input costs CVODE few more steps than the uncontrolled trial; false: the mean "
+               "stiffness k_m (the closed form; before 0.2.1)")
+          .From("A: issue 26's second target (learning trials' steps against the baseline's)"),
       Bind("numerics.rk4_step_s", M(numerics.rk4_step_s)).Unit("s").Positive().AtLeastSane(1e-10, "ten billion steps per second: the step budget runs out first")
           .Doc("fixed step of the RK4 cross-check; must divide the sampling period")
           .From("conventions: the independent implementation's 1 us step"),

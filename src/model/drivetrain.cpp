@@ -748,7 +748,14 @@ SplitReference Drivetrain::Reference() const {
   const MeshSlot& s = meshes_[static_cast<std::size_t>(controlled_)];
   double own = 0.0;  // delta'' per unit held force
   for (const auto& [i, c] : s.delta.w) own += c * s.a_pair[i];
-  if (single_) return {s.m_eq_kg, s.model.gear().mesh_stiffness_N_per_m, s.model.gear().contact_damping_N_s_per_m, {{0, 1.0}}};
+  if (single_) {
+    // the paper's pair spelled as a drivetrain: its reference, following the stiffness as the pair's
+    SplitReference r{s.m_eq_kg, s.model.gear().mesh_stiffness_N_per_m, s.model.gear().contact_damping_N_s_per_m,
+                     {{0, 1.0}}, {}};
+    r.along = StiffnessAlongTask(s.model.gear(), s.model.derived(), x_bias_m_, task_.Segments(), task_.horizon_s,
+                                 s.phase_ratio, s.phase_offset_rad);
+    return r;
+  }
   SplitReference r{1.0 / own, s.model.gear().mesh_stiffness_N_per_m, s.model.gear().contact_damping_N_s_per_m, {}};
   for (std::size_t i = 0; i < n_eta_; ++i)
     if (s.a_pair[i] != 0.0) r.direction.push_back({i, s.a_pair[i] / own});

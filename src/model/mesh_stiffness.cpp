@@ -107,6 +107,25 @@ double ModelMeanStiffness(const GearParams& g) {
   return g.mesh_stiffness_N_per_m;
 }
 
+ReferenceStiffness StiffnessAlongTask(const GearParams& g, const Derived& d, double bias_m,
+                                      const std::vector<TaskSegment>& task, double horizon_s, double ratio,
+                                      double offset_rad) {
+  ReferenceStiffness a;
+  if (g.stiffness_model != StiffnessModel::kHarmonics || g.harmonics.empty()) return a;
+  a.teeth = g.teeth_pinion;
+  a.angle_offset_rad = offset_rad + bias_m / (d.base_radius_pinion_m + d.base_radius_gear_m);
+  for (const auto& h : g.harmonics) a.terms.push_back({h.order, h.amplitude_N_per_m, h.phase_rad});
+  for (std::size_t i = 0; i < task.size(); ++i) {
+    const TaskSegment& s = task[i];
+    a.task.push_back({s.t_begin_s, ratio * s.angle0_rad, ratio * s.speed0_rad_per_s, ratio * s.accel_rad_per_s2});
+    const double t_next = i + 1 < task.size() ? task[i + 1].t_begin_s : horizon_s;
+    const double w_end = s.speed0_rad_per_s + s.accel_rad_per_s2 * (t_next - s.t_begin_s);
+    a.omega_max_rad_per_s =
+        std::max({a.omega_max_rad_per_s, std::fabs(ratio * s.speed0_rad_per_s), std::fabs(ratio * w_end)});
+  }
+  return a;
+}
+
 std::optional<std::string> CheckIsoModel(const GearParams& g) {
   const auto geometry = IsoGeometryOf(g);
   if (auto bad = geometry.Check()) return bad;

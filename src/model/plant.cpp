@@ -72,7 +72,11 @@ Impact Plant::ImpactAt(std::span<const double> x, int, Flank flank) const {
 }
 
 SplitReference Plant::Reference() const {
-  return {derived().equivalent_mass_kg, gear().mesh_stiffness_N_per_m, gear().contact_damping_N_s_per_m, {{0, 1.0}}};
+  SplitReference r{derived().equivalent_mass_kg, gear().mesh_stiffness_N_per_m, gear().contact_damping_N_s_per_m,
+                   {{0, 1.0}}, {}};
+  // the harmonic stiffness at the task's rigid angle: what the split reference may follow
+  r.along = StiffnessAlongTask(gear(), derived(), derived().x_bias_m, segments_, task_.horizon_s);
+  return r;
 }
 
 Observation Plant::Observe(double t, const State& x, const Mode& mode, double F_c_N) const {

@@ -113,3 +113,21 @@ TEST_CASE("a run holds one copy of the baseline's record: results[0]", "[learnin
   CHECK(replayed.results[0].trace.x_rel_m == alone.result.trace.x_rel_m);
   CHECK(replayed.baseline.result.trace.size() == 0);
 }
+
+TEST_CASE("a learning trial's held input costs CVODE few more steps than the uncontrolled trial", "[learning]") {
+  // issue 26's second target: the split reference follows the stiffness's mesh phase, so the
+  // input's kinks at the sample boundaries reach the integrator through ~1e-3 k_m x_c, not
+  // through the 0.12 k_m x_c the mean stiffness leaves (there, trials 7-10 took 1.32-1.58x)
+  auto worst = [](const Config& c) {
+    const LearningRun run = RunLearning(c);
+    const double base = static_cast<double>(run.results[0].stats.steps);
+    double w = 0.0;
+    for (std::size_t j = 1; j < run.results.size(); ++j)
+      w = std::max(w, static_cast<double>(run.results[j].stats.steps) / base);
+    return w;
+  };
+  Config c = testing::Nominal();
+  CHECK(worst(c) <= 1.15);
+  c.numerics.split_follows_stiffness = false;
+  CHECK(worst(c) > 1.3);
+}

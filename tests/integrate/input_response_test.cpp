@@ -38,6 +38,112 @@ TEST_CASE("x_c satisfies the reference oscillator under the held force", "[input
   CHECK(v1 == Approx(v2).margin(1e-10));
 }
 
+namespace {
+// the nominal pair's stiffness along a three-stage task (1000 rpm at 0.5 s, 200 rpm at 0.8 s)
+ReferenceStiffness Along() {
+  ReferenceStiffness a;
+  a.teeth = 25;
+  a.angle_offset_rad = 160e-6 / 0.10572;
+  a.terms = {{1, 0.0584 * 2.5e8, 0.2833}, {2, 0.0599 * 2.5e8, -0.025}};
+  const double w = 1000.0 * M_PI / 30.0, a0 = w / 0.5, a1 = (200.0 * M_PI / 30.0 - w) / 0.3;
+  a.task = {{0.0, 0.0, 0.0, a0}, {0.5, 0.5 * a0 * 0.25, w, a1}, {0.8, 0.5 * a0 * 0.25 + w * 0.3 + 0.5 * a1 * 0.09, 200.0 * M_PI / 30.0, 0.0}};
+  a.omega_max_rad_per_s = w;
+  return a;
+}
+// its stiffness at t written out (not from the series)
+double KAlong(const ReferenceStiffness& a, double t) {
+  std::size_t p = 0;
+  while (p + 1 < a.task.size() && a.task[p + 1].t_begin_s <= t) ++p;
+  const auto& q = a.task[p];
+  const double d = t - q.t_begin_s;
+  const double phi = a.teeth * (q.theta_rad + q.omega_rad_per_s * d + 0.5 * q.accel_rad_per_s2 * d * d + a.angle_offset_rad);
+  double k = 2.5e8;
+  for (const auto& term : a.terms) k += term.amplitude_N_per_m * std::cos(term.order * phi + term.phase_rad);
+  return k;
+}
+}  // namespace
+
+TEST_CASE("x_c with the stiffness along the task: its oscillator, by an independent integration",
+          "[input_response]") {
+  const double m = 11.3, k = 2.5e8, c = 4783.0, fs = 1e4;
+  const ReferenceStiffness along = Along();
+  // 0.3 kN at 300 Hz held, from 0.45 s to 0.55 s (across the first stage switch)
+  const std::size_t i0 = 4500, n = 1000;
+  std::vector<double> F(i0 + n, 0.0);
+  for (std::size_t i = i0; i < F.size(); ++i) F[i] = 300.0 * std::sin(2 * M_PI * 300.0 * i / fs) + 120.0;
+  const InputResponse r(fs, m, k, c, along);
+  REQUIRE(r.varying());
+  InputResponse whole = r;
+  for (double f : F) whole.Append(f, 0.0);
+  // classical RK4 at 1/200 of a sample on m x'' + c x' + k(t) x = F, k(t) written out
+  double x = 0.0, v = 0.0, max_dx = 0.0, max_x = 0.0, max_dv = 0.0, max_v = 0.0;
+  const int sub = 200;
+  const double h = 1.0 / fs / sub;
+  for (std::size_t i = i0; i < F.size(); ++i) {
+    const double t0 = static_cast<double>(i) / fs;
+    auto acc = [&](double t, double xx, double vv) { return (F[i] - c * vv - KAlong(along, t) * xx) / m; };
+    for (int j = 0; j < sub; ++j) {
+      const double t = t0 + j * h;
+      const double k1x = v, k1v = acc(t, x, v);
+      const double k2x = v + 0.5 * h * k1v, k2v = acc(t + 0.5 * h, x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+      const double k3x = v + 0.5 * h * k2v, k3v = acc(t + 0.5 * h, x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+      const double k4x = v + h * k3v, k4v = acc(t + h, x + h * k3x, v + h * k3v);
+      x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+      v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    }
+    double xs, vs, ks;
+    whole.At(static_cast<double>(i + 1) / fs - 1e-15, &xs, &vs, &ks);
+    max_dx = std::max(max_dx, std::fabs(xs - x)), max_x = std::max(max_x, std::fabs(x));
+    max_dv = std::max(max_dv, std::fabs(vs - v)), max_v = std::max(max_v, std::fabs(v));
+  }
+  // RK4's own error at this step is ~1e-13 of the motion; a reference at the mean stiffness
+  // is 5 % away, one a sample late 30 %
+  CHECK(max_dx < 1e-10 * max_x);
+  CHECK(max_dv < 1e-10 * max_v);
+  CHECK(max_x > 1e-7);
+  // the stiffness it reports is the stiffness along the task, inside samples and at a switch
+  for (double t : {0.4512345, 0.4999999, 0.5, 0.5000001, 0.53217}) {
+    double xs, vs, ks;
+    whole.At(t, &xs, &vs, &ks);
+    CHECK(ks == Approx(KAlong(along, t)).epsilon(1e-13));
+  }
+  // continuous across a sample boundary where the force jumps
+  double x1, v1, k1, x2, v2, k2;
+  whole.At(4701.0 / fs - 1e-13, &x1, &v1, &k1);
+  whole.At(4701.0 / fs, &x2, &v2, &k2);
+  CHECK(x1 == Approx(x2).margin(1e-15));
+  CHECK(v1 == Approx(v2).margin(1e-10));
+  // before the input starts it is at rest
+  double x0, v0, k0;
+  whole.At(0.3, &x0, &v0, &k0);
+  CHECK(x0 == 0.0);
+  CHECK(v0 == 0.0);
+}
+
+TEST_CASE("x_c with the stiffness along the task: the closed form without harmonics, the mean where its series "
+          "would not converge", "[input_response]") {
+  const double m = 11.3, k = 2.5e8, c = 4783.0;
+  std::vector<double> F(400);
+  for (std::size_t i = 0; i < F.size(); ++i) F[i] = 300.0 * std::sin(0.07 * i) + (i > 100 ? 150.0 : 0.0);
+  // harmonics of zero amplitude: the series is the closed form's oscillator
+  ReferenceStiffness flat = Along();
+  for (auto& t : flat.terms) t.amplitude_N_per_m = 0.0;
+  InputResponse series(1e4, m, k, c, flat);
+  REQUIRE(series.varying());
+  for (double f : F) series.Append(f, 0.0);
+  const InputResponse closed(F, 1e4, m, k, c);
+  for (double t : {0.001234, 0.0101, 0.02, 0.0351, 0.03999}) {
+    double xa, va, xb, vb;
+    series.At(t, &xa, &va);
+    closed.At(t, &xb, &vb);
+    CHECK(xa == Approx(xb).epsilon(1e-12).margin(1e-20));
+    CHECK(va == Approx(vb).epsilon(1e-12).margin(1e-16));
+  }
+  // at 1 kHz sampling w h = 4.7 and Z w h = 2.6: the mean, in closed form
+  const InputResponse coarse(1e3, m, k, c, Along());
+  CHECK_FALSE(coarse.varying());
+}
+
 TEST_CASE("a controlled trial: split coordinates, direct ReInit and RK4 agree", "[input_response][crosscheck]") {
   Config c = testing::Nominal();
   // a bounded input with a mesh-band component, shaped like a learned one

@@ -152,11 +152,15 @@ TEST_CASE("while its input stays, a stepped trial does not stop between advances
     }
   }
   SECTION("an input held over 200 samples, set every 10: back to the advance's end at each change") {
+    // also with steps of up to ten samples, so a held step spans samples past its advance's end
+    Numerics n = c.numerics;
+    n.max_step_s = GENERATE(1e-4, 1e-3);
+    INFO("max_step_s " << n.max_step_s);
     const std::vector<double> u = HeldEvery(Sine(c), 200);
     TrialInput in;
     in.u_kN = u;
-    const TrialResult ref = SimulateTrial(*system, c.sampling, c.numerics, in);
-    SteppedTrial s(*system, c.sampling, c.numerics);
+    const TrialResult ref = SimulateTrial(*system, c.sampling, n, in);
+    SteppedTrial s(*system, c.sampling, n);
     Drive(&s, u, 10);
     // an advance rolls back the step held past its start when its input changed and the last
     // advance's had stayed (the first advance's "last" is the initial 0), unless that one ended

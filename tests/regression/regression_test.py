@@ -63,6 +63,8 @@ FFT = ("0.2.0: the learner's low-pass is computed as a convolution with its own 
        "transforms of 40960 points, not by Bluestein over 65536-point ones (the speed issue): the "
        "input moves at round-off, that moves CVODE's step sequence, and the trials then differ "
        "at the integration error (~1e-6), not at round-off")
+SPLIT = ("0.2.1: the learning trials' split reference follows the task's mesh phase, so CVODE takes "
+         "other (fewer) steps and the trials differ at the integration error")
 ALLOWED = [
     (LEARNING, TRIALS + r"\.(.*(_um|_kN|_pct|_kN_per_s2|_rad_per_s|_over_bound|J_mid|C_u|S_RMS|S_P2P)|mean|median|q1|q3|min|max)$", 1e-4, 0.0,
      FFT),
@@ -86,6 +88,16 @@ ALLOWED = [
      0.0, 1.0, FFT + "; the grazing event of trial 4 is inside the integration error"),
     (r"^(run|norollback)$", r"trials\[4\]\.solver\.(root_returns|reinits)$", 0.0, 2.0,
      FFT + "; the grazing event of trial 4 is inside the integration error"),
+    # the split reference follows the stiffness's mesh phase (numerics.split_follows_stiffness,
+    # 0.2.1, issue 26): a learning trial takes 0.88-0.98x the baseline's CVODE steps where it
+    # took up to 1.58x, and every figure moves at the integration error. Trial 1's grazing
+    # tensile release and force recovery come and go the way trial 4's do: at rtol 3e-9, 1e-9,
+    # 3e-10 and 1e-11 both references find them, at 1e-8 the mean's does and this one does not
+    (LEARNING, TRIALS + r"\.solver\.(steps|rhs_evals|witness_evals)$", 0.5, 0.0, SPLIT),
+    (r"^(run|norollback)$", r"trials\[1\]\.(events|events_in_window)\.(tensile_release|force_recovery)$",
+     0.0, 1.0, SPLIT + "; trial 1's grazing event is inside the integration error"),
+    (r"^(run|norollback)$", r"trials\[1\]\.solver\.(root_returns|reinits)$", 0.0, 2.0,
+     SPLIT + "; trial 1's grazing event is inside the integration error"),
     # the no-rollback comparator judges safety against the last safe trial and lowers the gain
     # after an unsafe one (learning.norollback_judge_last_safe, 0.2.0): its audit counts of a
     # batch change; the rollback run and every other figure do not

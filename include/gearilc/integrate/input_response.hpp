@@ -19,16 +19,34 @@
 // The whole sequence can be given at once (a learning trial's input), or appended sample
 // by sample as an online controller decides it; between appends the reference is
 // evaluated up to the end of the last sample appended.
+//
+// The reference's stiffness may follow the task's mesh phase (ReferenceStiffness): k(t) =
+// k_m + sum a_n cos(n Z (theta_task(t) + offset) + psi_n), the pair's harmonic stiffness at the
+// task's rigid angle. The split is exact for any reference; this one leaves in z only what
+// the plant's stiffness at its own phase differs from it by (~1e-3 k_m x_c at the nominal
+// DTE, against 0.12 k_m x_c for the mean), and that is what the held input's kinks at the
+// sample boundaries reach the integrator through: with the mean, a learning trial's input
+// riding its bound took up to 1.58 times the baseline's CVODE steps. No closed form exists for
+// a varying stiffness: each sample's response is its Taylor series in the time since the
+// sample began, of degree kSeriesDegree (the terms' bound (w h)^n / n! is below 1e-19 at the
+// degree's end for w h <= 1, checked at construction; above it the mean is used), from the
+// series of the stiffness (exp of a quadratic phase by its three-term recurrence) and the
+// oscillator's own recurrence. A sample's series is computed when the integrator first
+// reaches the sample, from the state the previous one ended in; a few are remembered.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
+
+#include "gearilc/model/hybrid_system.hpp"
 
 namespace gearilc {
 
 class InputResponse {
  public:
+  static constexpr int kSeriesDegree = 20;
   InputResponse() = default;
   // an empty response, extended by Append (an online controller)
   InputResponse(double fs, double m, double k, double c) : fs_(fs) {
@@ -41,6 +59,22 @@ class InputResponse {
     c_ = 2.0 * zeta * std::sqrt(k * m);
     m_ = m;
     X_ = V_ = TH_ = W_ = {0.0};
+  }
+  // with the stiffness along the task, where its series converge (else the mean k)
+  InputResponse(double fs, double m, double k, double c, const ReferenceStiffness& along)
+      : InputResponse(fs, m, k, c) {
+    if (along.empty()) return;
+    double swing = 0.0, order = 0.0;
+    for (const auto& t : along.terms) {
+      swing += std::fabs(t.amplitude_N_per_m);
+      order = std::max(order, std::fabs(static_cast<double>(t.order)));
+    }
+    const double h = 1.0 / fs;
+    const bool converges = std::sqrt((k + swing) / m) * h <= 1.0 &&
+                           order * along.teeth * along.omega_max_rad_per_s * h <= 1.0 && k - swing > 0.0;
+    if (!converges) return;
+    along_ = along;
+    varying_ = true;
   }
   // F_N[k] acts on [k / fs, (k + 1) / fs)
   InputResponse(const std::vector<double>& F_N, double fs, double m, double k, double c)
@@ -61,39 +95,58 @@ class InputResponse {
     A_.push_back(a_rad_per_s2);
     speed_ = speed_ || a_rad_per_s2 != 0.0;
     double x, v, th, w;
+    SpeedStep(i, 1.0 / fs_, &th, &w);
+    TH_.push_back(th);
+    W_.push_back(w);
+    if (varying_) return;  // its state at the sample's end when a sample after it is reached
     Step(i, 1.0 / fs_, &x, &v);
     // a free response decays through the subnormal doubles, where every operation costs ~100x
     // (a 16 s trial spent half its time there): at rest below 1e-200 m and m/s it is zero,
     // which changes no sum with a displacement or velocity of the plant above 1e-184
     if (std::fabs(x) < kRest && std::fabs(v) < kRest) x = v = 0.0;
-    SpeedStep(i, 1.0 / fs_, &th, &w);
     X_.push_back(x);
     V_.push_back(v);
-    TH_.push_back(th);
-    W_.push_back(w);
   }
 
   bool empty() const { return F_.empty(); }
   std::size_t samples() const { return F_.size(); }
   bool has_speed() const { return speed_; }  // a speed-channel acceleration was ever held
-  double k() const { return k_; }
+  double k() const { return k_; }  // the mean stiffness
+  bool varying() const { return varying_; }  // the stiffness follows the task
   double c() const { return c_; }
   double m() const { return m_; }
 
   // x_c and v_c at time t
   void At(double t, double* x, double* v) const {
+    double k;
+    At(t, x, v, &k);
+  }
+  // ... and the reference's stiffness there (the mean unless it follows the task)
+  void At(double t, double* x, double* v, double* k) const {
+    *k = k_;
     if (F_.empty()) {
       *x = *v = 0.0;
       return;
     }
     const std::size_t i = SampleOf(t);
+    const double tau = t - static_cast<double>(i) / fs_;
+    if (varying_) {
+      Reach(i);
+      // at rest with no force: 0, and the stiffness does not matter (it multiplies x_c)
+      if (F_[i] == 0.0 && X_[i] == 0.0 && V_[i] == 0.0) {
+        *x = *v = 0.0;
+        return;
+      }
+      SeriesOf(i).Eval(tau, x, v, k);
+      return;
+    }
     // at rest with no force (before an input starts, or an FMU's master holding 0): the
     // closed form's value, 0, without its exp, cos and sin
     if (F_[i] == 0.0 && X_[i] == 0.0 && V_[i] == 0.0) {
       *x = *v = 0.0;
       return;
     }
-    Step(i, t - static_cast<double>(i) / fs_, x, v);
+    Step(i, tau, x, v);
   }
   // theta_c and omega_c at time t
   void SpeedAt(double t, double* theta, double* omega) const {
@@ -147,12 +200,88 @@ class InputResponse {
     *theta = TH_[i] + W_[i] * tau + 0.5 * A_[i] * tau * tau;
   }
 
+  // one sample's response as a series in tau: x(tau) = sum x_j tau^j, k(tau) = sum k_j tau^j
+  struct Series {
+    std::size_t sample = std::numeric_limits<std::size_t>::max();
+    std::array<double, kSeriesDegree + 1> x{}, k{};
+    void Eval(double tau, double* xo, double* vo, double* ko) const {
+      double xs = x[kSeriesDegree], vs = kSeriesDegree * x[kSeriesDegree], ks = k[kSeriesDegree];
+      for (int j = kSeriesDegree - 1; j >= 0; --j) {
+        xs = xs * tau + x[static_cast<std::size_t>(j)];
+        ks = ks * tau + k[static_cast<std::size_t>(j)];
+        if (j >= 1) vs = vs * tau + j * x[static_cast<std::size_t>(j)];
+      }
+      *xo = xs, *vo = vs, *ko = ks;
+    }
+  };
+
+  // the sample-start states known through sample i (each from the one before's series)
+  void Reach(std::size_t i) const {
+    while (X_.size() <= i) {
+      const std::size_t j = X_.size() - 1;
+      double x, v, k;
+      SeriesOf(j).Eval(1.0 / fs_, &x, &v, &k);
+      if (std::fabs(x) < kRest && std::fabs(v) < kRest) x = v = 0.0;
+      X_.push_back(x);
+      V_.push_back(v);
+    }
+  }
+
+  // sample i's series (its start state known), remembered in a small ring
+  const Series& SeriesOf(std::size_t i) const {
+    Series& s = ring_[i % ring_.size()];
+    if (s.sample == i) return s;
+    s.sample = i;
+    // the task's phase over the sample: p0 + p1 tau + p2 tau^2
+    const double t_i = static_cast<double>(i) / fs_;
+    std::size_t piece = 0;
+    while (piece + 1 < along_.task.size() && along_.task[piece + 1].t_begin_s <= t_i) ++piece;
+    const auto& q = along_.task[piece];
+    const double d = t_i - q.t_begin_s;
+    const double Z = along_.teeth;
+    const double p0 = Z * (q.theta_rad + q.omega_rad_per_s * d + 0.5 * q.accel_rad_per_s2 * d * d + along_.angle_offset_rad);
+    const double p1 = Z * (q.omega_rad_per_s + q.accel_rad_per_s2 * d), p2 = Z * 0.5 * q.accel_rad_per_s2;
+    s.k.fill(0.0);
+    s.k[0] = k_;
+    for (const auto& term : along_.terms) {
+      // A cos(n phi + psi) = Re(A e^{i (n p0 + psi)} E(tau)), E = exp(i n (p1 tau + p2 tau^2)):
+      // (j + 1) e_{j+1} = i n (p1 e_j + 2 p2 e_{j-1}), e_0 = 1
+      const double n = term.order, A = term.amplitude_N_per_m;
+      const double c0 = std::cos(n * p0 + term.phase_rad), s0 = std::sin(n * p0 + term.phase_rad);
+      double er = 1.0, ei = 0.0, pr = 0.0, pi = 0.0;
+      s.k[0] += A * c0;
+      for (int j = 0; j < kSeriesDegree; ++j) {
+        const double wr = p1 * er + 2.0 * p2 * pr, wi = p1 * ei + 2.0 * p2 * pi;
+        const double f = n / (j + 1);
+        pr = er, pi = ei;
+        er = -f * wi, ei = f * wr;
+        s.k[static_cast<std::size_t>(j + 1)] += A * (c0 * er - s0 * ei);
+      }
+    }
+    // m x'' + c x' + k(tau) x = F: (j + 2)(j + 1) m x_{j+2} = F [j = 0] - c (j + 1) x_{j+1} - sum k_l x_{j-l}
+    s.x[0] = X_[i];
+    s.x[1] = V_[i];
+    for (int j = 0; j + 2 <= kSeriesDegree; ++j) {
+      double conv = 0.0;
+      for (int l = 0; l <= j; ++l) conv += s.k[static_cast<std::size_t>(l)] * s.x[static_cast<std::size_t>(j - l)];
+      const double rhs = (j == 0 ? F_[i] : 0.0) - c_ * (j + 1) * s.x[static_cast<std::size_t>(j + 1)] - conv;
+      s.x[static_cast<std::size_t>(j + 2)] = rhs / (m_ * (j + 2) * (j + 1));
+    }
+    return s;
+  }
+
   static constexpr double kRest = 1e-200;
   double fs_ = 1.0, wn_ = 0, sigma_ = 0, wd_ = 1, k_ = 1, c_ = 0, m_ = 1;
   bool speed_ = false;
   mutable double memo_tau_ = std::numeric_limits<double>::quiet_NaN(), memo_e_ = 1, memo_co_ = 1, memo_si_ = 0;
   std::vector<double> F_, A_;           // held force and acceleration per sample
-  std::vector<double> X_, V_, TH_, W_;  // the reference's state at each sample start
+  // the reference's state at each sample start (following the task: known as far as reached)
+  mutable std::vector<double> X_, V_;
+  std::vector<double> TH_, W_;
+  // the stiffness along the task
+  bool varying_ = false;
+  ReferenceStiffness along_;
+  mutable std::array<Series, 4> ring_;
 };
 
 }  // namespace gearilc

@@ -125,6 +125,25 @@ enum class CoordinateKind : int {
   kTwist = 2,   // rad and rad/s: atol_twist, atol_twist_rate (a shaft's twist: small, like a deflection)
 };
 
+// k(t) of a split reference oscillator along the task (input_response.hpp; empty terms: the
+// mean alone)
+struct ReferenceStiffness {
+  struct Term {
+    int order = 1;
+    double amplitude_N_per_m = 0.0, phase_rad = 0.0;
+  };
+  // the task's rigid angle, piecewise quadratic: from t_begin_s, theta + omega d + accel d^2 / 2
+  struct Piece {
+    double t_begin_s = 0.0, theta_rad = 0.0, omega_rad_per_s = 0.0, accel_rad_per_s2 = 0.0;
+  };
+  double teeth = 0.0;             // Z: the phase is Z (theta + offset)
+  double angle_offset_rad = 0.0;  // the bias's share of the phase, x_bias / (r_bp + r_bg)
+  double omega_max_rad_per_s = 0.0;  // |theta_task'| over the task (the series' check)
+  std::vector<Term> terms;
+  std::vector<Piece> task;
+  bool empty() const { return terms.empty() || task.empty(); }
+};
+
 // the linear reference the held line-of-action force is split off with (input_response.hpp):
 // the oscillator m x'' + c x' + k x = F of the controlled mesh, and the direction of the
 // state the held force moves (x = z + direction x_c in positions, v_c in velocities); for
@@ -133,6 +152,8 @@ enum class CoordinateKind : int {
 struct SplitReference {
   double m_kg = 0.0, k_N_per_m = 0.0, c_N_s_per_m = 0.0;
   std::vector<std::pair<std::size_t, double>> direction;  // (pair index, coefficient), nonzero only
+  // the mesh's stiffness along the task, for a reference that follows it (empty: the mean)
+  ReferenceStiffness along;
 };
 
 // what the driver logs at a located switch of one mesh: the approach velocity on the flank

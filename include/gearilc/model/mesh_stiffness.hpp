@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "gearilc/model/hybrid_system.hpp"
 #include "gearilc/model/iso6336.hpp"
 #include "gearilc/model/params.hpp"
 #include "gearilc/model/periodic_curve.hpp"
@@ -43,6 +44,13 @@ class MeshStiffness {
 // the period mean k_m of the gear's stiffness model: stiffness.mean_N_per_m for the harmonics,
 // the table's exact mean, ISO 6336's c_gamma_alpha b
 double ModelMeanStiffness(const GearParams& gear);
+
+// the harmonic stiffness (Eq. 6) along the task's rigid motion, for a split reference that
+// follows it: its phase Z_p (ratio theta_task + offset_rad + bias_m / (r_bp + r_bg)) (Eq. 5 at
+// the deflection bias_m); empty for a table or ISO 6336 stiffness or no harmonics
+ReferenceStiffness StiffnessAlongTask(const GearParams& gear, const Derived& derived, double bias_m,
+                                      const std::vector<TaskSegment>& task, double horizon_s, double ratio = 1.0,
+                                      double offset_rad = 0.0);
 // the ISO 6336 inputs: within the formulas' validity, a contact ratio in (1, 2), the ramps
 // fitting their zones; a sentence, or nullopt
 std::optional<std::string> CheckIsoModel(const GearParams& gear);

@@ -211,6 +211,8 @@ struct Numerics {
   double max_step_s = 1.0e-4;           // one sample: a step never spans two unseen switches
   bool zoh_split = true;                // CVODE integrates x_rel - x_c (input_response.hpp): no
                                         // restart at each input sample; false: stop and ReInit there
+  bool split_follows_stiffness = true;  // the pair's x_c from an oscillator whose stiffness follows
+                                        // the task's mesh phase; false: the mean stiffness
   long max_steps = 5000000;             // CVODE step budget for one trial
   double rk4_step_s = 1.0e-6;           // fixed step of the cross-check integrator
   double event_time_tol_s = 1.0e-13;    // bisection tolerance of the RK4 event location

@@ -28,8 +28,9 @@
 // sample boundaries reach the integrator through: with the mean, a learning trial's input
 // riding its bound took up to 1.58 times the baseline's CVODE steps. No closed form exists for
 // a varying stiffness: each sample's response is its Taylor series in the time since the
-// sample began, of degree kSeriesDegree (the terms' bound (w h)^n / n! is below 1e-19 at the
-// degree's end for w h <= 1, checked at construction; above it the mean is used), from the
+// sample began, of the lowest degree (at most kSeriesDegree) whose first term left out,
+// (w h)^(n+1) / (n+1)!, is below 1e-18 (w h <= 1 is checked at construction; above it the
+// mean is used), from the
 // series of the stiffness (exp of a quadratic phase by its three-term recurrence) and the
 // oscillator's own recurrence. A sample's series is computed when the integrator first
 // reaches the sample, from the state the previous one ended in; a few are remembered.
@@ -70,9 +71,17 @@ class InputResponse {
       order = std::max(order, std::fabs(static_cast<double>(t.order)));
     }
     const double h = 1.0 / fs;
-    const bool converges = std::sqrt((k + swing) / m) * h <= 1.0 &&
-                           order * along.teeth * along.omega_max_rad_per_s * h <= 1.0 && k - swing > 0.0;
-    if (!converges) return;
+    // the series' ratio over a sample: the oscillator's w h and the stiffness's n Z omega h
+    const double ratio = std::max(std::sqrt((k + swing) / m) * h, order * along.teeth * along.omega_max_rad_per_s * h);
+    if (!(ratio <= 1.0) || !(k - swing > 0.0)) return;
+    // the lowest degree from 4 (the held force enters at 2) whose first term left out,
+    // ratio^(n+1) / (n+1)! of the motion's scale (F / k from rest), is below 1e-18
+    degree_ = 4;
+    double term = std::pow(ratio, 5) / 120.0;
+    while (term > 1e-18 && degree_ < kSeriesDegree) {
+      ++degree_;
+      term *= ratio / (degree_ + 1);
+    }
     along_ = along;
     varying_ = true;
   }
@@ -94,6 +103,7 @@ class InputResponse {
     F_.push_back(F_N);
     A_.push_back(a_rad_per_s2);
     speed_ = speed_ || a_rad_per_s2 != 0.0;
+    at_t_ = std::numeric_limits<double>::quiet_NaN();  // a time past the last sample now reads this one
     double x, v, th, w;
     SpeedStep(i, 1.0 / fs_, &th, &w);
     TH_.push_back(th);
@@ -131,13 +141,19 @@ class InputResponse {
     const std::size_t i = SampleOf(t);
     const double tau = t - static_cast<double>(i) / fs_;
     if (varying_) {
+      // CVODE asks for one time several times a step (the corrector's iterates, the witnesses)
+      if (t == at_t_) {
+        *x = at_x_, *v = at_v_, *k = at_k_;
+        return;
+      }
       Reach(i);
       // at rest with no force: 0, and the stiffness does not matter (it multiplies x_c)
       if (F_[i] == 0.0 && X_[i] == 0.0 && V_[i] == 0.0) {
         *x = *v = 0.0;
-        return;
+      } else {
+        SeriesOf(i).Eval(tau, x, v, k);
       }
-      SeriesOf(i).Eval(tau, x, v, k);
+      at_t_ = t, at_x_ = *x, at_v_ = *v, at_k_ = *k;
       return;
     }
     // at rest with no force (before an input starts, or an FMU's master holding 0): the
@@ -203,15 +219,17 @@ class InputResponse {
   // one sample's response as a series in tau: x(tau) = sum x_j tau^j, k(tau) = sum k_j tau^j
   struct Series {
     std::size_t sample = std::numeric_limits<std::size_t>::max();
+    int degree = kSeriesDegree;
     std::array<double, kSeriesDegree + 1> x{}, k{};
     void Eval(double tau, double* xo, double* vo, double* ko) const {
-      double xs = x[kSeriesDegree], vs = kSeriesDegree * x[kSeriesDegree], ks = k[kSeriesDegree];
-      for (int j = kSeriesDegree - 1; j >= 0; --j) {
-        xs = xs * tau + x[static_cast<std::size_t>(j)];
-        ks = ks * tau + k[static_cast<std::size_t>(j)];
-        if (j >= 1) vs = vs * tau + j * x[static_cast<std::size_t>(j)];
+      const auto n = static_cast<std::size_t>(degree);
+      double xs = x[n], vs = degree * x[n], ks = k[n];
+      for (std::size_t j = n - 1; j >= 1; --j) {
+        xs = xs * tau + x[j];
+        ks = ks * tau + k[j];
+        vs = vs * tau + static_cast<double>(j) * x[j];
       }
-      *xo = xs, *vo = vs, *ko = ks;
+      *xo = xs * tau + x[0], *vo = vs, *ko = ks * tau + k[0];
     }
   };
 
@@ -232,6 +250,7 @@ class InputResponse {
     Series& s = ring_[i % ring_.size()];
     if (s.sample == i) return s;
     s.sample = i;
+    s.degree = degree_;
     // the task's phase over the sample: p0 + p1 tau + p2 tau^2
     const double t_i = static_cast<double>(i) / fs_;
     std::size_t piece = 0;
@@ -241,27 +260,40 @@ class InputResponse {
     const double Z = along_.teeth;
     const double p0 = Z * (q.theta_rad + q.omega_rad_per_s * d + 0.5 * q.accel_rad_per_s2 * d * d + along_.angle_offset_rad);
     const double p1 = Z * (q.omega_rad_per_s + q.accel_rad_per_s2 * d), p2 = Z * 0.5 * q.accel_rad_per_s2;
+    // E(tau) = exp(i n (p1 tau + p2 tau^2)) per term: (j + 1) e_{j+1} = i n (p1 e_j + 2 p2 e_{j-1}),
+    // e_0 = 1; the same for every sample at one speed and acceleration (a constant-speed stage)
+    if (!(p1 == e_p1_ && p2 == e_p2_)) {
+      e_p1_ = p1, e_p2_ = p2;
+      e_.resize(along_.terms.size());
+      for (std::size_t h = 0; h < along_.terms.size(); ++h) {
+        auto& e = e_[h];
+        const double n = along_.terms[h].order;
+        e.fill(0.0);
+        e[0] = 1.0;  // (re, im) pairs
+        for (int j = 0; j < degree_; ++j) {
+          const auto J = static_cast<std::size_t>(j);
+          const double pr = j > 0 ? e[2 * J - 2] : 0.0, pi = j > 0 ? e[2 * J - 1] : 0.0;
+          const double wr = p1 * e[2 * J] + 2.0 * p2 * pr, wi = p1 * e[2 * J + 1] + 2.0 * p2 * pi;
+          const double f = n / (j + 1);
+          e[2 * J + 2] = -f * wi;
+          e[2 * J + 3] = f * wr;
+        }
+      }
+    }
+    // A cos(n phi + psi) = Re(A e^{i (n p0 + psi)} E(tau))
     s.k.fill(0.0);
     s.k[0] = k_;
-    for (const auto& term : along_.terms) {
-      // A cos(n phi + psi) = Re(A e^{i (n p0 + psi)} E(tau)), E = exp(i n (p1 tau + p2 tau^2)):
-      // (j + 1) e_{j+1} = i n (p1 e_j + 2 p2 e_{j-1}), e_0 = 1
-      const double n = term.order, A = term.amplitude_N_per_m;
-      const double c0 = std::cos(n * p0 + term.phase_rad), s0 = std::sin(n * p0 + term.phase_rad);
-      double er = 1.0, ei = 0.0, pr = 0.0, pi = 0.0;
-      s.k[0] += A * c0;
-      for (int j = 0; j < kSeriesDegree; ++j) {
-        const double wr = p1 * er + 2.0 * p2 * pr, wi = p1 * ei + 2.0 * p2 * pi;
-        const double f = n / (j + 1);
-        pr = er, pi = ei;
-        er = -f * wi, ei = f * wr;
-        s.k[static_cast<std::size_t>(j + 1)] += A * (c0 * er - s0 * ei);
-      }
+    for (std::size_t h = 0; h < along_.terms.size(); ++h) {
+      const auto& term = along_.terms[h];
+      const auto& e = e_[h];
+      const double arg = term.order * p0 + term.phase_rad;
+      const double ac = term.amplitude_N_per_m * std::cos(arg), as = term.amplitude_N_per_m * std::sin(arg);
+      for (std::size_t j = 0; j <= static_cast<std::size_t>(degree_); ++j) s.k[j] += ac * e[2 * j] - as * e[2 * j + 1];
     }
     // m x'' + c x' + k(tau) x = F: (j + 2)(j + 1) m x_{j+2} = F [j = 0] - c (j + 1) x_{j+1} - sum k_l x_{j-l}
     s.x[0] = X_[i];
     s.x[1] = V_[i];
-    for (int j = 0; j + 2 <= kSeriesDegree; ++j) {
+    for (int j = 0; j + 2 <= degree_; ++j) {
       double conv = 0.0;
       for (int l = 0; l <= j; ++l) conv += s.k[static_cast<std::size_t>(l)] * s.x[static_cast<std::size_t>(j - l)];
       const double rhs = (j == 0 ? F_[i] : 0.0) - c_ * (j + 1) * s.x[static_cast<std::size_t>(j + 1)] - conv;
@@ -280,8 +312,13 @@ class InputResponse {
   std::vector<double> TH_, W_;
   // the stiffness along the task
   bool varying_ = false;
+  int degree_ = kSeriesDegree;  // the series' degree for this sampling period
   ReferenceStiffness along_;
   mutable std::array<Series, 4> ring_;
+  mutable double at_t_ = std::numeric_limits<double>::quiet_NaN(), at_x_ = 0.0, at_v_ = 0.0, at_k_ = 0.0;
+  // the terms' E series at the speed and acceleration they were last computed for
+  mutable std::vector<std::array<double, 2 * (kSeriesDegree + 1)>> e_;
+  mutable double e_p1_ = std::numeric_limits<double>::quiet_NaN(), e_p2_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace gearilc

@@ -90,14 +90,14 @@ ALLOWED = [
      FFT + "; the grazing event of trial 4 is inside the integration error"),
     # the split reference follows the stiffness's mesh phase (numerics.split_follows_stiffness,
     # 0.2.1, issue 26): a learning trial takes 0.88-0.98x the baseline's CVODE steps where it
-    # took up to 1.58x, and every figure moves at the integration error. Trial 1's grazing
-    # tensile release and force recovery come and go the way trial 4's do: at rtol 3e-9, 1e-9,
-    # 3e-10 and 1e-11 both references find them, at 1e-8 the mean's does and this one does not
+    # took up to 1.58x, and every figure moves at the integration error. Trials 1's and 7's
+    # grazing tensile release and force recovery come and go the way trial 4's do: at rtol
+    # 1e-11 both references give trial 1 24 and 1, trial 7 5 and 1; at 1e-8 either may miss one
     (LEARNING, TRIALS + r"\.solver\.(steps|rhs_evals|witness_evals)$", 0.5, 0.0, SPLIT),
-    (r"^(run|norollback)$", r"trials\[1\]\.(events|events_in_window)\.(tensile_release|force_recovery)$",
-     0.0, 1.0, SPLIT + "; trial 1's grazing event is inside the integration error"),
-    (r"^(run|norollback)$", r"trials\[1\]\.solver\.(root_returns|reinits)$", 0.0, 2.0,
-     SPLIT + "; trial 1's grazing event is inside the integration error"),
+    (r"^(run|norollback)$", r"trials\[[17]\]\.(events|events_in_window)\.(tensile_release|force_recovery)$",
+     0.0, 1.0, SPLIT + "; trial 1's and 7's grazing events are inside the integration error"),
+    (r"^(run|norollback)$", r"trials\[[17]\]\.solver\.(root_returns|reinits)$", 0.0, 2.0,
+     SPLIT + "; trial 1's and 7's grazing events are inside the integration error"),
     # the no-rollback comparator judges safety against the last safe trial and lowers the gain
     # after an unsafe one (learning.norollback_judge_last_safe, 0.2.0): its audit counts of a
     # batch change; the rollback run and every other figure do not

@@ -612,7 +612,7 @@ std::vector<Key> NumericsKeys() {
                "whose stiffness follows the task's mesh phase (k_m + sum a_n cos(n Z_p (theta_task + "
                "x_bias / (r_bp + r_bg)) + psi_n), by its Taylor series per sample), so a learning trial's "
                "held input costs CVODE few more steps than the uncontrolled trial; false: the mean "
-               "stiffness k_m (the closed form; before 0.2.1)")
+               "stiffness k_m (the closed form, as before this key)")
           .From("A: issue 26's second target (learning trials' steps against the baseline's)"),
       Bind("numerics.rk4_step_s", M(numerics.rk4_step_s)).Unit("s").Positive().AtLeastSane(1e-10, "ten billion steps per second: the step budget runs out first")
           .Doc("fixed step of the RK4 cross-check; must divide the sampling period")

@@ -63,7 +63,7 @@ FFT = ("0.2.0: the learner's low-pass is computed as a convolution with its own 
        "transforms of 40960 points, not by Bluestein over 65536-point ones (the speed issue): the "
        "input moves at round-off, that moves CVODE's step sequence, and the trials then differ "
        "at the integration error (~1e-6), not at round-off")
-SPLIT = ("0.2.1: the learning trials' split reference follows the task's mesh phase, so CVODE takes "
+SPLIT = ("0.2.0: the learning trials' split reference follows the task's mesh phase, so CVODE takes "
          "other (fewer) steps and the trials differ at the integration error")
 ALLOWED = [
     (LEARNING, TRIALS + r"\.(.*(_um|_kN|_pct|_kN_per_s2|_rad_per_s|_over_bound|J_mid|C_u|S_RMS|S_P2P)|mean|median|q1|q3|min|max)$", 1e-4, 0.0,
@@ -89,7 +89,7 @@ ALLOWED = [
     (r"^(run|norollback)$", r"trials\[4\]\.solver\.(root_returns|reinits)$", 0.0, 2.0,
      FFT + "; the grazing event of trial 4 is inside the integration error"),
     # the split reference follows the stiffness's mesh phase (numerics.split_follows_stiffness,
-    # 0.2.1, issue 26): a learning trial takes 0.88-0.98x the baseline's CVODE steps where it
+    # 0.2.0, issue 26): a learning trial takes 0.88-0.98x the baseline's CVODE steps where it
     # took up to 1.58x, and every figure moves at the integration error. Trials 1's and 7's
     # grazing tensile release and force recovery come and go the way trial 4's do: at rtol
     # 1e-11 both references give trial 1 24 and 1, trial 7 5 and 1; at 1e-8 either may miss one

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "gearilc/experiments/trial.hpp"
+#include "gearilc/integrate/input_response.hpp"
 #include "gearilc/model/iso6336.hpp"
 #include "gearilc/model/mesh.hpp"
 #include "gearilc/model/mesh_stiffness.hpp"
@@ -73,4 +75,29 @@ TEST_CASE("the iso6336 model's mean is c_gamma_alpha b and its shape the two-zon
   g.iso.face_width_m = 2e-3;  // 1.1 kN/mm: no small-load correction either way
   g.teeth_pinion = 12;        // undercut: outside the formulas
   CHECK(CheckIsoModel(g));
+}
+
+TEST_CASE("the stiffness along the task is Eq. 6 at the task's rigid angle and the bias's deflection",
+          "[mesh_stiffness][input_response]") {
+  const Config c = testing::Nominal();
+  const Plant plant = MakePlant(c);
+  const SplitReference ref = plant.Reference();
+  REQUIRE_FALSE(ref.along.empty());
+  // the reference's k(t), read through the response it drives (a force held throughout)
+  InputResponse r(c.sampling.rate_Hz, ref.m_kg, ref.k_N_per_m, ref.c_N_s_per_m, ref.along);
+  REQUIRE(r.varying());
+  const long n = std::lround(c.task.horizon_s * c.sampling.rate_Hz);
+  for (long k = 0; k < n; ++k) r.Append(100.0, 0.0);
+  const GearParams& g = c.gear;
+  const Derived d = ComputeDerived(g);
+  for (double t : {0.01234, 0.25, 0.4999, 0.5, 0.6543, 0.8, 1.23456, 1.9999}) {
+    double x, v, k;
+    r.At(t, &x, &v, &k);
+    const double expected = mesh::RawStiffness(g, mesh::StiffnessPhase(g, d, c.task.AngleAt(t), d.x_bias_m));
+    CHECK(k == Approx(expected).epsilon(1e-12));
+  }
+  // a table stiffness has no harmonics to follow: the mean
+  Config tc = c;
+  tc.gear.harmonics.clear();
+  CHECK(MakePlant(tc).Reference().along.empty());
 }

@@ -51,14 +51,33 @@ struct Pair {
 };
 
 double Num(const YAML::Node& root, const char* section, const char* key) {
-  const YAML::Node n = root[section][key];
-  if (!n) throw std::runtime_error(std::string(section) + "." + key + " is missing");
-  return n.as<double>();
+  const YAML::Node sec = root[section];
+  if (!sec || !sec[key]) throw std::runtime_error(std::string(section) + "." + key + " is missing");
+  return sec[key].as<double>();
 }
 
 Pair Read(const std::string& path) {
   const YAML::Node y = YAML::LoadFile(path);
   if (y["drivetrain"]) throw std::runtime_error(path + ": a drivetrain; this program is the paper's pair");
+  // what it writes out: the nominal model alone; anything else would be another plant
+  auto refuse_unless = [&](const char* section, const char* key, const char* value) {
+    const YAML::Node sec = y[section];
+    if (!sec || !sec[key]) return;
+    if (sec[key].as<std::string>() != value)
+      throw std::runtime_error(std::string(section) + "." + key + " is not " + value + "; this program writes out only that");
+  };
+  refuse_unless("contact", "law", "unilateral");
+  refuse_unless("stiffness", "model", "harmonics");
+  refuse_unless("task", "profile", "three_stage");
+  refuse_unless("numerics", "integrator", "cvode");
+  refuse_unless("numerics", "method", "adams");
+  const YAML::Node te = y["transmission_error"];
+  for (const char* key : {"harmonics", "long_period", "table_file"})
+    if (te && te[key] && (te[key].IsScalar() || te[key].size() > 0))
+      throw std::runtime_error(std::string("transmission_error.") + key + " is given; this program has the order-1 TE alone");
+  if (y["load"] && y["load"]["disturbance"]) throw std::runtime_error("load.disturbance is given; this program has none");
+  if (y["terms"]) throw std::runtime_error("terms is given; this program has every term of the model");
+  if (y["control"]) throw std::runtime_error("control is given; this program's trial is uncontrolled");
   Pair p{};
   const double deg = kPi / 180.0, rpm = 2.0 * kPi / 60.0;
   const double module_m = Num(y, "gear", "module_mm") * 1e-3, alpha = Num(y, "gear", "pressure_angle_deg") * deg;
@@ -80,6 +99,7 @@ Pair Read(const std::string& path) {
     throw std::runtime_error("the stiffness can reach its floor; this program leaves the floor out");
   p.e_a_m = Num(y, "transmission_error", "amplitude_um") * 1e-6;
   p.b_m = Num(y, "contact", "half_backlash_um") * 1e-6;
+  if (!(p.b_m > 0.0)) throw std::runtime_error("contact.half_backlash_um is not positive; this program needs a dead zone");
   p.c_N_s_per_m = Num(y, "contact", "damping_N_s_per_m");
   p.F_static_N = Num(y, "load", "static_N");
   p.C_v = Num(y, "load", "speed_linear_N_s_per_rad");

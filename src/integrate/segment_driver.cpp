@@ -686,7 +686,8 @@ struct SteppedTrial::Impl : OnlineController {
         seg.k_end = k_to;
         seg.k_last_inside = k_to - 1;
       }
-      driver->RunSegment(seg, beyond && stayed ? k_to : -1);
+      const bool done = driver->RunSegment(seg, beyond && stayed ? k_to : -1);
+      if (beyond && stayed && done) throw std::logic_error("a stepped trial ran past its advance's end");
       cut = beyond;
       if (beyond) return;
       ++next;

@@ -144,6 +144,41 @@ TEST_CASE("x_c with the stiffness along the task: the closed form without harmon
   CHECK_FALSE(coarse.varying());
 }
 
+TEST_CASE("x_c along the task past the last sample: its force held on, given up when another comes",
+          "[input_response]") {
+  // what a step that runs ahead of an online input reads: the last force held sample by
+  // sample, bit for bit what appending it again gives; a different force appended then
+  // replaces those samples (and the time last asked for is asked again)
+  const double m = 11.3, k = 2.5e8, c = 4783.0, fs = 1e4;
+  std::vector<double> F(5100);
+  for (std::size_t i = 0; i < F.size(); ++i) F[i] = 300.0 * std::sin(0.07 * i) + 50.0;
+  auto make = [&](std::size_t n) {
+    InputResponse r(fs, m, k, c, Along());
+    for (std::size_t i = 0; i < n; ++i) r.Append(F[i], 0.0);
+    return r;
+  };
+  InputResponse online = make(5000);
+  const double t = (5000 + 2.5) / fs;  // two samples and a half past the last one
+  double x, v, kk;
+  online.At(t, &x, &v, &kk);
+  InputResponse held = make(5000);
+  for (int j = 0; j < 3; ++j) held.Append(F[4999], 0.0);
+  double xh, vh, kh;
+  held.At(t, &xh, &vh, &kh);
+  CHECK(x == xh);
+  CHECK(v == vh);
+  CHECK(kk == kh);
+  // another force on sample 5000: the held-on samples go
+  online.Append(F[5000], 0.0);
+  online.At(t, &x, &v, &kk);
+  const InputResponse fresh = make(5001);
+  double xf, vf, kf;
+  fresh.At(t, &xf, &vf, &kf);
+  CHECK(x == xf);
+  CHECK(v == vf);
+  CHECK(std::fabs(x - xh) > 1e-12 * std::fabs(xh));  // and they did differ
+}
+
 TEST_CASE("a controlled trial: split coordinates, direct ReInit and RK4 agree", "[input_response][crosscheck]") {
   Config c = testing::Nominal();
   // a bounded input with a mesh-band component, shaped like a learned one

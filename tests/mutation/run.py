@@ -541,6 +541,8 @@ MUTANTS = [
     ("reference: a remembered time kept past an append", "include/gearilc/integrate/input_response.hpp",
      "    at_t_ = std::numeric_limits<double>::quiet_NaN();  // a time past the last sample now reads this one\n", "",
      "[stepped_trial],[input_response]"),
+    ("reference: held-on samples kept after another force", "include/gearilc/integrate/input_response.hpp",
+     "        if (X_.size() > i + 1) X_.resize(i + 1), V_.resize(i + 1);\n", "", "[input_response]"),
     ("fmu: a step off the grid taken", "src/io/fmu_model.cpp",
      "if (!(h_s > 0.0) || std::fabs(steps - static_cast<double>(k_step)) > 1e-9 * std::max(1.0, steps) || k_step < 1)",
      "if (!(h_s > 0.0) || k_step < 1)", "[fmu_model]"),

@@ -28,12 +28,16 @@
 // sample boundaries reach the integrator through: with the mean, a learning trial's input
 // riding its bound took up to 1.58 times the baseline's CVODE steps. No closed form exists for
 // a varying stiffness: each sample's response is its Taylor series in the time since the
-// sample began, of the lowest degree (at most kSeriesDegree) whose first term left out,
-// (w h)^(n+1) / (n+1)!, is below 1e-18 (w h <= 1 is checked at construction; above it the
-// mean is used), from the
-// series of the stiffness (exp of a quadratic phase by its three-term recurrence) and the
-// oscillator's own recurrence. A sample's series is computed when the integrator first
-// reaches the sample, from the state the previous one ended in; a few are remembered.
+// sample began, from the series of the stiffness (exp of a quadratic phase by its three-term
+// recurrence) and the oscillator's own recurrence. Its terms fall as (r h)^n / n! with
+// r = w_n + n_max Z omega_max; the degree is the lowest (18 at the nominal's 10 kHz, r h =
+// 1.02) whose first term left out is below 1e-16 of the motion, and above r h = 2 the mean is
+// used. A sample's series is computed when the integrator first reaches the sample, from the
+// state the previous one ended in; a few are remembered. Past the last sample appended (a
+// step that runs ahead of an online input) the last force is held on sample by sample, each
+// sample with its own series; those samples stand if the next force appended is the same.
+// A task piece that begins inside a sample (a table profile off the grid) is followed from
+// the next sample on: k_ref then jumps there by ~1e-6 k_m, which the split absorbs.
 
 #include <algorithm>
 #include <array>
@@ -47,7 +51,7 @@ namespace gearilc {
 
 class InputResponse {
  public:
-  static constexpr int kSeriesDegree = 20;
+  static constexpr int kSeriesDegree = 26;
   InputResponse() = default;
   // an empty response, extended by Append (an online controller)
   InputResponse(double fs, double m, double k, double c) : fs_(fs) {
@@ -72,13 +76,15 @@ class InputResponse {
     }
     const double h = 1.0 / fs;
     // the series' ratio over a sample: the oscillator's w h and the stiffness's n Z omega h
-    const double ratio = std::max(std::sqrt((k + swing) / m) * h, order * along.teeth * along.omega_max_rad_per_s * h);
-    if (!(ratio <= 1.0) || !(k - swing > 0.0)) return;
+    // the series' ratio over a sample: k(t) x mixes the oscillator's w with the stiffness's
+    // n Z omega, so its terms fall as ((w + n Z omega) h)^j / j!
+    const double ratio = (std::sqrt((k + swing) / m) + order * along.teeth * along.omega_max_rad_per_s) * h;
+    if (!(ratio <= 2.0) || !(k - swing > 0.0)) return;
     // the lowest degree from 4 (the held force enters at 2) whose first term left out,
-    // ratio^(n+1) / (n+1)! of the motion's scale (F / k from rest), is below 1e-18
+    // ratio^(n+1) / (n+1)! of the motion's scale (F / k from rest), is below 1e-16
     degree_ = 4;
     double term = std::pow(ratio, 5) / 120.0;
-    while (term > 1e-18 && degree_ < kSeriesDegree) {
+    while (term > 1e-16 && degree_ < kSeriesDegree) {
       ++degree_;
       term *= ratio / (degree_ + 1);
     }
@@ -108,7 +114,17 @@ class InputResponse {
     SpeedStep(i, 1.0 / fs_, &th, &w);
     TH_.push_back(th);
     W_.push_back(w);
-    if (varying_) return;  // its state at the sample's end when a sample after it is reached
+    if (varying_) {
+      // its state at the sample's end when a sample after it is reached. Samples past the
+      // last one were read as the last one's force held on (a step past the end): they stand
+      // if this force is that one, else they go
+      if (i > 0 && F_N != F_[i - 1]) {
+        if (X_.size() > i + 1) X_.resize(i + 1), V_.resize(i + 1);
+        for (auto& s : ring_)
+          if (s.sample != kNone && s.sample >= i) s.sample = kNone;
+      }
+      return;
+    }
     Step(i, 1.0 / fs_, &x, &v);
     // a free response decays through the subnormal doubles, where every operation costs ~100x
     // (a 16 s trial spent half its time there): at rest below 1e-200 m and m/s it is zero,
@@ -138,17 +154,20 @@ class InputResponse {
       *x = *v = 0.0;
       return;
     }
-    const std::size_t i = SampleOf(t);
-    const double tau = t - static_cast<double>(i) / fs_;
     if (varying_) {
       // CVODE asks for one time several times a step (the corrector's iterates, the witnesses)
       if (t == at_t_) {
         *x = at_x_, *v = at_v_, *k = at_k_;
         return;
       }
+      // past the last sample appended, further samples of its force held (each its own series,
+      // never one series past its sample's end)
+      const double s = std::floor(t * fs_ + 1e-9);
+      const std::size_t i = s <= 0.0 ? 0 : static_cast<std::size_t>(s);
+      const double tau = t - static_cast<double>(i) / fs_;
       Reach(i);
       // at rest with no force: 0, and the stiffness does not matter (it multiplies x_c)
-      if (F_[i] == 0.0 && X_[i] == 0.0 && V_[i] == 0.0) {
+      if (ForceOf(i) == 0.0 && X_[i] == 0.0 && V_[i] == 0.0) {
         *x = *v = 0.0;
       } else {
         SeriesOf(i).Eval(tau, x, v, k);
@@ -156,6 +175,8 @@ class InputResponse {
       at_t_ = t, at_x_ = *x, at_v_ = *v, at_k_ = *k;
       return;
     }
+    const std::size_t i = SampleOf(t);
+    const double tau = t - static_cast<double>(i) / fs_;
     // at rest with no force (before an input starts, or an FMU's master holding 0): the
     // closed form's value, 0, without its exp, cos and sin
     if (F_[i] == 0.0 && X_[i] == 0.0 && V_[i] == 0.0) {
@@ -216,9 +237,13 @@ class InputResponse {
     *theta = TH_[i] + W_[i] * tau + 0.5 * A_[i] * tau * tau;
   }
 
+  static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  // the force held on sample i: past the last one appended, the last one's
+  double ForceOf(std::size_t i) const { return i < F_.size() ? F_[i] : F_.back(); }
+
   // one sample's response as a series in tau: x(tau) = sum x_j tau^j, k(tau) = sum k_j tau^j
   struct Series {
-    std::size_t sample = std::numeric_limits<std::size_t>::max();
+    std::size_t sample = kNone;
     int degree = kSeriesDegree;
     std::array<double, kSeriesDegree + 1> x{}, k{};
     void Eval(double tau, double* xo, double* vo, double* ko) const {
@@ -237,8 +262,8 @@ class InputResponse {
   void Reach(std::size_t i) const {
     while (X_.size() <= i) {
       const std::size_t j = X_.size() - 1;
-      double x, v, k;
-      SeriesOf(j).Eval(1.0 / fs_, &x, &v, &k);
+      double x = 0.0, v = 0.0, k;
+      if (!(ForceOf(j) == 0.0 && X_[j] == 0.0 && V_[j] == 0.0)) SeriesOf(j).Eval(1.0 / fs_, &x, &v, &k);
       if (std::fabs(x) < kRest && std::fabs(v) < kRest) x = v = 0.0;
       X_.push_back(x);
       V_.push_back(v);
@@ -296,7 +321,7 @@ class InputResponse {
     for (int j = 0; j + 2 <= degree_; ++j) {
       double conv = 0.0;
       for (int l = 0; l <= j; ++l) conv += s.k[static_cast<std::size_t>(l)] * s.x[static_cast<std::size_t>(j - l)];
-      const double rhs = (j == 0 ? F_[i] : 0.0) - c_ * (j + 1) * s.x[static_cast<std::size_t>(j + 1)] - conv;
+      const double rhs = (j == 0 ? ForceOf(i) : 0.0) - c_ * (j + 1) * s.x[static_cast<std::size_t>(j + 1)] - conv;
       s.x[static_cast<std::size_t>(j + 2)] = rhs / (m_ * (j + 2) * (j + 1));
     }
     return s;

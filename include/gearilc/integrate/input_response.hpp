@@ -167,7 +167,7 @@ class InputResponse {
       const double tau = t - static_cast<double>(i) / fs_;
       Reach(i);
       // at rest with no force: 0, and the stiffness does not matter (it multiplies x_c)
-      if (ForceOf(i) == 0.0 && X_[i] == 0.0 && V_[i] == 0.0) {
+      if (AtRest(i)) {
         *x = *v = 0.0;
       } else {
         SeriesOf(i).Eval(tau, x, v, k);
@@ -179,7 +179,7 @@ class InputResponse {
     const double tau = t - static_cast<double>(i) / fs_;
     // at rest with no force (before an input starts, or an FMU's master holding 0): the
     // closed form's value, 0, without its exp, cos and sin
-    if (F_[i] == 0.0 && X_[i] == 0.0 && V_[i] == 0.0) {
+    if (AtRest(i)) {
       *x = *v = 0.0;
       return;
     }
@@ -240,6 +240,8 @@ class InputResponse {
   static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
   // the force held on sample i: past the last one appended, the last one's
   double ForceOf(std::size_t i) const { return i < F_.size() ? F_[i] : F_.back(); }
+  // sample i starts at rest with no force on it: its response is 0 throughout (its start known)
+  bool AtRest(std::size_t i) const { return ForceOf(i) == 0.0 && X_[i] == 0.0 && V_[i] == 0.0; }
 
   // one sample's response as a series in tau: x(tau) = sum x_j tau^j, k(tau) = sum k_j tau^j
   struct Series {
@@ -263,7 +265,7 @@ class InputResponse {
     while (X_.size() <= i) {
       const std::size_t j = X_.size() - 1;
       double x = 0.0, v = 0.0, k;
-      if (!(ForceOf(j) == 0.0 && X_[j] == 0.0 && V_[j] == 0.0)) SeriesOf(j).Eval(1.0 / fs_, &x, &v, &k);
+      if (!AtRest(j)) SeriesOf(j).Eval(1.0 / fs_, &x, &v, &k);
       if (std::fabs(x) < kRest && std::fabs(v) < kRest) x = v = 0.0;
       X_.push_back(x);
       V_.push_back(v);

@@ -756,7 +756,7 @@ SplitReference Drivetrain::Reference() const {
                                  s.phase_ratio, s.phase_offset_rad);
     return r;
   }
-  SplitReference r{1.0 / own, s.model.gear().mesh_stiffness_N_per_m, s.model.gear().contact_damping_N_s_per_m, {}};
+  SplitReference r{1.0 / own, s.model.gear().mesh_stiffness_N_per_m, s.model.gear().contact_damping_N_s_per_m, {}, {}};
   for (std::size_t i = 0; i < n_eta_; ++i)
     if (s.a_pair[i] != 0.0) r.direction.push_back({i, s.a_pair[i] / own});
   return r;

@@ -51,7 +51,7 @@ _gearsim() {
   esac
   local flags=""
   case "$sub" in
-    run) flags="--set --strict --out --format --save-trials --trials --check --no-rollback --force" ;;
+    run) flags="--set --strict --out --format --save-trials --trials --kept-records-mib --check --no-rollback --force" ;;
     ablate) flags="--set --strict --out --check --force" ;;
     compare) flags="--set --strict --out --force" ;;
     modes) flags="--set --strict --out --force --gains" ;;

@@ -168,6 +168,9 @@ if(GEARSIM_PYTHON)
   # several channels end to end: u_exec/<actuator> in trace.h5 within bounds, joint acceptance
   add_test(NAME multichannel_cli
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/multichannel_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+  # the memory rule end to end: no record kept (--kept-records-mib 0), the same files written
+  add_test(NAME memory_rule_cli
+    COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/memory_rule_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
   # a varied task in the angle domain end to end: every trial's trace.h5 group its own task's
   add_test(NAME angle_domain_cli
     COMMAND ${GEARSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/angle_domain_test.py $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})

@@ -39,7 +39,7 @@ struct PerturbCmdOptions {
 void WriteCaseTraces(const std::string& dir, const gearilc::CaseRecord& r, const gearilc::Config& cfg,
                      gearilc::LearningRun& run) {
   using namespace gearilc;
-  RestoreRecords(cfg, {r.selected_trial}, &run);  // a record the memory rule dropped
+  RestoreRecords(cfg, {0, r.selected_trial}, &run);  // records the memory rule dropped
   namespace fs = std::filesystem;
   const fs::path folder = fs::path(dir) / "traces";
   std::error_code ec;
@@ -58,7 +58,7 @@ void WriteCaseTraces(const std::string& dir, const gearilc::CaseRecord& r, const
     links.push_back({"tradeoff", "trial_" + std::to_string(sel)});
   }
   io::InputRows u;
-  u.t_s = run.results[0].trace.t_s;
+  u.t_s = run.t_s;
   u.trials = {0};
   u.u_kN = {run.u_exec_kN[0]};
   if (sel > 0) {

@@ -23,6 +23,7 @@ struct RunOptions {
   bool no_rollback = false;
   bool force = false;  // --out may hold other files, or another command's output
   int trials = -1;     // override of learning.trials (-1: the config's)
+  double kept_records_MiB = -1.0;  // the memory rule's budget (-1: kKeptRecordBytes, 256 MiB)
 };
 
 // the per-trial table (the data of Figure 3) and Table 1
@@ -154,7 +155,7 @@ void TraceSelection(const gearilc::Config& cfg, const gearilc::LearningRun& run,
       // dropped by the memory rule: simulated again as its group is written, then freed
       const std::vector<double>& u = u_rows[static_cast<std::size_t>(j)];
       named->push_back({group(j), nullptr, what, [&cfg, &u, &run, j] {
-        if (!run.channels.empty()) return gearilc::SimulateRecord(cfg, run, j);
+        if (j == 0 || !run.channels.empty()) return gearilc::SimulateRecord(cfg, run, j);
         gearilc::TrialProblem p = cfg;
         p.task = gearilc::TrialTask(cfg, j);  // a varied task's own (the config's otherwise)
         return gearilc::SimulateRecord(p, u);
@@ -174,7 +175,9 @@ void Run(const RunOptions& opt) {
   if (!opt.save_trials.empty()) flags.push_back("output.save_trials=" + opt.save_trials);
   if (opt.no_rollback) flags.push_back("learning.rollback=false");
   if (opt.trials >= 0) flags.push_back("learning.trials=" + std::to_string(opt.trials));
-  const Config cfg = LoadOrFail(opt.config, flags);
+  Config cfg = LoadOrFail(opt.config, flags);
+  // not a key: the budget changes no figure, only which records are simulated again to be written
+  if (opt.kept_records_MiB >= 0.0) cfg.kept_record_bytes = static_cast<std::size_t>(opt.kept_records_MiB * 1048576.0);
   // simulate everything first: nothing is written unless every trial finished
   io::OutputStage stage(opt.out, "run", io::OutputStage::Mode::kReplace, opt.force);  // checked before simulating
   LearningRun run = RunLearning(cfg, opt.check);
@@ -185,7 +188,7 @@ void Run(const RunOptions& opt) {
   const int tradeoff = run.selection.tradeoff;
   if (cfg.output.format == TraceFormat::kH5) {
     io::InputRows u;
-    u.t_s = run.results[0].trace.t_s;
+    u.t_s = run.t_s;
     for (std::size_t j = 0; j < run.u_exec_kN.size(); ++j) u.trials.push_back(static_cast<int>(j));
     u.u_kN = std::move(run.u_exec_kN);  // moved, not copied: only the writer reads them now
     // several channels: copied, as a dropped record is simulated again from them
@@ -195,8 +198,12 @@ void Run(const RunOptions& opt) {
     TraceSelection(cfg, run, u.u_kN, &named, &links);
     io::WriteTraceH5(stage.Path("trace.h5"), named, links, &u, cfg);
   } else {
+    // a record the memory rule dropped is simulated again for its file, one at a time
+    const bool baseline_dropped = run.Dropped(0);
+    RestoreRecords(cfg, {0}, &run);
     io::WriteTraceCsv(stage.Path("baseline.csv"), run.results[0]);
     io::WriteEventsCsv(stage.Path("baseline_events.csv"), run.results[0]);
+    if (baseline_dropped) DropRecord(0, &run);  // written: freed again
     if (tradeoff > 0) {
       RestoreRecords(cfg, {tradeoff}, &run);
       const auto& tradeoff_result = run.results[static_cast<std::size_t>(tradeoff)];
@@ -243,6 +250,10 @@ void SetupRun(CLI::App& app) {
       ->check(WholeNonNegative());
   cmd->add_flag("--check", opt->check,
                 "repeat every trial (its executed input) with tolerances tightened and flag unconverged metrics");
+  cmd->add_option("--kept-records-mib", opt->kept_records_MiB,
+                  "memory for the trials' records (trace and events) the run keeps; a record that does not fit "
+                  "is simulated again, bit for bit, when written (default: 256)")
+      ->check(CLI::Range(0.0, 1.0e9));
   AddForceFlag(cmd, &opt->force);
   cmd->add_flag("--no-rollback", opt->no_rollback,
                 "the matched comparator: input-constrained ILC that keeps every candidate");

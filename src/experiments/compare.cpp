@@ -28,6 +28,7 @@ CompareResult RunCompare(const LearningProblem& problem, const CompareOptions& o
   // CF-ILC first: its baseline is the no-control row
   out.learning = RunLearning(problem);
   // the baseline with its record (a learning run holds the trace once, in results[0])
+  RestoreRecords(problem, {0}, &out.learning);  // a record the memory rule dropped
   TrialOutcome none = out.learning.baseline;
   none.result = out.learning.results[0];
   const auto& m0 = none.metrics;

@@ -129,13 +129,14 @@ void ScoreAndSelect(const LearningProblem& problem, const learner::LowPass& lp, 
   run.selection = learner::Select(ids, cand_scores, o.selection_rms_fraction);
 }
 
-// the bytes a trial's record holds: every sampled signal and the events
-std::size_t RecordBytes(const TrialResult& r) {
-  constexpr std::size_t kSignals = 20;  // the trace's vectors, doubles and ints alike rounded up
-  return r.trace.size() * kSignals * sizeof(double) + r.events.size() * sizeof(Event);
-}
-
 }  // namespace
+
+std::size_t RecordBytes(const TrialResult& r) {
+  // the trace's vectors, doubles and ints alike rounded up: 20 of the pair, and a drivetrain's
+  // per mesh, body and shaft
+  const std::size_t signals = 20 + 12 * r.trace.meshes.size() + 4 * r.trace.bodies.size() + r.trace.shafts.size();
+  return r.trace.size() * signals * sizeof(double) + r.events.size() * sizeof(Event);
+}
 
 TrialResult SimulateRecord(const TrialProblem& problem, const std::vector<double>& u_exec_kN) {
   TrialInput in;
@@ -145,7 +146,7 @@ TrialResult SimulateRecord(const TrialProblem& problem, const std::vector<double
 
 void RestoreRecords(const LearningProblem& problem, const std::vector<int>& trials, LearningRun* run) {
   for (int j : trials) {
-    if (j <= 0 || !run->Dropped(j)) continue;
+    if (j < 0 || !run->Dropped(j)) continue;
     run->results[static_cast<std::size_t>(j)] = SimulateRecord(problem, *run, j);
     run->dropped[static_cast<std::size_t>(j)] = false;
   }
@@ -158,30 +159,46 @@ void RecordJudgedTrial(LearningTrial lt, TrialResult r, std::size_t bytes, Recor
   if (!lt.decision.retained) run->rejected.push_back(j);
   else run->terminal_trial = j;
   // the memory rule: the record is kept while the kept ones fit, else dropped now it is judged
-  const bool keep = budget->kept < kKeptRecords && budget->bytes + bytes <= kKeptRecordBytes;
+  const bool keep = budget->kept < kKeptRecords && budget->bytes + bytes <= budget->limit_bytes;
   if (keep) {
     ++budget->kept;
     budget->bytes += bytes;
-  } else {
-    TrialResult light;
-    light.stats = r.stats;
-    r = std::move(light);
   }
   run->results.push_back(std::move(r));
-  run->dropped.push_back(!keep);
+  run->dropped.push_back(false);
+  if (!keep) DropRecord(static_cast<int>(run->results.size()) - 1, run);
   run->trials.push_back(std::move(lt));
 }
 
-void KeepBaselineRecord(LearningRun* run, const LearningRun* replay) {
+void KeepBaselineRecord(const LearningProblem& problem, LearningRun* run, const LearningRun* replay) {
   // the record moves to results[0]; the baseline keeps the rest (a replay's is its results[0])
   TrialResult& r = run->results.emplace_back();
-  if (replay) r.trace = replay->results[0].trace;
+  if (replay && replay->Dropped(0)) r.trace = SimulateRecord(problem, *replay, 0).trace;
+  else if (replay) r.trace = replay->results[0].trace;
   else r.trace = std::move(run->baseline.result.trace);
   run->baseline.result.trace = Trace{};
   r.events = run->baseline.result.events;
   r.stats = run->baseline.result.stats;
   r.final_state = run->baseline.result.final_state;
+  run->t_s = r.trace.t_s;
   run->dropped.push_back(false);
+}
+
+void JudgeBaselineRecord(RecordBudget* budget, LearningRun* run) {
+  const std::size_t bytes = RecordBytes(run->results[0]);
+  if (budget->bytes + bytes <= budget->limit_bytes) {
+    budget->bytes += bytes;
+    return;
+  }
+  DropRecord(0, run);
+}
+
+void DropRecord(int j, LearningRun* run) {
+  TrialResult& r = run->results[static_cast<std::size_t>(j)];
+  TrialResult light;
+  light.stats = r.stats;
+  r = std::move(light);
+  run->dropped[static_cast<std::size_t>(j)] = true;
 }
 
 LearningRun RunLearning(const LearningProblem& problem, bool check, const LearningRun* replay) {
@@ -217,7 +234,7 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
   run.u_exec_kN.reserve(static_cast<std::size_t>(o.trials) + 1);
   run.results.reserve(static_cast<std::size_t>(o.trials) + 1);
   run.u_exec_kN.push_back(std::vector<double>(n, 0.0));
-  KeepBaselineRecord(&run, replay);
+  KeepBaselineRecord(problem, &run, replay);
   if (o.trials == 0) return run;  // the baseline alone: no learner to build (its low-pass is an FFT design)
   learner::Supervisor sup(learner::UpdateOperators(o, n, problem.sampling.rate_Hz, plant->G_yu_kN_per_um()));
   // the feedback as the learner sees it: on the grid, or, from the trial's angles theta, on
@@ -234,7 +251,8 @@ LearningRun RunLearning(const LearningProblem& problem, bool check, const Learni
   sup.Start(feedback(run.results[0].trace, varied ? MakeSystem(p0)->x_bias_m() : x_bias, 0,
                      angle ? TaskAngles(p0.task, problem.sampling, n) : std::vector<double>{}),
             MeasuresOf(run.baseline.metrics));
-  RecordBudget budget;
+  RecordBudget budget{problem.kept_record_bytes};
+  JudgeBaselineRecord(&budget, &run);  // the learner has read it
 
   // trials 1 .. J: propose, execute, judge
   for (int j = 1; j <= o.trials; ++j) {

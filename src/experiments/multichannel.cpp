@@ -225,11 +225,6 @@ void ScoreJoint(const LearningProblem& problem, const learner::LowPass& lp, Lear
   run.selection = js.selection;
 }
 
-std::size_t RecordBytes(const TrialResult& r) {
-  std::size_t signals = 20 + 12 * r.trace.meshes.size() + 4 * r.trace.bodies.size() + r.trace.shafts.size();
-  return r.trace.size() * signals * sizeof(double) + r.events.size() * sizeof(Event);
-}
-
 }  // namespace
 
 // each mesh against its own baseline, then the mean over the meshes; the input cost per
@@ -300,6 +295,9 @@ TrialResult SimulateRecord(const LearningProblem& problem, const LearningRun& ru
   if (run.channels.empty()) {
     TrialProblem p = problem;
     p.task = TrialTask(problem, j);  // a varied task's trial j (the problem's own task otherwise)
+    // the baseline as RunTrial simulated it: no input at all (a row of zeros gives the same
+    // bits today, in split coordinates or direct, but the restore makes the run's own call)
+    if (j == 0) return SimulateWithChannel(*MakeSystem(p), p.sampling, p.numerics, p.control, TrialInput{});
     return SimulateRecord(p, run.u_exec_kN[static_cast<std::size_t>(j)]);
   }
   const Drivetrain plant(DrivetrainOf(problem), problem.task);
@@ -360,8 +358,9 @@ LearningRun RunMultiChannelLearning(const LearningProblem& problem, bool check) 
   }
   sup.Start(feedback_of(run.baseline.result.trace, 0), measures_of(run.baseline.metrics));
   run.u_exec_kN.push_back(std::vector<double>(n, 0.0));
-  KeepBaselineRecord(&run, nullptr);
-  RecordBudget budget;
+  KeepBaselineRecord(problem, &run, nullptr);
+  RecordBudget budget{problem.kept_record_bytes};
+  JudgeBaselineRecord(&budget, &run);  // the learner has read it
 
   for (int j = 1; j <= o.trials; ++j) {
     const learner::Signals u = sup.Propose();

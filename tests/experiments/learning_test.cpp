@@ -114,6 +114,46 @@ TEST_CASE("a run holds one copy of the baseline's record: results[0]", "[learnin
   CHECK(replayed.baseline.result.trace.size() == 0);
 }
 
+TEST_CASE("the memory rule on the baseline: a record that does not fit is dropped and comes back bit for bit",
+          "[learning][memory]") {
+  // a long horizon's baseline is larger than the budget (200 s: 266 MB of 256 MiB), so a run
+  // keeps no record and holds about one trial in flight; here the budget is 0 bytes. The
+  // learning is the same (the learner read the baseline before it went), the sample times
+  // stay, and the baseline restored is RunTrial's, bit for bit
+  auto check = [](LearningProblem c, const char* what) {
+    INFO(what);
+    c.learning.trials = 3;
+    const LearningRun kept = RunLearning(c);
+    c.kept_record_bytes = 0;
+    LearningRun run = RunLearning(c);
+    for (int j = 0; j <= 3; ++j) {
+      INFO("trial " << j);
+      CHECK(run.Dropped(j));
+      CHECK(run.results[static_cast<std::size_t>(j)].trace.size() == 0);
+      CHECK(MetricValues(run.MetricsOf(j)) == MetricValues(kept.MetricsOf(j)));
+      CHECK(run.u_exec_kN[static_cast<std::size_t>(j)] == kept.u_exec_kN[static_cast<std::size_t>(j)]);
+    }
+    CHECK(run.t_s == kept.results[0].trace.t_s);
+    CHECK(run.selection.tradeoff == kept.selection.tradeoff);
+    RestoreRecords(c, {0}, &run);
+    CHECK_FALSE(run.Dropped(0));
+    const TrialResult& r = run.results[0];
+    const TrialResult& k = kept.results[0];
+    REQUIRE(r.trace.size() == k.trace.size());
+    CHECK(r.trace.x_rel_m == k.trace.x_rel_m);
+    CHECK(r.trace.F_mesh_N == k.trace.F_mesh_N);
+    CHECK(r.events.size() == k.events.size());
+    CHECK(r.stats.steps == k.stats.steps);
+    CHECK(run.Dropped(1));  // only the one asked for
+  };
+  check(testing::Nominal(), "the pair");
+  LearningProblem varied = testing::Nominal();
+  varied.variation.speed_sigma = 0.02;  // the baseline on its own varied task
+  varied.variation.seed = 3;
+  check(varied, "a varied task");
+  check(LoadConfig(testing::SourcePath("configs/examples/two_stage_learning.yaml"), {}), "two channels");
+}
+
 TEST_CASE("a learning trial's held input costs CVODE few more steps than the uncontrolled trial", "[learning]") {
   // issue 26's second target: the split reference follows the stiffness's mesh phase, so the
   // input's kinks at the sample boundaries reach the integrator through ~1e-3 k_m x_c, not

@@ -39,23 +39,26 @@ struct LearningTrial {
 };
 
 // The memory rule: a learning run keeps what the learner and the selection need for every
-// trial (metrics, decisions, scores, the executed input), the baseline's record, and the
-// records (trace and events) of at most kKeptRecords further trials within kKeptRecordBytes,
-// the first ones to come; a later trial's record is dropped once judged. RestoreRecords
-// simulates a dropped record again from its executed input, bit for bit the one dropped (the
-// integrator is deterministic), so a run of 100 trials holds about what a run of 10 does, and
-// writing the representatives costs at most their re-simulation.
+// trial (metrics, decisions, scores, the executed input) and the sample times; of the records
+// (trace and events), the baseline's and those of at most kKeptRecords further trials, the
+// first ones to come, while together they fit in the problem's kept_record_bytes (by default
+// kKeptRecordBytes, 256 MiB; `run --kept-records-mib`). A record that does not fit
+// is dropped once judged (the baseline's once the learner has read it). RestoreRecords and
+// SimulateRecord simulate a dropped record again from its executed input, bit for bit the one
+// dropped (the integrator is deterministic), so a run of 100 trials holds about what a run of
+// 10 does, a long horizon's run holds about one trial in flight, and writing a record costs
+// at most its re-simulation.
 inline constexpr int kKeptRecords = 10;
-inline constexpr std::size_t kKeptRecordBytes = std::size_t{256} << 20;
 
 struct LearningRun {
   // the baseline's metrics, check, stats and events; its trace is results[0]'s (a run holds
-  // one copy of the baseline's record, not two)
+  // one copy of the baseline's record, not two, and none when the memory rule dropped it)
   TrialOutcome baseline;
+  std::vector<double> t_s;                      // the sample times every trial's input is held on
   std::vector<LearningTrial> trials;            // j = 1 .. trials
   std::vector<std::vector<double>> u_exec_kN;   // [j] the executed input of trial j ([0] = 0)
   std::vector<TrialResult> results;             // [j] the record of trial j ([0] = baseline); see Dropped
-  std::vector<bool> dropped;                    // [j] the record was dropped (the memory rule)
+  std::vector<bool> dropped;                    // [j] the record was dropped (the memory rule; [0] too)
   learner::Selection selection;
   std::vector<int> rejected;                    // trials rolled back
   long unsafe_executed = 0, unsafe_retained = 0;  // the audit
@@ -87,20 +90,31 @@ struct LearningRun {
 // rejected or the terminal trial, and the memory rule (its record kept while the kept ones
 // fit, else dropped now it is judged); the budget counts the records kept so far
 struct RecordBudget {
+  std::size_t limit_bytes = kKeptRecordBytes;  // the problem's kept_record_bytes
   int kept = 0;
   std::size_t bytes = 0;
 };
+// the bytes a trial's record holds: every sampled signal and the events
+std::size_t RecordBytes(const TrialResult& record);
 // the baseline's record as results[0]: its trace moved out of run->baseline.result (or a
-// replay's results[0]), its events and stats copied
-void KeepBaselineRecord(LearningRun* run, const LearningRun* replay);
+// replay's results[0], simulated again if the replay dropped it), its events and stats
+// copied; its sample times kept as run->t_s
+void KeepBaselineRecord(const LearningProblem& problem, LearningRun* run, const LearningRun* replay);
+// the memory rule on the baseline's record, once the learner has read it: counted in the
+// budget's bytes while it fits, dropped otherwise
+void JudgeBaselineRecord(RecordBudget* budget, LearningRun* run);
 void RecordJudgedTrial(LearningTrial trial, TrialResult record, std::size_t record_bytes, RecordBudget* budget,
                        LearningRun* run);
 
 // a trial's record simulated again from its executed input (what the memory rule dropped)
 TrialResult SimulateRecord(const TrialProblem& problem, const std::vector<double>& u_exec_kN);
-// trial j's record of a run simulated again from its executed inputs (every channel's)
+// trial j's record of a run simulated again from its executed inputs (every channel's); j = 0,
+// the baseline, as the run simulated it (with no input on one channel, zeros on several)
 TrialResult SimulateRecord(const LearningProblem& problem, const LearningRun& run, int j);
-// simulate the dropped records of the given trials again (the others are left as they are)
+// drop trial j's record (its trace and events; its stats stay), as the memory rule does
+void DropRecord(int j, LearningRun* run);
+// simulate the dropped records of the given trials again (the others are left as they are;
+// 0 is the baseline)
 void RestoreRecords(const LearningProblem& problem, const std::vector<int>& trials, LearningRun* run);
 
 // the DTE feedback the learner sees for trial j: y = dte_um - x_bias_um (x_rel 1e6 less x_bias 1e6), plus white

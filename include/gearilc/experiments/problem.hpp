@@ -50,6 +50,9 @@ struct TrialProblem {
 };
 
 // a CF-ILC learning run: its trial problem, the learner's options and the feedback's noise
+// the memory rule's budget for the records a learning run keeps (learning.hpp)
+inline constexpr std::size_t kKeptRecordBytes = std::size_t{256} << 20;
+
 struct LearningProblem : TrialProblem {
   learner::Options learning;
   NoiseOptions noise;
@@ -57,6 +60,9 @@ struct LearningProblem : TrialProblem {
   MeasurementOptions measurement;  // the true DTE, or encoders
   TaskVariation variation;         // the task's trial-to-trial variation (default: none)
   LearningDomain domain = LearningDomain::kTime;
+  // the bytes of records a run keeps (the memory rule, learning.hpp): not a config key, as it
+  // changes no figure, only what is simulated again when written
+  std::size_t kept_record_bytes = kKeptRecordBytes;
 
   // several channels, listed actuators or encoders: the multi-channel learner (else today's)
   bool MultiChannel() const {

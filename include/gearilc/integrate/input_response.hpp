@@ -63,7 +63,7 @@ class InputResponse {
     k_ = k;
     c_ = 2.0 * zeta * std::sqrt(k * m);
     m_ = m;
-    X_ = V_ = TH_ = W_ = {0.0};
+    X_ = V_ = {0.0};
   }
   // with the stiffness along the task, where its series converge (else the mean k)
   InputResponse(double fs, double m, double k, double c, const ReferenceStiffness& along)
@@ -99,21 +99,36 @@ class InputResponse {
   }
 
   void Reserve(std::size_t n) {
-    for (auto* v : {&F_, &A_}) v->reserve(n);
-    for (auto* v : {&X_, &V_, &TH_, &W_}) v->reserve(n + 1);
+    reserve_ = n;
+    F_.reserve(n);
+    for (auto* v : {&X_, &V_}) v->reserve(n + 1);
   }
 
   // the input held on the next sample: a force (N) and a speed-channel acceleration (rad/s^2)
   void Append(double F_N, double a_rad_per_s2) {
     const std::size_t i = F_.size();
     F_.push_back(F_N);
-    A_.push_back(a_rad_per_s2);
+    // the speed channel is stored from its first acceleration on (a -0 too, which AccelAt
+    // returns as held); before it every acceleration, angle and speed is +0, kept as none
+    // (a 200 s trial's force input saves 48 MB)
+    if (!accel_ && (a_rad_per_s2 != 0.0 || std::signbit(a_rad_per_s2))) {
+      accel_ = true;
+      A_.reserve(std::max(reserve_, i + 1));
+      A_.assign(i, 0.0);
+    }
+    if (accel_) A_.push_back(a_rad_per_s2);
     speed_ = speed_ || a_rad_per_s2 != 0.0;
     at_t_ = std::numeric_limits<double>::quiet_NaN();  // a time past the last sample now reads this one
-    double x, v, th, w;
-    SpeedStep(i, 1.0 / fs_, &th, &w);
-    TH_.push_back(th);
-    W_.push_back(w);
+    if (speed_) {
+      if (TH_.empty()) {
+        for (auto* v : {&TH_, &W_}) v->reserve(std::max(reserve_, i + 1) + 1), v->assign(i + 1, 0.0);
+      }
+      double th, w;
+      SpeedStep(i, 1.0 / fs_, &th, &w);
+      TH_.push_back(th);
+      W_.push_back(w);
+    }
+    double x, v;
     if (varying_) {
       // its state at the sample's end when a sample after it is reached. Samples past the
       // last one were read as the last one's force held on (a step past the end): they stand
@@ -196,7 +211,7 @@ class InputResponse {
   }
   // the input held at time t
   double ForceAt(double t) const { return F_.empty() ? 0.0 : F_[SampleOf(t)]; }
-  double AccelAt(double t) const { return F_.empty() ? 0.0 : A_[SampleOf(t)]; }
+  double AccelAt(double t) const { return accel_ ? A_[SampleOf(t)] : 0.0; }
 
  private:
   // the sample holding t; a grid time k / fs counts as sample k despite round-off in t fs;
@@ -333,10 +348,12 @@ class InputResponse {
   double fs_ = 1.0, wn_ = 0, sigma_ = 0, wd_ = 1, k_ = 1, c_ = 0, m_ = 1;
   bool speed_ = false;
   mutable double memo_tau_ = std::numeric_limits<double>::quiet_NaN(), memo_e_ = 1, memo_co_ = 1, memo_si_ = 0;
-  std::vector<double> F_, A_;           // held force and acceleration per sample
+  std::size_t reserve_ = 0;             // the samples to come (Reserve)
+  bool accel_ = false;                  // A_ is stored (an acceleration other than +0 was held)
+  std::vector<double> F_, A_;           // held force and acceleration per sample (A_: see Append)
   // the reference's state at each sample start (following the task: known as far as reached)
   mutable std::vector<double> X_, V_;
-  std::vector<double> TH_, W_;
+  std::vector<double> TH_, W_;          // the speed channel's angle and speed at each sample start (see Append)
   // the stiffness along the task
   bool varying_ = false;
   int degree_ = kSeriesDegree;  // the series' degree for this sampling period

@@ -152,8 +152,8 @@ def main():
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--quick", action="store_true", help="fewer repeats, horizons 2 and 4, 20 cases")
     ap.add_argument("--before", help="a build folder of an older gearsim: whole commands only")
-    ap.add_argument("--only", choices=["memory", "drivetrains", "targets"],
-                    help="one table alone (7 memory, 8 drivetrains, 9 targets), on build/release")
+    ap.add_argument("--only", choices=["memory", "drivetrains", "targets", "horizon"],
+                    help="one table alone (7 memory, 8 drivetrains, 9 targets, 9's target 6 alone), on build/release")
     args = ap.parse_args()
     if args.only:
         return only(args)
@@ -381,14 +381,38 @@ def targets_table(exe, cfg, work, quick):
         integ.append(summary_of(d)["trials"][0]["solver"]["wall_s"])
     t["jobs"] = (n, {j: median(v) for j, v in pj.items()}, {j: median(v) for j, v in sj.items()}, median(integ),
                  median(cases), median(batch))
-    # 6: a learning run's CPU against its horizon
+    t["horizon"] = horizon_table(exe, cfg, work, reps)
+    return t
+
+
+def horizon_table(exe, cfg, work, reps):
+    """Target 6: a learning run's CPU (medians of interleaved repeats) at 2, 8 and 32 s."""
     h = {2: [], 8: [], 32: []}
     for i in range(reps):
         for k in h:
             h[k].append(run_timed([exe, "run", cfg, "--set", f"task.horizon_s={k}",
                                    "--out", os.path.join(work, f"t-h{k}-{i}")])[1])
-    t["horizon"] = {k: median(v) for k, v in h.items()}
-    return t
+    return {k: median(v) for k, v in h.items()}
+
+
+def print_horizon(h):
+    per = {k: v / k for k, v in h.items()}
+    print("   6. a learning run's CPU against its horizon: " + ", ".join(f"{k} s {v:.2f} s" for k, v in h.items()))
+    slope = (h[32] - h[8]) / 24.0
+    fixed = h[8] - 8 * slope
+    print("      per second of horizon: " + ", ".join(f"{k} s {v:.3f}" for k, v in per.items()) +
+          f"; 2 s and 8 s against 32 s: {per[2] / per[32]:.2f}x, {per[8] / per[32]:.2f}x")
+    print(f"      as a + b H through 8 and 32 s: a = {fixed:.3f} s fixed, b = {slope:.4f} s per s; the 2 s run "
+          f"{100 * (h[2] - (fixed + 2 * slope)) / h[2]:+.1f} % off that line")
+    # the least-squares line through the three: each run's distance from it, of its own cost
+    xs, ys = list(h), [h[k] for k in h]
+    mx, my = sum(xs) / 3.0, sum(ys) / 3.0
+    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+    a = my - b * mx
+    off = {x: 100 * (y - (a + b * x)) / y for x, y in zip(xs, ys)}
+    print(f"      least-squares a + b H through all three: a = {a:.3f} s, b = {b:.4f} s per s; off it: " +
+          ", ".join(f"{x} s {v:+.1f} %" for x, v in off.items()) +
+          f"   target within 10 % (largest {max(abs(v) for v in off.values()):.1f} %)")
 
 
 def print_targets(t):
@@ -409,15 +433,7 @@ def print_targets(t):
           "(start-up, config, case records, cases.csv, summary)   target <= 5 %")
     print(f"      (a separate run --trials 0 integrates in {1e3 * integ:.1f} ms, another process's figure: "
           f"{100 * (case - integ) / case:.1f} % of the batch's per-case wall would be outside it)")
-    h = t["horizon"]
-    per = {k: v / k for k, v in h.items()}
-    print("   6. a learning run's CPU against its horizon: " + ", ".join(f"{k} s {v:.2f} s" for k, v in h.items()))
-    slope = (h[32] - h[8]) / 24.0
-    fixed = h[8] - 8 * slope
-    print("      per second of horizon: " + ", ".join(f"{k} s {v:.3f}" for k, v in per.items()) +
-          f"; 2 s and 8 s against 32 s: {per[2] / per[32]:.2f}x, {per[8] / per[32]:.2f}x   target within 10 %")
-    print(f"      as a + b H through 8 and 32 s: a = {fixed:.3f} s fixed, b = {slope:.4f} s per s; the 2 s run "
-          f"{100 * (h[2] - (fixed + 2 * slope)) / h[2]:+.1f} % off that line")
+    print_horizon(t["horizon"])
 
 
 def only(args):
@@ -429,6 +445,8 @@ def only(args):
             print_memory(memory_table(exe, args.config, work, args.quick))
         elif args.only == "targets":
             print_targets(targets_table(exe, args.config, work, args.quick))
+        elif args.only == "horizon":
+            print_horizon(horizon_table(exe, args.config, work, 1 if args.quick else args.repeats))
         else:
             print_drivetrains(drivetrain_table(exe, 3 if args.quick else args.repeats, work))
     finally:

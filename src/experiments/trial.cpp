@@ -34,7 +34,7 @@ DrivetrainParams DrivetrainOf(const TrialProblem& c) {
   // the paper's pair: two bodies, one mesh, its load on the line of action
   const GearParams g = ApplyTerms(c.gear, c.terms);
   DrivetrainParams p;
-  p.bodies = {{"pinion", g.inertia_pinion_kg_m2, 0.0}, {"gear", g.inertia_gear_kg_m2, 0.0}};
+  p.bodies = {{"pinion", g.inertia_pinion_kg_m2, 0.0, {}}, {"gear", g.inertia_gear_kg_m2, 0.0, {}}};
   DrivetrainMesh m;
   m.name = "mesh";
   m.pinion = "pinion";

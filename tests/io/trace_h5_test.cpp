@@ -34,7 +34,7 @@ TEST_CASE("trace.h5 holds the signals with units, the events and the config", "[
   for (int k = 0; k < 5; ++k) r.trace.Append(k * 1e-4, 160e-6, 0.0, 0.0, 0.0, o);
   r.events = {{1.5e-4, EventKind::kContactLoss, 0}, {2.5e-4, EventKind::kReengagement, 1}};
   const std::string path = (std::filesystem::temp_directory_path() / "gearsim_trace_test.h5").string();
-  io::InputRows in{r.trace.t_s, {0, 3}, {{0, 0, 0, 0, 0}, {0.1, 0.2, 0.3, 0.2, 0.1}}};
+  io::InputRows in{r.trace.t_s, {0, 3}, {{0, 0, 0, 0, 0}, {0.1, 0.2, 0.3, 0.2, 0.1}}, {}};
   Config cfg = testing::Nominal();
   cfg.output.h5_deflate_level = 1;
   io::WriteTraceH5(path, {{"baseline", &r, "the baseline"}, {"trial_3", &r, "learning trial 3"}},
@@ -126,7 +126,7 @@ TEST_CASE("trace.h5's own chunk filter reads back through HDF5's: edge chunks, i
     Observation o{1e-6 * k, 0.1, 2e-6, 2.5e8, 100.0 + k, 100.0, 2500.0, 5.0, 1, 1};
     r.trace.Append(k * 1e-4, bits, 0.0, 1e-3 * k, 5.0, o);
   }
-  io::InputRows in{r.trace.t_s, {0, 1}, {std::vector<double>(70000, 0.0), noise}};
+  io::InputRows in{r.trace.t_s, {0, 1}, {std::vector<double>(70000, 0.0), noise}, {}};
   const auto dir = std::filesystem::temp_directory_path();
   const std::string packed = (dir / "gearsim_chunks_1.h5").string(), plain = (dir / "gearsim_chunks_0.h5").string();
   Config cfg = testing::Nominal();

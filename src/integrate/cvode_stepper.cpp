@@ -123,7 +123,7 @@ class CvodeStepper : public Stepper {
     for (std::size_t i = 0; i < n_; ++i) ap[i] = atol[i];
     dir_.assign(n_g_, 0);
     found_.assign(n_g_, 0);
-    const bool adams = numerics_.method == CvodeMethod::kAdams;
+    const bool adams = numerics_.method != CvodeMethod::kBdf;
     mem_ = CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx_);
     if (!mem_) throw StepperError("CVodeCreate failed");
     Check(CVodeSetErrHandlerFn(mem_, ErrorCallback, this), "CVodeSetErrHandlerFn");
@@ -134,15 +134,22 @@ class CvodeStepper : public Stepper {
     Check(CVodeSetMaxNumSteps(mem_, numerics_.max_steps), "CVodeSetMaxNumSteps");
     Check(CVodeRootInit(mem_, static_cast<int>(n_g_), RootCallback), "CVodeRootInit");
     Check(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
-    if (adams) {
+    if (numerics_.method == CvodeMethod::kAdams) {
       // non-stiff: functional (fixed-point) iteration, no Jacobian
       nls_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
       Check(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
     } else {
-      // BDF: Newton with a dense difference-quotient Jacobian
+      // BDF, or Adams past its fixed-point bound: Newton with a dense difference-quotient Jacobian
       A_ = SUNDenseMatrix(n, n, ctx_);
       ls_ = SUNLinSol_Dense(y_, A_, ctx_);
       Check(CVodeSetLinearSolver(mem_, ls_, A_), "CVodeSetLinearSolver");
+      if (numerics_.method == CvodeMethod::kAdamsNewton) {
+        // the Jacobian only speeds the iteration up: kept for 500 steps and the iteration
+        // matrix for 100 (CVODE: 51 and 20), it costs the planetary trial 0.78x the time
+        // instead of 1.11x (docs/planetary.md); a failed iteration renews both
+        Check(CVodeSetJacEvalFrequency(mem_, 500), "CVodeSetJacEvalFrequency");
+        Check(CVodeSetLSetupFrequency(mem_, 100), "CVodeSetLSetupFrequency");
+      }
     }
   }
 

@@ -577,8 +577,9 @@ std::vector<Key> NumericsKeys() {
           .Doc("cvode: CVODE with root-finding, the default; rk4: fixed-step RK4 with event bisection, the "
                "cross-check")
           .From("default"),
-      Bind("numerics.method", M(numerics.method)).Choices({"adams", "bdf"})
-          .Doc("CVODE linear multistep method (CVODE only)").From("A: non-stiff plant (f_n 749 Hz); see bench/"),
+      Bind("numerics.method", M(numerics.method)).Choices({"adams", "bdf", "adams_newton"})
+          .Doc("CVODE linear multistep method (CVODE only); adams_newton: Adams with Newton iteration, for "
+               "drivetrains with high modes").From("A: non-stiff plant (f_n 749 Hz); see bench/"),
       Bind("numerics.rtol", M(numerics.rtol)).In(0, 1, true, true).Doc("CVODE relative tolerance")
           .From("A: a 10x tighter rtol changes the window metrics by < 4e-6"),
       Bind("numerics.atol_x_um", M(numerics.atol_x_m)).Unit("um", C::kMicro).Positive().AtLeastSane(1e-12, "a million times tighter than the default: past it CVODE works at round-off")

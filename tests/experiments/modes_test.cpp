@@ -250,6 +250,65 @@ TEST_CASE("a planetary set's trial: RK4 agrees with CVODE on every mesh", "[mode
   }
 }
 
+TEST_CASE("numerics.method=adams_newton: RK4's figures on a planetary set in fewer steps, events and all",
+          "[modes][planetary]") {
+  // the set's 6-13 kHz modes bound Adams' fixed-point iteration at h w_max ~ 0.8; Newton's
+  // iteration lifts that bound (docs/planetary.md: 122k steps against 212k on the 2 s trial).
+  // The figures are RK4's, an independent integrator, and a rattling set's events are the
+  // default's, mesh by mesh
+  const std::vector<std::string> sets = {"task.profile=constant", "task.speed_rpm=600", "task.horizon_s=0.3",
+                                         "learning.trials=0", "windows.mid_start_s=0.1", "windows.mid_end_s=0.3",
+                                         "windows.steady_start_s=0.1"};
+  auto with = [&](std::vector<std::string> more) {
+    std::vector<std::string> all = sets;
+    all.insert(all.end(), more.begin(), more.end());
+    return LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"), all);
+  };
+  const TrialOutcome fixed = RunTrial(with({}), "adams", false);
+  const TrialOutcome newton = RunTrial(with({"numerics.method=adams_newton"}), "adams_newton", false);
+  const TrialOutcome rk = RunTrial(with({"numerics.integrator=rk4"}), "rk4", false);
+  REQUIRE(newton.metrics.meshes.size() == 10);
+  for (std::size_t m = 0; m < 10; ++m) {
+    INFO(newton.metrics.meshes[m].name);
+    const auto& x = newton.metrics.meshes[m].metrics;
+    const auto& y = rk.metrics.meshes[m].metrics;
+    CHECK(y.dte_ac_rms_um == Approx(x.dte_ac_rms_um).epsilon(1e-5));
+    CHECK(y.mesh_force_ac_rms_kN == Approx(x.mesh_force_ac_rms_kN).epsilon(1e-5));
+  }
+  // not the fixed-point iteration (the same steps) nor BDF (0.92x of them on the 2 s trial)
+  CHECK(static_cast<double>(newton.result.stats.steps) <= 0.7 * static_cast<double>(fixed.result.stats.steps));
+  // a rattling set (chaotic: its event counts move by a few per cent with rtol, so they are
+  // not compared): under Newton too, every mesh's contact changes are bracketed by that
+  // mesh's located events
+  const std::string at = "drivetrain.planetary_sets[0].";
+  const Config c = LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"),
+                              {"task.profile=constant", "task.speed_rpm=620", "task.horizon_s=0.2", "learning.trials=0",
+                               "windows.mid_start_s=0.05", "windows.mid_end_s=0.2", "windows.steady_start_s=0.05",
+                               "drivetrain.loads[0].torque_N_m=30", at + "sun_planet.transmission_error.amplitude_um=6",
+                               at + "ring_planet.transmission_error.amplitude_um=6", "numerics.method=adams_newton"});
+  const TrialOutcome o = RunTrial(c, "rattle_newton", false);
+  const Trace& tr = o.result.trace;
+  REQUIRE(tr.meshes.size() == 10);
+  for (int m = 0; m < 10; ++m) {
+    const auto& mt = tr.meshes[static_cast<std::size_t>(m)];
+    INFO(mt.name);
+    int own = 0, changes = 0, bracketed_all = 0;
+    for (const Event& e : o.result.events) own += e.mesh == m && e.kind == EventKind::kContactLoss;
+    for (std::size_t k = 1; k < mt.I_c.size(); ++k) {
+      if (mt.I_c[k] == mt.I_c[k - 1]) continue;
+      ++changes;
+      bool bracketed = false;
+      for (const Event& e : o.result.events)
+        bracketed = bracketed || (e.mesh == m && e.kind != EventKind::kStageSwitch && e.t_s > tr.t_s[k - 1] &&
+                                  e.t_s <= tr.t_s[k] + 1e-12);
+      bracketed_all += bracketed;
+    }
+    CHECK(own > 20);
+    CHECK(changes > 20);
+    CHECK(bracketed_all == changes);
+  }
+}
+
 TEST_CASE("a planet's position error raises the load-sharing factor, a floating sun lowers it again",
           "[modes][planetary]") {
   auto factor = [](const Config& c) {

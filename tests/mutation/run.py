@@ -431,6 +431,9 @@ MUTANTS = [
      "[memory]"),
     ("the baseline's sample times not kept", "src/experiments/learning.cpp",
      "  run->t_s = r.trace.t_s;", "  // (mutant)", "[memory]"),
+    ("adams_newton left on the fixed-point iteration", "src/integrate/cvode_stepper.cpp",
+     "    if (numerics_.method == CvodeMethod::kAdams) {", "    if (numerics_.method != CvodeMethod::kBdf) {",
+     "[planetary]"),
     # the section 3.6 spread scale
     ("spread_scale scales the control spreads too", "src/experiments/perturb.cpp",
      "d.factor[static_cast<std::size_t>(g)] = std::max(1.0 + sigma[g] * rng.Normal(), o.factor_floor);\n  return d;",

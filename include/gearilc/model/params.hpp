@@ -193,7 +193,10 @@ struct Windows {
 };
 
 enum class IntegratorKind { kCvode, kRk4 };
-enum class CvodeMethod { kAdams, kBdf };
+// kAdamsNewton: Adams with Newton iteration on a dense difference-quotient Jacobian, kept for
+// many steps: for a drivetrain whose highest modes bound the fixed-point iteration (a
+// planetary set's 6-13 kHz), about half the steps and 0.78x the time (docs/planetary.md)
+enum class CvodeMethod { kAdams, kBdf, kAdamsNewton };
 
 // how the plant is integrated
 struct Numerics {

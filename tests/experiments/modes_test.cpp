@@ -250,6 +250,48 @@ TEST_CASE("a planetary set's trial: RK4 agrees with CVODE on every mesh", "[mode
   }
 }
 
+namespace {
+
+// the planetary example rattling: near the 721 Hz translational pair (620 rpm: 682 Hz mesh
+// frequency), a 6 um TE and 30 N m on the sun, over 0.2 s
+Config RattlingSet(const std::vector<std::string>& more) {
+  const std::string at = "drivetrain.planetary_sets[0].";
+  std::vector<std::string> sets = {"task.profile=constant", "task.speed_rpm=620", "task.horizon_s=0.2",
+                                   "learning.trials=0", "windows.mid_start_s=0.05", "windows.mid_end_s=0.2",
+                                   "windows.steady_start_s=0.05", "drivetrain.loads[0].torque_N_m=30",
+                                   at + "sun_planet.transmission_error.amplitude_um=6",
+                                   at + "ring_planet.transmission_error.amplitude_um=6"};
+  sets.insert(sets.end(), more.begin(), more.end());
+  return LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"), sets);
+}
+
+// every mesh loses contact over 20 times, and each change of its contact state between two
+// samples is bracketed by one of its own located events
+void CheckEventsBracketContactChanges(const TrialOutcome& o) {
+  const Trace& tr = o.result.trace;
+  REQUIRE(tr.meshes.size() == 10);
+  for (int m = 0; m < 10; ++m) {
+    const auto& mt = tr.meshes[static_cast<std::size_t>(m)];
+    INFO(mt.name);
+    int own = 0, changes = 0, bracketed_all = 0;
+    for (const Event& e : o.result.events) own += e.mesh == m && e.kind == EventKind::kContactLoss;
+    for (std::size_t k = 1; k < mt.I_c.size(); ++k) {
+      if (mt.I_c[k] == mt.I_c[k - 1]) continue;
+      ++changes;
+      bool bracketed = false;
+      for (const Event& e : o.result.events)
+        bracketed = bracketed || (e.mesh == m && e.kind != EventKind::kStageSwitch && e.t_s > tr.t_s[k - 1] &&
+                                  e.t_s <= tr.t_s[k] + 1e-12);
+      bracketed_all += bracketed;
+    }
+    CHECK(own > 20);
+    CHECK(changes > 20);
+    CHECK(bracketed_all == changes);
+  }
+}
+
+}  // namespace
+
 TEST_CASE("numerics.method=adams_newton: RK4's figures on a planetary set in fewer steps, events and all",
           "[modes][planetary]") {
   // the set's 6-13 kHz modes bound Adams' fixed-point iteration at h w_max ~ 0.8; Newton's
@@ -280,33 +322,7 @@ TEST_CASE("numerics.method=adams_newton: RK4's figures on a planetary set in few
   // a rattling set (chaotic: its event counts move by a few per cent with rtol, so they are
   // not compared): under Newton too, every mesh's contact changes are bracketed by that
   // mesh's located events
-  const std::string at = "drivetrain.planetary_sets[0].";
-  const Config c = LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"),
-                              {"task.profile=constant", "task.speed_rpm=620", "task.horizon_s=0.2", "learning.trials=0",
-                               "windows.mid_start_s=0.05", "windows.mid_end_s=0.2", "windows.steady_start_s=0.05",
-                               "drivetrain.loads[0].torque_N_m=30", at + "sun_planet.transmission_error.amplitude_um=6",
-                               at + "ring_planet.transmission_error.amplitude_um=6", "numerics.method=adams_newton"});
-  const TrialOutcome o = RunTrial(c, "rattle_newton", false);
-  const Trace& tr = o.result.trace;
-  REQUIRE(tr.meshes.size() == 10);
-  for (int m = 0; m < 10; ++m) {
-    const auto& mt = tr.meshes[static_cast<std::size_t>(m)];
-    INFO(mt.name);
-    int own = 0, changes = 0, bracketed_all = 0;
-    for (const Event& e : o.result.events) own += e.mesh == m && e.kind == EventKind::kContactLoss;
-    for (std::size_t k = 1; k < mt.I_c.size(); ++k) {
-      if (mt.I_c[k] == mt.I_c[k - 1]) continue;
-      ++changes;
-      bool bracketed = false;
-      for (const Event& e : o.result.events)
-        bracketed = bracketed || (e.mesh == m && e.kind != EventKind::kStageSwitch && e.t_s > tr.t_s[k - 1] &&
-                                  e.t_s <= tr.t_s[k] + 1e-12);
-      bracketed_all += bracketed;
-    }
-    CHECK(own > 20);
-    CHECK(changes > 20);
-    CHECK(bracketed_all == changes);
-  }
+  CheckEventsBracketContactChanges(RunTrial(RattlingSet({"numerics.method=adams_newton"}), "rattle_newton", false));
 }
 
 TEST_CASE("a planet's position error raises the load-sharing factor, a floating sun lowers it again",
@@ -334,33 +350,10 @@ TEST_CASE("a rattling planetary set: every mesh's contact changes are bracketed 
           "[modes][planetary]") {
   // near the 721 Hz translational pair (620 rpm: 682 Hz mesh frequency), a 6 um TE and 30 N m
   // on the sun: every mesh loses contact most of the time and re-engages hundreds of times
-  const std::string at = "drivetrain.planetary_sets[0].";
-  const Config c = LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"),
-                              {"task.profile=constant", "task.speed_rpm=620", "task.horizon_s=0.2", "learning.trials=0",
-                               "windows.mid_start_s=0.05", "windows.mid_end_s=0.2", "windows.steady_start_s=0.05",
-                               "drivetrain.loads[0].torque_N_m=30", at + "sun_planet.transmission_error.amplitude_um=6",
-                               at + "ring_planet.transmission_error.amplitude_um=6"});
-  const TrialOutcome o = RunTrial(c, "rattle", false);
-  const Trace& tr = o.result.trace;
-  REQUIRE(tr.meshes.size() == 10);
-  for (int m = 0; m < 10; ++m) {
-    const auto& mt = tr.meshes[static_cast<std::size_t>(m)];
-    INFO(mt.name);
-    int own = 0;
-    for (const Event& e : o.result.events) own += e.mesh == m && e.kind == EventKind::kContactLoss;
-    CHECK(own > 20);
-    CHECK(o.metrics.meshes[static_cast<std::size_t>(m)].metrics.contact_loss_pct > 10.0);
-    int changes = 0, bracketed_all = 0;
-    for (std::size_t k = 1; k < mt.I_c.size(); ++k) {
-      if (mt.I_c[k] == mt.I_c[k - 1]) continue;
-      ++changes;
-      bool bracketed = false;
-      for (const Event& e : o.result.events)
-        bracketed = bracketed || (e.mesh == m && e.kind != EventKind::kStageSwitch && e.t_s > tr.t_s[k - 1] &&
-                                  e.t_s <= tr.t_s[k] + 1e-12);
-      bracketed_all += bracketed;
-    }
-    CHECK(changes > 20);
-    CHECK(bracketed_all == changes);
+  const TrialOutcome o = RunTrial(RattlingSet({}), "rattle", false);
+  CheckEventsBracketContactChanges(o);
+  for (const auto& mm : o.metrics.meshes) {
+    INFO(mm.name);
+    CHECK(mm.metrics.contact_loss_pct > 10.0);
   }
 }

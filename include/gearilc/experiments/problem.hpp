@@ -49,10 +49,10 @@ struct TrialProblem {
   }
 };
 
-// a CF-ILC learning run: its trial problem, the learner's options and the feedback's noise
 // the memory rule's budget for the records a learning run keeps (learning.hpp)
 inline constexpr std::size_t kKeptRecordBytes = std::size_t{256} << 20;
 
+// a CF-ILC learning run: its trial problem, the learner's options and the feedback's noise
 struct LearningProblem : TrialProblem {
   learner::Options learning;
   NoiseOptions noise;

@@ -231,16 +231,21 @@ TEST_CASE("identical, equally spaced planets share the load equally", "[modes][p
   CHECK(spread < 1e-9);
 }
 
-TEST_CASE("a planetary set's trial: RK4 agrees with CVODE on every mesh", "[modes][planetary]") {
-  const std::vector<std::string> sets = {"task.profile=constant", "task.speed_rpm=600", "task.horizon_s=0.3",
-                                         "learning.trials=0", "windows.mid_start_s=0.1", "windows.mid_end_s=0.3",
-                                         "windows.steady_start_s=0.1"};
-  Config cv = LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"), sets);
-  std::vector<std::string> rk_sets = sets;
-  rk_sets.push_back("numerics.integrator=rk4");
-  Config rk = LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"), rk_sets);
-  const TrialOutcome a = RunTrial(cv, "cvode", false), b = RunTrial(rk, "rk4", false);
+namespace {
+
+// the planetary example at a constant 600 rpm over 0.3 s
+Config SteadySet(const std::vector<std::string>& more) {
+  std::vector<std::string> sets = {"task.profile=constant", "task.speed_rpm=600", "task.horizon_s=0.3",
+                                   "learning.trials=0", "windows.mid_start_s=0.1", "windows.mid_end_s=0.3",
+                                   "windows.steady_start_s=0.1"};
+  sets.insert(sets.end(), more.begin(), more.end());
+  return LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"), sets);
+}
+
+// every mesh's DTE and force AC RMS of b within 1e-5 of a's
+void CheckMeshesAgree(const TrialOutcome& a, const TrialOutcome& b) {
   REQUIRE(a.metrics.meshes.size() == 10);
+  REQUIRE(b.metrics.meshes.size() == 10);
   for (std::size_t m = 0; m < 10; ++m) {
     INFO(a.metrics.meshes[m].name);
     const auto& x = a.metrics.meshes[m].metrics;
@@ -248,6 +253,12 @@ TEST_CASE("a planetary set's trial: RK4 agrees with CVODE on every mesh", "[mode
     CHECK(y.dte_ac_rms_um == Approx(x.dte_ac_rms_um).epsilon(1e-5));
     CHECK(y.mesh_force_ac_rms_kN == Approx(x.mesh_force_ac_rms_kN).epsilon(1e-5));
   }
+}
+
+}  // namespace
+
+TEST_CASE("a planetary set's trial: RK4 agrees with CVODE on every mesh", "[modes][planetary]") {
+  CheckMeshesAgree(RunTrial(SteadySet({}), "cvode", false), RunTrial(SteadySet({"numerics.integrator=rk4"}), "rk4", false));
 }
 
 namespace {
@@ -298,25 +309,9 @@ TEST_CASE("numerics.method=adams_newton: RK4's figures on a planetary set in few
   // iteration lifts that bound (docs/planetary.md: 122k steps against 212k on the 2 s trial).
   // The figures are RK4's, an independent integrator, and a rattling set's events are the
   // default's, mesh by mesh
-  const std::vector<std::string> sets = {"task.profile=constant", "task.speed_rpm=600", "task.horizon_s=0.3",
-                                         "learning.trials=0", "windows.mid_start_s=0.1", "windows.mid_end_s=0.3",
-                                         "windows.steady_start_s=0.1"};
-  auto with = [&](std::vector<std::string> more) {
-    std::vector<std::string> all = sets;
-    all.insert(all.end(), more.begin(), more.end());
-    return LoadConfig(testing::SourcePath("configs/examples/planetary.yaml"), all);
-  };
-  const TrialOutcome fixed = RunTrial(with({}), "adams", false);
-  const TrialOutcome newton = RunTrial(with({"numerics.method=adams_newton"}), "adams_newton", false);
-  const TrialOutcome rk = RunTrial(with({"numerics.integrator=rk4"}), "rk4", false);
-  REQUIRE(newton.metrics.meshes.size() == 10);
-  for (std::size_t m = 0; m < 10; ++m) {
-    INFO(newton.metrics.meshes[m].name);
-    const auto& x = newton.metrics.meshes[m].metrics;
-    const auto& y = rk.metrics.meshes[m].metrics;
-    CHECK(y.dte_ac_rms_um == Approx(x.dte_ac_rms_um).epsilon(1e-5));
-    CHECK(y.mesh_force_ac_rms_kN == Approx(x.mesh_force_ac_rms_kN).epsilon(1e-5));
-  }
+  const TrialOutcome fixed = RunTrial(SteadySet({}), "adams", false);
+  const TrialOutcome newton = RunTrial(SteadySet({"numerics.method=adams_newton"}), "adams_newton", false);
+  CheckMeshesAgree(newton, RunTrial(SteadySet({"numerics.integrator=rk4"}), "rk4", false));
   // not the fixed-point iteration (the same steps) nor BDF (0.92x of them on the 2 s trial)
   CHECK(static_cast<double>(newton.result.stats.steps) <= 0.7 * static_cast<double>(fixed.result.stats.steps));
   // a rattling set (chaotic: its event counts move by a few per cent with rtol, so they are

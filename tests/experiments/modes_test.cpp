@@ -307,8 +307,8 @@ TEST_CASE("numerics.method=adams_newton: RK4's figures on a planetary set in few
           "[modes][planetary]") {
   // the set's 6-13 kHz modes bound Adams' fixed-point iteration at h w_max ~ 0.8; Newton's
   // iteration lifts that bound (docs/planetary.md: 122k steps against 212k on the 2 s trial).
-  // The figures are RK4's, an independent integrator, and a rattling set's events are the
-  // default's, mesh by mesh
+  // The figures are RK4's, an independent integrator, and in a rattling set every contact
+  // change is bracketed by a located event, mesh by mesh
   const TrialOutcome fixed = RunTrial(SteadySet({}), "adams", false);
   const TrialOutcome newton = RunTrial(SteadySet({"numerics.method=adams_newton"}), "adams_newton", false);
   CheckMeshesAgree(newton, RunTrial(SteadySet({"numerics.integrator=rk4"}), "rk4", false));

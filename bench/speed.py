@@ -307,7 +307,7 @@ def plain_table(exe, cfg, work, quick):
     if not os.path.exists(plain):
         return None
     n, reps = (10, 3) if quick else (20, 5)
-    case, trial, out = [], [], ""
+    case, trial, extra, out = [], [], [], ""
     for i in range(reps):
         r = subprocess.run([plain, cfg, "3"], cwd=ROOT, check=True, capture_output=True, text=True)
         out = r.stdout
@@ -315,6 +315,11 @@ def plain_table(exe, cfg, work, quick):
         cpu = run_timed([exe, "perturb", cfg, "--cases", str(n), "--trials", "0", "--jobs", "1",
                          "--out", os.path.join(work, f"t-plain-{i}")])[1]
         case.append(cpu / n)
+        # twice the cases: the difference is n cases' own cost, the process's start-up and
+        # config load taken out (what each case of a 10^4-case batch adds)
+        cpu2 = run_timed([exe, "perturb", cfg, "--cases", str(2 * n), "--trials", "0", "--jobs", "1",
+                          "--out", os.path.join(work, f"t-plain2-{i}")])[1]
+        extra.append((cpu2 - cpu) / n)
     figures = {k: float(v) for k, v in re.findall(r"^figure trial\.(\S+) (\S+)", out, re.M)}
     d = os.path.join(work, "t-plain-run")
     subprocess.run([exe, "run", cfg, "--trials", "0", "--out", d], cwd=ROOT, check=True,
@@ -323,8 +328,10 @@ def plain_table(exe, cfg, work, quick):
     agree = {k: abs(v - base[k]) / max(abs(base[k]), 1e-300) for k, v in figures.items()}
     steps = int(re.search(r"^plain_trial_steps (\d+)", out, re.M).group(1))
     ratios = [c / p for c, p in zip(case, trial)]
+    marginal = [c / p for c, p in zip(extra, trial)]
     return {"n": n, "case": median(case), "plain": median(trial), "ratio": median(ratios),
-            "ratios": (min(ratios), max(ratios)), "agree": agree, "steps": (steps, base["solver"]["steps"])}
+            "ratios": (min(ratios), max(ratios)), "agree": agree, "steps": (steps, base["solver"]["steps"]),
+            "extra": median(extra), "marginal": median(marginal), "marginals": (min(marginal), max(marginal))}
 
 
 def print_plain(p):
@@ -336,6 +343,9 @@ def print_plain(p):
     print(f"   1. perturb --trials 0 --jobs 1, {p['n']} cases: {1e3 * p['case']:.1f} ms CPU per case (start-up "
           f"shared); the plain program of the same plant on the system CVODE: {1e3 * p['plain']:.1f} ms per trial: "
           f"{p['ratio']:.2f}x (pairs {lo:.2f}-{hi:.2f}x)   target <= 0.40x")
+    mlo, mhi = p["marginals"]
+    print(f"      a case beyond the first {p['n']} ({2 * p['n']} cases against {p['n']}, start-up and config load "
+          f"taken out): {1e3 * p['extra']:.1f} ms: {p['marginal']:.2f}x the plain trial (pairs {mlo:.2f}-{mhi:.2f}x)")
     worst = max(p["agree"].values())
     print(f"      the same trial: {p['steps'][0]} steps against gearsim's {p['steps'][1]}; figures agree to "
           f"{worst:.1e} relative (" + ", ".join(f"{k} {v:.1e}" for k, v in p["agree"].items()) + ")")

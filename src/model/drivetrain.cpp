@@ -688,9 +688,7 @@ void Drivetrain::Rhs(double, std::span<const double> x, const Modes& modes, cons
     double F_in = LoadForce(0, k.omega_avg_rad_per_s);
     for (std::size_t i = 0; i < actuators_.size(); ++i)
       if (actuators_[i].mesh == 0) F_in += Input(held, i);
-    dx[1] = (F_in - F_mesh) / s.m_eq_kg;
-    for (std::size_t i = 0; i < actuators_.size(); ++i)
-      if (actuators_[i].mesh < 0) dx[1] += Input(held, i) * actuators_[i].a_torque[0];
+    dx[1] = (F_in - F_mesh) / s.m_eq_kg;  // a body's torque actuators: below, as on every drivetrain
   } else {
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
       const MeshSlot& s = meshes_[m];

@@ -42,6 +42,27 @@ std::vector<double> ModelFrequencies(const Config& c) {
 }
 }  // namespace
 
+TEST_CASE("a body's torque actuator on the single-mesh drivetrain acts once: r_p T / I_p on the deflection",
+          "[drivetrain]") {
+  // the pair's equations: I_p theta_p'' = T - r_p F, so x_rel = r_p theta_p - r_g theta_g gains
+  // r_p T / I_p; the wheel is made heavier so that r^2 / I differs between the two bodies and
+  // neither twice that (the torque counted on two paths) nor T / (r_p m_eq) (a torque pair) passes
+  const Config c = Example("drivetrain_nominal", {"drivetrain.bodies[1].inertia_kg_m2=0.2", "learning.trials=0",
+                                                  "actuators=[{name: m, kind: torque, body: pinion}]"});
+  const Drivetrain plant(DrivetrainOf(c), c.task);
+  const StateVector x = plant.InitialState();
+  const Modes modes = plant.ClassifyModes(x);
+  HeldInput none, torque;
+  torque.F_c_N = 10.0;  // N m: the first input is the actuator's
+  std::vector<double> dx0(plant.size()), dx1(plant.size());
+  plant.Rhs(0.0, x, modes, Piece{}, none, dx0);
+  plant.Rhs(0.0, x, modes, Piece{}, torque, dx1);
+  const double r_p = BaseRadius(3.0, 25);
+  CHECK(dx1[1] - dx0[1] == Approx(r_p * 10.0 / 0.0280625).epsilon(1e-12));
+  for (std::size_t i = 0; i < dx0.size(); ++i)
+    if (i != 1) CHECK(dx1[i] == dx0[i]);  // the deflection's rate, the task's angle and speed
+}
+
 TEST_CASE("the paper's pair spelled as a drivetrain is the paper's pair, bit for bit", "[drivetrain]") {
   for (const std::vector<std::string>& sets :
        {std::vector<std::string>{}, {"learning.trials=2"}, {"task.profile=constant", "task.speed_rpm=600", "task.horizon_s=1.2", "learning.trials=0"}}) {

@@ -670,12 +670,20 @@ Modes Drivetrain::ClassifyModes(std::span<const double> x) const {
 void Drivetrain::Rhs(double, std::span<const double> x, const Modes& modes, const Piece& piece, const HeldInput& held,
                      std::span<double> dx) const {
   const std::size_t n = size();
-  for (std::size_t i = 0; i < n_eta_; ++i) {
-    dx[2 * i] = x[2 * i + 1];
-    dx[2 * i + 1] = 0.0;
+  // eta'' summed in a contiguous row, written into dx's odd slots at the end: the same sums in
+  // the same order element by element (so the same bits), but loops the compiler can vectorise
+  constexpr std::size_t kStackEta = 96;
+  double stack[kStackEta];
+  std::vector<double> heap;
+  double* acc = stack;
+  if (n_eta_ > kStackEta) {
+    heap.resize(n_eta_);
+    acc = heap.data();
   }
+  for (std::size_t i = 0; i < n_eta_; ++i) acc[i] = 0.0;
   auto push = [&](const std::vector<double>& a, double f) {
-    for (std::size_t i = 0; i < n_eta_; ++i) dx[2 * i + 1] += f * a[i];
+    const double* ai = a.data();
+    for (std::size_t i = 0; i < n_eta_; ++i) acc[i] += f * ai[i];
   };
   const double w = x[n - 1];
   if (single_) {
@@ -688,7 +696,7 @@ void Drivetrain::Rhs(double, std::span<const double> x, const Modes& modes, cons
     double F_in = LoadForce(0, k.omega_avg_rad_per_s);
     for (std::size_t i = 0; i < actuators_.size(); ++i)
       if (actuators_[i].mesh == 0) F_in += Input(held, i);
-    dx[1] = (F_in - F_mesh) / s.m_eq_kg;  // a body's torque actuators: below, as on every drivetrain
+    acc[0] = (F_in - F_mesh) / s.m_eq_kg;  // a body's torque actuators: below, as on every drivetrain
   } else {
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
       const MeshSlot& s = meshes_[m];
@@ -699,7 +707,8 @@ void Drivetrain::Rhs(double, std::span<const double> x, const Modes& modes, cons
       for (std::size_t i = 0; i < actuators_.size(); ++i)
         if (actuators_[i].mesh == static_cast<int>(m)) F_pair += Input(held, i);
       // the mesh force and the line-of-action loads act on the same two bodies
-      for (std::size_t i = 0; i < n_eta_; ++i) dx[2 * i + 1] += F_mesh * s.a_force[i] + F_pair * s.a_pair[i];
+      const double *af = s.a_force.data(), *ap = s.a_pair.data();
+      for (std::size_t i = 0; i < n_eta_; ++i) acc[i] += F_mesh * af[i] + F_pair * ap[i];
     }
   }
   for (const auto* springs : {&shafts_, &bearings_})
@@ -711,6 +720,10 @@ void Drivetrain::Rhs(double, std::span<const double> x, const Modes& modes, cons
     if (actuators_[i].mesh < 0) push(actuators_[i].a_torque, Input(held, i));
   const double a = stage_accel_[static_cast<std::size_t>(piece.stage)] + held.a_extra_rad_per_s2;
   if (p_.drive == DrivetrainParams::Drive::kBody) push(a_rigid_, a);
+  for (std::size_t i = 0; i < n_eta_; ++i) {
+    dx[2 * i] = x[2 * i + 1];
+    dx[2 * i + 1] = acc[i];
+  }
   dx[n - 2] = x[n - 1];
   dx[n - 1] = a;
 }

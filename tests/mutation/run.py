@@ -457,9 +457,9 @@ MUTANTS = [
      "Z = K.cast<std::complex<double>>() + std::complex<double>(0.0, w) * C.cast<std::complex<double>>();",
      "Z = K.cast<std::complex<double>>();", "[multichannel]"),
     ("a torque actuator counted twice on the single-mesh drivetrain", "src/model/drivetrain.cpp",
-     "    dx[1] = (F_in - F_mesh) / s.m_eq_kg;  // a body's torque actuators: below, as on every drivetrain",
-     "    dx[1] = (F_in - F_mesh) / s.m_eq_kg;\n    for (std::size_t i = 0; i < actuators_.size(); ++i)\n"
-     "      if (actuators_[i].mesh < 0) dx[1] += Input(held, i) * actuators_[i].a_torque[0];", "[drivetrain]"),
+     "    acc[0] = (F_in - F_mesh) / s.m_eq_kg;  // a body's torque actuators: below, as on every drivetrain",
+     "    acc[0] = (F_in - F_mesh) / s.m_eq_kg;\n    for (std::size_t i = 0; i < actuators_.size(); ++i)\n"
+     "      if (actuators_[i].mesh < 0) acc[0] += Input(held, i) * actuators_[i].a_torque[0];", "[drivetrain]"),
     ("torque actuator with the wrong sign", "src/model/drivetrain.cpp",
      "    if (actuators_[i].mesh < 0) push(actuators_[i].a_torque, Input(held, i));",
      "    if (actuators_[i].mesh < 0) push(actuators_[i].a_torque, -Input(held, i));", "[multichannel]"),

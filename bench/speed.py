@@ -12,7 +12,8 @@ ratios are fair even when the machine is noisy):
   5. sweeps: 200 points of task.speed_rpm with continuation, linear and with backlash;
   6. calibrate: the paper fit (7 parameters, 6 uncontrolled cases);
   7. memory: peak RSS of run --trials 10 and 100, and of one 200 s trial and 10 of them;
-  8. drivetrains: one trial's integration of the pair, the two-stage train, the planetary set;
+  8. drivetrains: one trial's integration of the pair, the two-stage train, the planetary set
+     and one of its sun-planet meshes alone as a pair;
   9. issue 26's targets beside today's figures: a perturbation case against a plain program of
      the same plant on the system CVODE (bench_plain_cvode), learning trials' steps against the baseline's,
      perturb and sweep throughput at --jobs 2 against --jobs 1, the per-case overhead outside
@@ -83,23 +84,24 @@ def memory_table(exe, cfg, work, quick):
 
 
 def drivetrain_table(exe, repeats, work):
-    """One uncontrolled trial's integration (the summary's solver wall_s, medians) of the pair,
-    the two-stage train and the five-planet set, each on its own example's 2 s task."""
-    out = {}
-    for label, config in (("single mesh (configs/nominal.yaml)", "configs/nominal.yaml"),
-                          ("two stages (configs/examples/two_stage.yaml)", "configs/examples/two_stage.yaml"),
-                          ("five planets (configs/examples/planetary.yaml)", "configs/examples/planetary.yaml")):
-        walls, steps = [], 0
-        for i in range(repeats):
-            d = os.path.join(work, f"dt-{len(out)}-{i}")
+    """One uncontrolled trial's integration (the summary's solver wall_s, medians of interleaved
+    repeats) of the pair, the two-stage train, the five-planet set and one of the set's
+    sun-planet meshes alone as a pair, each on its own example's 2 s task."""
+    configs = (("single mesh (configs/nominal.yaml)", "configs/nominal.yaml"),
+               ("two stages (configs/examples/two_stage.yaml)", "configs/examples/two_stage.yaml"),
+               ("five planets (configs/examples/planetary.yaml)", "configs/examples/planetary.yaml"),
+               ("its mesh alone (examples/sun_planet_pair.yaml)", "configs/examples/sun_planet_pair.yaml"))
+    walls, steps = {label: [] for label, _ in configs}, {}
+    for i in range(repeats):
+        for j, (label, config) in enumerate(configs):
+            d = os.path.join(work, f"dt-{j}-{i}")
             subprocess.run([exe, "run", config, "--trials", "0", "--out", d], cwd=ROOT, check=True,
                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             with open(os.path.join(d, "summary.json")) as f:
                 solver = json.load(f)["trials"][0]["solver"]
-            walls.append(solver["wall_s"])
-            steps = solver["steps"]
-        out[label] = (median(walls), steps)
-    return out
+            walls[label].append(solver["wall_s"])
+            steps[label] = solver["steps"]
+    return {label: (median(walls[label]), steps[label]) for label, _ in configs}
 
 
 def median(v):
@@ -290,8 +292,11 @@ def print_drivetrains(rows):
     print("   model                                            steps     wall s   x single   target")
     base = next(iter(rows.values()))[0]
     for i, (label, (wall, steps)) in enumerate(rows.items()):
-        target = ["", "<= 2.5x", "<= 8x"][i]
+        target = ["", "<= 2.5x", "<= 8x", ""][i]
         print(f"   {label:<46} {steps:8d} {wall:10.4f}   {ratio(wall, base)}   {target}")
+    (set_wall, set_steps), (own_wall, own_steps) = list(rows.values())[2:4]
+    print(f"   the set against its own mesh alone: {set_wall / own_wall:.2f}x the wall, {set_steps / own_steps:.2f}x the "
+          f"steps, {(set_wall / set_steps) / (own_wall / own_steps):.2f}x a step (46 states and ten meshes against 4 and one)")
 
 
 def summary_of(d):

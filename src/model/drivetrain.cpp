@@ -449,6 +449,15 @@ void Drivetrain::Couple(Build& bd) {
         const double Jg = bd.mass[static_cast<std::size_t>(theta_dof_[static_cast<std::size_t>(slot.gear)])];
         slot.m_eq_kg = Jp * Jg / (Jp * slot.r_g * slot.r_g + Jg * slot.r_p * slot.r_p);
       }
+      slot.impact_mass_kg = slot.m_eq_kg;
+      const int driven = p_.drive == DrivetrainParams::Drive::kBody ? p_.BodyIndex(p_.drive_body) : -1;
+      if (driven == slot.pinion || driven == slot.gear) {
+        // held by the drive: the mass the mesh's own bodies leave (a body behind a shaft or a
+        // bearing does not take part in an impact, so m_eq stands for every other mesh)
+        double own = 0.0;  // delta'' per unit line-of-action force, the drive's body held
+        for (const auto& [j, c] : slot.delta.w) own += c * slot.a_pair[j];
+        slot.impact_mass_kg = 1.0 / own;
+      }
     } else {
       Spring& s = r.shaft >= 0 ? shafts_[static_cast<std::size_t>(r.shaft)] : bearings_[static_cast<std::size_t>(r.bearing)];
       s.phi = weights(i);
@@ -749,7 +758,8 @@ Impact Drivetrain::ImpactAt(std::span<const double> x, int m, Flank flank) const
   Impact i;
   i.approach_velocity_m_per_s =
       mesh(m).ApproachVelocity(k, flank);
-  i.impact_energy_J = 0.5 * EquivalentMass(m) * i.approach_velocity_m_per_s * i.approach_velocity_m_per_s;
+  i.impact_energy_J = 0.5 * meshes_[static_cast<std::size_t>(m)].impact_mass_kg * i.approach_velocity_m_per_s *
+                      i.approach_velocity_m_per_s;
   return i;
 }
 

@@ -63,6 +63,27 @@ TEST_CASE("a body's torque actuator on the single-mesh drivetrain acts once: r_p
     if (i != 1) CHECK(dx1[i] == dx0[i]);  // the deflection's rate, the task's angle and speed
 }
 
+TEST_CASE("an impact meets m_eq under the mean drive, and the driven body held under a body drive", "[drivetrain]") {
+  // the pair with both bodies free: m_eq = J_p J_g / (J_p r_g^2 + J_g r_p^2); driven at the
+  // pinion by an ideal speed source, the pinion does not give way and an impact meets J_g / r_g^2
+  // (the heavier wheel keeps the two apart from each other and from J_p / r_p^2)
+  for (const bool body : {false, true}) {
+    std::vector<std::string> sets = {"drivetrain.bodies[1].inertia_kg_m2=0.2", "learning.trials=0"};
+    if (body) sets.push_back("drivetrain.drive.kind=body");
+    const Config c = Example("drivetrain_nominal", sets);
+    const Drivetrain plant(DrivetrainOf(c), c.task);
+    StateVector x = plant.InitialState();
+    x[1] += 0.01;  // the deflection's rate: an approach of about 1 cm/s
+    const Impact i = plant.ImpactAt(x, 0, Flank::kPositive);
+    const double v = i.approach_velocity_m_per_s;
+    REQUIRE(std::fabs(v) > 1e-3);
+    const double r_p = BaseRadius(3.0, 25), r_g = BaseRadius(3.0, 50), Jp = 0.0280625, Jg = 0.2;
+    const double m = body ? Jg / (r_g * r_g) : Jp * Jg / (Jp * r_g * r_g + Jg * r_p * r_p);
+    INFO((body ? "body drive" : "mean drive"));
+    CHECK(i.impact_energy_J == Approx(0.5 * m * v * v).epsilon(1e-9));
+  }
+}
+
 TEST_CASE("the paper's pair spelled as a drivetrain is the paper's pair, bit for bit", "[drivetrain]") {
   for (const std::vector<std::string>& sets :
        {std::vector<std::string>{}, {"learning.trials=2"}, {"task.profile=constant", "task.speed_rpm=600", "task.horizon_s=1.2", "learning.trials=0"}}) {

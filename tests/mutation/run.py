@@ -460,6 +460,8 @@ MUTANTS = [
      "    acc[0] = (F_in - F_mesh) / s.m_eq_kg;  // a body's torque actuators: below, as on every drivetrain",
      "    acc[0] = (F_in - F_mesh) / s.m_eq_kg;\n    for (std::size_t i = 0; i < actuators_.size(); ++i)\n"
      "      if (actuators_[i].mesh < 0) acc[0] += Input(held, i) * actuators_[i].a_torque[0];", "[drivetrain]"),
+    ("an impact under a body drive meets the free bodies' m_eq", "src/model/drivetrain.cpp",
+     "        slot.impact_mass_kg = 1.0 / own;", "        slot.impact_mass_kg = slot.m_eq_kg;", "[drivetrain]"),
     ("torque actuator with the wrong sign", "src/model/drivetrain.cpp",
      "    if (actuators_[i].mesh < 0) push(actuators_[i].a_torque, Input(held, i));",
      "    if (actuators_[i].mesh < 0) push(actuators_[i].a_torque, -Input(held, i));", "[multichannel]"),

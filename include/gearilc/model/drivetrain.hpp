@@ -223,6 +223,9 @@ class Drivetrain final : public HybridSystem {
     std::vector<double> a_pair;         // eta'' per unit line-of-action load (torque pair)
     double phase_ratio = 0.0;           // the rolling angle per unit task angle (MeshPhaseRatio)
     double phase_offset_rad = 0.0;      // the rolling angle's offset, -2 pi gamma / Z_p
+    // the mass an impact on this mesh meets: m_eq, or under a body drive 1 / (delta'' per unit
+    // mesh force) with the drive's body held (an ideal speed source does not give way)
+    double impact_mass_kg = 0.0;
   };
   struct Spring {  // a shaft or a bearing row
     double k, c;

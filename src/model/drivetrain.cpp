@@ -581,9 +581,10 @@ void Drivetrain::SetInitialState() {
     auto pressed = [&](double F) { return (F > 0 ? 1.0 : -1.0) * (g.half_backlash_m + std::fabs(F) / g.mesh_stiffness_N_per_m); };
     x_bias_m_ = pressed(force(0.0));
     mesh_bias_m_[0] = x_bias_m_;
-    double e, e_rate;
-    m.model.Te(ratio * s0, ratio * w0, &e, &e_rate);
-    if (w0 == 0.0 && m.model.single_te()) {
+    double e, e_rate, theta0 = ratio * s0;
+    if (m.phase_offset_rad != 0.0) theta0 += m.phase_offset_rad;  // the rolling angle as Kin has it
+    m.model.Te(theta0, ratio * w0, &e, &e_rate);
+    if (w0 == 0.0 && m.model.single_te() && m.phase_offset_rad == 0.0) {
       x0_[0] = x_bias_m_;
       x0_[1] = 0.0;
     } else {

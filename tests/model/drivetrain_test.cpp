@@ -84,6 +84,20 @@ TEST_CASE("an impact meets m_eq under the mean drive, and the driven body held u
   }
 }
 
+TEST_CASE("the single-mesh drivetrain starts on the paper's gap with its mesh phase shifted", "[drivetrain]") {
+  // Eq. 16's start is a gap x_rel - e = x_bias = 160 um; phase_cycles = 0.25 moves the TE by a
+  // quarter mesh cycle, e(0) = 20 sin(-pi / 2) um = -20 um, so x_rel(0) must follow it to 140 um
+  for (const char* cycles : {"0", "0.25"}) {
+    const Config c = Example("drivetrain_nominal", {std::string("drivetrain.meshes[0].phase_cycles=") + cycles,
+                                                    "learning.trials=0"});
+    const Drivetrain plant(DrivetrainOf(c), c.task);
+    const StateVector x = plant.InitialState();
+    INFO("phase_cycles " << cycles << ": x_rel(0) " << x[0] * 1e6 << " um");
+    CHECK(x[0] == Approx(160e-6 + (std::string(cycles) == "0" ? 0.0 : -20e-6)).epsilon(1e-12));
+    CHECK(x[1] == 0.0);  // at rest: no TE rate
+  }
+}
+
 TEST_CASE("the paper's pair spelled as a drivetrain is the paper's pair, bit for bit", "[drivetrain]") {
   for (const std::vector<std::string>& sets :
        {std::vector<std::string>{}, {"learning.trials=2"}, {"task.profile=constant", "task.speed_rpm=600", "task.horizon_s=1.2", "learning.trials=0"}}) {

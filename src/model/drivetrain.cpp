@@ -485,6 +485,7 @@ void Drivetrain::PhaseMeshes() {
   for (std::size_t m = 0; m < meshes_.size(); ++m) {
     MeshSlot& s = meshes_[m];
     s.phase_ratio = Ratio(s.pinion);
+    s.load_ratio = s.phase_ratio;  // a planet mesh rolls relative to its carrier; its load turns with the pinion
     if (const int c = carrier_of[static_cast<std::size_t>(s.gear)]; c >= 0) s.phase_ratio = Ratio(s.pinion) - Ratio(c);
     else if (const int c2 = carrier_of[static_cast<std::size_t>(s.pinion)]; c2 >= 0) s.phase_ratio = Ratio(s.pinion) + Ratio(c2);
     const double gamma = p_.meshes[m].phase_cycles;
@@ -602,7 +603,7 @@ StateVector Drivetrain::Equilibrium(double s0, double w0) const {
   for (const auto& l : torque_loads_)
     g_ext -= WithSpeed(l.T0, l.Cv, l.Ca, l.ratio * w0) * Eigen::Map<const Vector>(l.a_torque.data(), static_cast<Eigen::Index>(n_eta_));
   for (std::size_t m = 0; m < meshes_.size(); ++m) {
-    const double F = LoadForce(static_cast<int>(m), Ratio(meshes_[m].pinion) * w0);
+    const double F = LoadForce(static_cast<int>(m), meshes_[m].load_ratio * w0);
     g_ext += F * Eigen::Map<const Vector>(meshes_[m].a_pair.data(), static_cast<Eigen::Index>(n_eta_));
   }
   std::vector<double> flank(meshes_.size(), 1.0);
@@ -713,7 +714,7 @@ void Drivetrain::Rhs(double, std::span<const double> x, const Modes& modes, cons
       const MeshState k = Kin(x, static_cast<int>(m));
       double k_t, x_gap, x_gap_rate, trial;
       const double F_mesh = s.model.Force(k, modes[m], &k_t, &x_gap, &x_gap_rate, &trial);
-      double F_pair = LoadForce(static_cast<int>(m), k.omega_avg_rad_per_s);
+      double F_pair = LoadForce(static_cast<int>(m), s.load_ratio * w);
       for (std::size_t i = 0; i < actuators_.size(); ++i)
         if (actuators_[i].mesh == static_cast<int>(m)) F_pair += Input(held, i);
       // the mesh force and the line-of-action loads act on the same two bodies
@@ -850,7 +851,7 @@ void Drivetrain::Record(double t, std::span<const double> x, const Modes& modes,
     mt.theta_avg_rad.push_back(k.theta_avg_rad);
     mt.omega_avg_rad_per_s.push_back(k.omega_avg_rad_per_s);
     if (static_cast<int>(m) == controlled_) {
-      o.F_load_N = LoadForce(controlled_, k.omega_avg_rad_per_s);
+      o.F_load_N = LoadForce(controlled_, meshes_[m].load_ratio * x[size() - 1]);
       o.F_c_N = F_c_N;
       trace->Append(t, k.x_rel_m, k.v_rel_m_per_s, k.theta_avg_rad, k.omega_avg_rad_per_s, o);
     }

@@ -6,7 +6,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 
+#include "gearilc/experiments/trial.hpp"
 #include "gearilc/io/config.hpp"
 #include "gearilc/model/drivetrain.hpp"
 #include "gearilc/model/planetary_set.hpp"
@@ -143,5 +145,38 @@ TEST_CASE("a planetary set without its ring mesh is refused, not run on the pair
     FAIL("no error");
   } catch (const ConfigError& e) {
     CHECK_THAT(std::string(e.what()), Catch::Contains("drivetrain.planetary_sets[0].ring_planet: missing required key"));
+  }
+}
+
+TEST_CASE("a line-of-action load on a planet's mesh takes its pinion's speed in the start and the right-hand side",
+          "[planetary_set]") {
+  // the set's carrier at 600 rpm drives the sun at 600 (1 + 66 / 24) rpm against the held ring;
+  // a load of C_v = F0 / w_sun on ps1.sun_planet1 is then F0, the same as a constant F0: the
+  // start (Equilibrium) and the right-hand side must agree on it, neither taking the sun's
+  // speed relative to the carrier (1650 rpm)
+  const double w_sun = 600.0 * (1.0 + 66.0 / 24.0) * 2.0 * kPi / 60.0;
+  char cv[64];
+  std::snprintf(cv, sizeof cv, "%.17g", 50.0 / w_sun);
+  const std::vector<std::string> task = {"task.profile=constant", "task.speed_rpm=600", "task.horizon_s=1.0",
+                                         "windows.steady_start_s=0.5", "learning.trials=0"};
+  auto with = [&](const std::string& load) {
+    std::vector<std::string> sets = task;
+    sets.push_back("drivetrain.loads=[{body: sun, torque_N_m: 100.0}, " + load + "]");
+    const Config c = Example(sets);
+    return Drivetrain(DrivetrainOf(c), c.task);
+  };
+  const Drivetrain constant = with("{mesh: ps1.sun_planet1, force_N: 50.0}");
+  const Drivetrain by_speed = with(std::string("{mesh: ps1.sun_planet1, force_N: 0.0, speed_linear_N_s_per_rad: ") + cv + "}");
+  const StateVector x0 = constant.InitialState(), x1 = by_speed.InitialState();
+  REQUIRE(x0.size() == x1.size());
+  std::vector<double> dx0(x0.size()), dx1(x0.size());
+  constant.Rhs(0.0, x0, constant.ClassifyModes(x0), Piece{}, HeldInput{}, dx0);
+  by_speed.Rhs(0.0, x0, by_speed.ClassifyModes(x0), Piece{}, HeldInput{}, dx1);
+  double scale = 0.0;
+  for (double v : dx0) scale = std::max(scale, std::fabs(v));
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    INFO("state " << i);
+    CHECK(x1[i] == Approx(x0[i]).epsilon(1e-12).margin(1e-18));
+    CHECK(std::fabs(dx1[i] - dx0[i]) <= 1e-12 * scale);
   }
 }

@@ -226,6 +226,7 @@ class Drivetrain final : public HybridSystem {
     // the mass an impact on this mesh meets: m_eq, or under a body drive 1 / (delta'' per unit
     // mesh force) with the drive's body held (an ideal speed source does not give way)
     double impact_mass_kg = 0.0;
+    double load_ratio = 0.0;            // the pinion's rigid-motion ratio: the speed a mesh load's terms take
   };
   struct Spring {  // a shaft or a bearing row
     double k, c;

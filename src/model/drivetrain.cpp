@@ -484,8 +484,8 @@ void Drivetrain::PhaseMeshes() {
   const std::vector<int> carrier_of = p_.CarrierOf();
   for (std::size_t m = 0; m < meshes_.size(); ++m) {
     MeshSlot& s = meshes_[m];
+    s.load_ratio = Ratio(s.pinion);  // a planet mesh rolls relative to its carrier; its load turns with the pinion
     s.phase_ratio = Ratio(s.pinion);
-    s.load_ratio = s.phase_ratio;  // a planet mesh rolls relative to its carrier; its load turns with the pinion
     if (const int c = carrier_of[static_cast<std::size_t>(s.gear)]; c >= 0) s.phase_ratio = Ratio(s.pinion) - Ratio(c);
     else if (const int c2 = carrier_of[static_cast<std::size_t>(s.pinion)]; c2 >= 0) s.phase_ratio = Ratio(s.pinion) + Ratio(c2);
     const double gamma = p_.meshes[m].phase_cycles;

@@ -229,7 +229,7 @@ class Driver {
     // actuator stands between them (the trial layer then overwrites it)
     auto& tr = result_.trace;
     // the last sample has no decision of its own: the controller's last one holds there
-    if (input_.controller && !tr.F_c_N.empty()) tr.F_c_N.back() = sys_.held.F_c_N;
+    if (input_.controller && !tr.F_c_N.empty()) tr.F_c_N.back() = plant_.ControlledForce(sys_.held);
     tr.F_cmd_N = tr.F_c_N;
     tr.T_pinion_N_m.resize(tr.F_c_N.size());
     tr.T_gear_N_m.resize(tr.F_c_N.size());
@@ -319,10 +319,18 @@ class Driver {
   double InputForce(long k) const {
     return input_.u_kN.empty() ? 0.0 : 1000.0 * input_.u_kN[static_cast<std::size_t>(k)];
   }
+  // the inputs held over sample k (without a controller: the trial's own)
+  HeldInput SampleInput(long k) const {
+    HeldInput h{InputForce(k), 0.0, {}};
+    for (std::size_t i = 0; i < input_.more_inputs.size() && i < h.more.size(); ++i)
+      if (!input_.more_inputs[i].empty()) h.more[i] = 1000.0 * input_.more_inputs[i][static_cast<std::size_t>(k)];
+    return h;
+  }
   long next_sample() const { return static_cast<long>(result_.trace.size()); }
   // with a controller the held input (its decision is patched into the sample it takes)
   void Emit(long k, const StateVector& x) {
-    plant_.Record(GridTime(k), x, sys_.modes, input_.controller ? sys_.held.F_c_N : InputForce(k), &result_.trace);
+    plant_.Record(GridTime(k), x, sys_.modes, plant_.ControlledForce(input_.controller ? sys_.held : SampleInput(k)),
+                  &result_.trace);
   }
   void EmitThrough(long k_last, const StateVector& x) {
     while (next_sample() <= k_last) Emit(next_sample(), x);
@@ -551,7 +559,7 @@ class Driver {
   }
 
   void PatchHeld(long k, const HeldInput& held) {
-    result_.trace.F_c_N[static_cast<std::size_t>(k)] = held.F_c_N;
+    result_.trace.F_c_N[static_cast<std::size_t>(k)] = plant_.ControlledForce(held);
     result_.trace.a_ctrl_rad_per_s2[static_cast<std::size_t>(k)] = held.a_extra_rad_per_s2;
   }
 

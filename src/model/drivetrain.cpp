@@ -512,6 +512,17 @@ void Drivetrain::PlaceActuators(Build& bd) {
   split_input_ = actuators_.size() == 1 && actuators_[0].mesh == controlled_;
 }
 
+double Drivetrain::ControlledForce(const HeldInput& held) const {
+  double F = 0.0;
+  bool any = false;
+  for (std::size_t i = 0; i < actuators_.size(); ++i)
+    if (actuators_[i].mesh == controlled_) {
+      F = any ? F + Input(held, i) : Input(held, i);  // one actuator: its input's own bits
+      any = true;
+    }
+  return F;
+}
+
 std::vector<std::complex<double>> Drivetrain::FrequencyGain(int actuator, double omega_rad_per_s) const {
   // eta'' = -K eta - C eta' + b u with every mesh in contact at k_m and c_m: (K - w^2 + i w C) eta = b
   using CMatrix = Eigen::MatrixXcd;

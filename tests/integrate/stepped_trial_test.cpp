@@ -218,6 +218,35 @@ TEST_CASE("a stepped trial drives several actuators in direct coordinates", "[st
   }
 }
 
+TEST_CASE("the flat trace's F_c is the line-of-action force on the controlled mesh, whatever the actuators' order",
+          "[stepped_trial]") {
+  // two_stage_learning's actuators: loa1 on stage1, loa2 on stage2, then two body torques. With
+  // stage2 the controlled mesh, input 0 (loa1) acts on the other mesh: F_c and the shaft torques
+  // from it are loa2's; with stage1 they are loa1's, as before
+  for (const std::string mesh : {"stage1", "stage2"}) {
+    std::vector<std::string> sets = kShort;
+    sets.push_back("learning.mesh=" + mesh);
+    const Config c = LoadConfig(testing::SourcePath("configs/examples/two_stage_learning.yaml"), sets);
+    const auto system = MakeSystem(c);
+    const long n = std::lround(c.task.horizon_s * c.sampling.rate_Hz);
+    TrialInput in;
+    in.u_kN.assign(static_cast<std::size_t>(n) + 1, 0.2);  // kN on stage1
+    in.more_inputs = {std::vector<double>(static_cast<std::size_t>(n) + 1, -0.1),   // kN on stage2
+                      std::vector<double>(static_cast<std::size_t>(n) + 1, 0.01),   // kN m on the motor
+                      std::vector<double>(static_cast<std::size_t>(n) + 1, -0.005)};
+    const TrialResult r = SimulateTrial(*system, c.sampling, c.numerics, in);
+    const double F = mesh == "stage1" ? 200.0 : -100.0;
+    const auto [r_p, r_g] = system->ControlledRadii();
+    INFO("controlled mesh " << mesh);
+    REQUIRE(r.trace.F_c_N.size() == static_cast<std::size_t>(n) + 1);
+    for (std::size_t k = 0; k < r.trace.F_c_N.size(); k += 97) {
+      CHECK(r.trace.F_c_N[k] == F);
+      CHECK(r.trace.T_pinion_N_m[k] == r_p * F);
+      CHECK(r.trace.T_gear_N_m[k] == r_g * F);
+    }
+  }
+}
+
 TEST_CASE("the RK4 cross-check steps as CVODE does", "[stepped_trial]") {
   Config c = LoadConfig(testing::SourcePath("configs/nominal.yaml"), kShort);
   const auto system = MakeSystem(c);

@@ -190,6 +190,9 @@ class Drivetrain final : public HybridSystem {
   // mesh m's deflection at rest, its TE taken out: the zero of its DTE feedback (Eq. 16-17)
   double MeshBias(int m) const { return mesh_bias_m_[static_cast<std::size_t>(m)]; }
   std::size_t input_count() const override { return actuators_.size(); }
+  // the line-of-action actuators' inputs on the controlled mesh, summed (0 if it has none: a
+  // body's torque is no line-of-action force, and another mesh's force is not this one's)
+  double ControlledForce(const HeldInput& held) const override;
   // the frequency response of every mesh's deflection to actuator a's input at omega, in m
   // per N (line of action) or m per N m (torque): the linear drivetrain (every mesh in contact
   // at k_m and c_m, the drive holding the task) under a harmonic input,

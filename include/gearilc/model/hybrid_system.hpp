@@ -216,6 +216,9 @@ class HybridSystem {
   // the actuators the model takes (HeldInput: the first and the more); the paper's pair has
   // its one line-of-action channel
   virtual std::size_t input_count() const { return 1; }
+  // the line-of-action force (N) the held inputs apply on the controlled mesh: the flat trace's
+  // F_c and the shaft torques from it; the pair's one input is that force
+  virtual double ControlledForce(const HeldInput& held) const { return held.F_c_N; }
 
   // append the sample at t to a trace (the controlled mesh's signals in its flat columns,
   // and in a drivetrain every mesh, body and shaft); F_c_N is the applied input

@@ -200,9 +200,7 @@ class Driver {
       throw std::invalid_argument("initial state has " + std::to_string(x_.size()) + " entries, the model " +
                                   std::to_string(plant.size()));
     sys_.modes = plant.ClassifyModes(x_);
-    sys_.held = HeldInput{InputForce(0), 0.0};
-    for (std::size_t i = 0; i < input.more_inputs.size(); ++i)
-      if (!input.more_inputs[i].empty()) sys_.held.more[i] = 1000.0 * input.more_inputs[i][0];
+    sys_.held = SampleInput(0);
     for (const Mode& m : sys_.modes) last_flank_.push_back(m.flank);
     n_g_ = plant.witness_count();
     g0_.resize(n_g_);

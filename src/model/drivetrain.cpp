@@ -454,9 +454,7 @@ void Drivetrain::Couple(Build& bd) {
       if (driven == slot.pinion || driven == slot.gear) {
         // held by the drive: the mass the mesh's own bodies leave (a body behind a shaft or a
         // bearing does not take part in an impact, so m_eq stands for every other mesh)
-        double own = 0.0;  // delta'' per unit line-of-action force, the drive's body held
-        for (const auto& [j, c] : slot.delta.w) own += c * slot.a_pair[j];
-        slot.impact_mass_kg = 1.0 / own;
+        slot.impact_mass_kg = 1.0 / PairResponse(slot);
       }
     } else {
       Spring& s = r.shaft >= 0 ? shafts_[static_cast<std::size_t>(r.shaft)] : bearings_[static_cast<std::size_t>(r.bearing)];
@@ -780,8 +778,7 @@ Impact Drivetrain::ImpactAt(std::span<const double> x, int m, Flank flank) const
 SplitReference Drivetrain::Reference() const {
   if (!split_input_) return {};  // several inputs, or one that is not this mesh's force: direct coordinates
   const MeshSlot& s = meshes_[static_cast<std::size_t>(controlled_)];
-  double own = 0.0;  // delta'' per unit held force
-  for (const auto& [i, c] : s.delta.w) own += c * s.a_pair[i];
+  const double own = PairResponse(s);  // delta'' per unit held force
   if (single_) {
     // the paper's pair spelled as a drivetrain: its reference, following the stiffness as the pair's
     SplitReference r{s.m_eq_kg, s.model.gear().mesh_stiffness_N_per_m, s.model.gear().contact_damping_N_s_per_m,

@@ -461,7 +461,7 @@ MUTANTS = [
      "    acc[0] = (F_in - F_mesh) / s.m_eq_kg;\n    for (std::size_t i = 0; i < actuators_.size(); ++i)\n"
      "      if (actuators_[i].mesh < 0) acc[0] += Input(held, i) * actuators_[i].a_torque[0];", "[drivetrain]"),
     ("an impact under a body drive meets the free bodies' m_eq", "src/model/drivetrain.cpp",
-     "        slot.impact_mass_kg = 1.0 / own;", "        slot.impact_mass_kg = slot.m_eq_kg;", "[drivetrain]"),
+     "        slot.impact_mass_kg = 1.0 / PairResponse(slot);", "        slot.impact_mass_kg = slot.m_eq_kg;", "[drivetrain]"),
     ("the pair's start without its mesh's phase", "src/model/drivetrain.cpp",
      "    if (m.phase_offset_rad != 0.0) theta0 += m.phase_offset_rad;  // the rolling angle as Kin has it",
      "    (void)theta0;", "[drivetrain]"),

@@ -262,6 +262,13 @@ class Drivetrain final : public HybridSystem {
 
   MeshState Kin(std::span<const double> x, int m) const;
   static double Input(const HeldInput& held, std::size_t i) { return i == 0 ? held.F_c_N : held.more[i - 1]; }
+  // delta'' of the mesh per unit line-of-action force on it (its torque pair): 1 / its mass
+  // under the drive, the split reference's and an impact's
+  static double PairResponse(const MeshSlot& s) {
+    double own = 0.0;
+    for (const auto& [i, c] : s.delta.w) own += c * s.a_pair[i];
+    return own;
+  }
   StateVector Equilibrium(double s0, double w0) const;
   double LoadForce(int m, double omega_pinion) const;  // the line-of-action loads on mesh m
 

@@ -694,10 +694,10 @@ void Drivetrain::Rhs(double, std::span<const double> x, const Modes& modes, cons
   // the same order element by element (so the same bits), but loops the compiler can vectorise
   constexpr std::size_t kStackEta = 96;
   double stack[kStackEta];
-  std::vector<double> heap;
+  thread_local std::vector<double> heap;  // a larger train's row, kept: no allocation per call
   double* acc = stack;
   if (n_eta_ > kStackEta) {
-    heap.resize(n_eta_);
+    if (heap.size() < n_eta_) heap.resize(n_eta_);
     acc = heap.data();
   }
   for (std::size_t i = 0; i < n_eta_; ++i) acc[i] = 0.0;
